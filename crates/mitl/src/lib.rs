@@ -1,0 +1,22 @@
+//! # mitl
+//!
+//! The specification language of Marmot: Metric Interval Temporal Logic
+//! (thesis Section 2.6) over timed words (Def. 2.10) and the timed runs of
+//! weighted transition systems (Defs. 2.11-2.13), with an exact monitor.
+//!
+//! Everything here is exact: times are rationals ([`Time`]), and the monitor
+//! decides satisfaction of infinite lasso words without unrolling guesses.
+//! No floating point enters the semantics.
+#![deny(missing_docs)]
+
+pub mod formula;
+pub mod interval;
+pub mod semantics;
+pub mod time;
+pub mod word;
+
+pub use formula::Formula;
+pub use interval::{Interval, IntervalError, Upper};
+pub use semantics::{Semantics, Verdict};
+pub use time::{Time, TimeError};
+pub use word::{Cycle, Letter, TimedWord, WordError};
