@@ -14,9 +14,11 @@ pub mod interval;
 pub mod semantics;
 pub mod time;
 pub mod word;
+pub mod wts;
 
 pub use formula::Formula;
 pub use interval::{Interval, IntervalError, Upper};
 pub use semantics::{Semantics, Verdict};
 pub use time::{Time, TimeError};
 pub use word::{Cycle, Letter, TimedWord, WordError};
+pub use wts::{StateId, Step, TimedRun, Transition, Wts, WtsError};
