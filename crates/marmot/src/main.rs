@@ -1,1 +1,42 @@
-fn main() {}
+//! The `marmot` command: parses arguments, dispatches to a command, reports,
+//! and maps the outcome to the exit code (0 success, 1 negative answer,
+//! 2 bad input or usage, 3 inconclusive).
+
+mod cli;
+mod commands;
+mod input;
+mod report;
+mod scenario;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use cli::{Cli, Command};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(&cli) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn execute(cli: &Cli) -> anyhow::Result<u8> {
+    let (report, output) = match &cli.command {
+        Command::Run(args) => (commands::run::run(args)?, &args.output),
+        Command::Formula(args) => (commands::formula::run(args)?, &args.output),
+        Command::Check(args) => match &args.batch {
+            Some(path) => {
+                commands::batch::run(path, args.semantics)?;
+                return Ok(0);
+            }
+            None => (commands::check::run(args)?, &args.output),
+        },
+    };
+    report.emit(output.format, output.out.as_deref())?;
+    Ok(report.answer.exit_code())
+}

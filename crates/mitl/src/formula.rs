@@ -44,7 +44,9 @@ impl Formula {
         Formula::Atom(name.into())
     }
 
-    /// ¬φ.
+    /// ¬φ. Named like its siblings `and` and `or`; a `std::ops::Not` impl is
+    /// deliberately absent so that building a formula always reads as such.
+    #[allow(clippy::should_implement_trait)]
     pub fn not(f: Formula) -> Formula {
         Formula::Not(Box::new(f))
     }

@@ -1,0 +1,140 @@
+//! The command line: `marmot run`, `marmot check`, `marmot formula`.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use mitl::Semantics;
+
+use crate::report::Format;
+
+/// Marmot: robust, decentralized control and time-constrained planning of multi-robot teams.
+#[derive(Parser, Debug)]
+#[command(name = "marmot", version, propagate_version = true)]
+#[command(after_help = "\
+Exit codes: 0 success (check: satisfied), 1 a negative answer (violated, or a scenario's \
+expected verdict not met), 2 bad input or usage, 3 inconclusive (a finite word too short to decide).
+
+Examples:
+  marmot run                                   # the embedded default scenario (thesis Example 5.1)
+  marmot run scenarios/thesis/ex2.1-wts-runs.toml --out out/ex2.1
+  marmot check --formula 'G (req -> F[0,5] grant)' --word trace.json
+  marmot formula 'p U[1,3/2) q' --nnf")]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run a scenario file: read it, dispatch on its `kind`, write results (the main job).
+    #[command(after_help = "\
+A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are errors; relative
+paths inside it are resolved against the file's directory. Known kinds: monitor.
+
+Examples:
+  marmot run                                       # embedded default: thesis Example 5.1
+  marmot run scenarios/thesis/ex2.1-wts-runs.toml
+  marmot run scenarios/thesis/ex5.1-collective-words.toml --semantics strict --format json
+  marmot run my.toml --out results/               # results/summary.json")]
+    Run(RunArgs),
+    /// Check an MITL formula against a timed word or a run of a WTS.
+    #[command(after_help = "\
+A word file is JSON (or TOML): {\"prefix\": [{\"props\": [\"green\"], \"time\": 0}, ...],
+\"cycle\": [...], \"period\": 3}; without `cycle` and `period` the word is finite and the
+verdict may be `inconclusive`. Times are numbers or exact strings like \"5/2\".
+
+A run is the name of a run in the WTS file's [runs] table, or inline: 's0 s1 (s2 s1)', the
+parenthesised tail repeating forever.
+
+--batch reads JSON lines {\"formula\": \"...\", \"word\": {...}, \"semantics\": \"strict\"}
+(semantics optional) and writes one line per input: {\"verdict\": \"...\"} or {\"error\": \"...\"}.
+
+Examples:
+  marmot check --formula 'F[2,5] green' --word r1.json
+  marmot check --formula 'G[0,5] green' --wts ex2.1.toml --run 's0 (s1 s2 s1 s0)'
+  marmot check --formula 'G (red -> G[0,2] !red)' --word w2.json --semantics strict --format json
+  marmot check --batch lines.jsonl > verdicts.jsonl")]
+    Check(CheckArgs),
+    /// Parse an MITL formula and print it canonically, in negation normal form, and its size.
+    #[command(after_help = "\
+Examples:
+  marmot formula 'always (p -> eventually[0,5] q)'
+  marmot formula '!(p U[1,2] q)' --nnf --format json")]
+    Formula(FormulaArgs),
+}
+
+/// Output options shared by every command that produces results.
+#[derive(Args, Debug)]
+pub struct OutputArgs {
+    /// How to print results on standard output.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Write summary.json and the command's other files into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `marmot run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The scenario file; the embedded default scenario when absent.
+    pub scenario: Option<PathBuf>,
+    /// Evaluate every formula under this semantics, whatever the file says.
+    #[arg(long, value_parser = parse_semantics)]
+    pub semantics: Option<Semantics>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// `marmot check`.
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("input").required(true).args(["word", "wts", "batch"])))]
+pub struct CheckArgs {
+    /// The MITL formula.
+    #[arg(
+        long,
+        short = 'f',
+        required_unless_present = "batch",
+        conflicts_with = "batch"
+    )]
+    pub formula: Option<String>,
+    /// A timed-word file (JSON or TOML; `-` for standard input).
+    #[arg(long, value_name = "FILE")]
+    pub word: Option<PathBuf>,
+    /// A WTS file (TOML or JSON); use with --run.
+    #[arg(long, value_name = "FILE", requires = "run")]
+    pub wts: Option<PathBuf>,
+    /// A run of the WTS: a name from its [runs] table, or inline like 's0 (s1 s2)'.
+    #[arg(long, requires = "wts")]
+    pub run: Option<String>,
+    /// JSON lines of {formula, word, semantics?} (`-` for standard input).
+    #[arg(long, value_name = "FILE")]
+    pub batch: Option<PathBuf>,
+    /// Weak (Def. 2.14: witnesses at l' >= l) or strict (l' > l).
+    #[arg(long, value_parser = parse_semantics, default_value = "weak")]
+    pub semantics: Semantics,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// `marmot formula`.
+#[derive(Args, Debug)]
+pub struct FormulaArgs {
+    /// The MITL formula.
+    pub formula: String,
+    /// Also print the negation normal form.
+    #[arg(long)]
+    pub nnf: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+fn parse_semantics(s: &str) -> Result<Semantics, String> {
+    s.parse()
+        .map_err(|e: mitl::semantics::UnknownSemantics| e.to_string())
+}

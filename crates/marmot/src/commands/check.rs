@@ -1,0 +1,64 @@
+//! `marmot check`: one formula against one timed word or WTS run.
+
+use mitl::{TimedWord, Verdict};
+use serde_json::json;
+
+use crate::cli::CheckArgs;
+use crate::input::formula_text::parse_formula;
+use crate::input::word_file::{word_to_json, RawWord};
+use crate::input::wts_file::RawWts;
+use crate::input::Source;
+use crate::report::{Answer, Report};
+
+/// Checks `--formula` on `--word` or on `--wts` + `--run`.
+pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
+    let text = args.formula.as_deref().unwrap_or_default();
+    let formula = parse_formula(text).map_err(|e| anyhow::anyhow!("--formula: {e}"))?;
+    let (target, word) = target(args)?;
+    let verdict = mitl::check(&formula, &word, args.semantics)?;
+    let summary = json!({
+        "verdict": verdict.name(),
+        "formula": formula.to_string(),
+        "semantics": args.semantics.name(),
+        "target": target,
+        "word": word_to_json(&word),
+    });
+    let kind = if word.is_finite() { "finite" } else { "lasso" };
+    Ok(Report {
+        answer: match verdict {
+            Verdict::Satisfied => Answer::Positive,
+            Verdict::Violated => Answer::Negative,
+            Verdict::Inconclusive => Answer::Inconclusive,
+        },
+        summary,
+        text: format!(
+            "{verdict}: {formula} on {target} ({kind} word, {} semantics)",
+            args.semantics
+        ),
+        files: Vec::new(),
+    })
+}
+
+fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord)> {
+    if let Some(path) = &args.word {
+        let source = Source::read(path)?;
+        let raw: RawWord = source.json_or_toml()?;
+        let word = raw.build().map_err(|e| source.error(e))?;
+        return Ok((source.name, word));
+    }
+    let (Some(path), Some(run)) = (&args.wts, &args.run) else {
+        anyhow::bail!("give --word FILE, or --wts FILE with --run RUN");
+    };
+    let source = Source::read(path)?;
+    let raw: RawWts = source.json_or_toml()?;
+    let wts = raw.build().map_err(|e| source.error(e))?;
+    let (prefix, cycle) = raw
+        .run(run)
+        .map_err(|e| anyhow::anyhow!("--run: {e}"))?
+        .steps();
+    let word = wts
+        .timed_run(&prefix, &cycle)
+        .and_then(|r| Ok(r.word(&wts)?))
+        .map_err(|e| anyhow::anyhow!("--run `{run}`: {e}"))?;
+    Ok((format!("run `{run}` of {}", source.name), word))
+}

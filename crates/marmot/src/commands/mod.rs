@@ -1,0 +1,6 @@
+//! One module per command; each turns its arguments into a [`crate::report::Report`].
+
+pub mod batch;
+pub mod check;
+pub mod formula;
+pub mod run;

@@ -1,0 +1,55 @@
+//! Scenario files: TOML with `kind = "..."` at the top, dispatched on that kind.
+//!
+//! Conventions shared by every kind: unknown keys are rejected with their
+//! location; relative paths are resolved against the scenario file's
+//! directory; each kind validates its raw file once into built models, then runs.
+
+pub mod monitor;
+
+use mitl::Semantics;
+use serde::Deserialize;
+
+use crate::input::{Located, Source};
+use crate::report::Report;
+
+/// The scenario `marmot run` uses when given no file: Example 5.1 of the thesis.
+pub const DEFAULT: (&str, &str) = (
+    "scenarios/thesis/ex5.1-collective-words.toml",
+    include_str!("../../../../scenarios/thesis/ex5.1-collective-words.toml"),
+);
+
+/// The kinds this version of Marmot runs.
+pub const KINDS: &[&str] = &["monitor"];
+
+/// Options of `marmot run` that apply across kinds.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    /// Overrides the semantics the scenario asks for.
+    pub semantics: Option<Semantics>,
+}
+
+#[derive(Deserialize)]
+struct Header {
+    kind: Option<toml::Spanned<String>>,
+}
+
+/// Reads the scenario's kind and runs it.
+pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
+    let header: Header = source.toml()?;
+    let Some(kind) = header.kind else {
+        return Err(source.error(format!(
+            "missing `kind = \"...\"` at the top of the scenario (known kinds: {})",
+            KINDS.join(", ")
+        )));
+    };
+    match kind.get_ref().as_str() {
+        "monitor" => monitor::run(source, options),
+        other => Err(source.error_at(
+            kind.span(),
+            format!(
+                "unknown scenario kind `{other}` (known kinds: {})",
+                KINDS.join(", ")
+            ),
+        )),
+    }
+}

@@ -1,0 +1,373 @@
+//! The `marmot` binary as a user runs it: exit codes, outputs, and error
+//! messages that name the place and the reason.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use std::io::Write;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn marmot(args: &[&str]) -> Output {
+    marmot_with_input(args, None)
+}
+
+fn marmot_with_input(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("marmot starts");
+    if let Some(text) = stdin {
+        child
+            .stdin
+            .take()
+            .expect("stdin")
+            .write_all(text.as_bytes())
+            .expect("write stdin");
+    }
+    child.wait_with_output().expect("marmot finishes")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh directory for one test's files.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write file");
+    path.display().to_string()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_str(&stdout(o)).expect("stdout is JSON")
+}
+
+#[test]
+fn default_scenario_runs_and_meets_the_thesis_verdicts() {
+    let o = marmot(&["run"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("all as expected"), "{}", stdout(&o));
+}
+
+#[test]
+fn thesis_scenarios_give_the_stated_verdicts() {
+    for file in ["ex2.1-wts-runs.toml", "ex5.1-collective-words.toml"] {
+        let path = format!("scenarios/thesis/{file}");
+        let o = marmot(&["run", &path, "--format", "json"]);
+        assert_eq!(o.status.code(), Some(0), "{file}: {}", stderr(&o));
+        let s = json(&o);
+        assert_eq!(s["counts"]["unexpected"], 0, "{file}");
+        for check in s["checks"].as_array().expect("checks") {
+            assert_ne!(check["as_expected"], false, "{file}: {check}");
+        }
+    }
+}
+
+#[test]
+fn example_5_1_phi2_prime_holds_only_in_strict_semantics() {
+    let o = marmot(&[
+        "run",
+        "scenarios/thesis/ex5.1-collective-words.toml",
+        "--format",
+        "json",
+    ]);
+    let s = json(&o);
+    let verdicts: Vec<(String, String)> = s["checks"]
+        .as_array()
+        .expect("checks")
+        .iter()
+        .filter(|c| c["name"] == "phi2' on w2")
+        .map(|c| {
+            (
+                c["semantics"].as_str().unwrap_or("").to_string(),
+                c["verdict"].as_str().unwrap_or("").to_string(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        verdicts,
+        [
+            ("weak".to_string(), "violated".to_string()),
+            ("strict".to_string(), "satisfied".to_string())
+        ]
+    );
+}
+
+#[test]
+fn out_dir_holds_the_summary() {
+    let dir = scratch("out_dir");
+    let out = dir.join("results");
+    let o = marmot(&[
+        "run",
+        "scenarios/thesis/ex2.1-wts-runs.toml",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("JSON");
+    assert_eq!(summary["kind"], "monitor");
+    assert_eq!(summary["counts"]["verdicts"], 6);
+}
+
+#[test]
+fn semantics_override_applies_to_every_check() {
+    let o = marmot(&[
+        "run",
+        "scenarios/thesis/ex5.1-collective-words.toml",
+        "--semantics",
+        "weak",
+        "--format",
+        "json",
+    ]);
+    let s = json(&o);
+    let checks = s["checks"].as_array().expect("checks");
+    assert_eq!(checks.len(), 5);
+    assert!(checks.iter().all(|c| c["semantics"] == "weak"));
+}
+
+const W2: &str = r#"{"prefix": [{"time": 0}], "cycle": [{"time": 2}, {"props": ["red"], "time": "5/2"}], "period": 2.5}"#;
+
+#[test]
+fn check_exit_codes_follow_the_verdict() {
+    let dir = scratch("check_exit");
+    let w2 = write(&dir, "w2.json", W2);
+    let f = "G (red -> G[0,2] !red)";
+    let weak = marmot(&["check", "--formula", f, "--word", &w2]);
+    assert_eq!(weak.status.code(), Some(1), "{}", stderr(&weak));
+    assert!(stdout(&weak).starts_with("violated"));
+    let strict = marmot(&[
+        "check",
+        "--formula",
+        f,
+        "--word",
+        &w2,
+        "--semantics",
+        "strict",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(strict.status.code(), Some(0));
+    assert_eq!(json(&strict)["verdict"], "satisfied");
+    let finite = write(
+        &dir,
+        "trace.json",
+        r#"{"prefix": [{"props": ["p"], "time": 0}]}"#,
+    );
+    let o = marmot(&["check", "--formula", "G[0,10] p", "--word", &finite]);
+    assert_eq!(o.status.code(), Some(3), "{}", stdout(&o));
+    assert!(stdout(&o).starts_with("inconclusive"));
+}
+
+#[test]
+fn check_reads_words_in_toml_and_from_stdin() {
+    let dir = scratch("check_toml");
+    let w = write(
+        &dir,
+        "w.toml",
+        "cycle = [{ props = [\"green\"], time = 0 }, { time = 1 }]\nperiod = 3\n",
+    );
+    let o = marmot(&["check", "-f", "F[2,5] green", "--word", &w]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = marmot_with_input(&["check", "-f", "F[2,5] red", "--word", "-"], Some(W2));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn check_runs_of_a_wts_named_or_inline() {
+    let dir = scratch("check_wts");
+    let wts = write(
+        &dir,
+        "t.toml",
+        r#"initial = ["s0"]
+states = { s0 = ["green"], s1 = [], s2 = [] }
+transitions = [
+    { from = "s0", to = "s1", weight = 1.0 },
+    { from = "s1", to = "s2", weight = 1.5 },
+    { from = "s1", to = "s0", weight = 2.0 },
+    { from = "s2", to = "s1", weight = 0.5 },
+]
+runs.r1 = { cycle = ["s0", "s1"] }
+"#,
+    );
+    let o = marmot(&["check", "-f", "F[2,5] green", "--wts", &wts, "--run", "r1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = marmot(&[
+        "check",
+        "-f",
+        "G[0,5] green",
+        "--wts",
+        &wts,
+        "--run",
+        "(s0 s1 s2 s1)",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let o = marmot(&["check", "-f", "true", "--wts", &wts, "--run", "s0 (s2)"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("no transition s0 -> s2"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn batch_answers_every_line_in_order() {
+    let lines = [
+        format!(r#"{{"formula": "G (red -> G[0,2] !red)", "word": {W2}}}"#),
+        format!(r#"{{"formula": "G (red -> G[0,2] !red)", "word": {W2}, "semantics": "strict"}}"#),
+        String::new(),
+        format!(r#"{{"formula": "G (red -> ", "word": {W2}}}"#),
+        r#"{"formula": "p", "word": {"prefix": []}}"#.to_string(),
+        "not json".to_string(),
+        r#"{"formula": "p", "word": {"prefix": [{"props": ["p"], "time": 0}]}}"#.to_string(),
+    ]
+    .join("\n");
+    let o = marmot_with_input(&["check", "--batch", "-"], Some(&lines));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON line"))
+        .collect();
+    assert_eq!(out.len(), 6);
+    assert_eq!(out[0]["verdict"], "violated");
+    assert_eq!(out[1]["verdict"], "satisfied");
+    assert!(out[2]["error"]
+        .as_str()
+        .is_some_and(|e| e.starts_with("line 4: formula")));
+    assert!(out[3]["error"]
+        .as_str()
+        .is_some_and(|e| e.contains("at least one letter")));
+    assert!(out[4]["error"].is_string());
+    assert_eq!(out[5]["verdict"], "satisfied");
+}
+
+#[test]
+fn formula_command_prints_canonical_and_nnf() {
+    let o = marmot(&["formula", "□ (p → ◇[0,5] q)", "--nnf", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["formula"], "G (p -> F[0,5] q)");
+    assert_eq!(s["nnf"], "G (!p || F[0,5] q)");
+}
+
+/// Bad input: exit 2, a message naming the place and the reason, no panic.
+fn bad(args: &[&str]) -> String {
+    let o = marmot(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+#[test]
+fn scenario_errors_name_file_line_and_column() {
+    let dir = scratch("scenario_errors");
+    let base = "kind = \"monitor\"\n[words.w]\nprefix = [{ time = 0 }]\n";
+    let unknown_key = write(
+        &dir,
+        "unknown_key.toml",
+        &format!("{base}[[checks]]\nformula = \"p\"\nword = \"w\"\nexpct = \"satisfied\"\n"),
+    );
+    let e = bad(&["run", &unknown_key]);
+    assert!(
+        e.contains("unknown_key.toml:7:1: unknown field `expct`"),
+        "{e}"
+    );
+
+    let bad_formula = write(
+        &dir,
+        "bad_formula.toml",
+        &format!("{base}[[checks]]\nformula = \"G [2,2] p\"\nword = \"w\"\n"),
+    );
+    let e = bad(&["run", &bad_formula]);
+    assert!(
+        e.contains("bad_formula.toml:5:14: formula of check 1:"),
+        "{e}"
+    );
+    assert!(e.contains("punctual"), "{e}");
+
+    let bad_word = write(
+        &dir,
+        "bad_word.toml",
+        "kind = \"monitor\"\n[words.w]\nprefix = [{ time = 1 }, { time = 1 }]\n[[checks]]\nformula = \"p\"\nword = \"w\"\n",
+    );
+    let e = bad(&["run", &bad_word]);
+    assert!(e.contains("bad_word.toml:"), "{e}");
+    assert!(
+        e.contains("word `w`: prefix letter 1: time 1 is not after"),
+        "{e}"
+    );
+
+    let unknown_kind = write(&dir, "kind.toml", "kind = \"teleport\"\n");
+    let e = bad(&["run", &unknown_kind]);
+    assert!(
+        e.contains("kind.toml:1:8: unknown scenario kind `teleport`"),
+        "{e}"
+    );
+
+    let no_kind = write(&dir, "nokind.toml", "name = \"x\"\n");
+    assert!(bad(&["run", &no_kind]).contains("missing `kind"));
+
+    let missing_word = write(
+        &dir,
+        "missing.toml",
+        &format!("{base}[[checks]]\nformula = \"p\"\nword = \"v\"\n"),
+    );
+    assert!(bad(&["run", &missing_word]).contains("no word `v`"));
+
+    let word_file = write(
+        &dir,
+        "relative.toml",
+        "kind = \"monitor\"\nwords.w = \"sub/w.json\"\n[[checks]]\nformula = \"p\"\nword = \"w\"\nexpect = \"satisfied\"\n",
+    );
+    std::fs::create_dir_all(dir.join("sub")).expect("subdir");
+    write(
+        &dir.join("sub"),
+        "w.json",
+        r#"{"prefix": [{"props": ["p"], "time": 0}]}"#,
+    );
+    let o = marmot(&["run", &word_file]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "relative paths resolve against the file: {}",
+        stderr(&o)
+    );
+
+    write(&dir.join("sub"), "w.json", "{\"prefix\": [{\"time\": 0,}]}");
+    let e = bad(&["run", &word_file]);
+    assert!(e.contains("sub/w.json:1:"), "{e}");
+}
+
+#[test]
+fn command_line_errors_are_usage_errors() {
+    let e = bad(&["check", "--formula", "p U", "--word", "x.json"]);
+    assert!(e.contains("--formula"), "{e}");
+    bad(&["check", "--formula", "p"]);
+    bad(&["run", "does/not/exist.toml"]);
+    bad(&["frobnicate"]);
+    let dir = scratch("garbage");
+    let garbage = dir.join("garbage.toml");
+    std::fs::write(&garbage, [0xffu8, 0x00, 0x13, b'[', b'[']).expect("write");
+    bad(&["run", garbage.to_str().expect("utf-8")]);
+}
