@@ -11,6 +11,9 @@
 
 pub mod formula;
 pub mod interval;
+mod nnf;
+pub mod parse;
+pub mod print;
 pub mod semantics;
 pub mod time;
 pub mod word;
@@ -18,6 +21,8 @@ pub mod wts;
 
 pub use formula::Formula;
 pub use interval::{Interval, IntervalError, Upper};
+pub use nnf::nnf;
+pub use parse::{parse, ParseError};
 pub use semantics::{Semantics, Verdict};
 pub use time::{Time, TimeError};
 pub use word::{Cycle, Letter, TimedWord, WordError};
