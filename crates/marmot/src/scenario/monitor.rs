@@ -177,20 +177,25 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
 fn build(source: &Source, raw: &RawScenario, options: RunOptions) -> Result<Vec<Check>, Located> {
     let mut words = BTreeMap::new();
     for (name, entry) in &raw.words {
+        let located = |e: String| source.error_at(entry.span(), format!("word `{name}`: {e}"));
         let word = entry
             .get_ref()
             .clone()
-            .load(source)?
+            .load(source)
+            .map_err(|e| located(e.to_string()))?
             .build()
-            .map_err(|e| source.error_at(entry.span(), format!("word `{name}`: {e}")))?;
+            .map_err(located)?;
         words.insert(name.as_str(), word);
     }
     let mut systems = BTreeMap::new();
     for (name, entry) in &raw.wts {
-        let raw_wts = entry.get_ref().clone().load(source)?;
-        let wts = raw_wts
-            .build()
-            .map_err(|e| source.error_at(entry.span(), format!("WTS `{name}`: {e}")))?;
+        let located = |e: String| source.error_at(entry.span(), format!("WTS `{name}`: {e}"));
+        let raw_wts = entry
+            .get_ref()
+            .clone()
+            .load(source)
+            .map_err(|e| located(e.to_string()))?;
+        let wts = raw_wts.build().map_err(located)?;
         systems.insert(name.as_str(), (raw_wts, wts));
     }
     if raw.checks.is_empty() {
