@@ -11,6 +11,7 @@
 
 pub mod formula;
 pub mod interval;
+pub mod monitor;
 mod nnf;
 pub mod parse;
 pub mod print;
@@ -21,6 +22,7 @@ pub mod wts;
 
 pub use formula::Formula;
 pub use interval::{Interval, IntervalError, Upper};
+pub use monitor::{check, Monitor, MonitorError};
 pub use nnf::nnf;
 pub use parse::{parse, ParseError};
 pub use semantics::{Semantics, Verdict};

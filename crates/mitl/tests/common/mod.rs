@@ -3,3 +3,5 @@
 #![allow(dead_code)]
 
 pub mod formulas;
+pub mod naive;
+pub mod words;
