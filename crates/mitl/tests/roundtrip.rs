@@ -86,3 +86,17 @@ fn nnf_applies_each_duality() {
         assert_eq!(nnf(&f), parse(expected).expect("valid"), "{src}");
     }
 }
+
+/// Inputs found by `fuzz/` (see docs/fuzzing.md), kept as regression cases.
+#[test]
+fn fuzz_regressions() {
+    // A `<->`-heavy input that made the fuzz target's NNF check slow and
+    // memory-hungry (out-of-memory report on 2026-12-12): it parses, round
+    // trips, and has a normal form whose size the target now bounds.
+    let src = "G (re|truefre|oqeqes<->!st ->truep U[5/620,3)uefre->!st ->truep U[5/620,3)uefre|oqeqesfalset ->truefre|oqeqes<->!!!!!!!!eqes<->!st ->truep U[5/620,3)uefre->!st ->truep U[5/620,3)uefre|oqeqesfalset ->truefre|oqeqes<->!!!!!!!!!!p U[5/620,3)uefre|oqeqesfals->true U[7/620,3)uefre|oqeqesfalset ->truefre|oqeqes<->!!!!!!!!!!p U[5/620,3)ualwaysqeqesfals->oqeqes<->!!!!!!!!!!p U[5/620,3)ualwaysqeqesfals->ruefre|oqeqes<->!!!!!!!!!!!!p U[0/620,3)uefru|oqeqesfalset ->truefre|oqeqes<->!!!!!!!!!!p U[5/620,3)uefre|oqeqesfalset <->!!!!euest ->truefre|oqeqes<->!st ->truefre|oqeqes<->!!!!!!!!!!!!p U[5/620,3)uefrreeqof||oqeqes<->!!!!!!!!!!!!! ttW)";
+    let f = parse(src).expect("valid");
+    assert_eq!(parse(&f.to_string()), Ok(f.clone()));
+    let n = nnf(&f);
+    assert!(is_nnf(&n));
+    assert_eq!(nnf(&n), n);
+}
