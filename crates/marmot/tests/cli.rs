@@ -371,3 +371,15 @@ fn command_line_errors_are_usage_errors() {
     std::fs::write(&garbage, [0xffu8, 0x00, 0x13, b'[', b'[']).expect("write");
     bad(&["run", garbage.to_str().expect("utf-8")]);
 }
+
+#[test]
+fn exploding_normal_forms_are_refused() {
+    let chain = (0..40)
+        .map(|i| format!("p{i}"))
+        .collect::<Vec<_>>()
+        .join(" <-> ");
+    let e = bad(&["formula", &chain, "--nnf"]);
+    assert!(e.contains("negation normal form would have"), "{e}");
+    let o = marmot(&["formula", &chain]);
+    assert_eq!(o.status.code(), Some(0), "without --nnf the chain is fine");
+}

@@ -23,7 +23,7 @@ pub mod wts;
 pub use formula::Formula;
 pub use interval::{Interval, IntervalError, Upper};
 pub use monitor::{check, Monitor, MonitorError};
-pub use nnf::nnf;
+pub use nnf::{nnf, nnf_size};
 pub use parse::{parse, ParseError};
 pub use semantics::{Semantics, Verdict};
 pub use time::{Time, TimeError};

@@ -55,6 +55,46 @@ pub fn nnf(f: &Formula) -> Formula {
     pop(&mut done)
 }
 
+/// The number of nodes [`nnf()`] would build for `f`, saturating at `u64::MAX`,
+/// computed in one pass without building it: callers use it to refuse
+/// formulas whose `↔` nesting makes the normal form explode.
+pub fn nnf_size(f: &Formula) -> u64 {
+    sizes(f).0
+}
+
+/// The NNF sizes of `f` and of `¬f`.
+fn sizes(f: &Formula) -> (u64, u64) {
+    let add = |parts: &[u64]| parts.iter().fold(1u64, |acc, p| acc.saturating_add(*p));
+    match f {
+        Formula::True | Formula::False => (1, 1),
+        Formula::Atom(_) => (1, 2),
+        Formula::Not(a) => {
+            let (pos, neg) = sizes(a);
+            (neg, pos)
+        }
+        Formula::Eventually(_, a) | Formula::Always(_, a) => {
+            let (pos, neg) = sizes(a);
+            (add(&[pos]), add(&[neg]))
+        }
+        Formula::And(a, b)
+        | Formula::Or(a, b)
+        | Formula::Until(_, a, b)
+        | Formula::Release(_, a, b) => {
+            let ((ap, an), (bp, bn)) = (sizes(a), sizes(b));
+            (add(&[ap, bp]), add(&[an, bn]))
+        }
+        Formula::Implies(a, b) => {
+            let ((ap, an), (bp, bn)) = (sizes(a), sizes(b));
+            (add(&[an, bp]), add(&[ap, bn]))
+        }
+        Formula::Iff(a, b) => {
+            let ((ap, an), (bp, bn)) = (sizes(a), sizes(b));
+            let all = add(&[ap, an, bp, bn]).saturating_add(2);
+            (all, all)
+        }
+    }
+}
+
 /// A step of the traversal: normalise a subformula (of its negation when the
 /// flag is set), or combine the normal forms on top of the result stack.
 enum Task<'f> {

@@ -4,7 +4,7 @@
 mod common;
 
 use common::formulas::arb_formula;
-use mitl::{nnf, parse, Formula};
+use mitl::{nnf, nnf_size, parse, Formula};
 use proptest::prelude::*;
 
 /// Whether `f` uses only the constructors NNF may produce, with `Not` on atoms only.
@@ -60,6 +60,12 @@ proptest! {
         // Negating twice through NNF returns to the NNF of f.
         let neg = nnf(&Formula::not(f.clone()));
         prop_assert_eq!(nnf(&Formula::not(neg)), nnf(&f));
+    }
+
+    #[test]
+    fn nnf_size_predicts_the_normal_form(f in arb_formula(5)) {
+        prop_assert_eq!(nnf_size(&f), nnf(&f).size() as u64);
+        prop_assert_eq!(nnf_size(&Formula::not(f.clone())), nnf(&Formula::not(f)).size() as u64);
     }
 }
 

@@ -6,21 +6,31 @@ use crate::cli::FormulaArgs;
 use crate::input::formula_text::parse_formula;
 use crate::report::{Answer, Report};
 
-/// Parses the formula and reports its canonical form, NNF, atoms and size.
+/// The largest negation normal form `--nnf` builds (`↔` doubles its operands).
+const MAX_NNF_NODES: u64 = 1_000_000;
+
+/// Parses the formula and reports its canonical form, atoms and size, and
+/// with `--nnf` its negation normal form.
 pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
     let formula = parse_formula(&args.formula).map_err(|e| anyhow::anyhow!("formula: {e}"))?;
-    let nnf = mitl::nnf(&formula);
     let mut text = format!("{formula}\n");
-    if args.nnf {
-        text += &format!("nnf: {nnf}\n");
-    }
-    let summary = json!({
+    let mut summary = json!({
         "formula": formula.to_string(),
-        "nnf": nnf.to_string(),
         "atoms": formula.atoms(),
         "size": formula.size(),
         "depth": formula.depth(),
     });
+    if args.nnf {
+        let nodes = mitl::nnf_size(&formula);
+        anyhow::ensure!(
+            nodes <= MAX_NNF_NODES,
+            "formula: its negation normal form would have {nodes} nodes (nested `<->` double \
+             their operands); the limit is {MAX_NNF_NODES}"
+        );
+        let nnf = mitl::nnf(&formula);
+        text += &format!("nnf: {nnf}\n");
+        summary["nnf"] = json!(nnf.to_string());
+    }
     Ok(Report {
         answer: Answer::Positive,
         summary,
