@@ -23,6 +23,7 @@ mod truth;
 mod until;
 
 use crate::formula::Formula;
+use crate::interval::Upper;
 use crate::semantics::{Semantics, Verdict};
 use crate::word::{Letter, TimedWord};
 
@@ -81,7 +82,7 @@ impl Monitor {
         for node in &program.nodes {
             if let Node::Until(i, _, _) = node {
                 bounds.push(i.lower());
-                if let crate::interval::Upper::Finite { bound, .. } = i.upper() {
+                if let Upper::Finite { bound, .. } = i.upper() {
                     bounds.push(bound);
                 }
             }
