@@ -10,14 +10,21 @@ fn arb_time() -> impl Strategy<Value = Time> {
 
 /// Any legal (non-punctual) interval, bounded or not, with any closedness.
 pub fn arb_interval() -> impl Strategy<Value = Interval> {
-    let bounded = (arb_time(), 1u64..24, any::<bool>(), any::<bool>()).prop_map(
-        |(lo, width, lc, uc)| {
+    let bounded =
+        (arb_time(), 1u64..24, any::<bool>(), any::<bool>()).prop_map(|(lo, width, lc, uc)| {
             let hi = lo
                 .checked_add(&Time::from_fraction(width, 4).expect("nonzero"))
                 .expect("small");
-            Interval::new(lo, lc, Upper::Finite { bound: hi, closed: uc }).expect("lo < hi")
-        },
-    );
+            Interval::new(
+                lo,
+                lc,
+                Upper::Finite {
+                    bound: hi,
+                    closed: uc,
+                },
+            )
+            .expect("lo < hi")
+        });
     let unbounded = (arb_time(), any::<bool>())
         .prop_map(|(lo, lc)| Interval::new(lo, lc, Upper::Infinite).expect("unbounded"));
     prop_oneof![
