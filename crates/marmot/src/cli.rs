@@ -110,8 +110,8 @@ pub struct CheckArgs {
     /// A run of the WTS: a name from its [runs] table, or inline like 's0 (s1 s2)'.
     #[arg(long, requires = "wts")]
     pub run: Option<String>,
-    /// JSON lines of {formula, word, semantics?} (`-` for standard input).
-    #[arg(long, value_name = "FILE")]
+    /// JSON lines of {formula, word, semantics?} (`-` for standard input); writes JSON lines.
+    #[arg(long, value_name = "FILE", conflicts_with = "out")]
     pub batch: Option<PathBuf>,
     /// Weak (Def. 2.14: witnesses at l' >= l) or strict (l' > l).
     #[arg(long, value_parser = parse_semantics, default_value = "weak")]

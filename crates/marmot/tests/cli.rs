@@ -383,3 +383,9 @@ fn exploding_normal_forms_are_refused() {
     let o = marmot(&["formula", &chain]);
     assert_eq!(o.status.code(), Some(0), "without --nnf the chain is fine");
 }
+
+#[test]
+fn batch_writes_no_output_directory() {
+    let e = bad(&["check", "--batch", "-", "--out", "somewhere"]);
+    assert!(e.contains("cannot be used with"), "{e}");
+}
