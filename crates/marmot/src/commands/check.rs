@@ -1,4 +1,5 @@
-//! `marmot check`: one formula against one timed word or WTS run.
+//! `marmot check`: one formula against one timed word or WTS run; with
+//! `--out DIR`, `word.svg` shows when each atom of the formula holds on it.
 
 use mitl::{TimedWord, Verdict};
 use serde_json::json;
@@ -8,7 +9,8 @@ use crate::input::formula_text::parse_formula;
 use crate::input::word_file::{word_to_json, RawWord};
 use crate::input::wts_file::RawWts;
 use crate::input::Source;
-use crate::report::{Answer, Report};
+use crate::report::word_timeline::word_timeline;
+use crate::report::{Answer, OutputFile, Report};
 
 /// Checks `--formula` on `--word` or on `--wts` + `--run`.
 pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
@@ -24,6 +26,12 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
         "word": word_to_json(&word),
     });
     let kind = if word.is_finite() { "finite" } else { "lasso" };
+    let timeline = word_timeline(&format!("{formula} on {target}"), &word, &[&formula]);
+    let files = timeline
+        .map(|t| OutputFile::timeline("word.svg", &t))
+        .transpose()?
+        .into_iter()
+        .collect();
     Ok(Report {
         answer: match verdict {
             Verdict::Satisfied => Answer::Positive,
@@ -35,7 +43,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
             "{verdict}: {formula} on {target} ({kind} word, {} semantics)",
             args.semantics
         ),
-        files: Vec::new(),
+        files,
     })
 }
 

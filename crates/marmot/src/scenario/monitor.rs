@@ -18,8 +18,11 @@
 //! run = "r1"                        # a run of T, or inline: "s0 (s1 s0)"
 //! expect = "satisfied"              # or { weak = "violated", strict = "satisfied" }
 //! ```
+//!
+//! With `--out DIR`, each word or run checked gets `figures/<target>.svg`: a
+//! timeline of the atoms of the formulas checked on it.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 use mitl::{Formula, Semantics, TimedWord, Verdict, Wts};
@@ -34,7 +37,8 @@ use crate::input::formula_text::parse_formula_in;
 use crate::input::word_file::RawWord;
 use crate::input::wts_file::RawWts;
 use crate::input::{Located, Source};
-use crate::report::{Answer, Report};
+use crate::report::word_timeline::word_timeline;
+use crate::report::{Answer, OutputFile, Report};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -171,7 +175,61 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             });
         }
     }
-    Ok(report(source, &raw, &checks, &rows))
+    let mut report = report(source, &raw, &checks, &rows);
+    report.files = figures(&checks).map_err(|e| source.error(e.to_string()))?;
+    Ok(report)
+}
+
+/// One timeline per word or run, of the atoms of every formula checked on it.
+fn figures(checks: &[Check]) -> Result<Vec<OutputFile>, crate::report::figure::FigureError> {
+    let mut targets: BTreeMap<&str, (&TimedWord, Vec<&Formula>)> = BTreeMap::new();
+    for c in checks {
+        targets
+            .entry(&c.target)
+            .or_insert((&c.word, Vec::new()))
+            .1
+            .push(&c.formula);
+    }
+    let mut taken = BTreeSet::new();
+    targets
+        .into_iter()
+        .filter_map(|(target, (word, formulas))| {
+            let timeline = word_timeline(target, word, &formulas)?;
+            Some(OutputFile::timeline(
+                figure_name(target, &mut taken),
+                &timeline,
+            ))
+        })
+        .collect()
+}
+
+/// `figures/<target>.svg`, with the target's spaces and punctuation as `-`
+/// (`word w1` → `word-w1`, `run s0 (s1 s0) of T` → `run-s0-s1-s0-of-T`),
+/// numbered when two targets come out the same.
+fn figure_name(target: &str, taken: &mut BTreeSet<String>) -> String {
+    let safe: String = target
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || "_.".contains(c) {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    let stem = safe
+        .split('-')
+        .filter(|s| !s.is_empty())
+        .collect::<Vec<_>>()
+        .join("-");
+    let mut name = stem.clone();
+    for k in 2.. {
+        if taken.insert(name.clone()) {
+            break;
+        }
+        name = format!("{stem}-{k}");
+    }
+    format!("figures/{name}.svg")
 }
 
 fn build(source: &Source, raw: &RawScenario, options: RunOptions) -> Result<Vec<Check>, Located> {

@@ -2,10 +2,16 @@
 //! or JSON on standard output, and with `--out DIR` a `summary.json` plus the
 //! command's other files (traces as CSV, figures as SVG).
 
+pub mod csv;
+pub mod figure;
+pub mod word_timeline;
+
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use serde_json::Value;
+
+use figure::{Figure, FigureError, Timeline};
 
 /// How results are printed on standard output.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -46,6 +52,54 @@ pub struct OutputFile {
     pub name: PathBuf,
     /// Contents.
     pub contents: String,
+}
+
+impl OutputFile {
+    /// A figure, rendered now so that the command that made it reports a
+    /// figure that cannot be drawn.
+    #[cfg_attr(
+        not(test),
+        expect(
+            dead_code,
+            reason = "formation control and NMPC, its first users, are on their way"
+        )
+    )]
+    pub fn svg(name: impl Into<PathBuf>, figure: &Figure) -> Result<OutputFile, FigureError> {
+        Ok(OutputFile {
+            name: name.into(),
+            contents: figure.to_svg()?,
+        })
+    }
+
+    /// A timeline, rendered now like [`OutputFile::svg`].
+    pub fn timeline(
+        name: impl Into<PathBuf>,
+        timeline: &Timeline,
+    ) -> Result<OutputFile, FigureError> {
+        Ok(OutputFile {
+            name: name.into(),
+            contents: timeline.to_svg()?,
+        })
+    }
+
+    /// A trace: see [`csv::csv`].
+    #[cfg_attr(
+        not(test),
+        expect(
+            dead_code,
+            reason = "formation control and NMPC, its first users, are on their way"
+        )
+    )]
+    pub fn csv(
+        name: impl Into<PathBuf>,
+        header: &[&str],
+        rows: impl IntoIterator<Item = Vec<f64>>,
+    ) -> OutputFile {
+        OutputFile {
+            name: name.into(),
+            contents: csv::csv(header, rows),
+        }
+    }
 }
 
 /// What a command produced.
@@ -100,5 +154,42 @@ fn with_newline(text: &str) -> String {
         text.to_string()
     } else {
         format!("{text}\n")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::figure::{Panel, Series};
+    use super::*;
+
+    #[test]
+    fn figures_and_traces_land_under_the_output_directory() {
+        let figure = Figure {
+            title: "x".into(),
+            x_label: "t".into(),
+            panels: vec![Panel {
+                series: vec![Series {
+                    label: "x".into(),
+                    points: vec![(0.0, 1.0), (1.0, 2.0)],
+                }],
+                ..Panel::default()
+            }],
+        };
+        let report = Report {
+            answer: Answer::Positive,
+            summary: serde_json::json!({}),
+            text: String::new(),
+            files: vec![
+                OutputFile::svg("figures/x.svg", &figure).expect("draws"),
+                OutputFile::csv("traces/x.csv", &["t", "x"], [vec![0.0, 1.0]]),
+            ],
+        };
+        let dir = std::env::temp_dir().join(format!("marmot-report-{}", std::process::id()));
+        report.write(&dir).expect("writes");
+        let read = |name: &str| std::fs::read_to_string(dir.join(name)).expect("written");
+        assert!(read("figures/x.svg").starts_with("<svg"));
+        assert_eq!(read("traces/x.csv"), "t,x\n0,1\n");
+        assert_eq!(read("summary.json"), "{}\n");
+        std::fs::remove_dir_all(&dir).expect("cleaned up");
     }
 }
