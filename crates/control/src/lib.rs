@@ -1,0 +1,15 @@
+//! # control
+//!
+//! Decentralized controllers for multi-agent teams. [`formation`] is the
+//! prescribed-performance formation controller of thesis Chapter 3, with the
+//! validation that must pass before it is run, a closed-loop simulator on the
+//! rigid bodies of [`dynamics::rigid_body`], and an independent check of the
+//! guarantees of Theorem 3.1.
+//!
+//! Error policy: misuse at construction (a state of the wrong length, an edge
+//! list that does not match the graph) panics; a problem that violates the
+//! thesis's assumptions is reported as [`formation::ValidationError`]s naming
+//! the edge or agent, and a failed simulation as [`formation::SimulationError`].
+#![deny(missing_docs)]
+
+pub mod formation;

@@ -1,0 +1,120 @@
+//! Fixtures shared by the integration tests and the benchmark.
+#![allow(dead_code)]
+
+use std::f64::consts::PI;
+
+use control::formation::generate::{random_team, TeamShape};
+use control::formation::performance::{c_col, c_con};
+use control::formation::{AgentInit, EdgeSpec, Graph, Problem, Rho0, VelocitySpec};
+use dynamics::rigid_body::{BodyRanges, STANDARD_GRAVITY};
+use dynamics::{RigidBody, SplitMix64};
+
+/// The edge parameters of Section 3.6 (`ρ^q_∞ = 0.1`: the thesis gives none).
+pub fn thesis_edge(q_des: [f64; 3]) -> EdgeSpec {
+    EdgeSpec {
+        d_des: 2.5,
+        q_des,
+        d_col: 1.0,
+        d_con: 4.0,
+        c_col: c_col(2.5, 1.0),
+        c_con: c_con(2.5, 4.0),
+        rho_p_inf: 0.1,
+        l_p: 1.0,
+        rho_q0: PI / 2.0,
+        rho_q_inf: 0.1,
+        l_q: 1.0,
+    }
+}
+
+/// Section 3.6: four agents, `E = {{1,2},{2,3},{2,4}}`.
+pub fn thesis_problem() -> Problem {
+    let positions = [
+        [0.0, 0.0, 0.0],
+        [2.0, 2.0, 2.0],
+        [2.0, 4.0, 4.0],
+        [2.0, 3.0, 2.5],
+    ];
+    let graph = Graph::new(4, vec![[0, 1], [1, 2], [1, 3]]).unwrap_or_else(|e| panic!("{e}"));
+    Problem {
+        graph,
+        edges: vec![thesis_edge([PI / 4.0, 0.0, PI / 3.0]); 3],
+        initial: positions
+            .iter()
+            .map(|&position| AgentInit {
+                position,
+                orientation: [0.0; 3],
+                velocity: [0.0; 6],
+            })
+            .collect(),
+        velocity: thesis_velocity(),
+        gains: vec![5.0; 4],
+        pitch_margin: 0.01,
+    }
+}
+
+/// `ρ^v_0 = 2|e^v(0)| + 0.5`, `l^v = 1`, `ρ^v_∞ = 0.1`.
+pub fn thesis_velocity() -> VelocitySpec {
+    VelocitySpec {
+        rho0: Rho0::Scaled {
+            times: 2.0,
+            plus: 0.5,
+        },
+        rho_inf: 0.1,
+        rate: 1.0,
+    }
+}
+
+/// Plant parameters in `[0.1, 1]` (disturbances in `[0, 1]`).
+pub const RANGES: BodyRanges = BodyRanges {
+    mass: (0.1, 1.0),
+    inertia: (0.1, 1.0),
+    amplitude: (0.0, 1.0),
+    frequency: (0.0, 1.0),
+    a1: (0.0, 1.0),
+    a2: (0.0, 1.0),
+};
+
+/// `n` random bodies from `seed`.
+pub fn bodies(n: usize, seed: u64) -> Vec<RigidBody> {
+    let mut rng = SplitMix64::new(seed);
+    (0..n)
+        .map(|_| {
+            RANGES
+                .sample(&mut rng, STANDARD_GRAVITY)
+                .unwrap_or_else(|e| panic!("{e}"))
+        })
+        .collect()
+}
+
+/// A random feasible team of `n` agents on a random tree, `q_des` drawn in ±0.5.
+pub fn random_problem(n: usize, seed: u64) -> Problem {
+    let mut rng = SplitMix64::new(seed);
+    let shape = TeamShape {
+        agents: n,
+        d_col: 1.0,
+        d_con: 4.0,
+        sensing: 4.0,
+        gap: 0.1,
+        q_max: 0.3,
+    };
+    let team = random_team(&shape, &mut rng).unwrap_or_else(|| panic!("no team for {n} agents"));
+    let q_des = [0; 3].map(|_| rng.uniform(-0.5, 0.5));
+    let graph = Graph::new(n, team.edges.clone()).unwrap_or_else(|e| panic!("{e}"));
+    Problem {
+        graph,
+        edges: vec![thesis_edge(q_des); n - 1],
+        initial: team
+            .positions
+            .iter()
+            .zip(&team.orientations)
+            .map(|(&position, &orientation)| AgentInit {
+                position,
+                orientation,
+                velocity: [0.0; 6],
+            })
+            .collect(),
+        velocity: thesis_velocity(),
+        gains: vec![5.0; n],
+        pitch_margin: 0.01,
+    }
+}

@@ -1,0 +1,25 @@
+//! # dynamics
+//!
+//! Plants and their simulation, independent of any controller:
+//!
+//! * [`System`]: an ordinary differential equation `ẋ = f(t, x)`;
+//! * [`Dopri5`]: the adaptive Dormand–Prince 5(4) integrator with error
+//!   control, dense output and step statistics;
+//! * [`rigid_body`]: the Newton–Euler rigid bodies of thesis (3.1), with the
+//!   Euler-angle Jacobian `J_q` of (3.1a) and the disturbances of Section 3.6;
+//! * [`random`]: a small seeded generator for drawing plant parameters.
+//!
+//! Error policy: misuse at construction (a state of the wrong length) panics;
+//! numerical failures (step-size underflow, a singular pitch angle) are
+//! returned as [`IntegrationError`] values.
+#![deny(missing_docs)]
+
+pub mod dopri5;
+pub mod random;
+pub mod rigid_body;
+pub mod system;
+
+pub use dopri5::{Dopri5, IntegrationError, Stats, Stepping};
+pub use random::SplitMix64;
+pub use rigid_body::{Disturbance, PitchSingular, RigidBody};
+pub use system::System;
