@@ -26,12 +26,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
         "word": word_to_json(&word),
     });
     let kind = if word.is_finite() { "finite" } else { "lasso" };
-    let timeline = word_timeline(&format!("{formula} on {target}"), &word, &[&formula]);
-    let files = timeline
-        .map(|t| OutputFile::timeline("word.svg", &t))
-        .transpose()?
-        .into_iter()
-        .collect();
+    let files = match &args.output.out {
+        Some(_) => word_timeline(&format!("{formula} on {target}"), &word, &[&formula])
+            .map(|t| OutputFile::timeline("word.svg", &t))
+            .transpose()?
+            .into_iter()
+            .collect(),
+        None => Vec::new(),
+    };
     Ok(Report {
         answer: match verdict {
             Verdict::Satisfied => Answer::Positive,

@@ -13,6 +13,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<Report> {
     };
     let options = RunOptions {
         semantics: args.semantics,
+        write_files: args.output.out.is_some(),
     };
     Ok(scenario::run(&source, options)?)
 }

@@ -26,6 +26,9 @@ pub const KINDS: &[&str] = &["monitor"];
 pub struct RunOptions {
     /// Overrides the semantics the scenario asks for.
     pub semantics: Option<Semantics>,
+    /// Whether traces and figures are wanted (`--out` was given); without
+    /// it, kinds skip rendering them.
+    pub write_files: bool,
 }
 
 #[derive(Deserialize)]

@@ -176,7 +176,9 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         }
     }
     let mut report = report(source, &raw, &checks, &rows);
-    report.files = figures(&checks).map_err(|e| source.error(e.to_string()))?;
+    if options.write_files {
+        report.files = figures(&checks).map_err(|e| source.error(e.to_string()))?;
+    }
     Ok(report)
 }
 
