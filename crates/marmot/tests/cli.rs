@@ -1,64 +1,9 @@
 //! The `marmot` binary as a user runs it: exit codes, outputs, and error
 //! messages that name the place and the reason.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
 
-use std::io::Write;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn marmot(args: &[&str]) -> Output {
-    marmot_with_input(args, None)
-}
-
-fn marmot_with_input(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_marmot"))
-        .args(args)
-        .current_dir(root())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("marmot starts");
-    if let Some(text) = stdin {
-        child
-            .stdin
-            .take()
-            .expect("stdin")
-            .write_all(text.as_bytes())
-            .expect("write stdin");
-    }
-    child.wait_with_output().expect("marmot finishes")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh directory for one test's files.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let path = dir.join(name);
-    std::fs::write(&path, text).expect("write file");
-    path.display().to_string()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_str(&stdout(o)).expect("stdout is JSON")
-}
+use common::{bad, json, marmot, marmot_with_input, scratch, stderr, stdout, write};
 
 #[test]
 fn default_scenario_runs_and_meets_the_thesis_verdicts() {
@@ -268,15 +213,6 @@ fn formula_command_prints_canonical_and_nnf() {
     let s = json(&o);
     assert_eq!(s["formula"], "G (p -> F[0,5] q)");
     assert_eq!(s["nnf"], "G (!p || F[0,5] q)");
-}
-
-/// Bad input: exit 2, a message naming the place and the reason, no panic.
-fn bad(args: &[&str]) -> String {
-    let o = marmot(args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    err
 }
 
 #[test]

@@ -1,8 +1,9 @@
 //! Snapshots of what a user sees on bad input: every message names the file,
 //! line and column where it applies, and the reason. Exit code 2, no panic.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use common::{marmot_in, scratch, stderr};
 
 /// Files of one bad scenario each, run from their own directory so that
 /// messages show relative names.
@@ -53,25 +54,14 @@ const CASES: &[(&str, &str)] = &[
     ),
 ];
 
-fn scratch() -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("error_snapshots");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
-
 #[test]
 fn scenario_error_messages() {
-    let dir = scratch();
+    let dir = scratch("error_snapshots");
     let mut all = String::new();
     for (name, text) in CASES {
         std::fs::write(dir.join(name), text).expect("write case");
-        let out = Command::new(env!("CARGO_BIN_EXE_marmot"))
-            .args(["run", name])
-            .current_dir(&dir)
-            .output()
-            .expect("marmot runs");
-        let stderr = String::from_utf8_lossy(&out.stderr);
+        let out = marmot_in(&dir, &["run", name], None);
+        let stderr = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
         assert!(!stderr.contains("panicked"), "{name}: {stderr}");
         all += &format!("--- {name}\n{stderr}");

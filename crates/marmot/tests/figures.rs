@@ -1,27 +1,11 @@
 //! The figures `--out DIR` receives: the monitor kind's timelines, one per
 //! word or run checked, and `marmot check`'s `word.svg`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::Path;
 
-fn marmot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_marmot"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("marmot runs")
-}
-
-/// A fresh directory for one test's files.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use common::{marmot, scratch};
 
 fn svg(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
