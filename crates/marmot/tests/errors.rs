@@ -10,7 +10,7 @@ use common::{marmot_in, scratch, stderr};
 const CASES: &[(&str, &str)] = &[
     ("unknown_key.toml", "kind = \"monitor\"\nsemantic = \"weak\"\n"),
     ("no_kind.toml", "name = \"x\"\n[[checks]]\nformula = \"p\"\n"),
-    ("unknown_kind.toml", "kind = \"formation\"\n"),
+    ("unknown_kind.toml", "kind = \"teleport\"\n"),
     ("not_toml.toml", "kind = \"monitor\n"),
     (
         "bad_formula.toml",

@@ -4,6 +4,7 @@
 //! location; relative paths are resolved against the scenario file's
 //! directory; each kind validates its raw file once into built models, then runs.
 
+pub mod formation;
 pub mod monitor;
 
 use mitl::Semantics;
@@ -19,7 +20,7 @@ pub const DEFAULT: (&str, &str) = (
 );
 
 /// The kinds this version of Marmot runs.
-pub const KINDS: &[&str] = &["monitor"];
+pub const KINDS: &[&str] = &["monitor", "formation"];
 
 /// Options of `marmot run` that apply across kinds.
 #[derive(Clone, Copy, Debug, Default)]
@@ -47,6 +48,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     };
     match kind.get_ref().as_str() {
         "monitor" => monitor::run(source, options),
+        "formation" => formation::run(source, options),
         other => Err(source.error_at(
             kind.span(),
             format!(
