@@ -1,23 +1,22 @@
-//! The closed loop on Section 3.6 and on small random trees: Theorem 3.1's
-//! envelopes hold at every sample.
+//! The closed loop on Section 3.6: Theorem 3.1's envelopes hold at every
+//! sample, the errors settle inside their `ρ_∞` bands, and the verifier does
+//! catch a trace that leaves them.
 
 mod common;
 
-use control::formation::{simulate, verify, Problem};
+use control::formation::{simulate, verify, Trace, Verification};
 use dynamics::Dopri5;
 
-fn run(problem: &Problem, seed: u64, duration: f64, rate: f64) -> control::formation::Verification {
+fn thesis_run() -> (Trace, Verification) {
+    let problem = common::thesis_problem();
     let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
-    let bodies = common::bodies(problem.initial.len(), seed);
-    let outputs: Vec<f64> = (0..=(duration * rate).round() as usize)
-        .map(|k| k as f64 / rate)
-        .collect();
+    let bodies = common::bodies(4, 2019);
+    let outputs: Vec<f64> = (0..=200).map(|k| k as f64 / 20.0).collect();
     let solver = Dopri5 {
         rtol: 1e-6,
         atol: 1e-8,
         ..Dopri5::default()
     };
-    let started = std::time::Instant::now();
     let trace = simulate(
         &formation,
         &bodies,
@@ -29,14 +28,15 @@ fn run(problem: &Problem, seed: u64, duration: f64, rate: f64) -> control::forma
     .unwrap_or_else(|e| panic!("{e}"));
     let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
     let v = verify(problem.graph.edges(), &problem.edges, &rho_v, &trace, 1e6);
-    eprintln!("{:?} in {:?}: {v:?}", trace.stats, started.elapsed());
-    v
+    (trace, v)
 }
 
 #[test]
 fn thesis_section_3_6() {
-    let v = run(&common::thesis_problem(), 2019, 10.0, 20.0);
+    let (trace, v) = thesis_run();
+    assert_eq!(v.samples, 201);
     assert_eq!(v.envelope_violations(), 0, "{:?}", v.first_violation);
+    assert_eq!(v.velocity_violations, 0);
     assert!(v.min_envelope_margin() > 0.0);
     for e in &v.edges {
         assert!(e.final_distance_error.abs() < 0.1, "{e:?}");
@@ -45,18 +45,36 @@ fn thesis_section_3_6() {
             "{e:?}"
         );
     }
-}
+    assert!(
+        trace.stats.accepted > 1000 && trace.stats.rejected > 0,
+        "{:?}",
+        trace.stats
+    );
 
-#[test]
-fn small_random_trees() {
-    for seed in 0..3 {
-        let problem = common::random_problem(5, seed);
-        let v = run(&problem, 100 + seed, 3.0, 10.0);
-        assert_eq!(
-            v.envelope_violations(),
-            0,
-            "seed {seed}: {:?}",
-            v.first_violation
-        );
+    // The verifier is not vacuous: put agent 4 onto agent 2 at one sample.
+    let problem = common::thesis_problem();
+    let mut broken = trace.clone();
+    let (two, four) = (12, 36);
+    for c in 0..3 {
+        broken.states[100][four + c] = broken.states[100][two + c] + if c == 0 { 0.5 } else { 0.0 };
     }
+    broken.states[150][four + 5] += 3.0;
+    let rho_v: Vec<_> = problem
+        .validate()
+        .unwrap_or_else(|e| panic!("{e:?}"))
+        .agents()
+        .iter()
+        .map(|a| a.rho_v)
+        .collect();
+    let b = verify(problem.graph.edges(), &problem.edges, &rho_v, &broken, 1e6);
+    assert_eq!(b.distance_violations, 1);
+    assert_eq!(b.bound_violations, 1);
+    assert_eq!(b.orientation_violations, 1);
+    assert!(
+        b.first_violation
+            .as_deref()
+            .is_some_and(|f| f.contains("edge {2, 4} at t = 5.0000")),
+        "{b:?}"
+    );
+    assert!(b.min_envelope_margin() < 0.0);
 }

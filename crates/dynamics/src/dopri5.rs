@@ -235,16 +235,18 @@ impl Dopri5 {
                 stats.accepted += 1;
                 stats.smallest_step = stats.smallest_step.min(step);
                 stats.largest_step = stats.largest_step.max(step);
-                next = self.emit(&mut w, t, step, t_new, outputs, next, &mut observe);
+                next = emit(&mut w, [t, step, t_new], outputs, next, &mut observe);
                 std::mem::swap(&mut w.y, &mut w.y_new);
                 w.k.swap(0, 6);
                 t = t_new;
                 let grow = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
-                h = if last_rejected {
-                    h.min(step * grow)
+                // A step shortened to land on a time says little about the next one.
+                let base = if lands && grow >= 1.0 {
+                    h.max(step * grow)
                 } else {
                     step * grow
                 };
+                h = if last_rejected { h.min(base) } else { base };
                 h = h.min(self.max_step);
                 last_rejected = false;
             } else {
@@ -299,33 +301,30 @@ impl Dopri5 {
         }
         (sum / n.max(1) as f64).sqrt()
     }
+}
 
-    /// Observes every output time in `(t, t_new]`; returns the next output index.
-    #[allow(clippy::too_many_arguments)]
-    fn emit(
-        &self,
-        w: &mut Work,
-        t: f64,
-        h: f64,
-        t_new: f64,
-        outputs: &[f64],
-        mut next: usize,
-        observe: &mut impl FnMut(f64, &[f64]),
-    ) -> usize {
-        if next < outputs.len() && outputs[next] < t_new {
-            dense_coefficients(w, h);
-        }
-        while next < outputs.len() && outputs[next] <= t_new {
-            if outputs[next] == t_new {
-                observe(t_new, &w.y_new);
-            } else {
-                interpolate(w, (outputs[next] - t) / h);
-                observe(outputs[next], &w.out);
-            }
-            next += 1;
-        }
-        next
+/// Observes every output time in `(t, t_new]` of the step `[t, h, t_new]`
+/// just accepted; returns the next output index.
+fn emit(
+    w: &mut Work,
+    [t, h, t_new]: [f64; 3],
+    outputs: &[f64],
+    mut next: usize,
+    observe: &mut impl FnMut(f64, &[f64]),
+) -> usize {
+    if next < outputs.len() && outputs[next] < t_new {
+        dense_coefficients(w, h);
     }
+    while next < outputs.len() && outputs[next] <= t_new {
+        if outputs[next] == t_new {
+            observe(t_new, &w.y_new);
+        } else {
+            interpolate(w, (outputs[next] - t) / h);
+            observe(outputs[next], &w.out);
+        }
+        next += 1;
+    }
+    next
 }
 
 /// `out = y + h Σ_j a_j k_j`.
@@ -420,6 +419,25 @@ mod tests {
         let (coarse, _) = run(Stepping::Dense, 1e-4);
         let (fine, _) = run(Stepping::Dense, 1e-10);
         assert!(fine < coarse / 100.0, "{coarse} vs {fine}");
+    }
+
+    /// Output times closer than `min_step` must not shrink the steps after them.
+    #[test]
+    fn close_output_times_do_not_underflow() {
+        let solver = Dopri5 {
+            stepping: Stepping::Exact,
+            min_step: 1e-12,
+            ..Dopri5::default()
+        };
+        let outputs = [0.1, 0.1 + 1e-14, 1.0];
+        let mut seen = Vec::new();
+        let stats = solver
+            .integrate(&mut Oscillator, 0.0, &[1.0, 0.0], &outputs, |t, _| {
+                seen.push(t)
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(seen, outputs);
+        assert!(stats.accepted < 100, "{stats:?}");
     }
 
     /// `x' = x²` from 1 blows up at t = 1: the step size must underflow.

@@ -211,10 +211,10 @@ fn given_constants_that_differ_from_3_12_are_noted() {
     assert_eq!(s["C_col"][0], 5.2);
 }
 
-/// A chain whose formation needs pitch differences of 1.2 rad on every edge
-/// drives the end agents past |θ| = π/2: the run stops and says where.
+/// On a chain 1-2-3-4, pitch differences of 1.2 rad per edge add up to 3.6
+/// rad: no configuration keeps every |θ| < π/2, and validation says so.
 #[test]
-fn a_run_reaching_the_pitch_singularity_stops_with_exit_1() {
+fn a_formation_that_needs_a_singular_pitch_is_invalid() {
     let text = thesis_text()
         .replacen(
             "edges = [[1, 2], [2, 3], [2, 4]]",
@@ -223,23 +223,39 @@ fn a_run_reaching_the_pitch_singularity_stops_with_exit_1() {
         )
         .replacen("position = [2, 3, 2.5]", "position = [4, 5, 5]", 1)
         .replacen("q_des = [\"pi/4\", 0, \"pi/3\"]", "q_des = [0, 1.2, 0]", 1);
-    let dir = scratch("formation-pitch-run");
+    let dir = scratch("formation-pitch-chain");
     let path = write(&dir, "scenario.toml", &text);
+    let o = marmot(&["run", &path]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("θ_4 − θ_1 = 3.600000 rad") && err.contains("π − 2ε = 3.121593"),
+        "{err}"
+    );
+}
+
+/// On the thesis's star, pitch differences of 1.25 rad fit (range 2.5 rad),
+/// but the decentralized law keeps the team's mean pitch near 0, which puts
+/// agent 1 at −1.5625 rad, past π/2 − ε: the run stops and says where.
+#[test]
+fn a_run_reaching_the_pitch_singularity_stops_with_exit_1() {
+    let path = variant(
+        "pitch-run",
+        "q_des = [\"pi/4\", 0, \"pi/3\"]",
+        "q_des = [0, 1.25, 0]",
+    );
     let o = marmot(&["run", &path, "--format", "json"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let s = json(&o);
     let stopped = s["stopped"].as_str().expect("stopped");
     assert!(
-        stopped.contains("pitch")
+        stopped.contains("agent 1: pitch θ = -1.56")
             && stopped.contains("Assumption 3.1")
-            && stopped.contains("at t = "),
-        "{stopped}"
-    );
-    assert!(
-        stopped.contains("agent 1") || stopped.contains("agent 4"),
+            && stopped.contains("at t = 0.6"),
         "{stopped}"
     );
     assert_eq!(s["passed"], false);
+    assert!(s["simulated_time"].as_f64().expect("time") < 1.0);
 }
 
 #[test]

@@ -158,6 +158,19 @@ pub enum ValidationError {
     /// Assumption 3.1 fails at `t = 0`.
     #[error("{0}")]
     InitialPitch(PitchSingular),
+    /// The desired pitch differences along the tree cannot all hold with
+    /// `|θ_i| < π/2 − ε` (Assumption 3.1): the formation is infeasible.
+    #[error("the formation needs θ_{high} − θ_{low} = {spread:.6} rad (the sum of the pitch components of q_des along the tree path from agent {low} to agent {high}), but Assumption 3.1 allows less than π − 2ε = {limit:.6}")]
+    PitchInfeasible {
+        /// The agent with the smallest desired pitch.
+        low: usize,
+        /// The agent with the largest desired pitch.
+        high: usize,
+        /// Their difference.
+        spread: f64,
+        /// `π − 2ε`.
+        limit: f64,
+    },
     /// A per-agent parameter is out of range.
     #[error("agent {agent}: {what}, got {value}")]
     AgentParameter {
@@ -214,8 +227,9 @@ impl Problem {
         assert_eq!(self.initial.len(), n, "one initial state per agent");
         assert_eq!(self.gains.len(), n, "one gain per agent");
         let mut errors = Vec::new();
-        if let Err(e) = self.graph.check_tree() {
-            errors.push(e.into());
+        match self.graph.check_tree() {
+            Ok(()) => self.check_pitch_spread(&mut errors),
+            Err(e) => errors.push(e.into()),
         }
         for (k, spec) in self.edges.iter().enumerate() {
             self.check_edge(k, spec, &mut errors);
@@ -302,6 +316,41 @@ impl Problem {
                     rho_q0: s.rho_q0,
                 });
             }
+        }
+    }
+
+    /// On a tree the formation fixes every `θ_i − θ_1`; their range must fit
+    /// inside `(−π/2 + ε, π/2 − ε)`.
+    fn check_pitch_spread(&self, errors: &mut Vec<ValidationError>) {
+        let n = self.graph.agents();
+        let neighbours = self.graph.neighbours();
+        let mut offset = vec![f64::NAN; n];
+        offset[0] = 0.0;
+        let mut stack = vec![0];
+        while let Some(i) = stack.pop() {
+            for inc in &neighbours[i] {
+                if offset[inc.other].is_nan() {
+                    let theta = self.edges[inc.edge].q_des[1];
+                    offset[inc.other] = offset[i] + if inc.tail { theta } else { -theta };
+                    stack.push(inc.other);
+                }
+            }
+        }
+        let by = |a: &(usize, &f64), b: &(usize, &f64)| a.1.total_cmp(b.1);
+        let (Some((low, lo)), Some((high, hi))) = (
+            offset.iter().enumerate().min_by(by),
+            offset.iter().enumerate().max_by(by),
+        ) else {
+            return;
+        };
+        let limit = std::f64::consts::PI - 2.0 * self.pitch_margin;
+        if hi - lo >= limit {
+            errors.push(ValidationError::PitchInfeasible {
+                low: low + 1,
+                high: high + 1,
+                spread: hi - lo,
+                limit,
+            });
         }
     }
 

@@ -86,8 +86,10 @@ pub fn bodies(n: usize, seed: u64) -> Vec<RigidBody> {
         .collect()
 }
 
-/// A random feasible team of `n` agents on a random tree, `q_des` drawn in ±0.5.
-pub fn random_problem(n: usize, seed: u64) -> Problem {
+/// A random feasible team of `n` agents on a random tree: `q_des` roll and
+/// yaw drawn in ±0.5, pitch in ±`pitch` (pitch differences add up along the
+/// tree, and Assumption 3.1 bounds their range by π: Remark 3.6).
+pub fn random_problem(n: usize, seed: u64, pitch: f64) -> Problem {
     let mut rng = SplitMix64::new(seed);
     let shape = TeamShape {
         agents: n,
@@ -98,7 +100,7 @@ pub fn random_problem(n: usize, seed: u64) -> Problem {
         q_max: 0.3,
     };
     let team = random_team(&shape, &mut rng).unwrap_or_else(|| panic!("no team for {n} agents"));
-    let q_des = [0; 3].map(|_| rng.uniform(-0.5, 0.5));
+    let q_des = [0.5, pitch, 0.5].map(|r| rng.uniform(-r, r));
     let graph = Graph::new(n, team.edges.clone()).unwrap_or_else(|e| panic!("{e}"));
     Problem {
         graph,

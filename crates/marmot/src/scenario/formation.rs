@@ -401,9 +401,9 @@ fn error_span(spans: &Spans, e: &ValidationError) -> Range<usize> {
             .edges
             .as_ref()
             .map_or(spans.team.clone(), |_| spans.edges_key.clone()),
-        ValidationError::Bounds { .. } | ValidationError::EdgeParameter { .. } => {
-            spans.formation.clone()
-        }
+        ValidationError::Bounds { .. }
+        | ValidationError::EdgeParameter { .. }
+        | ValidationError::PitchInfeasible { .. } => spans.formation.clone(),
         ValidationError::InitialDistance { edge: pair, .. }
         | ValidationError::InitialDistanceEnvelope { edge: pair, .. }
         | ValidationError::InitialOrientation { edge: pair, .. } => edge(*pair),
@@ -622,6 +622,14 @@ fn read_graph(source: &Source, team: &Team, notes: &mut Vec<String>) -> Result<G
         ));
     }
     Ok(graph)
+}
+
+/// [`edge_list`] of the first 12 edges, then `...`.
+fn edge_list_short(edges: &[[usize; 2]]) -> String {
+    match edges.len() {
+        0..=12 => edge_list(edges),
+        _ => format!("{} ...", edge_list(&edges[..12])),
+    }
 }
 
 /// `{1, 2} {2, 3}` from 0-based edges.
@@ -985,7 +993,7 @@ impl Outcome<'_> {
             self.scenario.name,
             self.scenario.problem.initial.len(),
             self.pairs().len(),
-            edge_list(self.scenario.problem.graph.edges()),
+            edge_list_short(self.scenario.problem.graph.edges()),
             self.wall,
         );
         if self.stopped.is_none() {
