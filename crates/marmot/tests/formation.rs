@@ -183,6 +183,27 @@ fn invalid_problems_name_the_edge_or_agent() {
         &["scenario.toml:", "`tau/3` is not an angle"],
     );
     invalid(
+        "rho-v0",
+        "rho0 = { times = 2.0, plus = 0.5 }",
+        "rho0 = 0.3",
+        &[
+            "agent 2: velocity error component 2 is e^v(0) = 14.92",
+            "±rho_v0 = ±0.3",
+        ],
+    );
+    invalid(
+        "rho-v-inf",
+        "rho0 = { times = 2.0, plus = 0.5 }",
+        "rho0 = 0.05",
+        &["velocity performance functions: rho_v_inf must be in (0, rho_v0), got 0.1"],
+    );
+    invalid(
+        "rtol",
+        "rtol = 1e-6",
+        "rtol = -1e-6",
+        &["scenario.toml:", "simulation.rtol must be positive"],
+    );
+    invalid(
         "unknown-key",
         "gamma = 5.0",
         "gamma = 5.0\ngain = 1",

@@ -24,7 +24,7 @@ use std::time::Instant;
 use control::formation::generate::{random_team, TeamShape};
 use control::formation::graph::{distance, Graph};
 use control::formation::performance::{c_col, c_con};
-use control::formation::verify::Verification;
+use control::formation::verify::{EdgeCheck, Verification};
 use control::formation::{
     simulate, verify, AgentInit, EdgeSpec, Formation, Problem, Rho0, Trace, ValidationError,
     VelocitySpec,
@@ -48,7 +48,7 @@ struct RawScenario {
     kind: String,
     name: Option<String>,
     description: Option<String>,
-    simulation: RawSimulation,
+    simulation: Spanned<RawSimulation>,
     plant: Spanned<RawPlant>,
     team: Option<Spanned<RawTeam>>,
     random_team: Option<Spanned<RawRandomTeam>>,
@@ -448,7 +448,7 @@ fn build(source: &Source, raw: &RawScenario) -> Result<(Scenario, Spans), Locate
             rate: v.l,
         },
         gains: vec![raw.control.get_ref().gamma; n],
-        pitch_margin: raw.simulation.pitch_margin,
+        pitch_margin: raw.simulation.get_ref().pitch_margin,
     };
     let scenario = Scenario {
         name: raw.name.clone().unwrap_or_else(|| source.name.clone()),
@@ -457,7 +457,7 @@ fn build(source: &Source, raw: &RawScenario) -> Result<(Scenario, Spans), Locate
         solver,
         outputs,
         radii: team.radii,
-        bound: raw.simulation.bound,
+        bound: raw.simulation.get_ref().bound,
         notes,
     };
     Ok((scenario, team.spans))
@@ -807,7 +807,11 @@ fn read_bodies(
         .collect()
 }
 
-fn read_solver(source: &Source, s: &RawSimulation) -> Result<(Dopri5, Vec<f64>), Located> {
+fn read_solver(
+    source: &Source,
+    simulation: &Spanned<RawSimulation>,
+) -> Result<(Dopri5, Vec<f64>), Located> {
+    let s = simulation.get_ref();
     let duration = *s.duration.get_ref();
     let rate = *s.output_rate.get_ref();
     if !(duration.is_finite() && duration > 0.0) {
@@ -830,7 +834,7 @@ fn read_solver(source: &Source, s: &RawSimulation) -> Result<(Dopri5, Vec<f64>),
     ];
     if let Some((what, v)) = positive.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
         return Err(source.error_at(
-            s.duration.span(),
+            simulation.span(),
             format!("simulation.{what} must be positive, got {v}"),
         ));
     }
@@ -884,25 +888,60 @@ impl Outcome<'_> {
     }
 
     fn report(&self, description: Option<&str>) -> Report {
-        let c = self.check;
-        let specs = &self.scenario.problem.edges;
-        let stats = self.trace.stats;
-        let simulated = self.trace.times.last().copied().unwrap_or(0.0);
         let closest = self.closest_non_neighbours();
-        let summary = json!({
+        let mut summary = self.problem_json(description);
+        for part in [self.verification_json(closest), self.run_json()] {
+            if let (Some(all), Value::Object(more)) = (summary.as_object_mut(), part) {
+                all.extend(more);
+            }
+        }
+        Report {
+            answer: if self.passed() {
+                Answer::Positive
+            } else {
+                Answer::Negative
+            },
+            summary,
+            text: self.text(closest),
+            files: Vec::new(),
+        }
+    }
+
+    /// What was simulated: the team, the graph, the constants, the plant.
+    fn problem_json(&self, description: Option<&str>) -> Value {
+        let problem = &self.scenario.problem;
+        let per_edge = |f: fn(&EdgeSpec) -> f64| problem.edges.iter().map(f).collect::<Vec<_>>();
+        json!({
             "kind": "formation",
             "name": self.scenario.name,
             "description": description,
-            "agents": self.scenario.problem.initial.len(),
+            "agents": problem.initial.len(),
             "edges": self.pairs(),
-            "incidence": (self.scenario.problem.initial.len() <= 10).then(|| self.scenario.problem.graph.incidence()),
-            "d_des": specs.iter().map(|s| s.d_des).collect::<Vec<_>>(),
-            "d_col": specs.iter().map(|s| s.d_col).collect::<Vec<_>>(),
-            "d_con": specs.iter().map(|s| s.d_con).collect::<Vec<_>>(),
-            "C_col": specs.iter().map(|s| s.c_col).collect::<Vec<_>>(),
-            "C_con": specs.iter().map(|s| s.c_con).collect::<Vec<_>>(),
+            "incidence": (problem.initial.len() <= 10).then(|| problem.graph.incidence()),
+            "d_des": per_edge(|s| s.d_des),
+            "d_col": per_edge(|s| s.d_col),
+            "d_con": per_edge(|s| s.d_con),
+            "C_col": per_edge(|s| s.c_col),
+            "C_con": per_edge(|s| s.c_con),
+            "plant": self.scenario.bodies.iter().map(body_json).collect::<Vec<_>>(),
+            "data_notes": self.scenario.notes,
+        })
+    }
+
+    /// What [`verify`] found, with margins and final errors.
+    fn verification_json(&self, closest: Option<([usize; 2], f64)>) -> Value {
+        let c = self.check;
+        let specs = &self.scenario.problem.edges;
+        let min =
+            |f: fn(&EdgeCheck) -> f64| finite(c.edges.iter().map(f).fold(f64::INFINITY, f64::min));
+        let bands = c
+            .edges
+            .iter()
+            .zip(specs)
+            .map(|(e, s)| [-s.c_col * e.final_rho_p, s.c_con * e.final_rho_p]);
+        let margins = c.edges.iter().map(|e| json!({"distance": finite(e.distance_margin), "orientation": finite(e.orientation_margin)}));
+        json!({
             "passed": self.passed(),
-            "stopped": self.stopped,
             "samples": c.samples,
             "envelope_violations": c.envelope_violations(),
             "violations": {
@@ -914,44 +953,41 @@ impl Outcome<'_> {
             },
             "first_violation": c.first_violation,
             "min_envelope_margin": finite(c.min_envelope_margin()),
-            "envelope_margins": c.edges.iter().map(|e| json!({"distance": finite(e.distance_margin), "orientation": finite(e.orientation_margin)})).collect::<Vec<_>>(),
+            "envelope_margins": margins.collect::<Vec<_>>(),
             "min_velocity_margin": finite(c.agents.iter().map(|a| a.velocity_margin).fold(f64::INFINITY, f64::min)),
-            "min_edge_distance": finite(c.edges.iter().map(|e| e.min_distance).fold(f64::INFINITY, f64::min)),
+            "min_edge_distance": min(|e| e.min_distance),
             "max_edge_distance": finite(c.edges.iter().map(|e| e.max_distance).fold(0.0, f64::max)),
             "final_distance": c.edges.iter().map(|e| e.final_distance).collect::<Vec<_>>(),
             "final_distance_error": c.edges.iter().map(|e| e.final_distance_error).collect::<Vec<_>>(),
             "final_orientation_error": c.edges.iter().map(|e| e.final_orientation_error).collect::<Vec<_>>(),
-            "final_rho_p_band": c.edges.iter().zip(specs).map(|(e, s)| [-s.c_col * e.final_rho_p, s.c_con * e.final_rho_p]).collect::<Vec<_>>(),
+            "final_rho_p_band": bands.collect::<Vec<_>>(),
             "final_rho_q": c.edges.iter().map(|e| e.final_rho_q).collect::<Vec<_>>(),
             "max_abs_input": c.agents.iter().map(|a| a.max_abs_input).collect::<Vec<_>>(),
             "max_abs_state": c.max_abs_state,
             "closest_non_neighbours": closest.map(|(pair, d)| json!({"agents": pair, "distance": d})),
-            "plant": self.scenario.bodies.iter().map(body_json).collect::<Vec<_>>(),
+        })
+    }
+
+    /// How the run went: the integrator's statistics and the time taken.
+    fn run_json(&self) -> Value {
+        let stats = self.trace.stats;
+        let solver = &self.scenario.solver;
+        json!({
+            "stopped": self.stopped,
             "integrator": {
                 "method": "Dormand-Prince 5(4)",
-                "rtol": self.scenario.solver.rtol,
-                "atol": self.scenario.solver.atol,
-                "stepping": format!("{:?}", self.scenario.solver.stepping).to_lowercase(),
+                "rtol": solver.rtol,
+                "atol": solver.atol,
+                "stepping": format!("{:?}", solver.stepping).to_lowercase(),
                 "accepted_steps": stats.accepted,
                 "rejected_steps": stats.rejected,
                 "rhs_evaluations": stats.rhs_evaluations,
                 "smallest_step": stats.smallest_step,
                 "largest_step": stats.largest_step,
             },
-            "simulated_time": simulated,
+            "simulated_time": self.trace.times.last().copied().unwrap_or(0.0),
             "wall_time_s": self.wall,
-            "data_notes": self.scenario.notes,
-        });
-        Report {
-            answer: if self.passed() {
-                Answer::Positive
-            } else {
-                Answer::Negative
-            },
-            summary,
-            text: self.text(closest),
-            files: Vec::new(),
-        }
+        })
     }
 
     /// The closest pair of agents that are not neighbours, over all samples:
