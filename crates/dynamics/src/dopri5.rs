@@ -174,6 +174,26 @@ impl Dopri5 {
     ///
     /// # Panics
     /// When `x0.len() != system.dim()` or `outputs` is not ascending from `t0`.
+    ///
+    /// # Example
+    /// ```
+    /// use dynamics::{Dopri5, System};
+    ///
+    /// /// `x' = -x`.
+    /// struct Decay;
+    /// impl System for Decay {
+    ///     type Error = std::convert::Infallible;
+    ///     fn dim(&self) -> usize { 1 }
+    ///     fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) { dx[0] = -x[0]; }
+    /// }
+    ///
+    /// let mut at_one = 0.0;
+    /// let stats = Dopri5::default()
+    ///     .integrate(&mut Decay, 0.0, &[1.0], &[0.5, 1.0], |t, x| if t == 1.0 { at_one = x[0] })
+    ///     .unwrap();
+    /// assert!((at_one - (-1.0f64).exp()).abs() < 1e-6);
+    /// assert!(stats.accepted > 0);
+    /// ```
     pub fn integrate<S: System>(
         &self,
         system: &mut S,

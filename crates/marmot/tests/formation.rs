@@ -296,3 +296,34 @@ fn a_random_tree_of_ten_agents() {
     assert_eq!(s["envelope_violations"], 0);
     assert_eq!(s["data_notes"], serde_json::json!([]));
 }
+
+/// Per-edge `d_des`/`q_des` and per-agent `gamma` override the defaults.
+#[test]
+fn per_edge_and_per_agent_overrides() {
+    let text = thesis_text()
+        .replacen(
+            "edges = [[1, 2], [2, 3], [2, 4]]",
+            "edges = [[1, 2], { edge = [2, 3], d_des = 2.0, q_des = [0, 0, \"-pi/6\"] }, [2, 4]]",
+            1,
+        )
+        .replacen("\nC_col = 5.25\nC_con = 9.75", "", 1)
+        .replacen(
+            "{ position = [2, 4, 4], orientation = [0, 0, 0] }",
+            "{ position = [2, 4, 4], orientation = [0, 0, 0], gamma = 10 }",
+            1,
+        )
+        .replacen("duration = 10.0", "duration = 6.0", 1);
+    let dir = scratch("formation-overrides");
+    let path = write(&dir, "scenario.toml", &text);
+    let o = marmot(&["run", &path, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["d_des"], serde_json::json!([2.5, 2.0, 2.5]));
+    assert_eq!(s["C_col"], serde_json::json!([5.25, 3.0, 5.25]));
+    assert_eq!(s["gamma"], serde_json::json!([5.0, 5.0, 10.0, 5.0]));
+    assert_eq!(s["envelope_violations"], 0);
+    let d = s["final_distance"][1].as_f64().expect("distance");
+    assert!((d - 2.0).abs() < 0.01, "{d}");
+    let yaw = s["final_orientation_error"][1][2].as_f64().expect("e^q");
+    assert!(yaw.abs() < 0.1, "{yaw}");
+}

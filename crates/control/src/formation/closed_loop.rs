@@ -76,6 +76,35 @@ impl std::error::Error for SimulationError {}
 ///
 /// # Panics
 /// When `bodies` or `initial` do not match the formation's agents.
+///
+/// # Example
+/// Two bodies 3 m apart settle at 2.5 m, inside their envelopes.
+/// ```
+/// use control::formation::{simulate, verify, AgentInit, EdgeSpec, Graph, Problem, Rho0, VelocitySpec};
+/// use dynamics::{Disturbance, Dopri5, RigidBody};
+///
+/// let edge = EdgeSpec {
+///     d_des: 2.5, q_des: [0.0, 0.0, 0.3], d_col: 1.0, d_con: 4.0, c_col: 5.25, c_con: 9.75,
+///     rho_p_inf: 0.1, l_p: 1.0, rho_q0: 1.0, rho_q_inf: 0.1, l_q: 1.0,
+/// };
+/// let at = |x: f64| AgentInit { position: [x, 0.0, 0.0], orientation: [0.0; 3], velocity: [0.0; 6] };
+/// let problem = Problem {
+///     graph: Graph::new(2, vec![[0, 1]]).unwrap(),
+///     edges: vec![edge],
+///     initial: vec![at(0.0), at(3.0)],
+///     velocity: VelocitySpec { rho0: Rho0::Scaled { times: 2.0, plus: 0.5 }, rho_inf: 0.1, rate: 1.0 },
+///     gains: vec![5.0; 2],
+///     pitch_margin: 0.01,
+/// };
+/// let formation = problem.validate().unwrap();
+/// let body = RigidBody::new(1.0, [0.5; 3], 9.81, Disturbance::NONE).unwrap();
+/// let outputs: Vec<f64> = (0..=20).map(|k| k as f64 * 0.25).collect();
+/// let trace = simulate(&formation, &[body; 2], &problem.initial_state(), &Dopri5::default(), &outputs, 0.01).unwrap();
+/// let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
+/// let check = verify(problem.graph.edges(), &problem.edges, &rho_v, &trace, 1e6);
+/// assert_eq!(check.envelope_violations(), 0);
+/// assert!((check.edges[0].final_distance - 2.5).abs() < 0.05);
+/// ```
 pub fn simulate(
     formation: &Formation,
     bodies: &[RigidBody],

@@ -158,7 +158,31 @@ struct RawTeam {
     radius: Option<f64>,
     sensing: Option<f64>,
     agents: Vec<Spanned<RawAgent>>,
-    edges: Option<Spanned<Vec<Spanned<[usize; 2]>>>>,
+    edges: Option<Spanned<Vec<Spanned<RawEdge>>>>,
+}
+
+/// `[l, m]`, or `{ edge = [l, m], d_des = ..., q_des = [...] }` overriding [formation].
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawEdge {
+    Pair([usize; 2]),
+    Table(RawEdgeTable),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEdgeTable {
+    edge: [usize; 2],
+    d_des: Option<f64>,
+    q_des: Option<[Angle; 3]>,
+}
+
+/// An edge given in the file, with its overrides.
+struct GivenEdge {
+    pair: [usize; 2],
+    span: Range<usize>,
+    d_des: Option<f64>,
+    q_des: Option<[f64; 3]>,
 }
 
 #[derive(Deserialize)]
@@ -171,6 +195,7 @@ struct RawAgent {
     velocity: [f64; 6],
     radius: Option<f64>,
     sensing: Option<f64>,
+    gamma: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -419,7 +444,8 @@ struct Team {
     initial: Vec<AgentInit>,
     radii: Vec<f64>,
     sensing: Vec<f64>,
-    edges: Option<Vec<([usize; 2], Range<usize>)>>,
+    gains: Vec<Option<f64>>,
+    edges: Option<Vec<GivenEdge>>,
     spans: Spans,
 }
 
@@ -447,7 +473,11 @@ fn build(source: &Source, raw: &RawScenario) -> Result<(Scenario, Spans), Locate
             rho_inf: v.rho_inf,
             rate: v.l,
         },
-        gains: vec![raw.control.get_ref().gamma; n],
+        gains: team
+            .gains
+            .iter()
+            .map(|g| g.unwrap_or(raw.control.get_ref().gamma))
+            .collect(),
         pitch_margin: raw.simulation.get_ref().pitch_margin,
     };
     let scenario = Scenario {
@@ -492,7 +522,7 @@ fn explicit_team(
 ) -> Result<Team, Located> {
     let t = team.get_ref();
     let mut initial = Vec::new();
-    let (mut radii, mut sensing) = (Vec::new(), Vec::new());
+    let (mut radii, mut sensing, mut gains) = (Vec::new(), Vec::new(), Vec::new());
     for (i, a) in t.agents.iter().enumerate() {
         let agent = a.get_ref();
         let pick = |own: Option<f64>, all: Option<f64>, what: &str| {
@@ -503,6 +533,7 @@ fn explicit_team(
                 )
             })
         };
+        gains.push(agent.gamma);
         radii.push(pick(agent.radius, t.radius, "radius")?);
         sensing.push(pick(agent.sensing, t.sensing, "sensing")?);
         initial.push(AgentInit {
@@ -517,21 +548,32 @@ fn explicit_team(
     }
     let edges = t.edges.as_ref().map(|list| {
         spans.edges_key = list.span();
-        list.get_ref()
-            .iter()
-            .map(|e| (*e.get_ref(), e.span()))
-            .collect::<Vec<_>>()
+        list.get_ref().iter().map(given_edge).collect::<Vec<_>>()
     });
     spans.edges = edges
         .as_ref()
-        .map(|e| e.iter().map(|(_, s)| s.clone()).collect());
+        .map(|e| e.iter().map(|g| g.span.clone()).collect());
     Ok(Team {
         initial,
         radii,
         sensing,
+        gains,
         edges,
         spans,
     })
+}
+
+fn given_edge(e: &Spanned<RawEdge>) -> GivenEdge {
+    let (pair, d_des, q_des) = match e.get_ref() {
+        RawEdge::Pair(pair) => (*pair, None, None),
+        RawEdge::Table(t) => (t.edge, t.d_des, t.q_des.map(|q| q.map(|a| a.0))),
+    };
+    GivenEdge {
+        pair,
+        span: e.span(),
+        d_des,
+        q_des,
+    }
 }
 
 fn generated_team(
@@ -572,6 +614,7 @@ fn generated_team(
         initial,
         radii: vec![g.radius; g.agents],
         sensing: vec![g.sensing; g.agents],
+        gains: vec![None; g.agents],
         edges: None,
         spans,
     })
@@ -587,7 +630,7 @@ fn read_graph(source: &Source, team: &Team, notes: &mut Vec<String>) -> Result<G
     };
     let n = positions.len();
     let mut list = Vec::new();
-    for (pair, span) in given {
+    for GivenEdge { pair, span, .. } in given {
         if pair[0] == 0 || pair[1] == 0 || pair[0] > n || pair[1] > n {
             return Err(source.error_at(
                 span.clone(),
@@ -650,32 +693,32 @@ fn edge_specs(
 ) -> Result<Vec<EdgeSpec>, Located> {
     let f = raw.formation.get_ref();
     let p = raw.performance.get_ref();
-    if !(f.d_des.is_finite() && f.d_des > 0.0) {
-        return Err(source.error_at(
-            raw.formation.span(),
-            format!("d_des must be positive, got {}", f.d_des),
-        ));
-    }
     let mut mismatch = Mismatches::default();
-    let specs = graph
-        .edges()
-        .iter()
-        .map(|&[l, m]| {
+    let mut specs = Vec::new();
+    for (k, &[l, m]) in graph.edges().iter().enumerate() {
+        let given = team.edges.as_ref().and_then(|e| e.get(k));
+        let d_des = given.and_then(|g| g.d_des).unwrap_or(f.d_des);
+        if !(d_des.is_finite() && d_des > 0.0) {
+            let span = given.map_or(raw.formation.span(), |g| g.span.clone());
+            return Err(source.error_at(span, format!("d_des must be positive, got {d_des}")));
+        }
+        let q_des = given.and_then(|g| g.q_des).unwrap_or(f.q_des.map(|q| q.0));
+        specs.push({
             let d_col_thesis = team.radii[l] + team.radii[m];
             let d_con_thesis = team.sensing[l].min(team.sensing[m]);
             let d_col = f.d_col.unwrap_or(d_col_thesis);
             let d_con = f.d_con.unwrap_or(d_con_thesis);
             mismatch.d_col |= differs(d_col, d_col_thesis);
             mismatch.d_con |= differs(d_con, d_con_thesis);
-            let c_col_312 = c_col(f.d_des, d_col);
-            let c_con_312 = c_con(f.d_des, d_con);
+            let c_col_312 = c_col(d_des, d_col);
+            let c_con_312 = c_con(d_des, d_con);
             let cc = f.c_col.unwrap_or(c_col_312);
             let cn = f.c_con.unwrap_or(c_con_312);
             mismatch.c_col |= differs(cc, c_col_312);
             mismatch.c_con |= differs(cn, c_con_312);
             EdgeSpec {
-                d_des: f.d_des,
-                q_des: f.q_des.map(|q| q.0),
+                d_des,
+                q_des,
                 d_col,
                 d_con,
                 c_col: cc,
@@ -686,8 +729,8 @@ fn edge_specs(
                 rho_q_inf: p.rho_q_inf.0,
                 l_q: p.l_q,
             }
-        })
-        .collect();
+        });
+    }
     mismatch.notes(f, notes);
     Ok(specs)
 }
@@ -715,13 +758,13 @@ impl Mismatches {
         }
         if self.c_col {
             notes.push(format!(
-                "C_col = {} differs from (3.12a) d_des^2 - d_col^2: using the given value",
+                "C_col = {} differs from (3.12a) d_des^2 - d_col^2 on some edges: using the given value",
                 f.c_col.unwrap_or(0.0)
             ));
         }
         if self.c_con {
             notes.push(format!(
-                "C_con = {} differs from (3.12b) d_con^2 - d_des^2: using the given value",
+                "C_con = {} differs from (3.12b) d_con^2 - d_des^2 on some edges: using the given value",
                 f.c_con.unwrap_or(0.0)
             ));
         }
@@ -923,6 +966,7 @@ impl Outcome<'_> {
             "d_con": per_edge(|s| s.d_con),
             "C_col": per_edge(|s| s.c_col),
             "C_con": per_edge(|s| s.c_con),
+            "gamma": problem.gains,
             "plant": self.scenario.bodies.iter().map(body_json).collect::<Vec<_>>(),
             "data_notes": self.scenario.notes,
         })
