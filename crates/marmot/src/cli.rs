@@ -31,11 +31,12 @@ pub enum Command {
     /// Run a scenario file: read it, dispatch on its `kind`, write results (the main job).
     #[command(after_help = "\
 A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are errors; relative
-paths inside it are resolved against the file's directory. Known kinds: monitor.
+paths inside it are resolved against the file's directory. Known kinds: monitor, formation.
 
 Examples:
   marmot run                                       # embedded default: thesis Example 5.1
   marmot run scenarios/thesis/ex2.1-wts-runs.toml
+  marmot run scenarios/thesis/ch3-formation.toml --out out/ch3  # figures, CSV traces
   marmot run scenarios/thesis/ex5.1-collective-words.toml --semantics strict --format json
   marmot run my.toml --out results/               # results/summary.json")]
     Run(RunArgs),
