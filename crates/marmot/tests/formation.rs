@@ -76,6 +76,8 @@ fn thesis_section_3_6_holds_its_envelopes_and_converges() {
         "fig3.4-edge-distances.svg",
         "fig3.5-velocity-errors.svg",
         "fig3.6-inputs.svg",
+        "fig3.5-velocity-errors-agent-1.svg",
+        "fig3.5-velocity-errors-agent-4.svg",
     ] {
         assert!(out.join(file).is_file(), "{file}");
     }

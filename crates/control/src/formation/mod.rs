@@ -10,7 +10,7 @@
 //! | [`law`] | (3.17) reference velocities, (3.22) the control law, per agent |
 //! | [`spec`] | the problem and its validation ((3.3), (3.13), Problem 3.1) |
 //! | [`closed_loop`] | sensing, the per-agent laws and the plant (3.1) as one ODE |
-//! | [`verify`] | Theorem 3.1 checked on a trace, independently of the controller |
+//! | [`verify`](mod@verify) | Theorem 3.1 checked on a trace, independently of the controller |
 //! | [`generate`] | random feasible teams on random trees |
 
 pub mod closed_loop;

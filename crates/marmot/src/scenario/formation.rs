@@ -1158,7 +1158,7 @@ const VELOCITIES: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 impl Outcome<'_> {
     /// CSV traces and the figures (analogues of thesis Figs. 3.2-3.6).
     fn files(&self) -> Result<Vec<OutputFile>, FigureError> {
-        Ok(vec![
+        let mut files = vec![
             self.edge_csv(),
             self.agent_csv(),
             OutputFile::svg("fig3.2-distance-errors.svg", &self.distance_figure())?,
@@ -1166,7 +1166,37 @@ impl Outcome<'_> {
             OutputFile::svg("fig3.4-edge-distances.svg", &self.distance_bounds_figure())?,
             OutputFile::svg("fig3.5-velocity-errors.svg", &self.velocity_figure())?,
             OutputFile::svg("fig3.6-inputs.svg", &self.input_figure())?,
-        ])
+        ];
+        let n = self.scenario.problem.initial.len();
+        for i in 0..n.min(FIGURE_ITEMS) {
+            let name = format!("fig3.5-velocity-errors-agent-{}.svg", i + 1);
+            files.push(OutputFile::svg(name, &self.agent_velocity_figure(i))?);
+        }
+        Ok(files)
+    }
+
+    /// Agent `i`'s velocity errors `e^v_{i_m}`, each with its own `±ρ^v_{i_m}`.
+    fn agent_velocity_figure(&self, i: usize) -> Figure {
+        let rho = self.formation.agents()[i].rho_v;
+        let panels = (0..6).map(|m| Panel {
+            title: format!("agent {}, {}", i + 1, VELOCITIES[m]),
+            y_label: if m < 3 { "e^v [m/s]" } else { "e^v [rad/s]" }.to_string(),
+            series: vec![Series {
+                label: format!("e^v {}", VELOCITIES[m]),
+                points: self.line(|s| self.trace.velocity_errors[s][i][m]),
+            }],
+            bands: vec![Band {
+                label: "±ρ^v".to_string(),
+                lower: self.line(|s| -rho[m].at(self.trace.times[s])),
+                upper: self.line(|s| rho[m].at(self.trace.times[s])),
+            }],
+            levels: Vec::new(),
+        });
+        let title = format!(
+            "Velocity errors of agent {} with their envelopes (cf. Fig. 3.5)",
+            i + 1
+        );
+        self.figure(title, panels.collect())
     }
 
     /// Per edge at sample `s`: distance, e^p, its band, e^q and ρ^q.
