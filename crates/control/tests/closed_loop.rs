@@ -78,3 +78,39 @@ fn thesis_section_3_6() {
     );
     assert!(b.min_envelope_margin() < 0.0);
 }
+
+/// Dense output and exact stepping to the output times agree on the same run.
+#[test]
+fn dense_and_exact_stepping_agree() {
+    let problem = common::thesis_problem();
+    let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
+    let bodies = common::bodies(4, 2019);
+    let outputs: Vec<f64> = (0..=20).map(|k| k as f64 / 10.0).collect();
+    let run = |stepping| {
+        let solver = Dopri5 {
+            rtol: 1e-8,
+            atol: 1e-10,
+            stepping,
+            ..Dopri5::default()
+        };
+        simulate(
+            &formation,
+            &bodies,
+            &problem.initial_state(),
+            &solver,
+            &outputs,
+            0.01,
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let dense = run(dynamics::Stepping::Dense);
+    let exact = run(dynamics::Stepping::Exact);
+    for (a, b) in dense.states.iter().zip(&exact.states) {
+        let gap = a
+            .iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(gap < 1e-5, "{gap}");
+    }
+    assert!(exact.stats.accepted >= dense.stats.accepted);
+}
