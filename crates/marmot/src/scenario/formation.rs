@@ -576,6 +576,9 @@ fn given_edge(e: &Spanned<RawEdge>) -> GivenEdge {
     }
 }
 
+/// The largest generated team (placement is quadratic in the team's size).
+const MAX_RANDOM_AGENTS: usize = 10_000;
+
 fn generated_team(
     source: &Source,
     r: &Spanned<RawRandomTeam>,
@@ -590,12 +593,14 @@ fn generated_team(
         gap: g.gap,
         q_max: g.q_max.0,
     };
-    let sane =
-        g.agents >= 2 && g.radius > 0.0 && g.gap >= 0.0 && shape.d_col + 2.0 * g.gap < shape.d_con;
+    let sane = (2..=MAX_RANDOM_AGENTS).contains(&g.agents)
+        && g.radius > 0.0
+        && g.gap >= 0.0
+        && shape.d_col + 2.0 * g.gap < shape.d_con;
     if !sane {
         return Err(source.error_at(
             r.span(),
-            "random_team: need agents >= 2, radius > 0, gap >= 0 and 2*radius + 2*gap < sensing",
+            format!("random_team: need 2 <= agents <= {MAX_RANDOM_AGENTS}, radius > 0, gap >= 0 and 2*radius + 2*gap < sensing"),
         ));
     }
     let team = random_team(&shape, &mut SplitMix64::new(g.seed))
