@@ -1,12 +1,5 @@
 //! Traces as CSV: one header row, then one row of numbers per sample, each
 //! written in the shortest form that parses back to the same `f64`.
-#![cfg_attr(
-    not(test),
-    allow(
-        dead_code,
-        reason = "formation control and NMPC, its first users, are on their way: drop this then"
-    )
-)]
 
 use std::fmt::Write;
 

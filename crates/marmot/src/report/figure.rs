@@ -7,13 +7,6 @@
 //! long series, so that every figure of Marmot looks alike. The SVG backend
 //! writes `<text>` elements and leaves fonts to the viewer, so no font library
 //! is needed.
-#![cfg_attr(
-    not(test),
-    allow(
-        dead_code,
-        reason = "formation control and NMPC, its first users, are on their way: drop this then"
-    )
-)]
 
 use std::ops::Range;
 

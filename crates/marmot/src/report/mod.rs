@@ -57,13 +57,6 @@ pub struct OutputFile {
 impl OutputFile {
     /// A figure, rendered now so that the command that made it reports a
     /// figure that cannot be drawn.
-    #[cfg_attr(
-        not(test),
-        expect(
-            dead_code,
-            reason = "formation control and NMPC, its first users, are on their way"
-        )
-    )]
     pub fn svg(name: impl Into<PathBuf>, figure: &Figure) -> Result<OutputFile, FigureError> {
         Ok(OutputFile {
             name: name.into(),
@@ -83,13 +76,6 @@ impl OutputFile {
     }
 
     /// A trace: see [`csv::csv`].
-    #[cfg_attr(
-        not(test),
-        expect(
-            dead_code,
-            reason = "formation control and NMPC, its first users, are on their way"
-        )
-    )]
     pub fn csv(
         name: impl Into<PathBuf>,
         header: &[&str],
