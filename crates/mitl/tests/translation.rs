@@ -1,0 +1,277 @@
+//! The MITL → TBA translation against the exact monitor: on random formulas
+//! and random lasso words, in both semantics, the automaton accepts the word
+//! exactly when `mitl::check` says the formula is satisfied.
+
+mod common;
+
+use common::words::arb_lasso;
+use mitl::tba::{accepts, degeneralize, translate, translate_within, Limits, Tba};
+use mitl::{check, parse, Formula, Interval, Letter, Semantics, Time, TimedWord, Upper, Verdict};
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+
+const BOTH: [Semantics; 2] = [Semantics::Weak, Semantics::Strict];
+
+fn q(n: u64) -> Time {
+    Time::from_fraction(n, 4).expect("nonzero")
+}
+
+/// Intervals in quarters: `[0,∞)`, unbounded ones, and bounded ones with
+/// `a ≤ b − a` (so `b/(b−a) ≤ 2` and testers stay small).
+fn arb_small_interval() -> impl Strategy<Value = Interval> {
+    let bounded =
+        (0u64..5, 0u64..6, any::<bool>(), any::<bool>()).prop_map(|(lo, extra, lc, uc)| {
+            let width = lo.max(1) + extra;
+            Interval::new(
+                q(lo),
+                lc,
+                Upper::Finite {
+                    bound: q(lo + width),
+                    closed: uc,
+                },
+            )
+            .expect("lo < hi")
+        });
+    let unbounded = (0u64..8, any::<bool>())
+        .prop_map(|(lo, lc)| Interval::new(q(lo), lc, Upper::Infinite).expect("unbounded"));
+    prop_oneof![2 => Just(Interval::UNBOUNDED), 5 => bounded, 2 => unbounded]
+}
+
+/// Formulas over `p`, `q`, `r` with at most `depth` nested operators, every
+/// connective and temporal operator of the language.
+fn arb_small_formula(depth: u32) -> impl Strategy<Value = Formula> {
+    let leaf = prop_oneof![
+        1 => Just(Formula::True),
+        1 => Just(Formula::False),
+        6 => prop_oneof![Just("p"), Just("q"), Just("r")].prop_map(Formula::atom),
+    ];
+    leaf.prop_recursive(depth, 16, 2, |inner| {
+        prop_oneof![
+            inner.clone().prop_map(Formula::not),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::and(a, b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::or(a, b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::implies(a, b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::iff(a, b)),
+            (arb_small_interval(), inner.clone()).prop_map(|(i, a)| Formula::eventually(i, a)),
+            (arb_small_interval(), inner.clone()).prop_map(|(i, a)| Formula::always(i, a)),
+            (arb_small_interval(), inner.clone(), inner.clone())
+                .prop_map(|(i, a, b)| Formula::until(i, a, b)),
+            (arb_small_interval(), inner.clone(), inner)
+                .prop_map(|(i, a, b)| Formula::release(i, a, b)),
+        ]
+    })
+}
+
+fn agree(
+    f: &Formula,
+    tba: &Tba,
+    word: &TimedWord,
+    semantics: Semantics,
+) -> Result<(), TestCaseError> {
+    let expected = check(f, word, semantics).expect("small word") == Verdict::Satisfied;
+    let got = accepts(tba, word).expect("small product");
+    prop_assert_eq!(got, expected, "{} ({}) on {:?}", f, semantics, word);
+    Ok(())
+}
+
+/// Automata beyond this size are skipped (and counted) to keep the test fast.
+const SMALL: Limits = Limits {
+    max_untils: 4,
+    max_atoms: 3,
+    max_locations: 3_000,
+    max_edges: 60_000,
+};
+
+fn property(cases: u32, depth: u32, words: usize) {
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        max_global_rejects: cases * 4,
+        ..Config::default()
+    };
+    let strategy = (
+        arb_small_formula(depth),
+        prop::collection::vec(arb_lasso(), words),
+    );
+    proptest!(config, |((f, ws) in strategy)| {
+        for semantics in BOTH {
+            let tba = translate_within(&f, semantics, SMALL);
+            prop_assume!(tba.is_ok(), "too large");
+            let tba = tba.expect("checked");
+            for w in &ws {
+                agree(&f, &tba, w, semantics)?;
+            }
+        }
+    });
+}
+
+#[test]
+fn translation_agrees_with_the_monitor() {
+    property(100, 2, 10);
+}
+
+#[test]
+#[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
+fn translation_agrees_with_the_monitor_long() {
+    property(20_000, 3, 10);
+}
+
+fn t(s: &str) -> Time {
+    s.parse().expect("time")
+}
+
+fn lasso(prefix: &[(&[&str], &str)], cycle: &[(&[&str], &str)], period: &str) -> TimedWord {
+    let l = |xs: &[(&[&str], &str)]| {
+        xs.iter()
+            .map(|(p, x)| Letter::new(p.iter().copied(), t(x)))
+            .collect()
+    };
+    TimedWord::lasso(l(prefix), l(cycle), t(period)).expect("valid lasso")
+}
+
+/// Translates `formula` in `semantics` and checks each word's expected
+/// verdict against both the automaton and the monitor.
+fn thesis(formula: &str, semantics: Semantics, words: &[(TimedWord, bool)]) -> Tba {
+    let f = parse(formula).expect("parses");
+    let tba = translate(&f, semantics).expect("translates");
+    for (w, expected) in words {
+        let monitor = check(&f, w, semantics).expect("decides") == Verdict::Satisfied;
+        assert_eq!(
+            monitor, *expected,
+            "monitor: {formula} ({semantics}) on {w:?}"
+        );
+        assert_eq!(
+            accepts(&tba, w),
+            Ok(*expected),
+            "TBA: {formula} ({semantics}) on {w:?}"
+        );
+        let single = degeneralize(&tba);
+        assert_eq!(
+            accepts(&single, w),
+            Ok(*expected),
+            "degeneralized: {formula} on {w:?}"
+        );
+    }
+    tba
+}
+
+const E: &[&str] = &[];
+
+#[test]
+fn mission_within_10_to_25() {
+    for sem in BOTH {
+        thesis(
+            "F[10,25] mission13",
+            sem,
+            &[
+                (
+                    lasso(&[(E, "0"), (&["mission13"], "12")], &[(E, "30")], "10"),
+                    true,
+                ),
+                (
+                    lasso(&[(E, "0"), (&["mission13"], "25")], &[(E, "30")], "10"),
+                    true,
+                ),
+                (
+                    lasso(&[(E, "0"), (&["mission13"], "9.5")], &[(E, "30")], "10"),
+                    false,
+                ),
+                (lasso(&[(E, "0")], &[(&["mission13"], "26")], "5"), false),
+                (lasso(&[], &[(&["mission13"], "0")], "7"), true),
+            ],
+        );
+    }
+}
+
+fn meeting(semantics: Semantics) {
+    let tba = thesis(
+        "F[1.2,1.7] meet12",
+        semantics,
+        &[
+            (
+                lasso(&[(E, "0"), (&["meet12"], "1.5")], &[(E, "2")], "1"),
+                true,
+            ),
+            (
+                lasso(&[(E, "0"), (&["meet12"], "1.1")], &[(E, "1.8")], "1"),
+                false,
+            ),
+            (
+                lasso(&[(E, "0.1"), (&["meet12"], "1.8")], &[(E, "2")], "1"),
+                true,
+            ),
+        ],
+    );
+    assert_eq!(tba.clocks().len(), 19);
+}
+
+#[test]
+fn meeting_within_1_2_to_1_7() {
+    meeting(Semantics::Weak);
+}
+
+/// The same in strict semantics: the automaton has 3,417 locations and about
+/// 470,000 edges, too slow to build in a debug CI run.
+#[test]
+#[ignore = "large automaton: run with --release -- --ignored"]
+fn meeting_within_1_2_to_1_7_strict() {
+    meeting(Semantics::Strict);
+}
+
+#[test]
+fn no_obstacle_for_120() {
+    for sem in BOTH {
+        thesis(
+            "G[0,120] !obs",
+            sem,
+            &[
+                (
+                    lasso(&[(E, "0"), (E, "60")], &[(&["obs"], "121")], "200"),
+                    true,
+                ),
+                (
+                    lasso(&[(E, "0"), (&["obs"], "120")], &[(E, "121")], "200"),
+                    false,
+                ),
+                (lasso(&[], &[(E, "0"), (&["obs"], "150")], "200"), true),
+            ],
+        );
+    }
+}
+
+#[test]
+fn green_every_10() {
+    for sem in BOTH {
+        thesis(
+            "G F[0,10] green",
+            sem,
+            &[
+                (lasso(&[], &[(&["green"], "0"), (E, "1")], "3"), true),
+                (lasso(&[(&["green"], "0")], &[(E, "1")], "1"), false),
+                (lasso(&[], &[(&["green"], "0"), (E, "4")], "10"), true),
+                (lasso(&[], &[(&["green"], "0"), (E, "0.25")], "10.5"), false),
+            ],
+        );
+    }
+}
+
+#[test]
+fn red_not_again_within_2() {
+    // w₂ of Example 5.1: reds 2.5 apart; weakly the red position is its own witness.
+    let w2 = lasso(&[(E, "0")], &[(E, "2"), (&["red"], "2.5")], "2.5");
+    let close = lasso(
+        &[(E, "0"), (&["red"], "2.5"), (&["red"], "3")],
+        &[(E, "4.5")],
+        "1",
+    );
+    thesis(
+        "G (red -> G[0,2] !red)",
+        Semantics::Weak,
+        &[(w2.clone(), false), (close.clone(), false)],
+    );
+    thesis(
+        "G (red -> G[0,2] !red)",
+        Semantics::Strict,
+        &[(w2, true), (close, false)],
+    );
+}
