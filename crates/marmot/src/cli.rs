@@ -64,6 +64,19 @@ Examples:
   marmot formula 'always (p -> eventually[0,5] q)'
   marmot formula '!(p U[1,2] q)' --nnf --format json")]
     Formula(FormulaArgs),
+    /// Translate an MITL formula into a timed Büchi automaton (Def. 2.15), exactly.
+    #[command(after_help = "\
+The automaton accepts a timed word iff the word satisfies the formula (docs/translation.md).
+--to json (default) | dot (Graphviz) | tck (TChecker: tck-liveness -a couvscc -l accepting,div).
+With --format text the automaton goes to standard output and its size (locations, edges,
+clocks, largest constant) to standard error; --format json wraps both in one object.
+
+Examples:
+  marmot translate --formula 'F[10,25] mission13'
+  marmot translate --formula 'G (red -> G[0,2] !red)' --semantics strict --to dot > a.dot
+  marmot translate --formula 'G F[0,10] green' --to tck > green.tck
+  marmot translate --formula 'G[0,120] !obs' --out out/obs   # out/obs/summary.json, automaton.json")]
+    Translate(TranslateArgs),
 }
 
 /// Output options shared by every command that produces results.
@@ -130,6 +143,35 @@ pub struct FormulaArgs {
     /// Also print the negation normal form.
     #[arg(long)]
     pub nnf: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// The printers of `marmot translate`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum AutomatonFormat {
+    /// JSON: locations, edges, clocks, acceptance sets.
+    #[default]
+    Json,
+    /// Graphviz DOT.
+    Dot,
+    /// TChecker input, degeneralized, with a divergence process.
+    Tck,
+}
+
+/// `marmot translate`.
+#[derive(Args, Debug)]
+pub struct TranslateArgs {
+    /// The MITL formula.
+    #[arg(long, short = 'f')]
+    pub formula: String,
+    /// Weak (Def. 2.14: witnesses at l' >= l) or strict (l' > l).
+    #[arg(long, value_parser = parse_semantics, default_value = "weak")]
+    pub semantics: Semantics,
+    /// How to print the automaton.
+    #[arg(long, value_enum, default_value_t = AutomatonFormat::Json)]
+    pub to: AutomatonFormat,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

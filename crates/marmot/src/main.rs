@@ -29,6 +29,7 @@ fn execute(cli: &Cli) -> anyhow::Result<u8> {
     let (report, output) = match &cli.command {
         Command::Run(args) => (commands::run::run(args)?, &args.output),
         Command::Formula(args) => (commands::formula::run(args)?, &args.output),
+        Command::Translate(args) => (commands::translate::run(args)?, &args.output),
         Command::Check(args) => match &args.batch {
             Some(path) => {
                 commands::batch::run(path, args.semantics)?;

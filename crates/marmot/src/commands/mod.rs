@@ -4,3 +4,4 @@ pub mod batch;
 pub mod check;
 pub mod formula;
 pub mod run;
+pub mod translate;
