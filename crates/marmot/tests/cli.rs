@@ -325,3 +325,20 @@ fn batch_writes_no_output_directory() {
     let e = bad(&["check", "--batch", "-", "--out", "somewhere"]);
     assert!(e.contains("cannot be used with"), "{e}");
 }
+
+#[test]
+fn a_reader_closing_the_pipe_early_is_not_an_error() {
+    let dir = scratch("closed_pipe");
+    let line = r#"{"formula": "p", "word": {"prefix": [{"props": ["p"], "time": 0}]}}"#;
+    let input = write(&dir, "lines.jsonl", &format!("{line}\n").repeat(20_000));
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .args(["check", "--batch", &input])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("marmot starts");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().expect("marmot finishes");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+}

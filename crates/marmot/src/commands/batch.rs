@@ -42,10 +42,19 @@ pub fn run(path: &Path, default: Semantics) -> anyhow::Result<()> {
             Ok(verdict) => json!({ "verdict": verdict }),
             Err(error) => json!({ "error": format!("line {}: {error}", n + 1) }),
         };
-        writeln!(out, "{answer}")?;
+        if let Err(e) = writeln!(out, "{answer}") {
+            return closed_pipe_is_the_end(e);
+        }
     }
-    out.flush()?;
-    Ok(())
+    out.flush().or_else(closed_pipe_is_the_end)
+}
+
+/// A reader that closed the pipe (`… | head`) wants no more verdicts.
+fn closed_pipe_is_the_end(e: std::io::Error) -> anyhow::Result<()> {
+    match e.kind() {
+        std::io::ErrorKind::BrokenPipe => Ok(()),
+        _ => Err(e.into()),
+    }
 }
 
 type Cache = HashMap<(String, Semantics), Result<Monitor, String>>;

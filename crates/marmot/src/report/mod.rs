@@ -104,10 +104,11 @@ pub struct Report {
 impl Report {
     /// Prints the report and writes the output directory, if any.
     pub fn emit(&self, format: Format, out: Option<&Path>) -> anyhow::Result<()> {
-        match format {
-            Format::Text => print!("{}", with_newline(&self.text)),
-            Format::Json => println!("{}", serde_json::to_string_pretty(&self.summary)?),
-        }
+        let printed = match format {
+            Format::Text => with_newline(&self.text),
+            Format::Json => serde_json::to_string_pretty(&self.summary)? + "\n",
+        };
+        print_stdout(&printed)?;
         if let Some(dir) = out {
             self.write(dir)?;
         }
@@ -132,6 +133,17 @@ impl Report {
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
         Ok(())
+    }
+}
+
+/// Writes `text` to standard output. A reader that closed the pipe early
+/// (`marmot … | head`) has all it wanted: that is not an error.
+pub fn print_stdout(text: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
     }
 }
 
