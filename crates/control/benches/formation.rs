@@ -13,9 +13,6 @@ mod common;
 
 use std::time::Instant;
 
-use control::formation::simulate;
-use dynamics::Dopri5;
-
 const SIMULATED: f64 = 10.0;
 
 fn main() {
@@ -41,24 +38,11 @@ fn row(n: usize) {
         .validate()
         .unwrap_or_else(|e| panic!("N = {n}: {e:?}"));
     let bodies = common::bodies(n, 1000 + n as u64);
-    let outputs: Vec<f64> = (0..=(SIMULATED * 10.0) as usize)
-        .map(|k| k as f64 / 10.0)
-        .collect();
-    let solver = Dopri5 {
-        rtol: 1e-6,
-        atol: 1e-8,
-        ..Dopri5::default()
-    };
+    let outputs = common::outputs(SIMULATED, 10.0);
+    let solver = common::solver();
     let started = Instant::now();
-    let trace = simulate(
-        &formation,
-        &bodies,
-        &problem.initial_state(),
-        &solver,
-        &outputs,
-        0.01,
-    )
-    .unwrap_or_else(|e| panic!("N = {n}: {e}"));
+    let trace = common::run(&problem, &formation, &bodies, &solver, &outputs)
+        .unwrap_or_else(|e| panic!("N = {n}: {e}"));
     let wall = started.elapsed().as_secs_f64();
     let s = trace.stats;
     let per_agent = wall * 1e9 / (s.rhs_evaluations as f64 * n as f64);

@@ -4,30 +4,17 @@
 
 mod common;
 
-use control::formation::{simulate, verify, Trace, Verification};
+use control::formation::{Trace, Verification};
 use dynamics::Dopri5;
 
 fn thesis_run() -> (Trace, Verification) {
     let problem = common::thesis_problem();
     let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
     let bodies = common::bodies(4, 2019);
-    let outputs: Vec<f64> = (0..=200).map(|k| k as f64 / 20.0).collect();
-    let solver = Dopri5 {
-        rtol: 1e-6,
-        atol: 1e-8,
-        ..Dopri5::default()
-    };
-    let trace = simulate(
-        &formation,
-        &bodies,
-        &problem.initial_state(),
-        &solver,
-        &outputs,
-        0.01,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
-    let v = verify(problem.graph.edges(), &problem.edges, &rho_v, &trace, 1e6);
+    let outputs = common::outputs(10.0, 20.0);
+    let trace = common::run(&problem, &formation, &bodies, &common::solver(), &outputs)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let v = common::check(&problem, &formation, &trace);
     (trace, v)
 }
 
@@ -59,14 +46,8 @@ fn thesis_section_3_6() {
         broken.states[100][four + c] = broken.states[100][two + c] + if c == 0 { 0.5 } else { 0.0 };
     }
     broken.states[150][four + 5] += 3.0;
-    let rho_v: Vec<_> = problem
-        .validate()
-        .unwrap_or_else(|e| panic!("{e:?}"))
-        .agents()
-        .iter()
-        .map(|a| a.rho_v)
-        .collect();
-    let b = verify(problem.graph.edges(), &problem.edges, &rho_v, &broken, 1e6);
+    let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
+    let b = common::check(&problem, &formation, &broken);
     assert_eq!(b.distance_violations, 1);
     assert_eq!(b.bound_violations, 1);
     assert_eq!(b.orientation_violations, 1);
@@ -85,7 +66,7 @@ fn dense_and_exact_stepping_agree() {
     let problem = common::thesis_problem();
     let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
     let bodies = common::bodies(4, 2019);
-    let outputs: Vec<f64> = (0..=20).map(|k| k as f64 / 10.0).collect();
+    let outputs = common::outputs(2.0, 10.0);
     let run = |stepping| {
         let solver = Dopri5 {
             rtol: 1e-8,
@@ -93,15 +74,8 @@ fn dense_and_exact_stepping_agree() {
             stepping,
             ..Dopri5::default()
         };
-        simulate(
-            &formation,
-            &bodies,
-            &problem.initial_state(),
-            &solver,
-            &outputs,
-            0.01,
-        )
-        .unwrap_or_else(|e| panic!("{e}"))
+        common::run(&problem, &formation, &bodies, &solver, &outputs)
+            .unwrap_or_else(|e| panic!("{e}"))
     };
     let dense = run(dynamics::Stepping::Dense);
     let exact = run(dynamics::Stepping::Exact);

@@ -6,8 +6,7 @@
 
 mod common;
 
-use control::formation::{simulate, verify};
-use dynamics::{Dopri5, SplitMix64};
+use dynamics::SplitMix64;
 
 struct Totals {
     trials: usize,
@@ -31,25 +30,10 @@ fn trial(seed: u64, max_agents: usize, duration: f64, totals: &mut Totals) {
         .validate()
         .unwrap_or_else(|e| panic!("seed {seed}: {e:?}"));
     let bodies = common::bodies(n, seed.wrapping_mul(7919));
-    let outputs: Vec<f64> = (0..=(duration * 10.0) as usize)
-        .map(|k| k as f64 / 10.0)
-        .collect();
-    let solver = Dopri5 {
-        rtol: 1e-6,
-        atol: 1e-8,
-        ..Dopri5::default()
-    };
-    let trace = simulate(
-        &formation,
-        &bodies,
-        &problem.initial_state(),
-        &solver,
-        &outputs,
-        0.01,
-    )
-    .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-    let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
-    let v = verify(problem.graph.edges(), &problem.edges, &rho_v, &trace, 1e6);
+    let outputs = common::outputs(duration, 10.0);
+    let trace = common::run(&problem, &formation, &bodies, &common::solver(), &outputs)
+        .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+    let v = common::check(&problem, &formation, &trace);
     assert_eq!(
         v.envelope_violations(),
         0,

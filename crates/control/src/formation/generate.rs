@@ -10,6 +10,7 @@
 use dynamics::SplitMix64;
 
 use super::graph::distance;
+use super::spec::AgentInit;
 
 /// What to generate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +38,21 @@ pub struct Team {
     pub positions: Vec<[f64; 3]>,
     /// `q_i(0)`.
     pub orientations: Vec<[f64; 3]>,
+}
+
+impl Team {
+    /// The initial conditions of the agents, at rest.
+    pub fn at_rest(&self) -> Vec<AgentInit> {
+        self.positions
+            .iter()
+            .zip(&self.orientations)
+            .map(|(&position, &orientation)| AgentInit {
+                position,
+                orientation,
+                velocity: [0.0; 6],
+            })
+            .collect()
+    }
 }
 
 /// Draws a team; `None` when an agent found no place in 10 000 tries.

@@ -5,9 +5,12 @@ use std::f64::consts::PI;
 
 use control::formation::generate::{random_team, TeamShape};
 use control::formation::performance::{c_col, c_con};
-use control::formation::{AgentInit, EdgeSpec, Graph, Problem, Rho0, VelocitySpec};
+use control::formation::{
+    simulate, verify, AgentInit, EdgeSpec, Formation, Graph, Problem, Rho0, Trace, VelocitySpec,
+    Verification,
+};
 use dynamics::rigid_body::{BodyRanges, STANDARD_GRAVITY};
-use dynamics::{RigidBody, SplitMix64};
+use dynamics::{Dopri5, RigidBody, SplitMix64};
 
 /// The edge parameters of Section 3.6 (`ρ^q_∞ = 0.1`: the thesis gives none).
 pub fn thesis_edge(q_des: [f64; 3]) -> EdgeSpec {
@@ -105,18 +108,44 @@ pub fn random_problem(n: usize, seed: u64, pitch: f64) -> Problem {
     Problem {
         graph,
         edges: vec![thesis_edge(q_des); n - 1],
-        initial: team
-            .positions
-            .iter()
-            .zip(&team.orientations)
-            .map(|(&position, &orientation)| AgentInit {
-                position,
-                orientation,
-                velocity: [0.0; 6],
-            })
-            .collect(),
+        initial: team.at_rest(),
         velocity: thesis_velocity(),
         gains: vec![5.0; n],
         pitch_margin: 0.01,
     }
+}
+
+/// The integrator of the tests and the bench: Dormand–Prince 5(4) at
+/// rtol = 1e-6, atol = 1e-8.
+pub fn solver() -> Dopri5 {
+    Dopri5 {
+        rtol: 1e-6,
+        atol: 1e-8,
+        ..Dopri5::default()
+    }
+}
+
+/// Output times `0, 1/rate, 2/rate, …, duration`.
+pub fn outputs(duration: f64, rate: f64) -> Vec<f64> {
+    (0..=(duration * rate).round() as usize)
+        .map(|k| k as f64 / rate)
+        .collect()
+}
+
+/// Simulates `problem`, validated as `formation`, with `solver`, sampled at `outputs`.
+pub fn run(
+    problem: &Problem,
+    formation: &Formation,
+    bodies: &[RigidBody],
+    solver: &Dopri5,
+    outputs: &[f64],
+) -> Result<Trace, String> {
+    let x0 = problem.initial_state();
+    simulate(formation, bodies, &x0, solver, outputs, 0.01).map_err(|e| e.to_string())
+}
+
+/// Theorem 3.1's claims checked on `trace` by the independent verifier.
+pub fn check(problem: &Problem, formation: &Formation, trace: &Trace) -> Verification {
+    let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
+    verify(problem.graph.edges(), &problem.edges, &rho_v, trace, 1e6)
 }

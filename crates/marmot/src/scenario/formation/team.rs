@@ -143,16 +143,7 @@ fn generated_team(
     }
     let team = random_team(&shape, &mut SplitMix64::new(g.seed))
         .ok_or_else(|| source.error_at(r.span(), "random_team: could not place every agent (try a larger sensing radius or fewer agents)"))?;
-    let initial = team
-        .positions
-        .iter()
-        .zip(&team.orientations)
-        .map(|(&position, &orientation)| AgentInit {
-            position,
-            orientation,
-            velocity: [0.0; 6],
-        })
-        .collect();
+    let initial = team.at_rest();
     Ok(Team {
         initial,
         radii: vec![g.radius; g.agents],
