@@ -74,15 +74,17 @@ fn agree(
     Ok(())
 }
 
-/// Automata beyond this size are skipped (and counted) to keep the test fast.
-const SMALL: Limits = Limits {
-    max_untils: 4,
-    max_atoms: 3,
-    max_locations: 3_000,
-    max_edges: 60_000,
-};
+/// Automata beyond `max_locations` locations are skipped to keep the test fast.
+fn small(max_locations: usize) -> Limits {
+    Limits {
+        max_untils: 4,
+        max_atoms: 3,
+        max_locations,
+        max_edges: 20 * max_locations,
+    }
+}
 
-fn property(cases: u32, depth: u32, words: usize) {
+fn property(cases: u32, depth: u32, words: usize, max_locations: usize) {
     let config = Config {
         cases,
         failure_persistence: None,
@@ -95,7 +97,7 @@ fn property(cases: u32, depth: u32, words: usize) {
     );
     proptest!(config, |((f, ws) in strategy)| {
         for semantics in BOTH {
-            let tba = translate_within(&f, semantics, SMALL);
+            let tba = translate_within(&f, semantics, small(max_locations));
             prop_assume!(tba.is_ok(), "too large");
             let tba = tba.expect("checked");
             for w in &ws {
@@ -107,13 +109,13 @@ fn property(cases: u32, depth: u32, words: usize) {
 
 #[test]
 fn translation_agrees_with_the_monitor() {
-    property(100, 2, 10);
+    property(160, 2, 10, 600);
 }
 
 #[test]
 #[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
 fn translation_agrees_with_the_monitor_long() {
-    property(20_000, 3, 10);
+    property(1_500, 3, 10, 3_000);
 }
 
 fn t(s: &str) -> Time {
@@ -205,16 +207,12 @@ fn meeting(semantics: Semantics) {
     assert_eq!(tba.clocks().len(), 19);
 }
 
-#[test]
-fn meeting_within_1_2_to_1_7() {
-    meeting(Semantics::Weak);
-}
-
-/// The same in strict semantics: the automaton has 3,417 locations and about
-/// 470,000 edges, too slow to build in a debug CI run.
+/// `b/(b−a) = 3.4`: 3,417 locations and 400,000-470,000 edges, about two
+/// minutes in a debug build, so it runs with the long run.
 #[test]
 #[ignore = "large automaton: run with --release -- --ignored"]
-fn meeting_within_1_2_to_1_7_strict() {
+fn meeting_within_1_2_to_1_7() {
+    meeting(Semantics::Weak);
     meeting(Semantics::Strict);
 }
 

@@ -21,7 +21,7 @@
 
 use std::collections::HashMap;
 
-use crate::tba::automaton::{ClockConstraint, Edge, LocId, Tba};
+use crate::tba::automaton::{ClockConstraint, Cmp, LocId, Tba};
 use crate::time::{common_denominator, Time};
 use crate::word::TimedWord;
 
@@ -34,6 +34,9 @@ pub enum AcceptError {
     /// Times or constants cannot be scaled to one integer tick.
     #[error("the word's times and the automaton's constants overflow a common integer tick")]
     Overflow,
+    /// More than 64 atomic propositions.
+    #[error("at most 64 atomic propositions are supported, the automaton reads {0}")]
+    TooManyAtoms(usize),
     /// More than 64 acceptance sets.
     #[error("at most 64 acceptance sets are supported, the automaton has {0}")]
     TooManySets(usize),
@@ -65,8 +68,12 @@ pub fn accepts_within(tba: &Tba, word: &TimedWord, max_states: usize) -> Result<
     if tba.acceptance().len() > 64 {
         return Err(AcceptError::TooManySets(tba.acceptance().len()));
     }
+    if tba.atoms().len() > 64 {
+        return Err(AcceptError::TooManyAtoms(tba.atoms().len()));
+    }
     let lasso = Lasso::new(tba, word)?;
-    let graph = Product::explore(tba, &lasso, max_states)?;
+    let compiled = Compiled::new(tba, &lasso);
+    let graph = Product::explore(tba, &compiled, &lasso, max_states)?;
     let full = if tba.acceptance().len() == 64 {
         u64::MAX
     } else {
@@ -76,8 +83,9 @@ pub fn accepts_within(tba: &Tba, word: &TimedWord, max_states: usize) -> Result<
 }
 
 /// The lasso in ticks: per position, its letter and the delay to the next.
-struct Lasso<'w> {
-    props: Vec<&'w std::collections::BTreeSet<String>>,
+struct Lasso {
+    /// Each position's letter as a bit mask over the automaton's atoms.
+    props: Vec<u64>,
     /// Ticks from position `p` to its successor.
     delay: Vec<u64>,
     /// The successor of the last position (the first cycle position).
@@ -90,8 +98,8 @@ struct Lasso<'w> {
     denom: i128,
 }
 
-impl<'w> Lasso<'w> {
-    fn new(tba: &Tba, word: &'w TimedWord) -> Result<Lasso<'w>, AcceptError> {
+impl Lasso {
+    fn new(tba: &Tba, word: &TimedWord) -> Result<Lasso, AcceptError> {
         let cycle = word.cycle().ok_or(AcceptError::FiniteWord)?;
         let letters: Vec<_> = word.prefix().iter().chain(cycle.letters()).collect();
         let times: Vec<Time> = letters.iter().map(|l| l.time).collect();
@@ -114,7 +122,7 @@ impl<'w> Lasso<'w> {
             .map(tick)
             .try_fold(0u64, |a, c| c.map(|c| a.max(c)))?;
         Ok(Lasso {
-            props: letters.iter().map(|l| &l.props).collect(),
+            props: letters.iter().map(|l| atom_mask(tba, &l.props)).collect(),
             delay,
             cycle_start: m,
             first: ticks[0],
@@ -130,12 +138,75 @@ impl<'w> Lasso<'w> {
             self.cycle_start
         }
     }
+}
 
-    /// Whether `c` holds on the clock values `v` (ticks, capped).
-    fn holds(&self, c: &ClockConstraint, v: &[u64]) -> bool {
-        let bound = c.bound.to_ticks(self.denom).unwrap_or(i128::MAX);
-        c.cmp.holds(i128::from(v[c.clock.index()]), bound)
+/// The atoms of `tba` in `props`, as a bit mask (at most 64 atoms).
+fn atom_mask(tba: &Tba, props: &std::collections::BTreeSet<String>) -> u64 {
+    tba.atoms()
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| props.contains(*a))
+        .fold(0, |m, (i, _)| m | (1 << i))
+}
+
+/// A clock constraint in ticks.
+type Tick = (usize, Cmp, i128);
+
+/// An edge with its letter as bit masks and its guard in ticks.
+struct CompiledEdge {
+    present: u64,
+    absent: u64,
+    guard: Vec<Tick>,
+    resets: Vec<usize>,
+    target: LocId,
+    marks: u64,
+}
+
+/// The automaton in ticks, edges by source.
+struct Compiled {
+    by_source: Vec<Vec<CompiledEdge>>,
+    invariants: Vec<Vec<Tick>>,
+}
+
+impl Compiled {
+    fn new(tba: &Tba, lasso: &Lasso) -> Compiled {
+        let ticks = |cs: &[ClockConstraint]| -> Vec<Tick> {
+            cs.iter()
+                .map(|c| {
+                    (
+                        c.clock.index(),
+                        c.cmp,
+                        c.bound.to_ticks(lasso.denom).unwrap_or(i128::MAX),
+                    )
+                })
+                .collect()
+        };
+        let mut by_source: Vec<Vec<CompiledEdge>> =
+            (0..tba.locations().len()).map(|_| Vec::new()).collect();
+        for (i, e) in tba.edges().iter().enumerate() {
+            by_source[e.source.index()].push(CompiledEdge {
+                present: atom_mask(tba, &e.letter.present),
+                absent: atom_mask(tba, &e.letter.absent),
+                guard: ticks(&e.guard),
+                resets: e.resets.iter().map(|c| c.index()).collect(),
+                target: e.target,
+                marks: marks(tba, i),
+            });
+        }
+        let invariants = (0..tba.locations().len())
+            .map(|l| ticks(tba.invariant(LocId(l as u32))))
+            .collect();
+        Compiled {
+            by_source,
+            invariants,
+        }
     }
+}
+
+/// Whether every constraint holds on the clock ticks `v`.
+fn holds(cs: &[Tick], v: &[u64]) -> bool {
+    cs.iter()
+        .all(|&(c, cmp, bound)| cmp.holds(i128::from(v[c]), bound))
 }
 
 /// A product state: location, position, clock ticks.
@@ -147,7 +218,12 @@ struct Product {
 }
 
 impl Product {
-    fn explore(tba: &Tba, lasso: &Lasso<'_>, max_states: usize) -> Result<Product, AcceptError> {
+    fn explore(
+        tba: &Tba,
+        compiled: &Compiled,
+        lasso: &Lasso,
+        max_states: usize,
+    ) -> Result<Product, AcceptError> {
         let mut ids: HashMap<State, usize> = HashMap::new();
         let mut states: Vec<State> = Vec::new();
         let mut succ = Vec::new();
@@ -155,15 +231,14 @@ impl Product {
         for &l in tba.initial() {
             intern(&mut ids, &mut states, (l, 0, start.clone()));
         }
-        let by_source = edges_by_source(tba);
         let mut next = 0;
         while next < states.len() {
             let (loc, pos, clocks) = states[next].clone();
             let mut out = Vec::new();
-            for &e in &by_source[loc.index()] {
-                if let Some(target) = step(tba, lasso, &tba.edges()[e], pos, &clocks) {
+            for e in &compiled.by_source[loc.index()] {
+                if let Some(target) = step(compiled, lasso, e, (loc, pos), &clocks) {
                     let id = intern(&mut ids, &mut states, target);
-                    out.push((id, marks(tba, e)));
+                    out.push((id, e.marks));
                 }
             }
             if states.len() > max_states {
@@ -203,14 +278,6 @@ fn intern(ids: &mut HashMap<State, usize>, states: &mut Vec<State>, s: State) ->
     states.len() - 1
 }
 
-fn edges_by_source(tba: &Tba) -> Vec<Vec<usize>> {
-    let mut out = vec![Vec::new(); tba.locations().len()];
-    for (i, e) in tba.edges().iter().enumerate() {
-        out[e.source.index()].push(i);
-    }
-    out
-}
-
 /// The bitmask of acceptance sets met by taking edge `e`.
 fn marks(tba: &Tba, e: usize) -> u64 {
     let edge = &tba.edges()[e];
@@ -221,26 +288,27 @@ fn marks(tba: &Tba, e: usize) -> u64 {
         .fold(0, |m, (i, _)| m | (1 << i))
 }
 
-/// The successor of `(edge.source, pos, clocks)` by `edge`, if enabled.
-fn step(tba: &Tba, lasso: &Lasso<'_>, edge: &Edge, pos: usize, clocks: &[u64]) -> Option<State> {
-    let enabled = edge.letter.matches(lasso.props[pos])
-        && edge.guard.iter().all(|c| lasso.holds(c, clocks))
-        && tba
-            .invariant(edge.source)
-            .iter()
-            .all(|c| lasso.holds(c, clocks));
+/// The successor of `(loc, pos, clocks)` by `edge`, if enabled.
+fn step(
+    compiled: &Compiled,
+    lasso: &Lasso,
+    edge: &CompiledEdge,
+    (loc, pos): (LocId, usize),
+    clocks: &[u64],
+) -> Option<State> {
+    let letter = lasso.props[pos];
+    let enabled = letter & edge.present == edge.present
+        && letter & edge.absent == 0
+        && holds(&edge.guard, clocks)
+        && holds(&compiled.invariants[loc.index()], clocks);
     if !enabled {
         return None;
     }
     let mut v = clocks.to_vec();
-    for r in &edge.resets {
-        v[r.index()] = 0;
+    for &r in &edge.resets {
+        v[r] = 0;
     }
-    if !tba
-        .invariant(edge.target)
-        .iter()
-        .all(|c| lasso.holds(c, &v))
-    {
+    if !holds(&compiled.invariants[edge.target.index()], &v) {
         return None;
     }
     let d = lasso.delay[pos];

@@ -232,8 +232,11 @@ impl Tba {
         self.check_loc(edge.target);
         edge.guard.iter().for_each(|c| self.check_clock(c.clock));
         edge.resets.iter().for_each(|c| self.check_clock(*c));
-        self.atoms.extend(edge.letter.present.iter().cloned());
-        self.atoms.extend(edge.letter.absent.iter().cloned());
+        for a in edge.letter.present.iter().chain(&edge.letter.absent) {
+            if !self.atoms.contains(a) {
+                self.atoms.insert(a.clone());
+            }
+        }
         self.edges.push(edge);
         self.edges.len() - 1
     }

@@ -38,6 +38,10 @@ pub fn degeneralize(tba: &Tba) -> Tba {
         let id = intern(&mut out, &mut queue, (l, 0));
         out.add_initial(id);
     }
+    let mut by_source = vec![Vec::new(); tba.locations().len()];
+    for (index, e) in tba.edges().iter().enumerate() {
+        by_source[e.source.index()].push(index);
+    }
     let mut accepting = BTreeSet::new();
     let mut next = 0;
     let mut pending = Vec::new();
