@@ -2,7 +2,10 @@
 //! process per (formula, word) pair, on the same inputs, side by side.
 //!
 //! Run: `cargo bench -p marmot --bench batch`.
-#![allow(missing_docs, reason = "criterion_group! generates an undocumented public fn")]
+#![allow(
+    missing_docs,
+    reason = "criterion_group! generates an undocumented public fn"
+)]
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

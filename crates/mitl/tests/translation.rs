@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::formulas::formulas_with;
 use common::words::arb_lasso;
 use mitl::tba::{accepts, degeneralize, translate, translate_within, Limits, Tba};
 use mitl::{check, parse, Formula, Interval, Letter, Semantics, Time, TimedWord, Upper, Verdict};
@@ -37,31 +38,6 @@ fn arb_small_interval() -> impl Strategy<Value = Interval> {
     prop_oneof![2 => Just(Interval::UNBOUNDED), 5 => bounded, 2 => unbounded]
 }
 
-/// Formulas over `p`, `q`, `r` with at most `depth` nested operators, every
-/// connective and temporal operator of the language.
-fn arb_small_formula(depth: u32) -> impl Strategy<Value = Formula> {
-    let leaf = prop_oneof![
-        1 => Just(Formula::True),
-        1 => Just(Formula::False),
-        6 => prop_oneof![Just("p"), Just("q"), Just("r")].prop_map(Formula::atom),
-    ];
-    leaf.prop_recursive(depth, 16, 2, |inner| {
-        prop_oneof![
-            inner.clone().prop_map(Formula::not),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::and(a, b)),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::or(a, b)),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::implies(a, b)),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::iff(a, b)),
-            (arb_small_interval(), inner.clone()).prop_map(|(i, a)| Formula::eventually(i, a)),
-            (arb_small_interval(), inner.clone()).prop_map(|(i, a)| Formula::always(i, a)),
-            (arb_small_interval(), inner.clone(), inner.clone())
-                .prop_map(|(i, a, b)| Formula::until(i, a, b)),
-            (arb_small_interval(), inner.clone(), inner)
-                .prop_map(|(i, a, b)| Formula::release(i, a, b)),
-        ]
-    })
-}
-
 fn agree(
     f: &Formula,
     tba: &Tba,
@@ -92,7 +68,7 @@ fn property(cases: u32, depth: u32, words: usize, max_locations: usize) {
         ..Config::default()
     };
     let strategy = (
-        arb_small_formula(depth),
+        formulas_with(depth, 16, arb_small_interval().boxed()),
         prop::collection::vec(arb_lasso(), words),
     );
     proptest!(config, |((f, ws) in strategy)| {
