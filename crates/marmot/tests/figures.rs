@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{marmot, scratch};
+use common::{marmot, scratch, stderr};
 
 fn svg(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -15,21 +15,19 @@ fn svg(path: &Path) -> String {
     text
 }
 
+/// Runs `scenario` with `--out` into a fresh directory, expecting exit 0.
+fn run_into(name: &str, scenario: &str) -> std::path::PathBuf {
+    let out = scratch(name);
+    let o = marmot(&["run", scenario, "--out", &out.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    out
+}
+
 #[test]
 fn monitor_scenario_writes_a_timeline_per_word() {
-    let out = scratch("figures-ex5.1");
-    let out_arg = out.display().to_string();
-    let o = marmot(&[
-        "run",
+    let out = run_into(
+        "figures-ex5.1",
         "scenarios/thesis/ex5.1-collective-words.toml",
-        "--out",
-        &out_arg,
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
     );
     assert!(out.join("summary.json").is_file());
     let w1 = svg(&out.join("figures/word-w1.svg"));
@@ -51,20 +49,7 @@ fn monitor_scenario_writes_a_timeline_per_word() {
 
 #[test]
 fn wts_runs_get_their_timelines_too() {
-    let out = scratch("figures-ex2.1");
-    let out_arg = out.display().to_string();
-    let o = marmot(&[
-        "run",
-        "scenarios/thesis/ex2.1-wts-runs.toml",
-        "--out",
-        &out_arg,
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let out = run_into("figures-ex2.1", "scenarios/thesis/ex2.1-wts-runs.toml");
     let names: Vec<String> = std::fs::read_dir(out.join("figures"))
         .expect("figures/")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
@@ -99,12 +84,7 @@ fn check_writes_the_word_timeline() {
         "--out",
         &out_arg,
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = svg(&out.join("word.svg"));
     assert!(
         text.contains("a U[0,2] b") && text.contains("finite word"),

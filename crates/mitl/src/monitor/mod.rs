@@ -22,6 +22,31 @@ mod trace;
 mod truth;
 mod until;
 
+/// Words shared by the unit tests of the monitor's modules.
+#[cfg(test)]
+mod fixtures {
+    use crate::time::Time;
+    use crate::word::{Letter, TimedWord};
+
+    /// A time from its text.
+    pub(crate) fn t(s: &str) -> Time {
+        s.parse().expect("time")
+    }
+
+    /// Letters without propositions at the given times.
+    pub(crate) fn letters(times: &[&str]) -> Vec<Letter> {
+        times
+            .iter()
+            .map(|x| Letter::new(Vec::<String>::new(), t(x)))
+            .collect()
+    }
+
+    /// Prefix at 0, 1; cycle at 3, 4 with period 2: times 0 1 3 4 5 6 7 8 …
+    pub(crate) fn lasso_word() -> TimedWord {
+        TimedWord::lasso(letters(&["0", "1"]), letters(&["3", "4"]), t("2")).expect("valid")
+    }
+}
+
 use crate::formula::Formula;
 use crate::interval::Upper;
 use crate::semantics::{Semantics, Verdict};

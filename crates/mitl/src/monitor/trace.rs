@@ -529,27 +529,15 @@ impl Trace for LassoTrace {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::monitor::fixtures::{lasso_word, letters, t};
     use crate::word::TimedWord;
-
-    fn t(s: &str) -> Time {
-        s.parse().expect("time")
-    }
-
-    fn letters(times: &[&str]) -> Vec<Letter> {
-        times
-            .iter()
-            .map(|x| Letter::new(Vec::<String>::new(), t(x)))
-            .collect()
-    }
 
     /// prefix at 0, 1; cycle at 3, 4 (ticks of 1/2: 6, 8), period 2 (4 ticks).
     /// Index: 0  1  2  3  4  5  6  7 …
     /// Time:  0  1  3  4  5  6  7  8 …
     fn lasso() -> LassoTrace {
-        let w =
-            TimedWord::lasso(letters(&["0", "1"]), letters(&["3", "4"]), t("2")).expect("valid");
-        let cycle = w.cycle().expect("lasso");
-        LassoTrace::new(w.prefix(), cycle, Scale::new(2)).expect("small")
+        let w = lasso_word();
+        LassoTrace::new(w.prefix(), w.cycle().expect("lasso"), Scale::new(2)).expect("small")
     }
 
     /// The index-range reference: time of index i, by brute force.

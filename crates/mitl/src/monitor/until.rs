@@ -113,25 +113,13 @@ pub(crate) fn until<T: Trace>(
 mod tests {
     use super::*;
     use crate::interval::{Interval, Upper};
+    use crate::monitor::fixtures::{lasso_word, letters};
     use crate::monitor::trace::{FiniteTrace, LassoTrace, Scale};
     use crate::time::Time;
-    use crate::word::{Letter, TimedWord};
-
-    fn t(s: &str) -> Time {
-        s.parse().expect("time")
-    }
-
-    fn letters(times: &[&str]) -> Vec<Letter> {
-        times
-            .iter()
-            .map(|x| Letter::new(Vec::<String>::new(), t(x)))
-            .collect()
-    }
 
     /// Prefix at 0, 1; cycle at 3, 4 with period 2: times 0 1 3 4 5 6 7 8 …
     fn lasso() -> LassoTrace {
-        let w =
-            TimedWord::lasso(letters(&["0", "1"]), letters(&["3", "4"]), t("2")).expect("valid");
+        let w = lasso_word();
         LassoTrace::new(w.prefix(), w.cycle().expect("lasso"), Scale::new(1)).expect("small")
     }
 
