@@ -3,6 +3,8 @@
 //! Plants and their simulation, independent of any controller:
 //!
 //! * [`System`]: an ordinary differential equation `ẋ = f(t, x)`;
+//! * [`Model`]: a plant `ẋ = f(t, x, u)` generic over `num-dual` scalars,
+//!   with [`rk4_step`] for piecewise-constant inputs;
 //! * [`Dopri5`]: the adaptive Dormand–Prince 5(4) integrator with error
 //!   control, dense output and step statistics;
 //! * [`rigid_body`]: the Newton–Euler rigid bodies of thesis (3.1), with the
@@ -15,11 +17,13 @@
 #![deny(missing_docs)]
 
 pub mod dopri5;
+pub mod model;
 pub mod random;
 pub mod rigid_body;
 pub mod system;
 
 pub use dopri5::{Dopri5, IntegrationError, Stats, Stepping};
+pub use model::{rk4_step, Model, Scalar};
 pub use random::SplitMix64;
 pub use rigid_body::{Disturbance, PitchSingular, RigidBody};
 pub use system::System;

@@ -1,0 +1,97 @@
+//! Control-affine or general nonlinear plant models `ẋ = f(t, x, u)`, written
+//! once over a generic scalar so that the same code runs on `f64` for
+//! simulation and on `num-dual` numbers for exact Jacobians (no finite
+//! differences anywhere in Marmot).
+
+use num_dual::DualNum;
+
+/// The scalars a [`Model`] is evaluated on: `f64` and every `num-dual`
+/// number over `f64` (`Dual64`, `DualVec64<N>`, `HyperDual64`, ...).
+pub trait Scalar: DualNum<Primitive = f64> + Copy {}
+impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
+
+/// A plant `ẋ = f(t, x, u)` with `x ∈ R^n`, `u ∈ R^m` (thesis (4.1), (D.1),
+/// (E.1)-(E.4)).
+///
+/// Misuse (slices of the wrong length) panics; a model evaluated outside its
+/// domain may return non-finite values, which integrators reject.
+pub trait Model {
+    /// The state dimension `n`.
+    fn state_dim(&self) -> usize;
+
+    /// The input dimension `m`.
+    fn input_dim(&self) -> usize;
+
+    /// Writes `f(t, x, u)` into `dx` (length `n`).
+    fn rhs<S: Scalar>(&self, t: f64, x: &[S], u: &[S], dx: &mut [S]);
+}
+
+/// One classical Runge–Kutta 4 step of `ẋ = f(t, x, u)` with `u` held
+/// constant over `[t, t + h]` (the piecewise-constant inputs of (4.17)),
+/// generic over the scalar so that sensitivities of the step come from the
+/// same code. `x` is overwritten with the state at `t + h`.
+pub fn rk4_step<M: Model, S: Scalar>(model: &M, t: f64, h: f64, x: &mut [S], u: &[S]) {
+    let n = model.state_dim();
+    assert_eq!(
+        x.len(),
+        n,
+        "rk4_step: state of length {} for a model of dimension {n}",
+        x.len()
+    );
+    let mut k = [
+        vec![S::from(0.0); n],
+        vec![S::from(0.0); n],
+        vec![S::from(0.0); n],
+        vec![S::from(0.0); n],
+    ];
+    let mut stage = x.to_vec();
+    model.rhs(t, &stage, u, &mut k[0]);
+    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(&k[0])) {
+        *s = *xi + *ki * (0.5 * h);
+    }
+    let (first, rest) = k.split_at_mut(1);
+    model.rhs(t + 0.5 * h, &stage, u, &mut rest[0]);
+    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(&rest[0])) {
+        *s = *xi + *ki * (0.5 * h);
+    }
+    model.rhs(t + 0.5 * h, &stage, u, &mut rest[1]);
+    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(&rest[1])) {
+        *s = *xi + *ki * h;
+    }
+    model.rhs(t + h, &stage, u, &mut rest[2]);
+    for i in 0..n {
+        x[i] += (first[0][i] + (rest[0][i] + rest[1][i]) * 2.0 + rest[2][i]) * (h / 6.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+
+    /// `ẋ = -x + u`, whose exact flow is `x e^{-h} + u (1 - e^{-h})`.
+    struct Lag;
+    impl Model for Lag {
+        fn state_dim(&self) -> usize {
+            1
+        }
+        fn input_dim(&self) -> usize {
+            1
+        }
+        fn rhs<S: Scalar>(&self, _t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+            dx[0] = u[0] - x[0];
+        }
+    }
+
+    #[test]
+    fn rk4_matches_the_exact_flow_and_its_derivative() {
+        let h = 0.1;
+        let mut x = [1.0];
+        rk4_step(&Lag, 0.0, h, &mut x, &[2.0]);
+        let exact = (-h as f64).exp() + 2.0 * (1.0 - (-h as f64).exp());
+        assert!((x[0] - exact).abs() < 1e-7, "{} vs {exact}", x[0]);
+        let mut xd = [Dual64::from(1.0).derivative()];
+        rk4_step(&Lag, 0.0, h, &mut xd, &[Dual64::from(2.0)]);
+        assert!((xd[0].eps - (-h as f64).exp()).abs() < 1e-7);
+    }
+}
