@@ -85,13 +85,13 @@ mod tests {
 
     #[test]
     fn rk4_matches_the_exact_flow_and_its_derivative() {
-        let h = 0.1;
+        let h: f64 = 0.1;
         let mut x = [1.0];
         rk4_step(&Lag, 0.0, h, &mut x, &[2.0]);
-        let exact = (-h as f64).exp() + 2.0 * (1.0 - (-h as f64).exp());
+        let exact = (-h).exp() + 2.0 * (1.0 - (-h).exp());
         assert!((x[0] - exact).abs() < 1e-7, "{} vs {exact}", x[0]);
         let mut xd = [Dual64::from(1.0).derivative()];
         rk4_step(&Lag, 0.0, h, &mut xd, &[Dual64::from(2.0)]);
-        assert!((xd[0].eps - (-h as f64).exp()).abs() < 1e-7);
+        assert!((xd[0].eps - (-h).exp()).abs() < 1e-7);
     }
 }
