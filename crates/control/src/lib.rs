@@ -13,3 +13,5 @@
 #![deny(missing_docs)]
 
 pub mod formation;
+pub mod nmpc;
+pub mod tube;
