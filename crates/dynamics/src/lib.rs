@@ -17,12 +17,14 @@
 #![deny(missing_docs)]
 
 pub mod dopri5;
+pub mod jacobian;
 pub mod model;
 pub mod random;
 pub mod rigid_body;
 pub mod system;
 
 pub use dopri5::{Dopri5, IntegrationError, Stats, Stepping};
+pub use jacobian::{jacobians, Jacobians};
 pub use model::{rk4_step, Model, Scalar};
 pub use random::SplitMix64;
 pub use rigid_body::{Disturbance, PitchSingular, RigidBody};
