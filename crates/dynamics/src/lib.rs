@@ -9,16 +9,26 @@
 //!   control, dense output and step statistics;
 //! * [`rigid_body`]: the Newton–Euler rigid bodies of thesis (3.1), with the
 //!   Euler-angle Jacobian `J_q` of (3.1a) and the disturbances of Section 3.6;
-//! * [`random`]: a small seeded generator for drawing plant parameters.
+//! * [`random`]: a small seeded generator for drawing plant parameters;
+//! * [`jacobian`]: exact Jacobians of a [`Model`] (continuous time and one
+//!   RK4 step) by vector dual numbers;
+//! * [`expr`]: models and disturbances written as expressions (scenario
+//!   files), compiled to a tape evaluated over any [`Scalar`];
+//! * [`models`]: the built-in plants of Ch. 4, App. D and App. E, unicycle
+//!   and omnidirectional robots.
 //!
 //! Error policy: misuse at construction (a state of the wrong length) panics;
 //! numerical failures (step-size underflow, a singular pitch angle) are
-//! returned as [`IntegrationError`] values.
+//! returned as [`IntegrationError`] values; bad user input (an expression,
+//! a model parameter from a scenario file) is returned as
+//! [`expr::ExprError`] or [`models::ModelError`], never a panic.
 #![deny(missing_docs)]
 
 pub mod dopri5;
+pub mod expr;
 pub mod jacobian;
 pub mod model;
+pub mod models;
 pub mod random;
 pub mod rigid_body;
 pub mod system;

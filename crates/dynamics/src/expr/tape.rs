@@ -1,0 +1,322 @@
+//! A list of expressions compiled once to a flat tape: instructions
+//! `slot[dst] = op(slot[a], slot[b])` over one array of slots laid out as
+//!
+//! ```text
+//! [ inputs (vector components, then t) | constants | temporaries ]
+//! ```
+//!
+//! Names are resolved and parameters folded at compile time; sub-trees with
+//! only constants are folded (with the same [`Op::apply`] the tape uses, so
+//! folding never changes a value); `a^2` becomes `a*a`, a constant integer
+//! exponent `powi`, another constant exponent `powf`. Temporaries are reused
+//! as soon as consumed (each parse-tree value is used once), so a tape needs
+//! about `outputs + tree depth` temporaries, not one per node.
+//!
+//! Evaluation is generic over [`Scalar`]: [`Tape::eval`] works in a
+//! caller-owned scratch slice (no allocation, for `f64` and duals alike);
+//! [`Tape::eval_on_stack`] uses a stack array of 16, 32, 64 or 128 slots and
+//! falls back to one heap allocation per call only for tapes of more than
+//! 128 slots. For `DualSVec64<N>` a slot is `(N + 2)` words, so the largest
+//! stack array is about `128 (N + 2) 8` bytes.
+
+use super::context::{Context, Symbol};
+use super::error::{ErrorKind, ExprError};
+use super::function::{self, Op, FUNCTION_NAMES};
+use super::lexer::tokenize;
+use super::parser::{parse, Ast, BinOp};
+use crate::model::Scalar;
+
+/// Where a value lives before the final slot layout is known.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Loc {
+    Input(usize),
+    Const(usize),
+    Temp(usize),
+}
+
+/// A compiled value: a compile-time constant or a location.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Val {
+    Const(f64),
+    At(Loc),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Instr {
+    op: Op,
+    a: u32,
+    b: u32,
+    dst: u32,
+}
+
+/// Compiled expressions; see the module documentation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tape {
+    inputs: usize,
+    time_slot: Option<usize>,
+    constants: Vec<f64>,
+    instrs: Vec<Instr>,
+    outputs: Vec<u32>,
+    slots: usize,
+}
+
+impl Tape {
+    /// Parses and compiles `sources` in `ctx`; errors carry the index of
+    /// the failing expression and the column of the offending token.
+    pub(crate) fn compile<E: AsRef<str>>(ctx: &Context, sources: &[E]) -> Result<Tape, ExprError> {
+        let mut c = Compiler::default();
+        let mut outputs = Vec::with_capacity(sources.len());
+        for (index, src) in sources.iter().enumerate() {
+            let at = |(column, kind)| ExprError::At {
+                index,
+                column,
+                kind,
+            };
+            let ast = tokenize(src.as_ref()).and_then(parse).map_err(at)?;
+            let val = c.lower(ctx, &ast).map_err(at)?;
+            outputs.push(match val {
+                Val::Const(v) => c.constant(v),
+                Val::At(loc) => loc,
+            });
+        }
+        Ok(c.finish(ctx, &outputs))
+    }
+
+    /// The number of slots [`Tape::eval`] needs in its scratch.
+    pub fn slots(&self) -> usize {
+        self.slots
+    }
+
+    /// The number of instructions.
+    pub fn len(&self) -> usize {
+        self.instrs.len()
+    }
+
+    /// Whether the tape has no instruction (every output is an input or a
+    /// constant).
+    pub fn is_empty(&self) -> bool {
+        self.instrs.is_empty()
+    }
+
+    /// The number of expressions, i.e. of values written by an evaluation.
+    pub fn outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    /// Evaluates every expression at the inputs (the context's vectors, in
+    /// order, as slices) and time `t`, writing expression `i` to `out[i]`.
+    ///
+    /// # Panics
+    /// When `scratch` is shorter than [`Tape::slots`], the inputs do not
+    /// have the context's total length, or `out` is not of length
+    /// [`Tape::outputs`].
+    pub fn eval<S: Scalar>(&self, inputs: &[&[S]], t: f64, scratch: &mut [S], out: &mut [S]) {
+        assert!(scratch.len() >= self.slots, "tape scratch too short");
+        assert_eq!(out.len(), self.outputs.len(), "tape output length");
+        let mut k = 0;
+        for v in inputs {
+            scratch[k..k + v.len()].copy_from_slice(v);
+            k += v.len();
+        }
+        assert_eq!(
+            k + usize::from(self.time_slot.is_some()),
+            self.inputs,
+            "tape input length"
+        );
+        if let Some(s) = self.time_slot {
+            scratch[s] = S::from(t);
+        }
+        for (s, c) in scratch[self.inputs..].iter_mut().zip(&self.constants) {
+            *s = S::from(*c);
+        }
+        for i in &self.instrs {
+            let (a, b) = (scratch[i.a as usize], scratch[i.b as usize]);
+            scratch[i.dst as usize] = i.op.apply(a, b);
+        }
+        for (o, &s) in out.iter_mut().zip(&self.outputs) {
+            *o = scratch[s as usize];
+        }
+    }
+
+    /// [`Tape::eval`] with a scratch array on the stack (a heap one past
+    /// 128 slots).
+    pub fn eval_on_stack<S: Scalar>(&self, inputs: &[&[S]], t: f64, out: &mut [S]) {
+        match self.slots {
+            0..=16 => self.eval_array::<S, 16>(inputs, t, out),
+            17..=32 => self.eval_array::<S, 32>(inputs, t, out),
+            33..=64 => self.eval_array::<S, 64>(inputs, t, out),
+            65..=128 => self.eval_array::<S, 128>(inputs, t, out),
+            _ => self.eval(inputs, t, &mut vec![S::from(0.0); self.slots], out),
+        }
+    }
+
+    fn eval_array<S: Scalar, const K: usize>(&self, inputs: &[&[S]], t: f64, out: &mut [S]) {
+        let mut scratch = [S::from(0.0); K];
+        self.eval(inputs, t, &mut scratch, out);
+    }
+}
+
+/// Compilation state: constants, instructions, free temporaries.
+#[derive(Default)]
+struct Compiler {
+    constants: Vec<f64>,
+    instrs: Vec<(Op, Loc, Loc, Loc)>,
+    temps: usize,
+    free: Vec<usize>,
+}
+
+type Lowered = Result<Val, (usize, ErrorKind)>;
+
+impl Compiler {
+    fn constant(&mut self, v: f64) -> Loc {
+        let k = match self
+            .constants
+            .iter()
+            .position(|c| c.to_bits() == v.to_bits())
+        {
+            Some(k) => k,
+            None => {
+                self.constants.push(v);
+                self.constants.len() - 1
+            }
+        };
+        Loc::Const(k)
+    }
+
+    fn loc(&mut self, v: Val) -> Loc {
+        match v {
+            Val::Const(c) => self.constant(c),
+            Val::At(l) => l,
+        }
+    }
+
+    /// `op(a, b)`: folded when both are constants, else one instruction
+    /// whose destination reuses a consumed temporary.
+    fn emit(&mut self, op: Op, a: Val, b: Val) -> Val {
+        if let (Val::Const(x), Val::Const(y)) = (a, b) {
+            return Val::Const(op.apply(x, y));
+        }
+        let (la, lb) = (self.loc(a), self.loc(b));
+        for l in [la, lb] {
+            if let Loc::Temp(r) = l {
+                if !self.free.contains(&r) {
+                    self.free.push(r);
+                }
+            }
+        }
+        let dst = self.free.pop().unwrap_or_else(|| {
+            self.temps += 1;
+            self.temps - 1
+        });
+        self.instrs.push((op, la, lb, Loc::Temp(dst)));
+        Val::At(Loc::Temp(dst))
+    }
+
+    fn lower(&mut self, ctx: &Context, ast: &Ast) -> Lowered {
+        match ast {
+            Ast::Num(v) => Ok(Val::Const(*v)),
+            Ast::Name { name, column } => match ctx.resolve(name) {
+                Ok(Symbol::Const(v)) => Ok(Val::Const(v)),
+                Ok(Symbol::Input(i)) => Ok(Val::At(Loc::Input(i))),
+                Err(kind) => Err((*column, kind)),
+            },
+            Ast::Neg(a) => {
+                let a = self.lower(ctx, a)?;
+                Ok(self.emit(Op::Neg, a, a))
+            }
+            Ast::Binary { op, lhs, rhs, .. } => {
+                let a = self.lower(ctx, lhs)?;
+                let b = self.lower(ctx, rhs)?;
+                Ok(self.binary(*op, a, b))
+            }
+            Ast::Call { name, column, args } => self.call(ctx, name, *column, args),
+        }
+    }
+
+    fn binary(&mut self, op: BinOp, a: Val, b: Val) -> Val {
+        match op {
+            BinOp::Add => self.emit(Op::Add, a, b),
+            BinOp::Sub => self.emit(Op::Sub, a, b),
+            BinOp::Mul => self.emit(Op::Mul, a, b),
+            BinOp::Div => self.emit(Op::Div, a, b),
+            BinOp::Pow => self.power(a, b),
+        }
+    }
+
+    /// `a^b`, specialised for constant exponents.
+    fn power(&mut self, a: Val, b: Val) -> Val {
+        match b {
+            Val::Const(p) if p == 2.0 => self.emit(Op::Mul, a, a),
+            Val::Const(p) if p.fract() == 0.0 && p.abs() <= f64::from(i32::MAX) => {
+                self.emit(Op::Powi(p as i32), a, a)
+            }
+            Val::Const(p) => self.emit(Op::Powf(p), a, a),
+            _ => self.emit(Op::Pow, a, b),
+        }
+    }
+
+    fn call(&mut self, ctx: &Context, name: &str, column: usize, args: &[Ast]) -> Lowered {
+        let Some((op, arity)) = function::lookup(name) else {
+            return Err((
+                column,
+                ErrorKind::UnknownFunction {
+                    name: name.to_string(),
+                    known: FUNCTION_NAMES,
+                },
+            ));
+        };
+        if !arity.accepts(args.len()) {
+            return Err((
+                column,
+                ErrorKind::Arity {
+                    name: name.to_string(),
+                    expected: arity.describe(),
+                    found: args.len(),
+                },
+            ));
+        }
+        let mut vals = Vec::with_capacity(args.len());
+        for a in args {
+            vals.push(self.lower(ctx, a)?);
+        }
+        let first = vals[0];
+        Ok(match op {
+            Op::Pow => self.power(first, vals[1]),
+            _ if vals.len() == 1 => self.emit(op, first, first),
+            _ => vals[1..]
+                .iter()
+                .fold(first, |acc, &v| self.emit(op, acc, v)),
+        })
+    }
+
+    /// Lays the slots out and rewrites locations as slot indices.
+    fn finish(self, ctx: &Context, outputs: &[Loc]) -> Tape {
+        let inputs = ctx.inputs();
+        let temps_base = inputs + self.constants.len();
+        let slot = |l: Loc| -> u32 {
+            let s = match l {
+                Loc::Input(i) => i,
+                Loc::Const(k) => inputs + k,
+                Loc::Temp(r) => temps_base + r,
+            };
+            u32::try_from(s).unwrap_or(u32::MAX)
+        };
+        Tape {
+            inputs,
+            time_slot: ctx.time_slot(),
+            instrs: self
+                .instrs
+                .iter()
+                .map(|&(op, a, b, d)| Instr {
+                    op,
+                    a: slot(a),
+                    b: slot(b),
+                    dst: slot(d),
+                })
+                .collect(),
+            outputs: outputs.iter().map(|&l| slot(l)).collect(),
+            slots: temps_base + self.temps,
+            constants: self.constants,
+        }
+    }
+}
