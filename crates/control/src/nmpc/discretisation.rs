@@ -1,0 +1,189 @@
+//! The discretisation of (4.17b): the input held over `[t_k, t_k + h]`,
+//! `substeps` classical RK4 steps per period, and the exact Jacobians
+//! `A_k = ∂x_{k+1}/∂x_k`, `B_k = ∂x_{k+1}/∂u_k` of that map from forward-mode
+//! dual numbers (one `Dual64` pass per column).
+//!
+//! The step performs the same floating-point operations as
+//! [`dynamics::rk4_step`] (a test checks they agree bit for bit) but works in
+//! buffers allocated once, so the solver's iteration loop never allocates.
+
+use dynamics::{Model, Scalar};
+use num_dual::Dual64;
+
+/// Stage buffers of one RK4 step over the scalar `S`.
+#[derive(Debug, Clone)]
+pub(crate) struct Rk4<S> {
+    k: [Vec<S>; 4],
+    stage: Vec<S>,
+}
+
+impl<S: Scalar> Rk4<S> {
+    pub(crate) fn new(n: usize) -> Self {
+        let zero = || vec![S::from(0.0); n];
+        Self {
+            k: [zero(), zero(), zero(), zero()],
+            stage: zero(),
+        }
+    }
+
+    /// One RK4 step of length `h` from `t`, overwriting `x`.
+    fn step<M: Model>(&mut self, model: &M, t: f64, h: f64, x: &mut [S], u: &[S]) {
+        let [k1, k2, k3, k4] = &mut self.k;
+        let stage = &mut self.stage;
+        model.rhs(t, x, u, k1);
+        for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k1.iter())) {
+            *s = *xi + *ki * (0.5 * h);
+        }
+        model.rhs(t + 0.5 * h, stage, u, k2);
+        for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k2.iter())) {
+            *s = *xi + *ki * (0.5 * h);
+        }
+        model.rhs(t + 0.5 * h, stage, u, k3);
+        for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k3.iter())) {
+            *s = *xi + *ki * h;
+        }
+        model.rhs(t + h, stage, u, k4);
+        for i in 0..x.len() {
+            x[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0);
+        }
+    }
+
+    /// One sampling period `[t, t + h]` in `substeps` equal RK4 steps.
+    pub(crate) fn period<M: Model>(
+        &mut self,
+        model: &M,
+        t: f64,
+        h: f64,
+        substeps: usize,
+        x: &mut [S],
+        u: &[S],
+    ) {
+        let dt = h / substeps as f64;
+        for s in 0..substeps {
+            self.step(model, t + s as f64 * dt, dt, x, u);
+        }
+    }
+}
+
+/// The period map and its Jacobians by forward-mode duals.
+#[derive(Debug, Clone)]
+pub(crate) struct PeriodJacobian {
+    rk4: Rk4<Dual64>,
+    x: Vec<Dual64>,
+    u: Vec<Dual64>,
+}
+
+impl PeriodJacobian {
+    pub(crate) fn new(n: usize, m: usize) -> Self {
+        Self {
+            rk4: Rk4::new(n),
+            x: vec![Dual64::from(0.0); n],
+            u: vec![Dual64::from(0.0); m],
+        }
+    }
+
+    /// Writes `x⁺ = F(x, u)` into `next`, `A = ∂F/∂x` into `a` and
+    /// `B = ∂F/∂u` into `b` (row-major, `n × n` and `n × m`).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn eval<M: Model>(
+        &mut self,
+        model: &M,
+        t: f64,
+        h: f64,
+        substeps: usize,
+        x: &[f64],
+        u: &[f64],
+        next: &mut [f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) {
+        let (n, m) = (x.len(), u.len());
+        for column in 0..n + m {
+            for (j, (d, &v)) in self.x.iter_mut().zip(x).enumerate() {
+                *d = Dual64::new(v, if j == column { 1.0 } else { 0.0 });
+            }
+            for (j, (d, &v)) in self.u.iter_mut().zip(u).enumerate() {
+                *d = Dual64::new(v, if n + j == column { 1.0 } else { 0.0 });
+            }
+            self.rk4.period(model, t, h, substeps, &mut self.x, &self.u);
+            for (i, d) in self.x.iter().enumerate() {
+                if column < n {
+                    a[i * n + column] = d.eps;
+                } else {
+                    b[i * m + column - n] = d.eps;
+                }
+            }
+        }
+        for (v, d) in next.iter_mut().zip(&self.x) {
+            *v = d.re;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A nonlinear, time-varying test plant.
+    struct Pendulum;
+    impl Model for Pendulum {
+        fn state_dim(&self) -> usize {
+            2
+        }
+        fn input_dim(&self) -> usize {
+            1
+        }
+        fn rhs<S: Scalar>(&self, t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+            dx[0] = x[1];
+            dx[1] = -x[0].sin() + u[0] * (1.0 + 0.1 * t.cos()) - x[1] * x[1] * 0.1;
+        }
+    }
+
+    #[test]
+    fn period_agrees_bitwise_with_the_reference_rk4_step() {
+        let (x0, u) = ([0.3, -0.2], [0.7]);
+        let mut mine = x0;
+        Rk4::<f64>::new(2).period(&Pendulum, 0.4, 0.1, 3, &mut mine, &u);
+        let mut reference = x0;
+        for s in 0..3 {
+            dynamics::rk4_step(
+                &Pendulum,
+                0.4 + s as f64 * (0.1 / 3.0),
+                0.1 / 3.0,
+                &mut reference,
+                &u,
+            );
+        }
+        assert_eq!(mine, reference);
+    }
+
+    #[test]
+    fn jacobian_columns_match_central_differences() {
+        let (x0, u) = ([0.3, -0.2], [0.7]);
+        let (mut next, mut a, mut b) = ([0.0; 2], [0.0; 4], [0.0; 2]);
+        PeriodJacobian::new(2, 1).eval(&Pendulum, 0.4, 0.1, 2, &x0, &u, &mut next, &mut a, &mut b);
+        let flow = |x: [f64; 2], u: [f64; 1]| {
+            let mut x = x;
+            Rk4::<f64>::new(2).period(&Pendulum, 0.4, 0.1, 2, &mut x, &u);
+            x
+        };
+        assert_eq!(next, flow(x0, u));
+        let e = 1e-6;
+        for j in 0..3 {
+            let (mut xp, mut xm, mut up, mut um) = (x0, x0, u, u);
+            if j < 2 {
+                xp[j] += e;
+                xm[j] -= e;
+            } else {
+                up[0] += e;
+                um[0] -= e;
+            }
+            let (fp, fm) = (flow(xp, up), flow(xm, um));
+            for i in 0..2 {
+                let fd = (fp[i] - fm[i]) / (2.0 * e);
+                let ad = if j < 2 { a[i * 2 + j] } else { b[i] };
+                assert!((fd - ad).abs() < 1e-8, "({i},{j}): {fd} vs {ad}");
+            }
+        }
+    }
+}
