@@ -95,6 +95,9 @@ pub enum ErrorKind {
         /// Its dimension.
         dim: usize,
     },
+    /// A function name used without arguments, such as `exp + 1`.
+    #[error("`{0}` is a function: call it as `{0}(...)`")]
+    NotCalled(String),
     /// A call of a name that is not a function.
     #[error("unknown function `{name}`; functions: {known}")]
     UnknownFunction {
@@ -113,10 +116,14 @@ pub enum ErrorKind {
         /// The number given.
         found: usize,
     },
-    /// Nesting beyond the limit that keeps parsing and compiling within a
-    /// bounded stack.
-    #[error("expression nested deeper than {0} levels")]
+    /// A parse tree deeper than the limit that keeps compiling within a
+    /// bounded stack (a sum of 300 terms is 300 deep).
+    #[error("expression deeper than {0} levels")]
     TooDeep(usize),
+    /// Parentheses, calls and signs nested beyond the limit that keeps
+    /// parsing within a bounded stack.
+    #[error("parentheses, calls and signs nested deeper than {0} levels")]
+    TooNested(usize),
 }
 
 /// What is wrong with a named parameter.

@@ -27,5 +27,5 @@ pub use disturbance::ExprDisturbance;
 pub use error::{ErrorKind, ExprError, ParameterProblem};
 pub use field::ExprField;
 pub use model::ExprModel;
-pub use parser::MAX_DEPTH;
+pub use parser::{MAX_DEPTH, MAX_NESTING};
 pub use tape::Tape;

@@ -10,15 +10,20 @@
 //! args    := (expr (',' expr)*)?
 //! ```
 //!
-//! So `-x^2 = -(x^2)` and `2^-1 = 0.5`, as in mathematics. Nesting (and so
-//! the tree depth) is limited to [`MAX_DEPTH`] so that neither parsing nor
-//! compiling nor dropping a hostile input can exhaust the stack.
+//! So `-x^2 = -(x^2)` and `2^-1 = 0.5`, as in mathematics. The tree depth
+//! is limited to [`MAX_DEPTH`] and the nesting of parentheses, calls and
+//! signs to [`MAX_NESTING`], so that neither parsing nor compiling nor
+//! dropping a hostile input can exhaust the stack (of a 2 MiB test thread
+//! in a debug build).
 
 use super::error::ErrorKind;
 use super::lexer::{Tok, Token};
 
-/// The deepest tree (and the deepest recursion) accepted.
+/// The deepest parse tree accepted (a leaf has depth 1).
 pub const MAX_DEPTH: usize = 256;
+
+/// The deepest nesting of parentheses, function calls and unary signs.
+pub const MAX_NESTING: usize = 64;
 
 /// A binary operator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,10 +115,12 @@ impl Parser {
         }
     }
 
-    /// Runs `f` one recursion level down, refusing to go past [`MAX_DEPTH`].
+    /// Runs `f` one nesting level down, refusing to go past [`MAX_NESTING`]
+    /// (the error points at the token just consumed, which opened the level).
     fn nested(&mut self, f: impl FnOnce(&mut Parser) -> Parsed) -> Parsed {
-        if self.level >= MAX_DEPTH {
-            return Err((self.column(), ErrorKind::TooDeep(MAX_DEPTH)));
+        if self.level >= MAX_NESTING {
+            let opener = self.tokens[self.pos.saturating_sub(1)].column;
+            return Err((opener, ErrorKind::TooNested(MAX_NESTING)));
         }
         self.level += 1;
         let r = f(self);
@@ -147,18 +154,18 @@ impl Parser {
     }
 
     fn unary(&mut self) -> Parsed {
-        self.nested(|p| match p.peek() {
+        match self.peek() {
             Tok::Punct('-') => {
-                let column = p.bump().column;
-                let (inner, d) = p.unary()?;
+                let column = self.bump().column;
+                let (inner, d) = self.nested(Parser::unary)?;
                 Ok((Ast::Neg(Box::new(inner)), Parser::deeper(d, column)?))
             }
             Tok::Punct('+') => {
-                p.bump();
-                p.unary()
+                self.bump();
+                self.nested(Parser::unary)
             }
-            _ => p.power(),
-        })
+            _ => self.power(),
+        }
     }
 
     fn power(&mut self) -> Parsed {
@@ -167,7 +174,7 @@ impl Parser {
             return Ok((base, db));
         }
         let column = self.bump().column;
-        let (exponent, de) = self.unary()?;
+        let (exponent, de) = self.nested(Parser::unary)?;
         Ok((
             Ast::Binary {
                 op: BinOp::Pow,
@@ -288,7 +295,10 @@ mod tests {
         ] {
             let toks = tokenize(&s).unwrap_or_else(|e| panic!("{e:?}"));
             let err = parse(toks).err().map(|e| e.1);
-            assert_eq!(err, Some(ErrorKind::TooDeep(MAX_DEPTH)));
+            assert!(
+                matches!(err, Some(ErrorKind::TooDeep(_) | ErrorKind::TooNested(_))),
+                "{err:?}"
+            );
         }
     }
 }

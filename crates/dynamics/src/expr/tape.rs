@@ -218,6 +218,9 @@ impl Compiler {
             Ast::Name { name, column } => match ctx.resolve(name) {
                 Ok(Symbol::Const(v)) => Ok(Val::Const(v)),
                 Ok(Symbol::Input(i)) => Ok(Val::At(Loc::Input(i))),
+                Err(_) if function::lookup(name).is_some() => {
+                    Err((*column, ErrorKind::NotCalled(name.clone())))
+                }
                 Err(kind) => Err((*column, kind)),
             },
             Ast::Neg(a) => {
@@ -246,7 +249,7 @@ impl Compiler {
     /// `a^b`, specialised for constant exponents.
     fn power(&mut self, a: Val, b: Val) -> Val {
         match b {
-            Val::Const(p) if p == 2.0 => self.emit(Op::Mul, a, a),
+            Val::Const(2.0) => self.emit(Op::Mul, a, a),
             Val::Const(p) if p.fract() == 0.0 && p.abs() <= f64::from(i32::MAX) => {
                 self.emit(Op::Powi(p as i32), a, a)
             }
