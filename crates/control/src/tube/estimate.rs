@@ -3,6 +3,8 @@
 //! infimum) over the product of the design's sets, made conservative by the
 //! safety factor, and its method string says it is a sampled estimate.
 
+use dynamics::{Jacobians, Model};
+
 use crate::tube::constants::{Constant, ConstantId};
 use crate::tube::error::{SetName, TubeError};
 use crate::tube::sampling::Sampling;
@@ -30,6 +32,30 @@ impl Domain<'_> {
                 (*n, part)
             })
             .collect()
+    }
+}
+
+/// The model's exact Jacobians at points `z = [x; u; …]` of a [`Domain`]
+/// whose first factors make up the state (`t = 0`).
+pub(crate) struct Probe<'m, M> {
+    model: &'m M,
+    buffers: Jacobians,
+}
+
+impl<'m, M: Model> Probe<'m, M> {
+    /// Buffers for `model`.
+    pub fn new(model: &'m M) -> Self {
+        Probe {
+            model,
+            buffers: Jacobians::new(model),
+        }
+    }
+
+    /// `∂f/∂x` (`a`) and `∂f/∂u` (`b`) at `z`.
+    pub fn at(&mut self, z: &[f64]) -> &Jacobians {
+        let n = self.model.state_dim();
+        self.buffers.evaluate(self.model, 0.0, &z[..n], &z[n..]);
+        &self.buffers
     }
 }
 

@@ -16,9 +16,9 @@ use dynamics::Model;
 use crate::tube::constants::{Constant, ConstantId};
 use crate::tube::design::{DesignKind, TubeDesign};
 use crate::tube::error::{SetName, TubeError};
-use crate::tube::estimate::{checked_given, positive_lower_bound, upper_bound, Domain};
+use crate::tube::estimate::{checked_given, positive_lower_bound, upper_bound, Domain, Probe};
 use crate::tube::feedback::TubeFeedback;
-use crate::tube::jacobian::{jacobians, spectral_norm, symmetric_part_min_eigenvalue};
+use crate::tube::measures::{spectral_norm, symmetric_part_min_eigenvalue};
 use crate::tube::sampling::Sampling;
 use crate::tube::sets::{BoxSet, Disturbance, Region};
 
@@ -83,21 +83,20 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
     /// gain violating (4.13), or a tightened set left empty (Remark 4.8).
     pub fn design(&self) -> Result<TubeDesign, TubeError> {
         let directions = self.check()?;
-        let (n, m) = (self.model.state_dim(), self.model.input_dim());
         let delta = disturbance_bound(&self.disturbance)?;
         let w = Region::Box(self.state_set.clone());
         let domain = Domain {
             regions: vec![&w, &self.input_set],
             names: vec!["x", "u"],
         };
-        let jac = |z: &[f64]| jacobians(self.model, 0.0, &z[..n], &z[n..n + m]);
+        let mut probe = Probe::new(self.model);
         let l = upper_bound(
             ConstantId::Lipschitz,
             self.lipschitz,
             &self.sampling,
             &domain,
             "(4.11) ‖∂f/∂x‖₂ over W × U",
-            |z| spectral_norm(&jac(z).state),
+            |z| spectral_norm(&probe.at(z).a),
         )?;
         let j = positive_lower_bound(
             ConstantId::JLower,
@@ -107,7 +106,7 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
             "(4.5) -λ_min((J S + (J S)ᵀ)/2), J = ∂f/∂u (4.4),",
             "4.3",
             |z| {
-                let mut js = jac(z).input;
+                let mut js = probe.at(z).b.clone();
                 for (c, s) in directions.iter().enumerate() {
                     js.column_mut(c).scale_mut(*s);
                 }

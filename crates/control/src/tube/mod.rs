@@ -5,7 +5,7 @@
 //! | file | thesis |
 //! |---|---|
 //! | [`sets`] | Definition 2.2 (Pontryagin difference with balls), (4.2) |
-//! | [`jacobian`] | (4.4) `J_i = ∂f/∂u`, `∂f/∂x`, by `num-dual` |
+//! | [`measures`] | spectral norm (4.11) and `λ_min` of the symmetric part (4.5), (D.3) of the `num-dual` Jacobians |
 //! | [`sampling`] | the sampled estimate of the constants (a stated method, not a bound) |
 //! | [`constants`] | every constant with its source (computed / given) |
 //! | [`first_order`] | (4.11), (4.5), (4.13), (4.14), (4.18); App. E (E.8)-(E.13) |
@@ -50,7 +50,7 @@ pub mod error;
 mod estimate;
 pub mod feedback;
 pub mod first_order;
-pub mod jacobian;
+pub mod measures;
 pub mod sampling;
 pub mod second_order;
 pub mod sets;

@@ -11,16 +11,15 @@
 //!   `K(Ω₁ ⊕ Ω₂) = B(0, 3 k r)`: the thesis's (conservative) choice; the
 //!   proof gives `‖u − ū‖ = k ‖ζ₂‖ ≤ k r` (see `docs/tube.md`).
 
-use dynamics::Model;
-use nalgebra::DMatrix;
+use dynamics::{Jacobians, Model};
 
 use crate::tube::constants::{Constant, ConstantId};
 use crate::tube::design::{DesignKind, TubeDesign};
 use crate::tube::error::{SetName, TubeError};
-use crate::tube::estimate::{checked_given, positive_lower_bound, upper_bound, Domain};
+use crate::tube::estimate::{checked_given, positive_lower_bound, upper_bound, Domain, Probe};
 use crate::tube::feedback::TubeFeedback;
 use crate::tube::first_order::{check_set, disturbance_bound};
-use crate::tube::jacobian::{jacobians, spectral_norm, symmetric_part_min_eigenvalue, Jacobians};
+use crate::tube::measures::{spectral_norm, symmetric_part_min_eigenvalue};
 use crate::tube::sampling::Sampling;
 use crate::tube::sets::{BoxSet, Disturbance, Region};
 
@@ -103,16 +102,16 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
             regions: vec![&x, &self.velocity_set, &self.input_set],
             names: vec!["x", "v", "u"],
         };
-        let jac = |z: &[f64]| jacobians(self.model, 0.0, &z[..2 * n], &z[2 * n..]);
-        self.check_structure(n, &domain, &jac)?;
-        let block = |j: &Jacobians, col: usize| j.state.view((n, col), (n, n)).clone_owned();
+        let mut probe = Probe::new(self.model);
+        self.check_structure(n, &domain, &mut probe)?;
+        let block = |j: &Jacobians, col: usize| j.a.view((n, col), (n, n)).clone_owned();
         let l_e = upper_bound(
             ConstantId::LipschitzPosition,
             self.lipschitz_position,
             &self.sampling,
             &domain,
             "‖∂f/∂x‖₂ over X × V × U",
-            |z| spectral_norm(&block(&jac(z), 0)),
+            |z| spectral_norm(&block(probe.at(z), 0)),
         )?;
         let l_v = upper_bound(
             ConstantId::LipschitzVelocity,
@@ -120,7 +119,7 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
             &self.sampling,
             &domain,
             "‖∂f/∂v‖₂ over X × V × U",
-            |z| spectral_norm(&block(&jac(z), n)),
+            |z| spectral_norm(&block(probe.at(z), n)),
         )?;
         let l = l_e.value.max(l_v.value);
         let g = positive_lower_bound(
@@ -130,10 +129,7 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
             &domain,
             "(D.3) -λ_min((G + Gᵀ)/2), G = ∂v̇/∂u,",
             "D.2",
-            |z| {
-                let input: DMatrix<f64> = jac(z).input.rows(n, n).clone_owned();
-                symmetric_part_min_eigenvalue(&input)
-            },
+            |z| symmetric_part_min_eigenvalue(&probe.at(z).b.rows(n, n).clone_owned()),
         )?;
         let (k, rho) = gains(&self.gain, delta.value, l, g.value)?;
         let alpha1 = 1.0 - l / (2.0 * rho.value);
@@ -220,23 +216,25 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
         &self,
         n: usize,
         domain: &Domain<'_>,
-        jac: &impl Fn(&[f64]) -> Jacobians,
+        probe: &mut Probe<'_, M>,
     ) -> Result<(), TubeError> {
-        let probe = Sampling {
+        let points = Sampling {
             samples: STRUCTURE_SAMPLES,
             starts: 0,
             ..self.sampling.clone()
         };
-        let worst = probe
-            .maximise(&domain.regions, |z| match kinematics_mismatch(n, &jac(z)) {
-                Some((.., found, expected)) => (found - expected).abs(),
-                None => 0.0,
+        let worst = points
+            .maximise(&domain.regions, |z| {
+                match kinematics_mismatch(n, probe.at(z)) {
+                    Some((.., found, expected)) => (found - expected).abs(),
+                    None => 0.0,
+                }
             })
             .map_err(|e| TubeError::NonFinite {
                 set: SetName::State,
                 at: domain.split(&e.at),
             })?;
-        match kinematics_mismatch(n, &jac(&worst.at)) {
+        match kinematics_mismatch(n, probe.at(&worst.at)) {
             Some((row, var, col, found, expected)) => Err(TubeError::NotSecondOrder {
                 row: row + 1,
                 var,
@@ -256,15 +254,15 @@ fn kinematics_mismatch(n: usize, j: &Jacobians) -> Option<(usize, &'static str, 
     for row in 0..n {
         for col in 0..2 * n {
             let expected = if col == n + row { 1.0 } else { 0.0 };
-            let found = j.state[(row, col)];
+            let found = j.a[(row, col)];
             if (found - expected).abs() > 1e-12 {
                 let (var, c) = if col < n { ("x", col) } else { ("v", col - n) };
                 return Some((row, var, c, found, expected));
             }
         }
         for col in 0..n {
-            if j.input[(row, col)].abs() > 1e-12 {
-                return Some((row, "u", col, j.input[(row, col)], 0.0));
+            if j.b[(row, col)].abs() > 1e-12 {
+                return Some((row, "u", col, j.b[(row, col)], 0.0));
             }
         }
     }
