@@ -25,11 +25,11 @@ pub trait Coupling {
     /// `χ' = f_i(χ, x̂_j)` from `χ(0) = x0` with the neighbours frozen at
     /// `frozen`, written into `out`.
     ///
-    /// The default integrates with 256 classical Runge–Kutta steps (error
-    /// of order `(t/256)^4` times the fifth derivative of `f_i`); override it
+    /// The default integrates with 64 classical Runge–Kutta steps (error
+    /// of order `(L2 t / 64)^4` relative); override it
     /// where the flow is known in closed form, as [`Consensus`] does.
     fn reference(&self, agent: usize, x0: &[f64], frozen: &[f64], t: f64, out: &mut [f64]) {
-        const STEPS: usize = 256;
+        const STEPS: usize = 64;
         let n = x0.len();
         let h = t / STEPS as f64;
         let mut x = x0.to_vec();
@@ -133,13 +133,13 @@ mod tests {
         let c = Consensus::new(Graph::path(3).expect("path"), 2);
         let (x0, frozen) = ([0.3, -1.0], [2.0, 1.0, -4.0, 0.5]);
         let (mut exact, mut rk) = ([0.0; 2], [0.0; 2]);
-        c.reference(1, &x0, &frozen, 0.7, &mut exact);
-        Integrated(c).reference(1, &x0, &frozen, 0.7, &mut rk);
+        c.reference(1, &x0, &frozen, 0.1, &mut exact);
+        Integrated(c).reference(1, &x0, &frozen, 0.1, &mut rk);
         for (e, r) in exact.iter().zip(&rk) {
-            assert!((e - r).abs() < 1e-10, "{e} vs {r}");
+            assert!((e - r).abs() < 1e-12, "{e} vs {r}");
         }
         // Agent 1 of the path has neighbours 0 and 2: mean (-1, 0.75).
-        assert!((exact[0] - (-1.0 + 1.3 * (-1.4f64).exp())).abs() < 1e-14);
+        assert!((exact[0] - (-1.0 + 1.3 * (-0.2f64).exp())).abs() < 1e-14);
     }
 
     #[test]

@@ -22,6 +22,11 @@ use crate::discretization::Discretization;
 use crate::error::AbstractionError;
 use crate::transition::{reference_endpoint, TransitionLaw};
 
+/// How far, relative to `d_max`, a transition's start may lie outside its
+/// cell: integration error only. The input bound of docs/abstraction.md has
+/// strict slack, which covers it.
+pub const ROUNDING: f64 = 1e-9;
+
 /// A well-posed space-time discretization of coupled agents over compliant
 /// cells: everything the per-agent WTSs need.
 #[derive(Clone, Debug)]
@@ -146,7 +151,9 @@ impl<C: Coupling> Abstraction<C> {
     /// neighbours in `neighbours`, started from `x0 ∈ own`.
     ///
     /// # Errors
-    /// `x0` not in `own`, or `target` not a successor.
+    /// `x0` not in `own` (up to [`ROUNDING`]` · d_max`, so that a run can
+    /// chain transitions from numerically integrated endpoints), or `target`
+    /// not a successor.
     ///
     /// # Panics
     /// A wrong number of neighbour cells, or a cell id out of range.
@@ -159,7 +166,7 @@ impl<C: Coupling> Abstraction<C> {
         x0: &[f64],
     ) -> Result<TransitionLaw<'_, C>, AbstractionError> {
         let bounds = &self.cells.cell(own).bounds;
-        if !bounds.contains(x0) {
+        if bounds.distance(x0) > ROUNDING * self.discretization.d_max {
             return Err(AbstractionError::NotInCell {
                 point: x0.to_vec(),
                 cell: own.0,
