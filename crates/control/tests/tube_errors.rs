@@ -108,6 +108,18 @@ fn given_constants_are_checked() {
         "state set has dimension 3, the model needs 2"
     );
     p.state_set = BoxSet::symmetric(2, 5.0);
+    p.disturbance = Disturbance::Box(BoxSet::symmetric(3, 0.1));
+    assert_eq!(
+        message(p.design()),
+        "disturbance set has dimension 3, the model needs 2"
+    );
+    p.disturbance = Disturbance::Norm(0.3);
+    (p.lipschitz, p.sampling.safety_factor) = (None, 0.9);
+    assert_eq!(
+        message(p.design()),
+        "sampling safety factor 0.9 must be finite and >= 1"
+    );
+    (p.lipschitz, p.sampling.safety_factor) = (Some(2.5), 1.05);
     p.feedback_directions = Some(vec![1.0, 0.5]);
     assert_eq!(
         message(p.design()),

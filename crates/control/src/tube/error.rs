@@ -138,6 +138,9 @@ pub enum TubeError {
         /// What it must be, e.g. `finite and > 0`.
         requirement: &'static str,
     },
+    /// The sampling's safety factor is not a finite number ≥ 1.
+    #[error("sampling safety factor {} must be finite and >= 1", num(*.0))]
+    SafetyFactor(f64),
     /// The feedback directions are not one ±1 per input.
     #[error(
         "feedback directions {} must be {expected} entries of +1 or -1",

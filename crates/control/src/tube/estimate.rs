@@ -72,6 +72,7 @@ pub(crate) fn upper_bound(
     if let Some(value) = given {
         return checked_given(id, value, value >= 0.0, "finite and >= 0");
     }
+    check_safety(sampling)?;
     let e = sampling
         .maximise(&domain.regions, objective)
         .map_err(|e| non_finite(domain, &e.at))?;
@@ -98,6 +99,7 @@ pub(crate) fn positive_lower_bound(
     if let Some(value) = given {
         return checked_given(id, value, value > 0.0, "finite and > 0");
     }
+    check_safety(sampling)?;
     let e = sampling
         .maximise(&domain.regions, |z| -objective(z))
         .map_err(|e| non_finite(domain, &e.at))?;
@@ -115,6 +117,16 @@ pub(crate) fn positive_lower_bound(
         infimum / sampling.safety_factor,
         sampling.describe(what),
     ))
+}
+
+/// The safety factor must not make an estimate less conservative.
+fn check_safety(sampling: &Sampling) -> Result<(), TubeError> {
+    let s = sampling.safety_factor;
+    if s.is_finite() && s >= 1.0 {
+        Ok(())
+    } else {
+        Err(TubeError::SafetyFactor(s))
+    }
 }
 
 /// A given constant, checked.

@@ -83,7 +83,7 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
     /// gain violating (4.13), or a tightened set left empty (Remark 4.8).
     pub fn design(&self) -> Result<TubeDesign, TubeError> {
         let directions = self.check()?;
-        let delta = disturbance_bound(&self.disturbance)?;
+        let delta = disturbance_bound(&self.disturbance, self.model.state_dim())?;
         let w = Region::Box(self.state_set.clone());
         let domain = Domain {
             regions: vec![&w, &self.input_set],
@@ -195,8 +195,12 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
     }
 }
 
-/// `δ̃` of (4.2): given as a norm, or the norm of a box's farthest corner.
-pub(crate) fn disturbance_bound(d: &Disturbance) -> Result<Constant, TubeError> {
+/// `δ̃` of (4.2): given as a norm, or the norm of a box's farthest corner
+/// (a box must have dimension `dim`, the number of disturbed states).
+pub(crate) fn disturbance_bound(d: &Disturbance, dim: usize) -> Result<Constant, TubeError> {
+    if let Disturbance::Box(b) = d {
+        check_set(SetName::Disturbance, dim, b.dim(), true)?;
+    }
     if !d.is_valid() {
         return Err(TubeError::InvalidSet {
             set: SetName::Disturbance,

@@ -96,7 +96,7 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
     /// plus a model not of the form (D.1), Assumption D.2 failing, and (D.9).
     pub fn design(&self) -> Result<TubeDesign, TubeError> {
         let n = self.check()?;
-        let delta = disturbance_bound(&self.disturbance)?;
+        let delta = disturbance_bound(&self.disturbance, n)?;
         let x = Region::Box(self.position_set.clone());
         let domain = Domain {
             regions: vec![&x, &self.velocity_set, &self.input_set],
