@@ -17,7 +17,8 @@ pub(crate) enum Op {
     Sub,
     Mul,
     Div,
-    /// `a^b` with a non-constant exponent: `exp(b ln a)`, so `a > 0`.
+    /// `a^b` with a non-constant exponent: `exp(b ln a)` on every scalar
+    /// (not `f64::powf`, so that values and derivatives agree), so `a > 0`.
     Pow,
     /// `a^n` for a constant integer exponent (any sign of `a`).
     Powi(i32),
@@ -109,9 +110,9 @@ impl Op {
             Op::Sub => a - b,
             Op::Mul => a * b,
             Op::Div => a / b,
-            Op::Pow => a.powd(b),
+            Op::Pow => (a.ln() * b).exp(),
             Op::Powi(n) => a.powi(n),
-            Op::Powf(p) => a.powf(p),
+            Op::Powf(p) => powf(a, p),
             Op::Neg => -a,
             Op::Exp => a.exp(),
             Op::Ln => a.ln(),
@@ -119,7 +120,7 @@ impl Op {
             Op::Sin => a.sin(),
             Op::Cos => a.cos(),
             Op::Tan => a.tan(),
-            Op::Tanh => a.tanh(),
+            Op::Tanh => tanh(a),
             Op::Atan => a.atan(),
             Op::Atan2 => a.atan2(b),
             Op::Abs => abs(a),
@@ -128,6 +129,33 @@ impl Op {
             Op::Sinh => a.sinh(),
             Op::Cosh => a.cosh(),
         }
+    }
+}
+
+/// `tanh a = -expm1(-2a) / (2 + expm1(-2a))` for `a ≥ 0` (odd extension
+/// below): accurate near 0 and finite, with derivative → 0, for large `|a|`,
+/// where num-dual's `sinh / cosh` gives `inf / inf = NaN` (`|a| > 710`).
+fn tanh<S: Scalar>(a: S) -> S {
+    let positive = |a: S| {
+        let m = (a * -2.0).exp_m1();
+        -m / (m + 2.0)
+    };
+    if a.re() < 0.0 {
+        -positive(-a)
+    } else {
+        positive(a)
+    }
+}
+
+/// `a^p` for a constant non-integer `p`. At `a = 0` with `p > 0` the value
+/// is 0, with derivative 0 for `p > 1` and NaN (the slope is infinite) for
+/// `p < 1`: num-dual's `powf` computes `0^(p-3) 0³ = inf 0 = NaN` as the
+/// *value* there, so `x1^1.5` would be NaN at `x1 = 0` on duals.
+fn powf<S: Scalar>(a: S, p: f64) -> S {
+    match a.re() {
+        0.0 if p > 1.0 => a * 0.0,
+        0.0 if p > 0.0 => a.sqrt(),
+        _ => a.powf(p),
     }
 }
 
@@ -172,6 +200,35 @@ mod tests {
         assert_eq!(d(Op::Min, a, b), (1.0, 2.0));
         assert_eq!(d(Op::Max, a, Dual64::new(0.5, 3.0)), (1.0, 1.0));
         assert_eq!(d(Op::Min, a, Dual64::new(0.5, 3.0)), (0.5, 3.0));
+    }
+
+    #[test]
+    fn tanh_is_accurate_and_finite_on_duals() {
+        for x in [-800.0, -3.0, -1e-12, 0.0, 1e-9, 0.4, 5.0, 1e4] {
+            let (v, dv) = d(Op::Tanh, Dual64::from(x).derivative(), Dual64::from(0.0));
+            let t = f64::tanh(x);
+            assert!(
+                (v - t).abs() <= 2.0 * f64::EPSILON * t.abs(),
+                "{x}: {v} vs {t}"
+            );
+            let want = 1.0 / (x.cosh() * x.cosh());
+            assert!(
+                (dv - want).abs() <= 8.0 * f64::EPSILON * want,
+                "{x}: {dv} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn fractional_powers_at_zero() {
+        let zero = Dual64::from(0.0).derivative();
+        assert_eq!(d(Op::Powf(1.5), zero, zero), (0.0, 0.0));
+        assert_eq!(Op::Powf(1.5).apply(0.0, 0.0), 0.0);
+        let (v, dv) = d(Op::Powf(1.5), Dual64::from(4.0).derivative(), zero);
+        assert_eq!((v, dv), (8.0, 3.0));
+        let (v, dv) = d(Op::Powf(0.25), zero, zero);
+        assert!(v == 0.0 && dv.is_nan(), "{v} {dv}");
+        assert!(Op::Powf(0.5).apply(-1.0f64, 0.0).is_nan());
     }
 
     #[test]
