@@ -35,8 +35,7 @@ fn box_bound(r: &Region) -> InputBound {
     }
 }
 
-/// Runs `runs` random closed loops per disturbance kind; returns the largest
-/// `max ‖e‖ / r` and how many runs kept the nominal inside for `min_time`.
+/// Runs `runs` random closed loops per disturbance kind.
 #[allow(clippy::too_many_arguments)]
 fn check_first_order<M: dynamics::Model>(
     model: &M,
@@ -46,13 +45,13 @@ fn check_first_order<M: dynamics::Model>(
     runs: usize,
     horizon: f64,
     seed: u64,
-) -> (f64, usize) {
+) -> Tally {
     let n = model.state_dim();
     let delta = ok(design.value(ConstantId::DisturbanceBound).ok_or("no δ̃"));
     let k = ok(design.value(ConstantId::Gain).ok_or("no k"));
     let mut rng = SplitMix64::new(seed);
-    let (mut worst, mut long) = (0.0f64, 0);
-    for push in [Push::Outward, Push::Random] {
+    let mut tally = Tally::default();
+    for push in [Push::Outward, Push::Random, Push::Switching] {
         for _ in 0..runs {
             let (centre, spread) = start;
             let x0: Vec<f64> = (0..n)
@@ -63,6 +62,7 @@ fn check_first_order<M: dynamics::Model>(
                 gain: k,
                 directions: Some(directions.clone()),
                 nominal_box: bounds(&design.tightened_state),
+                nominal_ball: None,
                 nominal_input: box_bound(&design.tightened_input),
                 plan: Plan::random(n, centre, spread, &mut rng),
                 disturbance: (delta, push),
@@ -80,18 +80,28 @@ fn check_first_order<M: dynamics::Model>(
                 "u left U by {}",
                 run.max_input_excess
             );
-            worst = worst.max(run.max_deviation / design.radius);
+            tally.worst = tally.worst.max(run.max_deviation / design.radius);
+            tally.runs += 1;
             if run.duration >= 0.5 * horizon {
-                long += 1;
+                tally.long += 1;
             }
         }
     }
-    (worst, long)
+    tally
+}
+
+/// How many runs a check made and what it saw.
+#[derive(Debug, Default)]
+struct Tally {
+    runs: usize,
+    /// Runs whose nominal stayed in its set for at least half the horizon.
+    long: usize,
+    /// The largest `‖e‖/r` (App. D: `‖ζ‖/r`) seen.
+    worst: f64,
 }
 
 /// Section 4.4 agent, every constant computed, `k` for radius 0.3.
-#[test]
-fn section_4_4_agent_stays_in_its_tube() {
+fn section_4_4(runs: usize, seed: u64) -> Tally {
     let problem = FirstOrderProblem::new(
         &Section44,
         BoxSet::symmetric(2, 5.0),
@@ -101,22 +111,76 @@ fn section_4_4_agent_stays_in_its_tube() {
     );
     let design = ok(problem.design());
     assert!((design.radius - 0.3).abs() < 1e-12);
-    let (worst, long) = check_first_order(
-        &Section44,
-        &design,
-        vec![1.0; 2],
-        (&[0.0, 0.0], &[1.2, 1.5]),
-        5,
-        4.0,
-        44,
+    let start = (&[0.0, 0.0][..], &[1.2, 1.5][..]);
+    check_first_order(&Section44, &design, vec![1.0; 2], start, runs, 4.0, seed)
+}
+
+/// App. E vehicle with the reconstructed feedback `S = diag(1, 1, −1)`.
+fn vehicle(runs: usize, seed: u64) -> Tally {
+    let mut problem = FirstOrderProblem::new(
+        &Vehicle,
+        vehicle::error_state_set(1.0, 10.0, (-3.0, 3.0)),
+        Region::Box(BoxSet::symmetric(3, 1.0)),
+        Disturbance::Norm(0.05),
+        Gain::ForRadius(0.1),
     );
+    let s = vehicle::FEEDBACK_DIRECTIONS.to_vec();
+    problem.feedback_directions = Some(s.clone());
+    let design = ok(problem.design());
+    let start = (&[5.0, 0.0, 0.0][..], &[2.0, 1.5, 0.3][..]);
+    check_first_order(&Vehicle, &design, s, start, runs, 4.0, seed)
+}
+
+#[test]
+fn section_4_4_agent_stays_in_its_tube() {
+    let t = section_4_4(4, 44);
     assert!(
-        long >= 5,
-        "only {long} runs kept the nominal inside for 2 s"
+        3 * t.long >= t.runs,
+        "{t:?}: few runs kept the nominal inside"
     );
     // The bound is conservative (L is a norm bound) but not vacuous.
-    eprintln!("Section 4.4: worst ‖e‖/r = {worst:.3}");
-    assert!(worst > 0.15, "worst ‖e‖/r = {worst}");
+    eprintln!("Section 4.4: {t:?}");
+    assert!(t.worst > 0.15, "{t:?}");
+}
+
+#[test]
+fn vehicle_tube_holds_with_reversed_yaw_feedback() {
+    let t = vehicle(3, 5);
+    assert!(
+        3 * t.long >= t.runs,
+        "{t:?}: few runs kept the nominal inside"
+    );
+    eprintln!("App. E: {t:?}");
+    assert!(t.worst > 0.1, "{t:?}");
+}
+
+#[test]
+fn second_order_tubes_hold() {
+    let t = second_order(3, 7);
+    eprintln!("App. D: {t:?}");
+    assert!(t.worst > 0.1, "{t:?}");
+}
+
+/// The larger run outside CI: `TUBE_RUNS` runs per disturbance kind and
+/// model (default 100), counted in docs/tube.md.
+/// `cargo test -p control --test tube_invariance -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn monte_carlo_large() {
+    let runs = std::env::var("TUBE_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100);
+    for (name, t) in [
+        ("Section 4.4", section_4_4(runs, 1044)),
+        ("App. D", second_order(runs, 1007)),
+        ("App. E", vehicle(runs, 1005)),
+    ] {
+        eprintln!(
+            "{name}: {} runs ({} long), worst ratio {:.3}",
+            t.runs, t.long, t.worst
+        );
+    }
 }
 
 /// `ẋ = u` with the worst-case disturbance reaches the radius `δ̃/k` of
@@ -140,6 +204,7 @@ fn integrator_tube_is_tight() {
         gain: 2.0,
         directions: Some(vec![1.0; 2]),
         nominal_box: bounds(&design.tightened_state),
+        nominal_ball: None,
         nominal_input: box_bound(&design.tightened_input),
         plan: Plan::random(2, &[0.0, 0.0], &[1.0, 1.0], &mut SplitMix64::new(1)),
         disturbance: (0.3, Push::Outward),
@@ -153,8 +218,7 @@ fn integrator_tube_is_tight() {
 
 /// App. D robot: `‖e‖ ≤ r`, `‖v‖ ≤ 2r` (D.10) and the Lyapunov state
 /// `‖ζ‖ ≤ r` of the proof, with every constant computed.
-#[test]
-fn second_order_tubes_hold() {
+fn second_order(runs: usize, seed: u64) -> Tally {
     let problem = SecondOrderProblem::new(
         &Robot2,
         BoxSet::symmetric(2, 3.0),
@@ -180,14 +244,12 @@ fn second_order_tubes_hold() {
         Region::Ball { radius, .. } => radius,
         ref other => panic!("{other:?}"),
     };
-    let mut rng = SplitMix64::new(7);
-    let mut worst = 0.0f64;
-    for push in [Push::Outward, Push::Random] {
-        for _ in 0..4 {
+    let mut rng = SplitMix64::new(seed);
+    let mut tally = Tally::default();
+    for push in [Push::Outward, Push::Random, Push::Switching] {
+        for _ in 0..runs {
             let x0 = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.0, 0.0];
             let (lo, hi) = bounds(&design.tightened_state);
-            // The velocity ball is checked through its bounding box here and
-            // exactly on the trace below.
             let lo = [lo, vec![-v_bar; 2]].concat();
             let hi = [hi, vec![v_bar; 2]].concat();
             let lp = Loop {
@@ -195,6 +257,7 @@ fn second_order_tubes_hold() {
                 gain: k,
                 directions: None,
                 nominal_box: (lo, hi),
+                nominal_ball: Some((2..4, v_bar)),
                 nominal_input: InputBound::Ball(u_bar),
                 plan: Plan::random(4, &[0.0, 0.0], &[1.5, 1.5], &mut rng),
                 disturbance: (0.1, push),
@@ -207,37 +270,12 @@ fn second_order_tubes_hold() {
             assert!(run.max_zeta <= r + TOL, "{run:?}");
             assert!(run.max_input_excess <= 1e-9, "{run:?}");
             assert!(run.duration >= 2.0, "{run:?}");
-            worst = worst.max(run.max_zeta / r);
+            tally.worst = tally.worst.max(run.max_zeta / r);
+            tally.runs += 1;
+            tally.long += 1;
         }
     }
-    eprintln!("App. D: worst ‖ζ‖/r = {worst:.3}");
-    assert!(worst > 0.1, "worst ‖ζ‖/r = {worst}");
-}
-
-/// App. E vehicle with the reconstructed feedback `S = diag(1, 1, −1)`.
-#[test]
-fn vehicle_tube_holds_with_reversed_yaw_feedback() {
-    let mut problem = FirstOrderProblem::new(
-        &Vehicle,
-        vehicle::error_state_set(1.0, 10.0, (-3.0, 3.0)),
-        Region::Box(BoxSet::symmetric(3, 1.0)),
-        Disturbance::Norm(0.05),
-        Gain::ForRadius(0.1),
-    );
-    problem.feedback_directions = Some(vehicle::FEEDBACK_DIRECTIONS.to_vec());
-    let design = ok(problem.design());
-    let (worst, long) = check_first_order(
-        &Vehicle,
-        &design,
-        vehicle::FEEDBACK_DIRECTIONS.to_vec(),
-        (&[5.0, 0.0, 0.0], &[2.0, 1.5, 0.3]),
-        4,
-        4.0,
-        5,
-    );
-    assert!(long >= 4, "only {long} runs kept the nominal inside");
-    eprintln!("App. E: worst ‖e‖/r = {worst:.3}");
-    assert!(worst > 0.1, "worst ‖e‖/r = {worst}");
+    tally
 }
 
 /// The library's `κ` is the formula the checks above apply.

@@ -111,6 +111,9 @@ pub struct Loop<'a, M> {
     pub directions: Option<Vec<f64>>,
     /// Where the nominal state must stay (stop when it leaves).
     pub nominal_box: (Vec<f64>, Vec<f64>),
+    /// A ball the nominal state's components `range` must also stay in
+    /// (the velocity set `V̄` of App. D).
+    pub nominal_ball: Option<(std::ops::Range<usize>, f64)>,
     /// The bound `ū` is saturated to.
     pub nominal_input: InputBound,
     /// Random waypoints and sinusoids of the nominal controller.
@@ -129,6 +132,8 @@ pub enum Push {
     Outward,
     /// Random smooth directions of norm ≤ δ̃ (sums of sinusoids).
     Random,
+    /// Random piecewise-constant vectors of norm ≤ δ̃, switching every 0.3 s.
+    Switching,
 }
 
 /// The nominal controller and disturbance parameters of one run.
@@ -138,6 +143,7 @@ pub struct Plan {
     freq: Vec<f64>,
     phase: Vec<f64>,
     start_direction: Vec<f64>,
+    seed: u64,
 }
 
 impl Plan {
@@ -156,6 +162,7 @@ impl Plan {
             freq,
             phase,
             start_direction: d,
+            seed: rng.next_u64(),
         }
     }
 }
@@ -192,11 +199,11 @@ impl<M: Model> Joint<'_, '_, M> {
         let p = &self.lp.plan;
         let mut u: Vec<f64> = (0..m)
             .map(|j| {
-                let pull = -1.5 * (nominal[j] - p.waypoint[j]);
-                let damp = if self.lp.directions.is_none() {
-                    -1.5 * nominal[m + j]
-                } else {
-                    0.0
+                // First order: a proportional pull; second order: a gentler
+                // pull with damping, which keeps `v̄` inside `V̄`.
+                let (pull, damp) = match self.lp.directions {
+                    Some(_) => (-1.5 * (nominal[j] - p.waypoint[j]), 0.0),
+                    None => (-0.5 * (nominal[j] - p.waypoint[j]), -1.5 * nominal[m + j]),
                 };
                 pull + damp + 0.6 * (p.freq[j] * t + p.phase[j]).sin()
             })
@@ -239,6 +246,10 @@ impl<M: Model> Joint<'_, '_, M> {
             Push::Random => (0..r.len())
                 .map(|j| (p.freq[self.n + j] * t + p.phase[self.n + j]).sin())
                 .collect(),
+            Push::Switching => {
+                let mut g = SplitMix64::new(p.seed ^ (t / 0.3).floor() as u64);
+                (0..r.len()).map(|_| g.uniform(-1.0, 1.0)).collect()
+            }
         };
         let norm = d.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm < 1e-12 {
@@ -276,7 +287,12 @@ impl<M: Model> System for Joint<'_, '_, M> {
     fn admissible(&self, _t: f64, z: &[f64]) -> Result<(), Left> {
         let (lo, hi) = &self.lp.nominal_box;
         let inside = (0..lo.len()).all(|j| lo[j] <= z[j] && z[j] <= hi[j]);
-        if inside {
+        let in_ball = self
+            .lp
+            .nominal_ball
+            .as_ref()
+            .is_none_or(|(range, radius)| norm(&z[range.clone()]) <= *radius);
+        if inside && in_ball {
             Ok(())
         } else {
             Err(Left)
