@@ -227,6 +227,22 @@ fn second_order_refusals() {
     );
 }
 
+#[test]
+fn first_order_needs_a_square_input_jacobian() {
+    // Leaky has 2 states and 1 input.
+    let p = FirstOrderProblem::new(
+        &Leaky,
+        BoxSet::symmetric(2, 1.0),
+        Region::Box(BoxSet::symmetric(1, 1.0)),
+        Disturbance::Norm(0.1),
+        Gain::ForRadius(0.5),
+    );
+    assert_eq!(
+        message(p.design()),
+        "(4.4) needs as many inputs as states: the model has 2 states and 1 inputs"
+    );
+}
+
 /// `ẋ₁ = v₁ + 0.1 x₁`: not of the form (D.1a).
 struct Leaky;
 impl Model for Leaky {

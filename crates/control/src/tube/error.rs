@@ -122,6 +122,16 @@ pub enum TubeError {
         /// The dimension given.
         found: usize,
     },
+    /// (4.4)-(4.5) need a square `J = ∂f/∂u`: as many inputs as states.
+    #[error(
+        "(4.4) needs as many inputs as states: the model has {states} states and {inputs} inputs"
+    )]
+    NotSquare {
+        /// The state dimension.
+        states: usize,
+        /// The input dimension.
+        inputs: usize,
+    },
     /// A set has non-finite or unordered bounds (or a negative radius).
     #[error("{set} has non-finite or unordered bounds")]
     InvalidSet {

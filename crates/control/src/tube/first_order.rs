@@ -113,9 +113,10 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
                 symmetric_part_min_eigenvalue(&js)
             },
         )?;
-        let k = gain(&self.gain, delta.value, l.value, j.value)?;
-        let radius = delta.value / (k.value * j.value - l.value);
-        let margin = k.value * radius;
+        let k = choose_gain(&self.gain, delta.value, l.value, j.value)?;
+        let gain = k.value;
+        let radius = delta.value / (gain * j.value - l.value);
+        let margin = gain * radius;
         let tightened_state = self
             .state_set
             .shrink(radius)
@@ -138,7 +139,7 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
             delta,
             l,
             j,
-            k.clone(),
+            k,
             Constant::computed(ConstantId::Radius, radius, "(4.14): δ̃ / (k J̲ − L)"),
             Constant::computed(ConstantId::InputMargin, margin, "(4.18b): k r"),
         ];
@@ -154,10 +155,7 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
             tightened_velocity: None,
             input_set: self.input_set.clone(),
             tightened_input,
-            feedback: TubeFeedback::Proportional {
-                gain: k.value,
-                directions,
-            },
+            feedback: TubeFeedback::Proportional { gain, directions },
         })
     }
 
@@ -165,11 +163,9 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
     fn check(&self) -> Result<Vec<f64>, TubeError> {
         let (n, m) = (self.model.state_dim(), self.model.input_dim());
         if m != n {
-            // (4.4)-(4.5) need a square J: as many inputs as states.
-            return Err(TubeError::Dimension {
-                set: SetName::Input,
-                expected: n,
-                found: m,
+            return Err(TubeError::NotSquare {
+                states: n,
+                inputs: m,
             });
         }
         check_set(
@@ -237,7 +233,7 @@ pub(crate) fn check_set(
 }
 
 /// The gain: checked against (4.13), or solved from a target radius (4.14).
-fn gain(choice: &Gain, delta: f64, l: f64, j: f64) -> Result<Constant, TubeError> {
+fn choose_gain(choice: &Gain, delta: f64, l: f64, j: f64) -> Result<Constant, TubeError> {
     let bound = l / j;
     match *choice {
         Gain::Given(k) => {

@@ -131,11 +131,12 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
             "D.2",
             |z| symmetric_part_min_eigenvalue(&probe.at(z).b.rows(n, n).clone_owned()),
         )?;
-        let (k, rho) = gains(&self.gain, delta.value, l, g.value)?;
+        let (k, rho) = choose_gains(&self.gain, delta.value, l, g.value)?;
+        let gain = k.value;
         let alpha1 = 1.0 - l / (2.0 * rho.value);
-        let alpha2 = k.value * g.value - 1.0 - (1.0 + 2.0 * rho.value) * l;
+        let alpha2 = gain * g.value - 1.0 - (1.0 + 2.0 * rho.value) * l;
         let radius = delta.value / alpha1.min(alpha2);
-        let margin = 3.0 * k.value * radius;
+        let margin = 3.0 * gain * radius;
         let empty = |set, equation, by_label| {
             move |s| TubeError::EmptySet {
                 set,
@@ -159,7 +160,7 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
             l_v,
             Constant::computed(ConstantId::LipschitzMax, l, "L = max{L_e, L_v}"),
             g,
-            k.clone(),
+            k,
             rho,
             Constant::computed(ConstantId::Alpha1, alpha1, "(D.11): 1 − L/(2ρ)"),
             Constant::computed(ConstantId::Alpha2, alpha2, "(D.11): k G̲ − 1 − (1 + 2ρ) L"),
@@ -187,7 +188,7 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
             tightened_velocity: Some(tightened_velocity),
             input_set: self.input_set.clone(),
             tightened_input,
-            feedback: TubeFeedback::PositionVelocity { gain: k.value },
+            feedback: TubeFeedback::PositionVelocity { gain },
         })
     }
 
@@ -270,7 +271,7 @@ fn kinematics_mismatch(n: usize, j: &Jacobians) -> Option<(usize, &'static str, 
 }
 
 /// `k`, `ρ`: checked against (D.9), or the smallest pair for a target radius.
-fn gains(
+fn choose_gains(
     choice: &SecondOrderGain,
     delta: f64,
     l: f64,
