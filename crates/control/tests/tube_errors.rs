@@ -239,7 +239,7 @@ fn first_order_needs_a_square_input_jacobian() {
     );
     assert_eq!(
         message(p.design()),
-        "(4.4) needs as many inputs as states: the model has 2 states and 1 inputs"
+        "(4.4) needs 2 inputs for 2 states; the model has 1"
     );
 }
 

@@ -122,15 +122,18 @@ pub enum TubeError {
         /// The dimension given.
         found: usize,
     },
-    /// (4.4)-(4.5) need a square `J = ∂f/∂u`: as many inputs as states.
-    #[error(
-        "(4.4) needs as many inputs as states: the model has {states} states and {inputs} inputs"
-    )]
-    NotSquare {
-        /// The state dimension.
+    /// The model has the wrong number of inputs for its states: (4.4)-(4.5)
+    /// need a square `J = ∂f/∂u`, (D.1) `n` inputs for `2n` states.
+    #[error("{equation} needs {needed} inputs for {states} states; the model has {inputs}")]
+    InputCount {
+        /// `(4.4)` or `(D.1)`.
+        equation: &'static str,
+        /// The model's state dimension.
         states: usize,
-        /// The input dimension.
+        /// The model's input dimension.
         inputs: usize,
+        /// The input dimension the equation needs.
+        needed: usize,
     },
     /// A set has non-finite or unordered bounds (or a negative radius).
     #[error("{set} has non-finite or unordered bounds")]

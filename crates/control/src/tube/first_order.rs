@@ -163,9 +163,11 @@ impl<'a, M: Model> FirstOrderProblem<'a, M> {
     fn check(&self) -> Result<Vec<f64>, TubeError> {
         let (n, m) = (self.model.state_dim(), self.model.input_dim());
         if m != n {
-            return Err(TubeError::NotSquare {
+            return Err(TubeError::InputCount {
+                equation: "(4.4)",
                 states: n,
                 inputs: m,
+                needed: n,
             });
         }
         check_set(

@@ -194,12 +194,13 @@ impl<'a, M: Model> SecondOrderProblem<'a, M> {
 
     /// Dimensions and sets; returns `n`.
     fn check(&self) -> Result<usize, TubeError> {
-        let n = self.model.input_dim();
-        if self.model.state_dim() != 2 * n {
-            return Err(TubeError::Dimension {
-                set: SetName::State,
-                expected: 2 * n,
-                found: self.model.state_dim(),
+        let (states, n) = (self.model.state_dim(), self.model.input_dim());
+        if states != 2 * n {
+            return Err(TubeError::InputCount {
+                equation: "(D.1)",
+                states,
+                inputs: n,
+                needed: states / 2,
             });
         }
         let p = &self.position_set;
