@@ -75,8 +75,8 @@ impl Sampling {
     pub fn describe(&self, what: &str) -> String {
         format!(
             "sampled estimate, not a guaranteed bound: {what} maximised over the centre, the corners \
-             and {} Latin-hypercube points of the sets (seed {}), refined by compass search from the \
-             best {} to step {:e}, with safety factor {}",
+             (up to 2^10) and {} Latin-hypercube points of the sets (seed {}), refined by compass \
+             search from the best {} to step {:e}, with safety factor {}",
             self.samples, self.seed, self.starts, self.min_step, self.safety_factor
         )
     }
