@@ -40,7 +40,7 @@ impl Lbfgs {
     pub(crate) fn update(&mut self, s: &[f64], y: &[f64]) {
         let sy = dot(s, y);
         let ss = dot(s, s);
-        if !(sy > 1e-10 * ss) || ss == 0.0 {
+        if sy.is_nan() || sy <= 1e-10 * ss || ss == 0.0 {
             return;
         }
         let slot = self.head;

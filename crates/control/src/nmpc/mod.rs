@@ -46,6 +46,9 @@
 //! assert!(cache.inputs()[0] > 0.0);
 //! ```
 
+// Index loops over small dense vectors and matrices read like the formulas.
+#![allow(clippy::needless_range_loop)]
+
 mod adjoint;
 pub mod constraint;
 mod discretisation;

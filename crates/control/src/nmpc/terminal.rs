@@ -155,7 +155,8 @@ pub fn terminal_ingredients<M: Model>(
         .map(|(x, y)| (x - y).powi(2))
         .sum::<f64>()
         .sqrt();
-    if !(residual <= 1e-9 * (1.0 + target.iter().fold(0.0, |m: f64, v| m.max(v.abs())))) {
+    let tolerance = 1e-9 * (1.0 + target.iter().fold(0.0, |m: f64, v| m.max(v.abs())));
+    if residual.is_nan() || residual > tolerance {
         return Err(NmpcError::NotAnEquilibrium { residual });
     }
     let gain = lqr_gain(&a, &b, design.q, design.r)?;
@@ -290,7 +291,7 @@ fn box_level(
     };
     for j in 0..input.len() {
         let row = gain.row(j);
-        let spread = (&row * p_inv * row.transpose())[(0, 0)];
+        let spread = (row * p_inv * row.transpose())[(0, 0)];
         limit(
             input[j],
             design.input_bounds.lower[j],
@@ -383,7 +384,8 @@ fn decrease_holds<M: Model>(
             let v_before = (delta.transpose() * p * &delta)[(0, 0)];
             let stage = (delta.transpose() * design.q * &delta)[(0, 0)]
                 + (du.transpose() * design.r * &du)[(0, 0)];
-            if !(v_after - v_before <= -stage) {
+            let excess = v_after - v_before + stage;
+            if excess.is_nan() || excess > 0.0 {
                 return false;
             }
         }

@@ -1,7 +1,7 @@
 //! Models and DFHOCPs shared by the NMPC tests and the `nmpc` bench: the
 //! Section 4.4 agent (problem (i)) and a 4-state planar vehicle with cubic
 //! drag among three moving neighbours (problem (ii)).
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use control::nmpc::terminal::{terminal_ingredients, TerminalDesign};
 use control::nmpc::*;
