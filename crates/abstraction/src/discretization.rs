@@ -10,6 +10,20 @@
 use crate::boundedness::{positive, Constants};
 use crate::error::AbstractionError;
 
+/// Which `δt` of `[τ-, τ+]` [`Discretization::choose`] takes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TimeStep {
+    /// `τ+`: the largest reachable ball `λ v_max τ+` and the longest coupling
+    /// drift per step, so the most successors; the effort of (6.9) equals
+    /// `v_max` (the law's own bound keeps slack, docs/abstraction.md).
+    #[default]
+    Largest,
+    /// `sqrt(d_max / (M L))`, the geometric mean of `τ-` and `τ+`, where the
+    /// effort `λ v_max + d_max/δt + M L δt` is least: the most input margin,
+    /// but a ball that may not leave the cell (docs/abstraction.md).
+    LeastEffort,
+}
+
 /// A space-time discretization that satisfies (6.8)-(6.9) for its constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Discretization {
@@ -125,9 +139,7 @@ impl Discretization {
         })
     }
 
-    /// Chooses `δt = sqrt(d_max / (M L))` for a given diameter: the
-    /// geometric mean of `τ-` and `τ+`, where the input effort
-    /// `λ v_max + d_max/δt + M L δt` is least, leaving the most margin.
+    /// Chooses `δt ∈ [τ-, τ+]` for a given diameter by `policy`.
     ///
     /// # Errors
     /// Those of [`time_step_interval`].
@@ -136,9 +148,13 @@ impl Discretization {
         lambda: f64,
         v_max: f64,
         d_max: f64,
+        policy: TimeStep,
     ) -> Result<Discretization, AbstractionError> {
         let (lower, upper) = time_step_interval(&constants, lambda, v_max, d_max)?;
-        let dt = (d_max / constants.ml()).sqrt().clamp(lower, upper);
+        let dt = match policy {
+            TimeStep::Largest => upper,
+            TimeStep::LeastEffort => (d_max / constants.ml()).sqrt().clamp(lower, upper),
+        };
         Discretization::check(constants, lambda, v_max, d_max, dt)
     }
 
@@ -173,8 +189,10 @@ mod tests {
             let effort = 0.2 * 5.0 + 0.01 / dt + 70.0 * dt;
             assert!((effort - 5.0).abs() < 1e-12, "{effort}");
         }
-        let d = Discretization::choose(c, 0.2, 5.0, 0.01).expect("chosen");
+        let d = Discretization::choose(c, 0.2, 5.0, 0.01, TimeStep::LeastEffort).expect("chosen");
         assert!(d.dt > lo && d.dt < hi && d.effort() < 5.0);
+        let d = Discretization::choose(c, 0.2, 5.0, 0.01, TimeStep::Largest).expect("chosen");
+        assert!(d.dt == hi && (d.effort() - 5.0).abs() < 1e-12);
         assert!(Discretization::check(c, 0.2, 5.0, 0.01, lo).is_ok());
         assert!(Discretization::check(c, 0.2, 5.0, 0.01, hi).is_ok());
     }

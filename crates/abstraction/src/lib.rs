@@ -20,7 +20,7 @@
 //!
 //! # Example: the five agents of Section 6.6
 //! ```
-//! use abstraction::{Boundedness, Constants, Discretization, Graph};
+//! use abstraction::{Boundedness, Constants, Discretization, Graph, TimeStep};
 //!
 //! let graph = Graph::path(5).unwrap();
 //! let v_max = 10_000.0;
@@ -29,7 +29,7 @@
 //! // The thesis's δt = 0.1 violates (6.9) for d_max = 0.25, λ = 0.1:
 //! assert!(Discretization::check(constants, 0.1, v_max, 0.25, 0.1).is_err());
 //! // ... a δt inside [τ-, τ+] does not.
-//! let d = Discretization::choose(constants, 0.1, v_max, 0.25).unwrap();
+//! let d = Discretization::choose(constants, 0.1, v_max, 0.25, TimeStep::Largest).unwrap();
 //! assert!(d.effort() <= v_max);
 //! ```
 #![deny(missing_docs)]
@@ -50,7 +50,7 @@ pub use cells::{Cell, CellId, Cells};
 pub use coupling::{Consensus, Coupling};
 pub use cuboid::Cuboid;
 pub use decomposition::{Decomposition, Region};
-pub use discretization::{largest_diameter, time_step_interval, Discretization};
+pub use discretization::{largest_diameter, time_step_interval, Discretization, TimeStep};
 pub use error::AbstractionError;
 pub use graph::Graph;
 pub use transition::{input_bound, reference_endpoint, TransitionLaw};

@@ -47,7 +47,7 @@ fn thesis_time_step_violates_6_9_for_every_v_max() {
 }
 
 /// Our consistent choice: v_max = 10⁴, R̄ = 1.01 K2 v_max; then d_max = 0.25
-/// satisfies (6.8) and δt must lie in [τ-, τ+] ≈ [3.4e-5, 1.4e-4].
+/// satisfies (6.8) and δt must lie in [τ-, τ+] ≈ [3.4e-5, 1.6e-4]; δt = τ+.
 #[test]
 fn consistent_choice_for_section_6_6() {
     let abs = common::thesis_abstraction();
@@ -67,10 +67,10 @@ fn consistent_choice_for_section_6_6() {
         disc.dt,
         disc.radius()
     );
-    assert!(lo < disc.dt && disc.dt < hi && hi < 2e-4);
+    assert!(lo < disc.dt && disc.dt == hi && hi < 2e-4);
     // Independently: the effort λ v + d/δt + M L δt stays within v_max.
     let effort = 0.1 * 1e4 + 0.25 / disc.dt + c.m * 14.0 * disc.dt;
-    assert!(effort <= 1e4);
+    assert!(effort <= 1e4 * (1.0 + 1e-12));
     assert!(abstraction::input_bound(&disc, 2) <= 1e4);
 }
 
@@ -170,4 +170,40 @@ impl System for Team<'_, '_> {
             dx[2 * i + 1] = f[1] + u[1];
         }
     }
+}
+
+/// With δt at the least-effort point sqrt(d_max/(M L)) the reachable ball
+/// (radius 0.073) stays inside the starting cell (half-side 0.088): every
+/// agent of Section 6.6 has only its own cell as successor. With δt = τ+
+/// (radius 0.159) the agents can move.
+#[test]
+fn least_effort_time_step_freezes_the_agents_of_section_6_6() {
+    let moving = common::thesis_abstraction();
+    let graph = Graph::path(5).expect("path");
+    let bounds = Boundedness::with_margin(&graph, 1e4, 0.01).expect("bounds");
+    let constants = Constants::consensus(&graph, &bounds);
+    let disc = Discretization::choose(
+        constants,
+        0.1,
+        1e4,
+        0.25,
+        abstraction::TimeStep::LeastEffort,
+    )
+    .expect("ok");
+    let frozen =
+        abstraction::Abstraction::new(moving.coupling().clone(), moving.cells().clone(), disc)
+            .expect("ok");
+    let cells: Vec<CellId> = common::THESIS_START
+        .iter()
+        .map(|p| moving.cells().locate(p).expect("inside"))
+        .collect();
+    let mut moves = 0;
+    for i in 0..5 {
+        let nb: Vec<CellId> = graph.neighbours(i).iter().map(|&j| cells[j]).collect();
+        assert_eq!(frozen.successors(i, cells[i], &nb), vec![cells[i]]);
+        let succ = moving.successors(i, cells[i], &nb);
+        assert!(succ.contains(&cells[i]));
+        moves += succ.len() - 1;
+    }
+    assert!(moves >= 5 * 8, "{moves} moves");
 }

@@ -7,7 +7,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use abstraction::{
     time_step_interval, Abstraction, Boundedness, Cells, Consensus, Constants, Coupling, Cuboid,
-    Decomposition, Discretization, Graph, Region,
+    Decomposition, Discretization, Graph, Region, TimeStep,
 };
 use dynamics::SplitMix64;
 
@@ -169,14 +169,19 @@ pub const THESIS_START: [[f64; 2]; 5] =
     [[-2.0, 4.0], [0.0, 5.0], [4.7, 5.0], [6.0, 3.0], [4.0, -5.0]];
 
 /// Section 6.6: the path of five agents, λ = 0.1, d_max = 0.25, with our
-/// v_max = 10⁴, R̄ = 1.01 K2 v_max, δt chosen in [τ-, τ+], over the region
+/// v_max = 10⁴, R̄ = 1.01 K2 v_max, δt = τ+ (the most reach), over the region
 /// of interest [-4, 8] × [-7, 7] without services.
 pub fn thesis_abstraction() -> Abstraction<Consensus> {
+    thesis_abstraction_with(0.1, 1e4)
+}
+
+/// The set-up of [`thesis_abstraction`] with another λ and v_max.
+pub fn thesis_abstraction_with(lambda: f64, v_max: f64) -> Abstraction<Consensus> {
     let graph = Graph::path(5).expect("path");
-    let v_max = 1e4;
     let bounds = Boundedness::with_margin(&graph, v_max, 0.01).expect("bounds");
     let constants = Constants::consensus(&graph, &bounds);
-    let disc = Discretization::choose(constants, 0.1, v_max, 0.25).expect("feasible");
+    let disc = Discretization::choose(constants, lambda, v_max, 0.25, TimeStep::Largest)
+        .expect("feasible");
     let roi = Cuboid::new(vec![-4.0, -7.0], vec![8.0, 7.0]).expect("box");
     let s = Decomposition::new(5, 2, Vec::new()).expect("empty S");
     let cells = Cells::compliant(roi, 0.25, &s).expect("cells");
