@@ -125,6 +125,7 @@ pub struct Cache {
     settings: SolverSettings,
     capacity: usize,
     steps: usize,
+    solved: bool,
     m: usize,
     inputs: Vec<f64>,
     multipliers: Vec<f64>,
@@ -146,6 +147,7 @@ impl Cache {
         Self {
             settings,
             capacity: max_neighbours,
+            solved: false,
             steps,
             m,
             inputs,
@@ -261,8 +263,12 @@ pub fn solve<M: Model>(
         }
     }
     let constrained = has_general_constraints(problem);
+    // A warm start keeps the previous multipliers, which are already close:
+    // it starts at the final inner tolerance (keeping the previous, possibly
+    // large, penalty too was measured to hurt: docs/nmpc.md).
+    let warm = matches!(warm_start, WarmStart::Previous) && cache.solved;
     let mut rho = if constrained { s.initial_penalty } else { 0.0 };
-    let mut tolerance = if constrained {
+    let mut tolerance = if constrained && !warm {
         s.initial_tolerance.max(s.tolerance)
     } else {
         s.tolerance
@@ -323,6 +329,7 @@ pub fn solve<M: Model>(
         previous_violation = violation;
         tolerance = (tolerance * 0.1).max(s.tolerance);
     }
+    cache.solved = true;
     finish(cache, problem, outcome, residual, inner, outer, rho, start)
 }
 
