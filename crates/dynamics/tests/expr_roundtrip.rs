@@ -72,6 +72,18 @@ fn print(t: &T, full: bool) -> String {
     }
 }
 
+/// The magnitude of an intermediate value for the tolerance scale; NaN
+/// counts as infinite, so that derivatives past a NaN are not compared
+/// (a NaN value makes its dual part meaningless: `NaN * 0` versus an exact
+/// product with a constant).
+fn mag(v: f64) -> f64 {
+    if v.is_nan() {
+        f64::INFINITY
+    } else {
+        v.abs()
+    }
+}
+
 /// Whether the tree has no variable (so the compiler folds it).
 fn is_const(t: &T) -> bool {
     match t {
@@ -120,7 +132,7 @@ fn eval<S: Scalar>(t: &T, x: &[S], u: &[S]) -> (S, f64) {
     let un = |c: &T, f: &dyn Fn(S) -> S| {
         let (v, s) = eval(c, x, u);
         let r = f(v);
-        (r, s.max(r.re().abs()))
+        (r, s.max(mag(r.re())))
     };
     let (val, scale) = match t {
         T::Num(v) => (S::from(*v), 0.0),
@@ -133,7 +145,7 @@ fn eval<S: Scalar>(t: &T, x: &[S], u: &[S]) -> (S, f64) {
         T::Pow(b, e) => {
             let (v, s) = eval(b, x, u);
             let (r, singular) = fractional(v, *e);
-            (r, s.max(singular).max(r.re().abs()))
+            (r, s.max(singular).max(mag(r.re())))
         }
         T::Bin(op, l, r) => {
             let ((a, sa), (b, sb)) = (eval(l, x, u), eval(r, x, u));
@@ -157,7 +169,7 @@ fn eval<S: Scalar>(t: &T, x: &[S], u: &[S]) -> (S, f64) {
             (v, sa.max(sb).max(singular))
         }
     };
-    (val, scale.max(val.re().abs()))
+    (val, scale.max(mag(val.re())))
 }
 
 fn unary<S: Scalar>(f: &str, v: S) -> S {
@@ -243,39 +255,44 @@ fn agree(a: f64, b: f64, scale: f64) -> bool {
 }
 
 proptest! {
+    /// Three trees compiled as the three components of one model, so that
+    /// sub-expressions are shared across outputs and temporaries reused.
     #[test]
     fn printed_trees_compile_to_their_value(
-        t in tree(),
+        trees in proptest::collection::vec(tree(), 3),
         full in any::<bool>(),
         x in proptest::collection::vec(-2.0..2.0f64, 3),
         u in proptest::collection::vec(-2.0..2.0f64, 2),
     ) {
-        let src = print(&t, full);
-        let model3 = ExprModel::new(3, 2, &[src.as_str(), "0", "0"], &PARAMS);
-        prop_assert!(model3.is_ok(), "{src}: {:?}", model3.err());
-        let Ok(model3) = model3 else { unreachable!() };
+        let src: Vec<String> = trees.iter().map(|t| print(t, full)).collect();
+        let model = ExprModel::new(3, 2, &src, &PARAMS);
+        prop_assert!(model.is_ok(), "{src:?}: {:?}", model.err());
+        let Ok(model) = model else { unreachable!() };
         let mut out = [0.0; 3];
-        model3.rhs(0.0, &x, &u, &mut out);
-        let (want, scale) = eval::<f64>(&t, &x, &u);
-        prop_assert!(agree(out[0], want, scale), "{src}: tape {} vs tree {want}", out[0]);
-
-        // Derivative along x1 on Dual64; not where an intermediate overflowed
-        // (num-dual's chain rule meets inf * 0 = NaN there, while the tape
-        // may have folded a constant sub-tree on f64).
-        if !scale.is_finite() {
-            return Ok(());
-        }
+        model.rhs(0.0, &x, &u, &mut out);
         let xd: Vec<Dual64> = x.iter().enumerate()
             .map(|(i, &v)| if i == 0 { Dual64::from(v).derivative() } else { Dual64::from(v) })
             .collect();
         let ud: Vec<Dual64> = u.iter().map(|&v| Dual64::from(v)).collect();
         let mut outd = [Dual64::from(0.0); 3];
-        model3.rhs(0.0, &xd, &ud, &mut outd);
-        let (wantd, _) = eval::<Dual64>(&t, &xd, &ud);
-        let dscale = scale.max(wantd.eps.abs()).max(1.0) * scale.max(1.0);
-        prop_assert!(agree(outd[0].re, wantd.re, scale), "{src}: dual value");
-        // Past an overflow the dual part is meaningless (inf * 0 = NaN in the
-        // chain rule), and the tape may have folded the constant to an f64.
-        prop_assert!(!wantd.re.is_finite() || agree(outd[0].eps, wantd.eps, dscale), "{src}: d/dx1 tape {} vs tree {}", outd[0].eps, wantd.eps);
+        model.rhs(0.0, &xd, &ud, &mut outd);
+        for (k, t) in trees.iter().enumerate() {
+            let s = &src[k];
+            let (want, scale) = eval::<f64>(t, &x, &u);
+            prop_assert!(agree(out[k], want, scale), "{s}: tape {} vs tree {want}", out[k]);
+            // Derivative along x1 on Dual64; not where an intermediate
+            // overflowed or was NaN (num-dual's chain rule meets inf * 0 = NaN
+            // there, while the tape may have folded a constant on f64).
+            if !scale.is_finite() {
+                continue;
+            }
+            let (wantd, _) = eval::<Dual64>(t, &xd, &ud);
+            let dscale = scale.max(wantd.eps.abs()).max(1.0) * scale.max(1.0);
+            prop_assert!(agree(outd[k].re, wantd.re, scale), "{s}: dual value");
+            prop_assert!(
+                agree(outd[k].eps, wantd.eps, dscale),
+                "{s}: d/dx1 tape {} vs tree {}", outd[k].eps, wantd.eps
+            );
+        }
     }
 }

@@ -409,3 +409,31 @@ fn error_coordinates_shift_the_state() {
         assert_eq!((a1, b1), (a2, b2));
     }
 }
+
+/// Remark E.1 claims `λ_min((𝐉 + 𝐉ᵀ)/2) > 0` on (E.3). With the sign of
+/// (E.1e) the `e_o` row has `-cos ψ_e` on the diagonal, so the symmetric
+/// part is indefinite; with [`HeadingSign::Flipped`] its eigenvalues are
+/// `1` and `c (1 ± |e_o| / (2 e_d))`, positive when `e_d > |e_o| / 2`
+/// (docs/models.md).
+#[test]
+fn remark_e1_fails_as_printed_and_holds_flipped_away_from_the_target() {
+    let pts = points(
+        12,
+        200,
+        &[(0.05, 5.0), (-3.0, 3.0), (-0.99, 0.99)],
+        &[(-1.0, 1.0); 3],
+    );
+    for (e, u) in &pts {
+        let lambda_min = |sign| {
+            let (_, b) = jacobians(&AuvErrorKinematics { sign }, 0.0, e, u);
+            let sym = (&b + b.transpose()) * 0.5;
+            sym.symmetric_eigenvalues().min()
+        };
+        let c = (1.0 - e[2] * e[2]).sqrt();
+        assert!(lambda_min(HeadingSign::Thesis) <= -c + 1e-12, "{e:?}");
+        let want = (c * (1.0 - e[2].abs() / (2.0 * e[0]))).min(1.0);
+        let got = lambda_min(HeadingSign::Flipped);
+        assert!((got - want).abs() < 1e-12, "{e:?}: {got} vs {want}");
+        assert_eq!(got > 0.0, e[0] > e[2].abs() / 2.0, "{e:?}");
+    }
+}

@@ -10,13 +10,26 @@
 
 use crate::model::Scalar;
 
-/// One instruction's operation. Unary operations ignore their second operand.
+/// One instruction's operation. Unary operations, and those with a constant
+/// operand carried in the operation itself (`AddC`, `MulC`, ...), ignore
+/// their second operand.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Op {
     Add,
     Sub,
     Mul,
     Div,
+    /// `a + c` for a constant `c` (also `a - c`, as `a + (-c)`, which is
+    /// exactly the same in IEEE arithmetic).
+    AddC(f64),
+    /// `c - a`, computed as `(-a) + c` (exact).
+    SubFrom(f64),
+    /// `a c`.
+    MulC(f64),
+    /// `a / c`.
+    DivC(f64),
+    /// `c / a`.
+    DivFrom(f64),
     /// `a^b` with a non-constant exponent: `exp(b ln a)` on every scalar
     /// (not `f64::powf`, so that values and derivatives agree), so `a > 0`.
     Pow,
@@ -103,13 +116,18 @@ pub(crate) fn lookup(name: &str) -> Option<(Op, Arity)> {
 
 impl Op {
     /// `op(a, b)` (`op(a)` for unary operations).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn apply<S: Scalar>(self, a: S, b: S) -> S {
         match self {
             Op::Add => a + b,
             Op::Sub => a - b,
             Op::Mul => a * b,
             Op::Div => a / b,
+            Op::AddC(c) => a + c,
+            Op::SubFrom(c) => -a + c,
+            Op::MulC(c) => a * c,
+            Op::DivC(c) => a / c,
+            Op::DivFrom(c) => S::from(c) / a,
             Op::Pow => (a.ln() * b).exp(),
             Op::Powi(n) => a.powi(n),
             Op::Powf(p) => powf(a, p),

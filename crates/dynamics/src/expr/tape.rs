@@ -8,9 +8,11 @@
 //! Names are resolved and parameters folded at compile time; sub-trees with
 //! only constants are folded (with the same [`Op::apply`] the tape uses, so
 //! folding never changes a value); `a^2` becomes `a*a`, a constant integer
-//! exponent `powi`, another constant exponent `powf`. Temporaries are reused
-//! as soon as consumed (each parse-tree value is used once), so a tape needs
-//! about `outputs + tree depth` temporaries, not one per node.
+//! exponent `powi`, another constant exponent `powf`. Common sub-expressions
+//! are computed once, within and across the expressions of a list (`exp(-x2)`
+//! twice in the Section 4.4 agent's `f1`, `x1^2` in `f1` and `f2`), and a
+//! temporary slot is reused after the last use of its value, so a tape needs
+//! far fewer temporaries than nodes.
 //!
 //! Evaluation is generic over [`Scalar`]: [`Tape::eval`] works in a
 //! caller-owned scratch slice (no allocation, for `f64` and duals alike);
@@ -19,6 +21,8 @@
 //! 128 slots. For `DualSVec64<N>` a slot is `(N + 2)` words, so the largest
 //! stack array is about `128 (N + 2) 8` bytes.
 
+use std::collections::HashMap;
+
 use super::context::{Context, Symbol};
 use super::error::{ErrorKind, ExprError};
 use super::function::{self, Op, FUNCTION_NAMES};
@@ -26,12 +30,13 @@ use super::lexer::tokenize;
 use super::parser::{parse, Ast, BinOp};
 use crate::model::Scalar;
 
-/// Where a value lives before the final slot layout is known.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A value during compilation: an input, a constant, or the result of
+/// node `i` (before registers are allocated).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 enum Loc {
     Input(usize),
     Const(usize),
-    Temp(usize),
+    Node(usize),
 }
 
 /// A compiled value: a compile-time constant or a location.
@@ -40,6 +45,9 @@ enum Val {
     Const(f64),
     At(Loc),
 }
+
+/// What identifies a node for common-subexpression elimination.
+type Key = (std::mem::Discriminant<Op>, u64, Loc, Loc);
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Instr {
@@ -115,7 +123,11 @@ impl Tape {
         assert_eq!(out.len(), self.outputs.len(), "tape output length");
         let mut k = 0;
         for v in inputs {
-            scratch[k..k + v.len()].copy_from_slice(v);
+            // An explicit loop: `copy_from_slice` calls memmove, costly for
+            // the few components of a model.
+            for (s, x) in scratch[k..k + v.len()].iter_mut().zip(v.iter()) {
+                *s = *x;
+            }
             k += v.len();
         }
         assert_eq!(
@@ -156,13 +168,28 @@ impl Tape {
     }
 }
 
-/// Compilation state: constants, instructions, free temporaries.
+/// Moves a constant operand of `+ - * /` into the operation, so that the
+/// instruction reads one slot and a dual number meets an `f64` (cheaper
+/// than a dual with zero derivative). Every rewrite is exact.
+fn immediate(op: Op, a: Val, b: Val) -> (Op, Val, Val) {
+    match (op, a, b) {
+        (Op::Add, Val::Const(c), x) | (Op::Add, x, Val::Const(c)) => (Op::AddC(c), x, x),
+        (Op::Mul, Val::Const(c), x) | (Op::Mul, x, Val::Const(c)) => (Op::MulC(c), x, x),
+        (Op::Sub, x, Val::Const(c)) => (Op::AddC(-c), x, x),
+        (Op::Sub, Val::Const(c), x) => (Op::SubFrom(c), x, x),
+        (Op::Div, x, Val::Const(c)) => (Op::DivC(c), x, x),
+        (Op::Div, Val::Const(c), x) => (Op::DivFrom(c), x, x),
+        _ => (op, a, b),
+    }
+}
+
+/// Compilation state: constants and the nodes of a DAG, each distinct
+/// `(op, a, b)` once (common sub-expressions are shared).
 #[derive(Default)]
 struct Compiler {
     constants: Vec<f64>,
-    instrs: Vec<(Op, Loc, Loc, Loc)>,
-    temps: usize,
-    free: Vec<usize>,
+    nodes: Vec<(Op, Loc, Loc)>,
+    index: HashMap<Key, usize>,
 }
 
 type Lowered = Result<Val, (usize, ErrorKind)>;
@@ -190,26 +217,36 @@ impl Compiler {
         }
     }
 
-    /// `op(a, b)`: folded when both are constants, else one instruction
-    /// whose destination reuses a consumed temporary.
+    /// `op(a, b)`: folded when both are constants, else the node for
+    /// `(op, a, b)`, shared if it exists (operands of commutative
+    /// operations are ordered first, which changes no value: IEEE `+`, `*`
+    /// and the `min`/`max` of [`Op::apply`] are exactly commutative).
     fn emit(&mut self, op: Op, a: Val, b: Val) -> Val {
         if let (Val::Const(x), Val::Const(y)) = (a, b) {
             return Val::Const(op.apply(x, y));
         }
-        let (la, lb) = (self.loc(a), self.loc(b));
-        for l in [la, lb] {
-            if let Loc::Temp(r) = l {
-                if !self.free.contains(&r) {
-                    self.free.push(r);
-                }
-            }
+        let (op, a, b) = immediate(op, a, b);
+        let (mut la, mut lb) = (self.loc(a), self.loc(b));
+        if matches!(op, Op::Add | Op::Mul | Op::Min | Op::Max) && lb < la {
+            std::mem::swap(&mut la, &mut lb);
         }
-        let dst = self.free.pop().unwrap_or_else(|| {
-            self.temps += 1;
-            self.temps - 1
-        });
-        self.instrs.push((op, la, lb, Loc::Temp(dst)));
-        Val::At(Loc::Temp(dst))
+        let payload = match op {
+            Op::Powi(n) => u64::from(n as u32),
+            Op::Powf(c)
+            | Op::AddC(c)
+            | Op::SubFrom(c)
+            | Op::MulC(c)
+            | Op::DivC(c)
+            | Op::DivFrom(c) => c.to_bits(),
+            _ => 0,
+        };
+        let key = (std::mem::discriminant(&op), payload, la, lb);
+        let next = self.nodes.len();
+        let id = *self.index.entry(key).or_insert(next);
+        if id == next {
+            self.nodes.push((op, la, lb));
+        }
+        Val::At(Loc::Node(id))
     }
 
     fn lower(&mut self, ctx: &Context, ast: &Ast) -> Lowered {
@@ -292,15 +329,46 @@ impl Compiler {
         })
     }
 
-    /// Lays the slots out and rewrites locations as slot indices.
+    /// Allocates registers (a node's register is freed after its last
+    /// use; outputs live to the end), lays the slots out and rewrites
+    /// locations as slot indices.
     fn finish(self, ctx: &Context, outputs: &[Loc]) -> Tape {
+        let n = self.nodes.len();
+        let mut last_use = vec![0; n];
+        for (j, &(_, a, b)) in self.nodes.iter().enumerate() {
+            for l in [a, b] {
+                if let Loc::Node(i) = l {
+                    last_use[i] = j;
+                }
+            }
+        }
+        for l in outputs {
+            if let Loc::Node(i) = l {
+                last_use[*i] = usize::MAX;
+            }
+        }
+        let mut reg = vec![0; n];
+        let (mut free, mut temps) = (Vec::new(), 0);
+        for (j, &(_, a, b)) in self.nodes.iter().enumerate() {
+            for l in [a, b] {
+                if let Loc::Node(i) = l {
+                    if last_use[i] == j && !free.contains(&reg[i]) {
+                        free.push(reg[i]);
+                    }
+                }
+            }
+            reg[j] = free.pop().unwrap_or_else(|| {
+                temps += 1;
+                temps - 1
+            });
+        }
         let inputs = ctx.inputs();
         let temps_base = inputs + self.constants.len();
         let slot = |l: Loc| -> u32 {
             let s = match l {
                 Loc::Input(i) => i,
                 Loc::Const(k) => inputs + k,
-                Loc::Temp(r) => temps_base + r,
+                Loc::Node(i) => temps_base + reg[i],
             };
             u32::try_from(s).unwrap_or(u32::MAX)
         };
@@ -308,18 +376,77 @@ impl Compiler {
             inputs,
             time_slot: ctx.time_slot(),
             instrs: self
-                .instrs
+                .nodes
                 .iter()
-                .map(|&(op, a, b, d)| Instr {
+                .enumerate()
+                .map(|(j, &(op, a, b))| Instr {
                     op,
                     a: slot(a),
                     b: slot(b),
-                    dst: slot(d),
+                    dst: slot(Loc::Node(j)),
                 })
                 .collect(),
             outputs: outputs.iter().map(|&l| slot(l)).collect(),
-            slots: temps_base + self.temps,
+            slots: temps_base + temps,
             constants: self.constants,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::context::Vector;
+    use super::*;
+
+    fn tape(f: &[&str]) -> Tape {
+        let x = Vector {
+            prefix: "x",
+            name: "the state",
+            dim: 2,
+        };
+        let u = Vector {
+            prefix: "u",
+            name: "the input",
+            dim: 2,
+        };
+        let ctx = Context::new(vec![x, u], false, &[] as &[(&str, f64)])
+            .unwrap_or_else(|e| panic!("{e}"));
+        Tape::compile(&ctx, f).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    fn count(t: &Tape, op: Op) -> usize {
+        t.instrs.iter().filter(|i| i.op == op).count()
+    }
+
+    #[test]
+    fn common_subexpressions_are_computed_once() {
+        let t = tape(&[
+            "(0.1 - 0.1*exp(-x2))/(1 + exp(-x2)) + 0.25*x1^2 + 2*u1",
+            "0.25*x1^2 + u2 + 0.1*u2^3",
+        ]);
+        assert_eq!(count(&t, Op::Exp), 1);
+        assert_eq!(count(&t, Op::Neg), 1);
+        // x1*x1 is shared by both components, and so is 0.25*(x1*x1).
+        assert_eq!(count(&t, Op::Mul), 1);
+        assert_eq!(count(&t, Op::MulC(0.25)), 1);
+        // Commutative operands are ordered: x1*x2 and x2*x1 are one node.
+        assert_eq!(tape(&["x1*x2 + x2*x1", "0"]).len(), 2);
+        assert_eq!(tape(&["x1 - x2 + (x2 - x1)", "0"]).len(), 3);
+    }
+
+    #[test]
+    fn constants_fold_and_temporaries_are_reused() {
+        let t = tape(&["2*pi*3 + 0*1", "x1"]);
+        assert!(t.is_empty());
+        let mut out = [0.0; 2];
+        t.eval_on_stack(&[&[5.0, 0.0][..], &[0.0, 0.0][..]], 0.0, &mut out);
+        assert_eq!(out, [6.0 * std::f64::consts::PI, 5.0]);
+        // A long chain needs few temporaries.
+        let chain = (1..=40)
+            .map(|k| format!("sin(x1 + {k})"))
+            .collect::<Vec<_>>()
+            .join(" + ");
+        let t = tape(&[chain.as_str(), "0"]);
+        assert!(t.slots() <= 4 + 40 + 3, "{} slots", t.slots());
     }
 }
