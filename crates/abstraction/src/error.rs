@@ -161,6 +161,15 @@ pub enum AbstractionError {
         /// The limit.
         limit: usize,
     },
+    /// Cells larger than the discretization's diameter (Remark 6.4 allows
+    /// only smaller ones).
+    #[error("the cells have diameter up to {d_hat}, above the discretization's d_max = {d_max} (Remark 6.4 allows only smaller cells)")]
+    CellsTooLarge {
+        /// The largest cell diameter d̂_max.
+        d_hat: f64,
+        /// The discretization's d_max.
+        d_max: f64,
+    },
     /// A point outside the cells.
     #[error("point {0:?} lies in no cell of the abstraction")]
     OutsideCells(Vec<f64>),

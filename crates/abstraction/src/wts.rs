@@ -56,9 +56,9 @@ impl<C: Coupling> Abstraction<C> {
         }
         let d_hat = cells.diameter();
         if d_hat > discretization.d_max * (1.0 + 1e-12) {
-            return Err(AbstractionError::NotPositive {
-                name: "d_max - d̂_max (cells larger than the discretization allows)",
-                value: discretization.d_max - d_hat,
+            return Err(AbstractionError::CellsTooLarge {
+                d_hat,
+                d_max: discretization.d_max,
             });
         }
         Ok(Abstraction {
@@ -81,6 +81,16 @@ impl<C: Coupling> Abstraction<C> {
     /// `(d_max, δt)` and the constants.
     pub fn discretization(&self) -> &Discretization {
         &self.discretization
+    }
+
+    /// The cell of a position, for the initial states `S_i^init` of Def. 6.2.
+    ///
+    /// # Errors
+    /// A position outside the region of interest.
+    pub fn cell_of(&self, x: &[f64]) -> Result<CellId, AbstractionError> {
+        self.cells
+            .locate(x)
+            .ok_or_else(|| AbstractionError::OutsideCells(x.to_vec()))
     }
 
     /// The reference points of the neighbours' cells, flattened.
@@ -300,5 +310,81 @@ impl<C: Coupling> AgentWts<'_, C> {
         }
         let initial: Vec<String> = initial.iter().map(|&l| name(l)).collect();
         Ok(Wts::new(states, &initial, transitions)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Boundedness, Consensus, Constants, Cuboid, Decomposition, Graph, TimeStep};
+
+    fn two_agents(cell_diameter: f64) -> Result<Abstraction<Consensus>, AbstractionError> {
+        let graph = Graph::path(2).expect("path");
+        let bounds = Boundedness::with_margin(&graph, 1.0, 0.1)?;
+        let constants = Constants::consensus(&graph, &bounds);
+        let d_max = crate::largest_diameter(&constants, 0.5, 1.0)? / 2.0;
+        let disc = Discretization::choose(constants, 0.5, 1.0, d_max, TimeStep::Largest)?;
+        let side = 20.0 * d_max;
+        let roi = Cuboid::new(vec![0.0, 0.0], vec![side, side]).expect("box");
+        let s = Decomposition::new(2, 2, Vec::new())?;
+        let cells = Cells::compliant(roi, cell_diameter * d_max, &s)?;
+        Abstraction::new(Consensus::new(graph, 2), cells, disc)
+    }
+
+    #[test]
+    fn cells_larger_than_d_max_are_rejected() {
+        assert!(matches!(
+            two_agents(1.5),
+            Err(AbstractionError::CellsTooLarge { .. })
+        ));
+        assert!(two_agents(0.5).is_ok());
+    }
+
+    #[test]
+    fn transitions_check_their_arguments() {
+        let abs = two_agents(1.0).expect("abstraction");
+        let centre = abs.cells().roi().centre();
+        let own = abs.cell_of(&centre).expect("inside");
+        assert!(matches!(
+            abs.cell_of(&[-1.0, 0.0]),
+            Err(AbstractionError::OutsideCells(_))
+        ));
+        let succ = abs.successors(0, own, &[own]);
+        // Both agents in one cell: no drift, a ball of radius λ v δt around the centre.
+        assert!(succ.contains(&own));
+        let far = abs.cell_of(&[0.0, 0.0]).expect("corner cell");
+        assert!(!succ.contains(&far));
+        let e = abs
+            .transition(0, own, &[own], far, &centre)
+            .expect_err("not a successor");
+        assert!(matches!(e, AbstractionError::NotASuccessor { .. }));
+        let e = abs
+            .transition(0, own, &[own], own, &[0.0, 0.0])
+            .expect_err("not in the cell");
+        assert!(matches!(e, AbstractionError::NotInCell { .. }));
+        // From the cell's centre, with the neighbour there too, the self-loop
+        // aims at the centre itself: the law applies no input.
+        let frozen = abs.cells().cell(own).bounds.centre();
+        let law = abs
+            .transition(0, own, &[own], own, &frozen)
+            .expect("a self-loop");
+        let mut u = [0.0; 2];
+        law.input(0.0, &frozen, &frozen, &mut u);
+        assert!(u.iter().all(|v| v.abs() < 1e-12), "{u:?}");
+        let beyond: Vec<f64> = frozen
+            .iter()
+            .map(|c| c + abs.discretization().radius())
+            .collect();
+        let e = TransitionLaw::new(
+            abs.coupling(),
+            abs.discretization(),
+            0,
+            &frozen,
+            &frozen,
+            &frozen,
+            &beyond,
+        )
+        .expect_err("outside the ball");
+        assert!(matches!(e, AbstractionError::OutsideBall { .. }));
     }
 }
