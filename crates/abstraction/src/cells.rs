@@ -133,8 +133,6 @@ impl Cells {
                 r.bounds.intersection(grid).map(|b| (k, b))
             })
             .collect();
-        let covered: f64 = parts.iter().map(|(_, b)| b.volume()).sum();
-        let uncovered = covered < grid.volume() * (1.0 - 1e-12);
         let cuts: Vec<Vec<f64>> = (0..grid.dim())
             .map(|a| {
                 let mut c: Vec<f64> = vec![grid.lo()[a], grid.hi()[a]];
@@ -149,9 +147,6 @@ impl Cells {
                 bounds,
                 region: Some(k),
             });
-        }
-        if !uncovered {
-            return;
         }
         let ranges: Vec<(usize, usize)> = cuts.iter().map(|c| (0, c.len() - 1)).collect();
         for_each_index(&ranges, |index| {
