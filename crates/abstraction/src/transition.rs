@@ -1,5 +1,5 @@
 //! The explicit feedback law that realises a transition `l_i → l'_i` of
-//! Def. 6.2 in exactly `δt`, which the thesis defers to its reference [116].
+//! Def. 6.2 in exactly `δt`, which the thesis defers to its reference \[116\].
 //! The derivation and the proof that it respects `‖u_i‖ <= v_max` under
 //! (6.9) are in `docs/abstraction.md`; in short, with `x̂_i`, `x̂_j` the
 //! centres of the cells of agent `i` and its neighbours (the reference
