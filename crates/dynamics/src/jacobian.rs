@@ -8,7 +8,7 @@
 //! a multiple-shooting NMPC linearises.
 //!
 //! The `n + m` seed directions are processed in chunks of [`CHUNK`] with
-//! `DualSVec64<CHUNK>` numbers (which are `Copy`, hence [`Scalar`]s), so a
+//! `DualSVec64<CHUNK>` numbers (which are `Copy`, hence [`Scalar`](crate::Scalar)s), so a
 //! model with `n + m ≤ 8` is differentiated in one evaluation of its right-hand
 //! side. Matrices are nalgebra `DMatrix<f64>` (column-major storage; index
 //! them as `a[(row, col)]`).

@@ -1,7 +1,8 @@
 //! Built-in plant models of the tube-based NMPC chapters, each a [`Model`]
 //! written once over a generic [`Scalar`](crate::Scalar):
 //!
-//! * [`Section44Agent`]: the agent of the Chapter 4 simulation (Section 4.4);
+//! * [`Section44Agent`]: the agent of the Chapter 4 simulation (Section 4.4),
+//!   with the printed set-up [`Section44Setup::THESIS`];
 //! * [`SecondOrder`]: `ẋ = v, v̇ = f(x, v) + G u` of App. D (D.1), with the
 //!   drift `f` a [`Field`]: expressions ([`ExprField`](crate::expr::ExprField))
 //!   or the built-in [`DampedOscillator`];
@@ -28,7 +29,7 @@ mod vehicle;
 pub use error_coordinates::ErrorCoordinates;
 pub use omnidirectional::Omnidirectional;
 pub use second_order::{DampedOscillator, Field, SecondOrder};
-pub use section44::Section44Agent;
+pub use section44::{Section44Agent, Section44Setup};
 pub use unicycle::Unicycle;
 pub use vehicle::{auv_error, AuvErrorKinematics, AuvKinematics, HeadingSign};
 
