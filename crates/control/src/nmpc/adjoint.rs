@@ -28,13 +28,15 @@ pub(crate) struct Penalty<'a> {
 /// Buffers for rollouts and the adjoint sweep, sized once.
 #[derive(Debug, Clone)]
 pub(crate) struct Evaluator {
-    capacity: usize,
+    pub(crate) capacity: usize,
     rk4: Rk4<f64>,
     jacobian: PeriodJacobian,
     /// Predicted states `x_0, …, x_N`, row after row.
     pub(crate) x: Vec<f64>,
-    a: Vec<f64>,
-    b: Vec<f64>,
+    /// `A_k` of the last rollout with Jacobians, row-major, `k = 0, …, N−1`.
+    pub(crate) a: Vec<f64>,
+    /// `B_k` of the last rollout with Jacobians, row-major.
+    pub(crate) b: Vec<f64>,
     lambda: Vec<f64>,
     next_lambda: Vec<f64>,
 }

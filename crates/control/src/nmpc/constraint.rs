@@ -256,3 +256,33 @@ pub(crate) fn add_weighted_gradient(
         out[i] += 2.0 * weight * s;
     }
 }
+
+/// Adds the positive semidefinite part of `weight · ∇²g` to the row-major
+/// `n × n` matrix `out` (connectivity: `2 weight` on the position block;
+/// terminal: `2 weight P`; boxes and collisions contribute nothing PSD), for
+/// the generalised Gauss–Newton Hessian.
+pub(crate) fn add_convex_curvature(
+    ocp: &Dfhocp,
+    gradient: Gradient<'_>,
+    weight: f64,
+    out: &mut [f64],
+) {
+    let n = ocp.n;
+    match gradient {
+        Gradient::Coordinate { .. } => {}
+        Gradient::Distance { sign, .. } => {
+            if sign > 0.0 {
+                for &i in &ocp.data.position {
+                    out[i * n + i] += 2.0 * weight;
+                }
+            }
+        }
+        Gradient::Terminal => {
+            for i in 0..n {
+                for j in 0..n {
+                    out[i * n + j] += 2.0 * weight * ocp.data.p[(i, j)];
+                }
+            }
+        }
+    }
+}

@@ -53,9 +53,12 @@ mod adjoint;
 pub mod constraint;
 mod discretisation;
 pub mod error;
+mod inner;
 mod lbfgs;
 mod panoc;
 pub mod problem;
+mod projected_newton;
+mod sensitivity;
 pub mod solver;
 pub mod terminal;
 pub mod violation;
@@ -63,7 +66,7 @@ pub mod violation;
 pub use constraint::ConstraintId;
 pub use error::NmpcError;
 pub use problem::{Bounds, Dfhocp, DfhocpData, Horizon, Neighbour, Problem};
-pub use solver::{solve, Cache, SolveReport, SolveStatus, SolverSettings, WarmStart};
+pub use solver::{solve, Cache, InnerSolver, SolveReport, SolveStatus, SolverSettings, WarmStart};
 pub use terminal::{
     equilibrium_input, linearise, lqr_gain, lyapunov, terminal_ingredients, terminal_level,
     TerminalDesign, TerminalIngredients,

@@ -12,8 +12,10 @@
 //! convergence. The step `γ = 0.95/L` follows a local Lipschitz estimate
 //! `L`, doubled whenever the descent lemma fails at `ū`.
 
+use dynamics::Model;
+
+use super::inner::{InnerOutcome, Objective, StageBox};
 use super::lbfgs::{dot, Lbfgs};
-use super::problem::Bounds;
 
 /// Fraction of `1/L` used as the step.
 const STEP_FRACTION: f64 = 0.95;
@@ -21,16 +23,6 @@ const STEP_FRACTION: f64 = 0.95;
 const DECREASE_FRACTION: f64 = 0.5;
 /// Below this `τ` the line search takes the projected-gradient step.
 const MIN_TAU: f64 = 1.0 / 1024.0;
-
-/// How an inner solve ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct PanocOutcome {
-    pub iterations: usize,
-    pub residual: f64,
-    pub converged: bool,
-    /// `false` when `f` was not finite at the starting point.
-    pub finite: bool,
-}
 
 /// Work vectors of one PANOC solve, allocated once.
 #[derive(Debug, Clone)]
@@ -46,18 +38,6 @@ pub(crate) struct Panoc {
     d: Vec<f64>,
     s: Vec<f64>,
     y: Vec<f64>,
-}
-
-/// The input box of one stage, repeated over the horizon.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct StageBox<'a>(pub &'a Bounds);
-
-impl StageBox<'_> {
-    fn project(&self, z: &mut [f64]) {
-        for chunk in z.chunks_mut(self.0.lower.len()) {
-            self.0.project(chunk);
-        }
-    }
 }
 
 impl Panoc {
@@ -79,42 +59,42 @@ impl Panoc {
     }
 
     /// Minimises `f` over the box from `u`, which is overwritten with the
-    /// last projected point `ū`. `f(u, Some(g))` must write `∇f(u)` into `g`.
-    pub(crate) fn solve(
+    /// last projected point `ū`.
+    pub(crate) fn solve<M: Model>(
         &mut self,
         bounds: StageBox<'_>,
         u: &mut [f64],
         tolerance: f64,
         max_iterations: usize,
-        mut f: impl FnMut(&[f64], Option<&mut [f64]>) -> f64,
-    ) -> PanocOutcome {
+        f: &mut Objective<'_, '_, '_, M>,
+    ) -> InnerOutcome {
         self.lbfgs.reset();
         bounds.project(u);
-        let fu = f(u, Some(&mut self.grad));
+        let fu = f.value_and_gradient(u, &mut self.grad);
         if !fu.is_finite() {
-            return PanocOutcome {
+            return InnerOutcome {
                 iterations: 0,
                 residual: f64::INFINITY,
                 converged: false,
                 finite: false,
             };
         }
-        let mut lipschitz = self.estimate_lipschitz(u, &mut f);
+        let mut lipschitz = self.estimate_lipschitz(u, f);
         let mut gamma = STEP_FRACTION / lipschitz;
         half_step(bounds, u, &self.grad, gamma, &mut self.ubar, &mut self.r);
-        let mut fbar = f(&self.ubar, None);
+        let mut fbar = f.value(&self.ubar);
         while !descent_holds(fu, fbar, &self.grad, &self.r, gamma, lipschitz) {
             lipschitz *= 2.0;
             gamma /= 2.0;
             half_step(bounds, u, &self.grad, gamma, &mut self.ubar, &mut self.r);
-            fbar = f(&self.ubar, None);
+            fbar = f.value(&self.ubar);
         }
         let mut phi = envelope(fu, &self.grad, &self.r, gamma);
         for iteration in 0..max_iterations {
             let residual = inf_norm(&self.r);
             if residual <= tolerance {
                 u.copy_from_slice(&self.ubar);
-                return PanocOutcome {
+                return InnerOutcome {
                     iterations: iteration,
                     residual,
                     converged: true,
@@ -130,7 +110,7 @@ impl Panoc {
                 for i in 0..u.len() {
                     self.u_new[i] = (1.0 - tau) * self.ubar[i] + tau * (u[i] - self.d[i]);
                 }
-                let f_new = f(&self.u_new, Some(&mut self.grad_new));
+                let f_new = f.value_and_gradient(&self.u_new, &mut self.grad_new);
                 if f_new.is_finite() {
                     half_step(
                         bounds,
@@ -148,7 +128,7 @@ impl Panoc {
                 tau = if tau > MIN_TAU { tau / 2.0 } else { 0.0 };
             };
             let mut phi_new = phi_new;
-            let mut fbar_new = f(&self.ubar_new, None);
+            let mut fbar_new = f.value(&self.ubar_new);
             while !descent_holds(
                 f_new,
                 fbar_new,
@@ -168,7 +148,7 @@ impl Panoc {
                     &mut self.ubar_new,
                     &mut self.r_new,
                 );
-                fbar_new = f(&self.ubar_new, None);
+                fbar_new = f.value(&self.ubar_new);
                 phi_new = envelope(f_new, &self.grad_new, &self.r_new, gamma);
             }
             for i in 0..u.len() {
@@ -184,7 +164,7 @@ impl Panoc {
         }
         let residual = inf_norm(&self.r);
         u.copy_from_slice(&self.ubar);
-        PanocOutcome {
+        InnerOutcome {
             iterations: max_iterations,
             residual,
             converged: residual <= tolerance,
@@ -193,15 +173,11 @@ impl Panoc {
     }
 
     /// `L ≈ ‖∇f(u + δ) − ∇f(u)‖ / ‖δ‖` with a small componentwise `δ`.
-    fn estimate_lipschitz(
-        &mut self,
-        u: &[f64],
-        f: &mut impl FnMut(&[f64], Option<&mut [f64]>) -> f64,
-    ) -> f64 {
+    fn estimate_lipschitz<M: Model>(&mut self, u: &[f64], f: &mut Objective<'_, '_, '_, M>) -> f64 {
         for i in 0..u.len() {
             self.u_new[i] = u[i] + (1e-6 * u[i].abs()).max(1e-6);
         }
-        let value = f(&self.u_new, Some(&mut self.grad_new));
+        let value = f.value_and_gradient(&self.u_new, &mut self.grad_new);
         let mut num = 0.0;
         let mut den = 0.0;
         for i in 0..u.len() {

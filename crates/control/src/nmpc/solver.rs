@@ -17,13 +17,28 @@ use dynamics::Model;
 
 use super::adjoint::{Evaluator, Penalty};
 use super::constraint::{self, ConstraintId};
-use super::panoc::{Panoc, StageBox};
+use super::inner::{Objective, StageBox};
+use super::panoc::Panoc;
 use super::problem::{Dfhocp, Problem};
+use super::projected_newton::ProjectedNewton;
+use super::sensitivity::GaussNewtonHessian;
 use super::violation::{self, Violation};
+
+/// Which method solves the inner (box-constrained) problems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InnerSolver {
+    /// PANOC with L-BFGS ([`super::panoc`]): cheap iterations, gradient only.
+    Panoc,
+    /// Projected Gauss–Newton with the dense sensitivity Hessian
+    /// ([`super::projected_newton`]): few, costlier iterations.
+    ProjectedGaussNewton,
+}
 
 /// Parameters of the solver; the defaults are those measured in `docs/nmpc.md`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
+    /// The inner solver.
+    pub inner_solver: InnerSolver,
     /// Final tolerance on the fixed-point residual `‖r‖_∞` (projected gradient).
     pub tolerance: f64,
     /// Inner tolerance of the first outer iteration.
@@ -49,6 +64,7 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
+            inner_solver: InnerSolver::ProjectedGaussNewton,
             tolerance: 1e-6,
             initial_tolerance: 1e-3,
             constraint_tolerance: 1e-6,
@@ -131,7 +147,9 @@ pub struct Cache {
     multipliers: Vec<f64>,
     states: Vec<f64>,
     evaluator: Evaluator,
+    hessian: GaussNewtonHessian,
     panoc: Panoc,
+    newton: ProjectedNewton,
     constraint_values: Vec<f64>,
 }
 
@@ -154,7 +172,9 @@ impl Cache {
             multipliers: vec![0.0; slots],
             states: vec![0.0; (steps + 1) * n],
             evaluator: Evaluator::new(n, m, steps, max_neighbours),
+            hessian: GaussNewtonHessian::new(n, m, steps),
             panoc: Panoc::new(steps * m, settings.lbfgs_memory.max(1)),
+            newton: ProjectedNewton::new(steps * m),
             constraint_values: vec![0.0; slots],
         }
     }
@@ -281,25 +301,29 @@ pub fn solve<M: Model>(
         outer += 1;
         let Cache {
             evaluator,
+            hessian,
             panoc,
+            newton,
             inputs,
             multipliers,
             ..
         } = cache;
-        let y = Some(&multipliers[..]);
-        let result = panoc.solve(
-            bounds,
-            inputs,
-            tolerance,
-            s.max_inner_iterations,
-            |u, grad| {
-                let penalty = Penalty { y, rho };
-                match grad {
-                    Some(g) => evaluator.value_and_gradient(problem, u, penalty, g),
-                    None => evaluator.value(problem, u, penalty),
-                }
+        let mut objective = Objective {
+            evaluator,
+            hessian,
+            problem,
+            penalty: Penalty {
+                y: Some(&multipliers[..]),
+                rho,
             },
-        );
+        };
+        let budget = s.max_inner_iterations;
+        let result = match s.inner_solver {
+            InnerSolver::Panoc => panoc.solve(bounds, inputs, tolerance, budget, &mut objective),
+            InnerSolver::ProjectedGaussNewton => {
+                newton.solve(bounds, inputs, tolerance, budget, &mut objective)
+            }
+        };
         inner += result.iterations;
         residual = result.residual;
         if !result.finite {
