@@ -123,8 +123,8 @@ impl Tape {
         assert_eq!(out.len(), self.outputs.len(), "tape output length");
         let mut k = 0;
         for v in inputs {
-            // An explicit loop: `copy_from_slice` calls memmove, costly for
-            // the few components of a model.
+            // An explicit loop: `copy_from_slice` would call memmove for the
+            // few components of a model.
             for (s, x) in scratch[k..k + v.len()].iter_mut().zip(v.iter()) {
                 *s = *x;
             }
