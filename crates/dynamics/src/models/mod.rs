@@ -11,7 +11,9 @@
 //!   configuration kinematics) and the map [`auv_error`] between them;
 //! * [`Unicycle`] and [`Omnidirectional`] robots;
 //! * [`ErrorCoordinates`]: any model in the shifted state `e = x - x_d` of
-//!   Ch. 4 and (D.4).
+//!   Ch. 4 and (D.4);
+//! * [`Plant`]: any of them chosen at run time (an enum, since [`Model`] is
+//!   not object-safe).
 //!
 //! First-order models `ẋ = f(x, u)` from expressions are
 //! [`ExprModel`](crate::expr::ExprModel). Equations, thesis references and
@@ -21,6 +23,7 @@
 
 mod error_coordinates;
 mod omnidirectional;
+mod plant;
 pub(crate) mod second_order;
 mod section44;
 mod unicycle;
@@ -28,6 +31,7 @@ mod vehicle;
 
 pub use error_coordinates::ErrorCoordinates;
 pub use omnidirectional::Omnidirectional;
+pub use plant::Plant;
 pub use second_order::{DampedOscillator, Field, SecondOrder};
 pub use section44::{Section44Agent, Section44Setup};
 pub use unicycle::Unicycle;
