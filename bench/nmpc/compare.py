@@ -160,7 +160,7 @@ def q(v, p):
 
 def main(path):
     data = json.load(open(path))
-    rows = []
+    rows, notes = [], []
     for pb in data["problems"]:
         ip = Ipopt(pb)
         res = {"cold": [], "warm": []}
@@ -181,6 +181,14 @@ def main(path):
             rel = [abs(a - b) / max(1.0, abs(b)) for a, b in zip(m_c, i_c)]
             agree = sum(r <= COST_RTOL for r in rel)
             lower = sum(a < b - COST_RTOL * max(1.0, abs(b)) for a, b in zip(m_c, i_c))
+            for s_idx, (r, a, b) in enumerate(zip(rel, m_c, i_c)):
+                if r > COST_RTOL:
+                    other = "warm" if start == "cold" else "cold"
+                    notes.append(
+                        f"{pb['name']} {start} instant {s_idx}: Marmot {a:.6f}, IPOPT {b:.6f} "
+                        f"(with {other} starts: Marmot {pb['instances'][s_idx][other]['cost']:.6f}, "
+                        f"IPOPT {res[other][s_idx][1]:.6f})"
+                    )
             rows.append(
                 f"| {pb['name']} | {start} | {len(m_t)} | {statistics.median(m_t):.3f} | {q(m_t, 0.95):.3f} "
                 f"| {statistics.median(i_t):.3f} | {q(i_t, 0.95):.3f} | {statistics.median(i_t) / statistics.median(m_t):.1f} "
@@ -192,6 +200,10 @@ def main(path):
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         print(r)
+    if notes:
+        print("\ncost disagreements (different local minima of the nonconvex problem):")
+        for n in notes:
+            print("- " + n)
     print(f"\ncasadi {ca.__version__}")
 
 

@@ -6,9 +6,11 @@
 //! loop (nominal model, the warm solution's first input applied); at every
 //! sampling instant the same instance is solved cold (`WarmStart::Cold`)
 //! and warm (shifted previous solution), each `REPS` times from the same
-//! state, keeping the minimum time. Prints a Markdown table and writes every
-//! instance (data, costs, times, statuses) as JSON for
-//! `bench/nmpc/compare.sh`, which solves the same instances with CasADi/IPOPT.
+//! state, keeping the minimum time. Both inner solvers are run (the
+//! measurement behind the default, see docs/nmpc.md). Prints a Markdown table
+//! and writes every instance of the default solver (data, costs, times,
+//! statuses) as JSON for `bench/nmpc/compare.sh`, which solves the same
+//! instances with CasADi/IPOPT.
 //!
 //! `cargo bench -p control --bench nmpc -- [--out FILE]`
 
@@ -64,6 +66,7 @@ fn timed<M: Model>(cache: &mut Cache, problem: &Problem<'_, M>, start: WarmStart
 
 /// Runs `RUN` instants in closed loop; `neighbours(t0, out)` fills the predictions.
 fn run<M: Model>(
+    settings: SolverSettings,
     model: &M,
     ocp: &Dfhocp,
     x0: &[f64],
@@ -72,7 +75,7 @@ fn run<M: Model>(
     constraints: impl Fn(&[Vec<f64>]) -> Vec<Neighbour<'_>>,
 ) -> Vec<Instance> {
     let capacity = 3;
-    let mut warm = Cache::new(ocp, capacity, SolverSettings::default());
+    let mut warm = Cache::new(ocp, capacity, settings);
     let mut x = x0.to_vec();
     let mut preds = Vec::new();
     let mut out = Vec::new();
@@ -87,7 +90,7 @@ fn run<M: Model>(
             x0: &x,
             neighbours: &neighbours,
         };
-        let mut cold_cache = Cache::new(ocp, capacity, SolverSettings::default());
+        let mut cold_cache = Cache::new(ocp, capacity, settings);
         let cold = timed(&mut cold_cache, &problem, WarmStart::Cold);
         let start = if s == 0 {
             WarmStart::Cold
@@ -114,7 +117,7 @@ fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
     v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
-fn summary(name: &str, runs: &[Instance]) {
+fn summary(name: &str, inner: InnerSolver, runs: &[Instance]) {
     for (label, pick) in [("cold", 0), ("warm", 1)] {
         fn pick_of(i: &Instance, pick: usize) -> &Record {
             if pick == 0 {
@@ -134,7 +137,7 @@ fn summary(name: &str, runs: &[Instance]) {
             .filter(|i| rec(i).status == SolveStatus::Converged)
             .count();
         println!(
-            "| {name} | {label} | {} | {converged} | {:.3} | {:.3} | {:.3} | {:.0} |",
+            "| {name} | {inner:?} | {label} | {} | {converged} | {:.3} | {:.3} | {:.3} | {:.0} |",
             runs.len(),
             quantile(times.clone(), 0.5),
             quantile(times.clone(), 0.95),
@@ -252,18 +255,16 @@ fn problem_json(
     s
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let out = args
-        .iter()
-        .position(|a| a == "--out")
-        .and_then(|i| args.get(i + 1))
-        .cloned();
-
-    let agent = agent_ocp(AGENT_STEPS);
+/// Both benchmark runs with the given solver settings.
+fn runs(
+    settings: SolverSettings,
+    agent: &Dfhocp,
+    vehicle: &Dfhocp,
+) -> (Vec<Instance>, Vec<Instance>) {
     let runs_i = run(
+        settings,
         &Agent44,
-        &agent,
+        agent,
         &X0[0],
         RUN_I,
         |t0, preds| {
@@ -272,10 +273,10 @@ fn main() {
         },
         |preds| vec![agent_neighbour(&preds[0])],
     );
-    let vehicle = vehicle_ocp(VEHICLE_STEPS);
     let runs_ii = run(
+        settings,
         &VEHICLE,
-        &vehicle,
+        vehicle,
         &VEHICLE_X0,
         RUN_II,
         |t0, preds| {
@@ -294,10 +295,34 @@ fn main() {
                 .collect()
         },
     );
-    println!("| problem | start | solves | converged | median ms | p95 ms | max ms | median iterations |");
-    println!("|---|---|---:|---:|---:|---:|---:|---:|");
-    summary("(i) Section 4.4 agent, N = 25", &runs_i);
-    summary("(ii) 4 states, N = 30, 3 neighbours", &runs_ii);
+    (runs_i, runs_ii)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let out = args
+        .iter()
+        .position(|a| a == "--out")
+        .and_then(|i| args.get(i + 1))
+        .cloned();
+    let agent = agent_ocp(AGENT_STEPS);
+    let vehicle = vehicle_ocp(VEHICLE_STEPS);
+    println!("| problem | inner solver | start | solves | converged | median ms | p95 ms | max ms | median inner iterations |");
+    println!("|---|---|---|---:|---:|---:|---:|---:|---:|");
+    let mut default_runs = None;
+    for inner in [InnerSolver::ProjectedGaussNewton, InnerSolver::Panoc] {
+        let settings = SolverSettings {
+            inner_solver: inner,
+            ..SolverSettings::default()
+        };
+        let (runs_i, runs_ii) = runs(settings, &agent, &vehicle);
+        summary("(i) Section 4.4 agent, N = 25", inner, &runs_i);
+        summary("(ii) 4 states, N = 30, 3 neighbours", inner, &runs_ii);
+        if settings.inner_solver == SolverSettings::default().inner_solver {
+            default_runs = Some((runs_i, runs_ii));
+        }
+    }
+    let (runs_i, runs_ii) = default_runs.expect("the default inner solver was run");
     if let Some(path) = out {
         let json = format!(
             "{{\"problems\":[{},{}]}}",

@@ -22,6 +22,16 @@ fn reference_cost<M: dynamics::Model>(problem: &Problem<'_, M>, u: &[f64]) -> f6
     violation::cost(problem, u, &states)
 }
 
+/// Both inner solvers must meet every property below.
+const INNER: [InnerSolver; 2] = [InnerSolver::ProjectedGaussNewton, InnerSolver::Panoc];
+
+fn settings(inner: InnerSolver) -> SolverSettings {
+    SolverSettings {
+        inner_solver: inner,
+        ..SolverSettings::default()
+    }
+}
+
 fn central_difference(f: &mut impl FnMut(&[f64]) -> f64, u: &[f64], i: usize, e: f64) -> f64 {
     let (mut up, mut um) = (u.to_vec(), u.to_vec());
     up[i] += e;
@@ -108,235 +118,243 @@ fn rk4_linear_map(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> (DMatrix<f64>, 
 
 #[test]
 fn unconstrained_linear_quadratic_solution_equals_the_riccati_recursion() {
-    let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, -0.3]);
-    let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
-    let model = Linear {
-        a: a.clone(),
-        b: b.clone(),
-    };
-    let (steps, h) = (15, 0.2);
-    let q = DMatrix::from_row_slice(2, 2, &[2.0, 0.3, 0.3, 0.5]);
-    let r = DMatrix::from_element(1, 1, 0.4);
-    let p = DMatrix::from_row_slice(2, 2, &[5.0, 1.0, 1.0, 3.0]);
-    let ocp = Dfhocp::new(
-        2,
-        1,
-        DfhocpData {
-            horizon: Horizon {
-                steps,
-                step: h,
-                substeps: 1,
+    for inner in INNER {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, -0.3]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        let model = Linear {
+            a: a.clone(),
+            b: b.clone(),
+        };
+        let (steps, h) = (15, 0.2);
+        let q = DMatrix::from_row_slice(2, 2, &[2.0, 0.3, 0.3, 0.5]);
+        let r = DMatrix::from_element(1, 1, 0.4);
+        let p = DMatrix::from_row_slice(2, 2, &[5.0, 1.0, 1.0, 3.0]);
+        let ocp = Dfhocp::new(
+            2,
+            1,
+            DfhocpData {
+                horizon: Horizon {
+                    steps,
+                    step: h,
+                    substeps: 1,
+                },
+                target: vec![0.0, 0.0],
+                input_reference: vec![0.0],
+                q: q.clone(),
+                r: r.clone(),
+                p: p.clone(),
+                input_bounds: Bounds::symmetric(1, 100.0),
+                state_bounds: None,
+                terminal_level: None,
+                position: vec![0],
             },
-            target: vec![0.0, 0.0],
-            input_reference: vec![0.0],
-            q: q.clone(),
-            r: r.clone(),
-            p: p.clone(),
-            input_bounds: Bounds::symmetric(1, 100.0),
-            state_bounds: None,
-            terminal_level: None,
-            position: vec![0],
-        },
-    )
-    .expect("valid");
-    let x0 = [1.5, -0.5];
-    let settings = SolverSettings {
-        tolerance: 1e-9,
-        ..SolverSettings::default()
-    };
-    let mut cache = Cache::new(&ocp, 0, settings);
-    let problem = Problem {
-        model: &model,
-        ocp: &ocp,
-        t0: 0.0,
-        x0: &x0,
-        neighbours: &[],
-    };
-    let report = solve(&mut cache, &problem, WarmStart::Cold);
-    assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
+        )
+        .expect("valid");
+        let x0 = [1.5, -0.5];
+        let settings = SolverSettings {
+            tolerance: 1e-9,
+            ..settings(inner)
+        };
+        let mut cache = Cache::new(&ocp, 0, settings);
+        let problem = Problem {
+            model: &model,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &x0,
+            neighbours: &[],
+        };
+        let report = solve(&mut cache, &problem, WarmStart::Cold);
+        assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
 
-    let (phi, gamma) = rk4_linear_map(&a, &b, h);
-    let mut gains = vec![DMatrix::zeros(1, 2); steps];
-    let mut pk = p.clone();
-    for k in (0..steps).rev() {
-        let s = &r + gamma.transpose() * &pk * &gamma;
-        let gain = -s.clone().try_inverse().expect("R + ΓᵀPΓ ≻ 0") * gamma.transpose() * &pk * &phi;
-        pk = &q + phi.transpose() * &pk * &phi + phi.transpose() * &pk * &gamma * &gain;
-        gains[k] = gain;
-    }
-    let mut x = DVector::from_column_slice(&x0);
-    let optimal_cost = (x.transpose() * &pk * &x)[(0, 0)];
-    for (k, gain) in gains.iter().enumerate() {
-        let u = (gain * &x)[0];
+        let (phi, gamma) = rk4_linear_map(&a, &b, h);
+        let mut gains = vec![DMatrix::zeros(1, 2); steps];
+        let mut pk = p.clone();
+        for k in (0..steps).rev() {
+            let s = &r + gamma.transpose() * &pk * &gamma;
+            let gain =
+                -s.clone().try_inverse().expect("R + ΓᵀPΓ ≻ 0") * gamma.transpose() * &pk * &phi;
+            pk = &q + phi.transpose() * &pk * &phi + phi.transpose() * &pk * &gamma * &gain;
+            gains[k] = gain;
+        }
+        let mut x = DVector::from_column_slice(&x0);
+        let optimal_cost = (x.transpose() * &pk * &x)[(0, 0)];
+        for (k, gain) in gains.iter().enumerate() {
+            let u = (gain * &x)[0];
+            assert!(
+                (u - cache.inputs()[k]).abs() < 1e-6,
+                "step {k}: Riccati {u} vs solver {}",
+                cache.inputs()[k]
+            );
+            x = &phi * &x + &gamma * u;
+        }
         assert!(
-            (u - cache.inputs()[k]).abs() < 1e-6,
-            "step {k}: Riccati {u} vs solver {}",
-            cache.inputs()[k]
+            (report.cost - optimal_cost).abs() < 1e-9 * optimal_cost,
+            "{} vs {optimal_cost}",
+            report.cost
         );
-        x = &phi * &x + &gamma * u;
     }
-    assert!(
-        (report.cost - optimal_cost).abs() < 1e-9 * optimal_cost,
-        "{} vs {optimal_cost}",
-        report.cost
-    );
 }
 
 #[test]
 fn active_input_bounds_satisfy_projected_first_order_optimality() {
-    let ocp = agent_ocp(12);
-    let mut data = ocp.data().clone();
-    data.input_bounds = Bounds::symmetric(2, 0.4);
-    data.state_bounds = None;
-    data.terminal_level = None;
-    let ocp = Dfhocp::new(2, 2, data).expect("valid");
-    let mut cache = Cache::new(&ocp, 0, SolverSettings::default());
-    let problem = Problem {
-        model: &Agent44,
-        ocp: &ocp,
-        t0: 0.0,
-        x0: &X0[0],
-        neighbours: &[],
-    };
-    let report = solve(&mut cache, &problem, WarmStart::Cold);
-    assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
-    let u = cache.inputs().to_vec();
-    let mut f = |v: &[f64]| reference_cost(&problem, v);
-    let mut active = 0;
-    for i in 0..u.len() {
-        let g = central_difference(&mut f, &u, i, 1e-6);
-        let (at_lower, at_upper) = (u[i] <= -0.4 + 1e-9, u[i] >= 0.4 - 1e-9);
-        assert!(u[i].abs() <= 0.4 + 1e-12);
-        if at_lower {
-            assert!(
-                g >= -1e-5,
-                "component {i} at its lower bound with gradient {g}"
-            );
-        } else if at_upper {
-            assert!(
-                g <= 1e-5,
-                "component {i} at its upper bound with gradient {g}"
-            );
-        } else {
-            assert!(g.abs() <= 1e-5, "interior component {i} with gradient {g}");
+    for inner in INNER {
+        let ocp = agent_ocp(12);
+        let mut data = ocp.data().clone();
+        data.input_bounds = Bounds::symmetric(2, 0.4);
+        data.state_bounds = None;
+        data.terminal_level = None;
+        let ocp = Dfhocp::new(2, 2, data).expect("valid");
+        let mut cache = Cache::new(&ocp, 0, settings(inner));
+        let problem = Problem {
+            model: &Agent44,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &X0[0],
+            neighbours: &[],
+        };
+        let report = solve(&mut cache, &problem, WarmStart::Cold);
+        assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
+        let u = cache.inputs().to_vec();
+        let mut f = |v: &[f64]| reference_cost(&problem, v);
+        let mut active = 0;
+        for i in 0..u.len() {
+            let g = central_difference(&mut f, &u, i, 1e-6);
+            let (at_lower, at_upper) = (u[i] <= -0.4 + 1e-9, u[i] >= 0.4 - 1e-9);
+            assert!(u[i].abs() <= 0.4 + 1e-12);
+            if at_lower {
+                assert!(
+                    g >= -1e-5,
+                    "component {i} at its lower bound with gradient {g}"
+                );
+            } else if at_upper {
+                assert!(
+                    g <= 1e-5,
+                    "component {i} at its upper bound with gradient {g}"
+                );
+            } else {
+                assert!(g.abs() <= 1e-5, "interior component {i} with gradient {g}");
+            }
+            active += usize::from(at_lower || at_upper);
         }
-        active += usize::from(at_lower || at_upper);
+        assert!(
+            active >= 4,
+            "only {active} bounds active: the test would not exercise the projection"
+        );
     }
-    assert!(
-        active >= 4,
-        "only {active} bounds active: the test would not exercise the projection"
-    );
 }
 
 #[test]
 fn collision_constraints_against_moving_neighbours_hold() {
-    let ocp = vehicle_ocp(VEHICLE_STEPS);
-    let mut preds: [Vec<f64>; 3] = Default::default();
-    let t0 = 1.5;
-    vehicle_predictions(t0, VEHICLE_STEPS, &mut preds);
-    let neighbours = vehicle_neighbours(&preds);
-    let x0 = [-2.2, 0.0, 1.4, 0.0];
-    let problem = Problem {
-        model: &VEHICLE,
-        ocp: &ocp,
-        t0,
-        x0: &x0,
-        neighbours: &neighbours,
-    };
-    let mut cache = Cache::new(&ocp, 3, SolverSettings::default());
-    let report = solve(&mut cache, &problem, WarmStart::Cold);
-    assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
-    let mut closest = f64::INFINITY;
-    for k in 1..=VEHICLE_STEPS {
-        let x = &cache.states()[k * 4..k * 4 + 2];
-        for i in 0..3 {
-            let q = vehicle_neighbour_position(i, t0 + k as f64 * H);
-            let d = ((x[0] - q[0]).powi(2) + (x[1] - q[1]).powi(2)).sqrt();
-            assert!(
-                d >= COLLISION - 1e-6,
-                "step {k}, neighbour {i}: distance {d}"
-            );
-            closest = closest.min(d);
+    for inner in INNER {
+        let ocp = vehicle_ocp(VEHICLE_STEPS);
+        let mut preds: [Vec<f64>; 3] = Default::default();
+        let t0 = 1.5;
+        vehicle_predictions(t0, VEHICLE_STEPS, &mut preds);
+        let neighbours = vehicle_neighbours(&preds);
+        let x0 = [-2.2, 0.0, 1.4, 0.0];
+        let problem = Problem {
+            model: &VEHICLE,
+            ocp: &ocp,
+            t0,
+            x0: &x0,
+            neighbours: &neighbours,
+        };
+        let mut cache = Cache::new(&ocp, 3, settings(inner));
+        let report = solve(&mut cache, &problem, WarmStart::Cold);
+        assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
+        let mut closest = f64::INFINITY;
+        for k in 1..=VEHICLE_STEPS {
+            let x = &cache.states()[k * 4..k * 4 + 2];
+            for i in 0..3 {
+                let q = vehicle_neighbour_position(i, t0 + k as f64 * H);
+                let d = ((x[0] - q[0]).powi(2) + (x[1] - q[1]).powi(2)).sqrt();
+                assert!(
+                    d >= COLLISION - 1e-6,
+                    "step {k}, neighbour {i}: distance {d}"
+                );
+                closest = closest.min(d);
+            }
         }
+        assert!(
+            closest < COLLISION + 1e-3,
+            "no collision constraint active (closest {closest})"
+        );
     }
-    assert!(
-        closest < COLLISION + 1e-3,
-        "no collision constraint active (closest {closest})"
-    );
 }
 
 #[test]
 fn warm_start_from_the_shifted_solution_needs_fewer_iterations() {
-    let ocp = agent_ocp(AGENT_STEPS);
-    let (mut warm, mut x) = (
-        Cache::new(&ocp, 1, SolverSettings::default()),
-        vec![-1.0, 1.8],
-    );
-    let mut pred = Vec::new();
-    let (mut cold_total, mut warm_total) = (0, 0);
-    for s in 0..5 {
-        let t0 = s as f64 * H;
-        agent2_prediction(t0, AGENT_STEPS, &mut pred);
-        let neighbours = [agent_neighbour(&pred)];
-        let problem = Problem {
-            model: &Agent44,
-            ocp: &ocp,
-            t0,
-            x0: &x,
-            neighbours: &neighbours,
-        };
-        let cold = solve(
-            &mut Cache::new(&ocp, 1, SolverSettings::default()),
-            &problem,
-            WarmStart::Cold,
-        );
-        let start = if s == 0 {
-            WarmStart::Cold
-        } else {
-            WarmStart::Previous
-        };
-        let report = solve(&mut warm, &problem, start);
-        assert_eq!(report.status, SolveStatus::Converged);
-        // The problem is nonconvex: a cold start may stop at a worse local
-        // minimum, never the warm start at a worse one here.
-        assert_eq!(cold.status, SolveStatus::Converged);
-        assert!(
-            report.cost <= cold.cost + 1e-6 * cold.cost.max(1.0),
-            "warm {report:?} cold {cold:?}"
-        );
-        if s > 0 {
-            cold_total += cold.inner_iterations;
-            warm_total += report.inner_iterations;
+    for inner in INNER {
+        let ocp = agent_ocp(AGENT_STEPS);
+        let (mut warm, mut x) = (Cache::new(&ocp, 1, settings(inner)), vec![-1.0, 1.8]);
+        let mut pred = Vec::new();
+        let (mut cold_total, mut warm_total) = (0, 0);
+        for s in 0..5 {
+            let t0 = s as f64 * H;
+            agent2_prediction(t0, AGENT_STEPS, &mut pred);
+            let neighbours = [agent_neighbour(&pred)];
+            let problem = Problem {
+                model: &Agent44,
+                ocp: &ocp,
+                t0,
+                x0: &x,
+                neighbours: &neighbours,
+            };
+            let cold = solve(
+                &mut Cache::new(&ocp, 1, settings(inner)),
+                &problem,
+                WarmStart::Cold,
+            );
+            let start = if s == 0 {
+                WarmStart::Cold
+            } else {
+                WarmStart::Previous
+            };
+            let report = solve(&mut warm, &problem, start);
+            assert_eq!(report.status, SolveStatus::Converged);
+            // The problem is nonconvex: a cold start may stop at a worse local
+            // minimum, never the warm start at a worse one here.
+            assert_eq!(cold.status, SolveStatus::Converged);
+            assert!(
+                report.cost <= cold.cost + 1e-6 * cold.cost.max(1.0),
+                "warm {report:?} cold {cold:?}"
+            );
+            if s > 0 {
+                cold_total += cold.inner_iterations;
+                warm_total += report.inner_iterations;
+            }
+            let u0 = warm.inputs()[..2].to_vec();
+            advance(&Agent44, t0, &mut x, &u0);
+            warm.shift();
         }
-        let u0 = warm.inputs()[..2].to_vec();
-        advance(&Agent44, t0, &mut x, &u0);
-        warm.shift();
+        assert!(
+            warm_total < cold_total,
+            "warm {warm_total} vs cold {cold_total} iterations"
+        );
     }
-    assert!(
-        warm_total < cold_total,
-        "warm {warm_total} vs cold {cold_total} iterations"
-    );
 }
 
 #[test]
 fn unreachable_terminal_set_is_reported_infeasible() {
-    let ocp = agent_ocp(5);
-    let mut cache = Cache::new(&ocp, 0, SolverSettings::default());
-    let problem = Problem {
-        model: &Agent44,
-        ocp: &ocp,
-        t0: 0.0,
-        x0: &X0[0],
-        neighbours: &[],
-    };
-    let report = solve(&mut cache, &problem, WarmStart::Cold);
-    match report.status {
-        SolveStatus::Infeasible { worst, violation } => {
-            assert_eq!(worst, ConstraintId::Terminal);
-            assert!(violation > 0.1);
-            assert_eq!(report.violation.worst, Some(ConstraintId::Terminal));
+    for inner in INNER {
+        let ocp = agent_ocp(5);
+        let mut cache = Cache::new(&ocp, 0, settings(inner));
+        let problem = Problem {
+            model: &Agent44,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &X0[0],
+            neighbours: &[],
+        };
+        let report = solve(&mut cache, &problem, WarmStart::Cold);
+        match report.status {
+            SolveStatus::Infeasible { worst, violation } => {
+                assert_eq!(worst, ConstraintId::Terminal);
+                assert!(violation > 0.1);
+                assert_eq!(report.violation.worst, Some(ConstraintId::Terminal));
+            }
+            other => panic!("expected infeasible, got {other:?}"),
         }
-        other => panic!("expected infeasible, got {other:?}"),
     }
 }
 
