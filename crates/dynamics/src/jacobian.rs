@@ -43,7 +43,8 @@ type D = DualSVec64<CHUNK>;
 /// Reusable buffers and results: after [`Jacobians::evaluate`] (or
 /// [`Jacobians::evaluate_rk4`]) `value`, `a` and `b` hold the value and the
 /// Jacobians. Allocated once per model by [`Jacobians::new`]; evaluating
-/// allocates nothing itself (the model's `rhs`, or `rk4_step`, may).
+/// allocates nothing (unless the model's `rhs` does, or `rk4_step` runs on
+/// more than 16 states).
 #[derive(Clone, Debug)]
 pub struct Jacobians {
     /// `f(t, x, u)` (or `φ(x, u)` after `evaluate_rk4`), length `n`.

@@ -29,8 +29,10 @@ pub trait Model {
 /// One classical Runge–Kutta 4 step of `ẋ = f(t, x, u)` with `u` held
 /// constant over `[t, t + h]` (the piecewise-constant inputs of (4.17)),
 /// generic over the scalar so that sensitivities of the step come from the
-/// same code. `x` is overwritten with the state at `t + h`.
+/// same code. `x` is overwritten with the state at `t + h`. The stages live
+/// on the stack for up to 16 states (on the heap beyond).
 pub fn rk4_step<M: Model, S: Scalar>(model: &M, t: f64, h: f64, x: &mut [S], u: &[S]) {
+    const STACK: usize = 16;
     let n = model.state_dim();
     assert_eq!(
         x.len(),
@@ -38,29 +40,36 @@ pub fn rk4_step<M: Model, S: Scalar>(model: &M, t: f64, h: f64, x: &mut [S], u: 
         "rk4_step: state of length {} for a model of dimension {n}",
         x.len()
     );
-    let mut k = [
-        vec![S::from(0.0); n],
-        vec![S::from(0.0); n],
-        vec![S::from(0.0); n],
-        vec![S::from(0.0); n],
-    ];
-    let mut stage = x.to_vec();
-    model.rhs(t, &stage, u, &mut k[0]);
-    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(&k[0])) {
+    if n <= STACK {
+        let mut buf = [S::from(0.0); 5 * STACK];
+        rk4_in(model, t, h, x, u, &mut buf[..5 * n]);
+    } else {
+        rk4_in(model, t, h, x, u, &mut vec![S::from(0.0); 5 * n]);
+    }
+}
+
+/// [`rk4_step`] with the four stages and the stage state in `buf` (`5 n`).
+fn rk4_in<M: Model, S: Scalar>(model: &M, t: f64, h: f64, x: &mut [S], u: &[S], buf: &mut [S]) {
+    let n = x.len();
+    let (k1, rest) = buf.split_at_mut(n);
+    let (k2, rest) = rest.split_at_mut(n);
+    let (k3, rest) = rest.split_at_mut(n);
+    let (k4, stage) = rest.split_at_mut(n);
+    model.rhs(t, x, u, k1);
+    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k1.iter())) {
         *s = *xi + *ki * (0.5 * h);
     }
-    let (first, rest) = k.split_at_mut(1);
-    model.rhs(t + 0.5 * h, &stage, u, &mut rest[0]);
-    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(&rest[0])) {
+    model.rhs(t + 0.5 * h, stage, u, k2);
+    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k2.iter())) {
         *s = *xi + *ki * (0.5 * h);
     }
-    model.rhs(t + 0.5 * h, &stage, u, &mut rest[1]);
-    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(&rest[1])) {
+    model.rhs(t + 0.5 * h, stage, u, k3);
+    for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k3.iter())) {
         *s = *xi + *ki * h;
     }
-    model.rhs(t + h, &stage, u, &mut rest[2]);
+    model.rhs(t + h, stage, u, k4);
     for i in 0..n {
-        x[i] += (first[0][i] + (rest[0][i] + rest[1][i]) * 2.0 + rest[2][i]) * (h / 6.0);
+        x[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0);
     }
 }
 
@@ -80,6 +89,34 @@ mod tests {
         }
         fn rhs<S: Scalar>(&self, _t: f64, x: &[S], u: &[S], dx: &mut [S]) {
             dx[0] = u[0] - x[0];
+        }
+    }
+
+    /// `ẋ_i = -x_i + u` on 20 states takes the heap path; it must give
+    /// the stack path's numbers.
+    struct Lags(usize);
+    impl Model for Lags {
+        fn state_dim(&self) -> usize {
+            self.0
+        }
+        fn input_dim(&self) -> usize {
+            1
+        }
+        fn rhs<S: Scalar>(&self, _t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+            for (d, xi) in dx.iter_mut().zip(x) {
+                *d = u[0] - *xi;
+            }
+        }
+    }
+
+    #[test]
+    fn large_states_step_like_small_ones() {
+        let mut big: Vec<f64> = (0..20).map(|i| 0.1 * i as f64).collect();
+        rk4_step(&Lags(20), 0.0, 0.1, &mut big, &[2.0]);
+        for (i, b) in big.iter().enumerate() {
+            let mut one = [0.1 * i as f64];
+            rk4_step(&Lag, 0.0, 0.1, &mut one, &[2.0]);
+            assert_eq!(*b, one[0]);
         }
     }
 
