@@ -5,6 +5,7 @@
 use dynamics::expr::{
     ErrorKind, ExprDisturbance, ExprError, ExprField, ExprModel, MAX_DEPTH, MAX_NESTING,
 };
+use dynamics::Model;
 
 const NO_PARAMS: &[(&str, f64)] = &[];
 
@@ -165,4 +166,18 @@ fn hostile_nesting_is_an_error_not_a_crash() {
         ),
         "{err:?}"
     );
+}
+
+/// Very wide inputs compile in about linear time (no quadratic search over
+/// constants or free slots).
+#[test]
+fn wide_inputs_compile_quickly() {
+    let args: Vec<String> = (0..100_000).map(|k| format!("{k}.5")).collect();
+    let wide = format!("min(x1, {})", args.join(", "));
+    let start = std::time::Instant::now();
+    let m = ExprModel::new(1, 0, &[wide], NO_PARAMS).unwrap_or_else(|e| panic!("{e}"));
+    assert!(start.elapsed().as_secs() < 10, "{:?}", start.elapsed());
+    let mut dx = [0.0];
+    m.rhs(0.0, &[7.0], &[], &mut dx);
+    assert_eq!(dx[0], 0.5);
 }

@@ -188,6 +188,8 @@ fn immediate(op: Op, a: Val, b: Val) -> (Op, Val, Val) {
 #[derive(Default)]
 struct Compiler {
     constants: Vec<f64>,
+    /// Constant slot by the constant's bits.
+    constant_index: HashMap<u64, usize>,
     nodes: Vec<(Op, Loc, Loc)>,
     index: HashMap<Key, usize>,
 }
@@ -196,17 +198,11 @@ type Lowered = Result<Val, (usize, ErrorKind)>;
 
 impl Compiler {
     fn constant(&mut self, v: f64) -> Loc {
-        let k = match self
-            .constants
-            .iter()
-            .position(|c| c.to_bits() == v.to_bits())
-        {
-            Some(k) => k,
-            None => {
-                self.constants.push(v);
-                self.constants.len() - 1
-            }
-        };
+        let next = self.constants.len();
+        let k = *self.constant_index.entry(v.to_bits()).or_insert(next);
+        if k == next {
+            self.constants.push(v);
+        }
         Loc::Const(k)
     }
 
@@ -350,9 +346,14 @@ impl Compiler {
         let mut reg = vec![0; n];
         let (mut free, mut temps) = (Vec::new(), 0);
         for (j, &(_, a, b)) in self.nodes.iter().enumerate() {
-            for l in [a, b] {
+            let operands = if a == b {
+                [Some(a), None]
+            } else {
+                [Some(a), Some(b)]
+            };
+            for l in operands.into_iter().flatten() {
                 if let Loc::Node(i) = l {
-                    if last_use[i] == j && !free.contains(&reg[i]) {
+                    if last_use[i] == j {
                         free.push(reg[i]);
                     }
                 }
