@@ -181,3 +181,18 @@ fn wide_inputs_compile_quickly() {
     m.rhs(0.0, &[7.0], &[], &mut dx);
     assert_eq!(dx[0], 0.5);
 }
+
+proptest::proptest! {
+    /// Arbitrary strings over the language's alphabet (and a few strangers)
+    /// are accepted or refused, never a panic; accepted ones evaluate.
+    #[test]
+    fn arbitrary_input_never_panics(
+        src in "[xuvt0-9a-z_+*/^(),. eE#θ-]{0,40}",
+        other in "[x1u2+*(-]{0,12}",
+    ) {
+        if let Ok(m) = ExprModel::new(2, 2, &[src.as_str(), other.as_str()], &[("k", 2.0)]) {
+            let mut dx = [0.0; 2];
+            m.rhs(0.0, &[0.5, -1.5], &[2.0, 0.25], &mut dx);
+        }
+    }
+}
