@@ -71,7 +71,7 @@ impl Default for SolverSettings {
             max_inner_iterations: 500,
             max_outer_iterations: 30,
             lbfgs_memory: 10,
-            initial_penalty: 10.0,
+            initial_penalty: 100.0,
             penalty_growth: 10.0,
             sufficient_decrease: 0.25,
             max_penalty: 1e9,

@@ -86,9 +86,10 @@ pub const INPUT_BOUND: f64 = 1.075;
 pub const TUBE: f64 = 0.3;
 /// Sensing radius `d_i` of Section 4.4.
 pub const SENSING: f64 = 5.0;
-/// Horizon of problem (i): the thesis does not state `T`; 2.5 s is the
-/// shortest multiple of 0.5 s for which agent 1's DFHOCP is feasible at t = 0
-/// with the terminal set below (see docs/nmpc.md).
+/// Horizon of problem (i): the thesis does not state `T`. Theorem 4.1 needs
+/// the DFHOCP feasible at t = 0; for agent 1 it is infeasible at N = 10, not
+/// solved within the budget at N = 12 and solved for every N from 14 on
+/// (docs/nmpc.md); N = 25 (T = 2.5 s) leaves a margin.
 pub const AGENT_STEPS: usize = 25;
 
 /// Agent 2's predicted positions (the neighbour of agent 1) at `t0 + k h`:
