@@ -165,6 +165,10 @@ fn unconstrained_linear_quadratic_solution_equals_the_riccati_recursion() {
         };
         let report = solve(&mut cache, &problem, WarmStart::Cold);
         assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
+        if inner == InnerSolver::ProjectedGaussNewton {
+            // Gauss–Newton is exact on an LQ problem: the Riccati step solves it at once.
+            assert_eq!(report.inner_iterations, 1, "{report:?}");
+        }
 
         let (phi, gamma) = rk4_linear_map(&a, &b, h);
         let mut gains = vec![DMatrix::zeros(1, 2); steps];

@@ -39,6 +39,10 @@ pub(crate) struct Evaluator {
     pub(crate) b: Vec<f64>,
     lambda: Vec<f64>,
     next_lambda: Vec<f64>,
+    /// `∇_x` of the stage term at `x_k` (`k = 1, …, N`; row 0 unused), as
+    /// left by the last gradient evaluation: the linear term of the
+    /// Gauss–Newton model in [`super::riccati`].
+    pub(crate) stage_gradient: Vec<f64>,
 }
 
 impl Evaluator {
@@ -52,6 +56,7 @@ impl Evaluator {
             b: vec![0.0; steps * n * m],
             lambda: vec![0.0; n],
             next_lambda: vec![0.0; n],
+            stage_gradient: vec![0.0; (steps + 1) * n],
         }
     }
 
@@ -196,6 +201,7 @@ impl Evaluator {
         lambda.fill(0.0);
         add_weighted_gradient(&d.p, 1.0, &self.x[steps * n..], &d.target, &mut lambda);
         self.add_penalty_gradient(problem, steps, penalty, &mut lambda);
+        self.stage_gradient[steps * n..].copy_from_slice(&lambda);
         for k in (0..steps).rev() {
             let g = &mut grad[k * m..(k + 1) * m];
             g.fill(0.0);
@@ -212,6 +218,7 @@ impl Evaluator {
             next.fill(0.0);
             add_weighted_gradient(&d.q, 1.0, &self.x[k * n..(k + 1) * n], &d.target, &mut next);
             self.add_penalty_gradient(problem, k, penalty, &mut next);
+            self.stage_gradient[k * n..(k + 1) * n].copy_from_slice(&next);
             let a = &self.a[k * n * n..(k + 1) * n * n];
             for (i, li) in lambda.iter().enumerate() {
                 for j in 0..n {

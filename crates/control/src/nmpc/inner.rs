@@ -6,7 +6,7 @@ use dynamics::Model;
 
 use super::adjoint::{Evaluator, Penalty};
 use super::problem::{Bounds, Problem};
-use super::sensitivity::GaussNewtonHessian;
+use super::riccati::RiccatiStep;
 
 /// How an inner solve ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,7 +41,7 @@ impl StageBox<'_> {
 /// The penalised objective `J + π` of [`super::adjoint`] at fixed `y`, `ρ`.
 pub(crate) struct Objective<'e, 'p, 'a, M> {
     pub evaluator: &'e mut Evaluator,
-    pub hessian: &'e mut GaussNewtonHessian,
+    pub riccati: &'e mut RiccatiStep,
     pub problem: &'p Problem<'a, M>,
     pub penalty: Penalty<'p>,
 }
@@ -58,10 +58,18 @@ impl<M: Model> Objective<'_, '_, '_, M> {
             .value_and_gradient(self.problem, u, self.penalty, grad)
     }
 
-    /// The Gauss–Newton Hessian at the point of the last
-    /// [`Self::value_and_gradient`] call, into `h` (row-major).
-    pub(crate) fn hessian(&mut self, u: &[f64], h: &mut [f64]) {
-        self.hessian
-            .assemble(self.evaluator, self.problem, u, self.penalty, h);
+    /// The Gauss–Newton step of the inputs not in `active`, at the point of
+    /// the last [`Self::value_and_gradient`] call, into `d`.
+    pub(crate) fn newton_direction(&mut self, u: &[f64], active: &[bool], d: &mut [f64]) {
+        self.riccati
+            .direction(self.evaluator, self.problem, u, self.penalty, active, d);
+    }
+
+    /// The diagonal of `2R` for input component `i` of the decision vector
+    /// (the scaling of the active components' gradient step).
+    pub(crate) fn input_curvature(&self, i: usize) -> f64 {
+        let r = &self.problem.ocp.data.r;
+        let j = i % r.nrows();
+        2.0 * r[(j, j)]
     }
 }

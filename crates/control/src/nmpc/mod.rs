@@ -58,7 +58,7 @@ mod lbfgs;
 mod panoc;
 pub mod problem;
 mod projected_newton;
-mod sensitivity;
+mod riccati;
 pub mod solver;
 pub mod terminal;
 pub mod violation;

@@ -1,11 +1,11 @@
 //! Projected Gauss–Newton over the input box (Bertsekas' projected Newton
-//! method, 1982) — the alternative inner solver to [`super::panoc`], with the
-//! Hessian of [`super::sensitivity`].
+//! method, 1982) — the alternative inner solver to [`super::panoc`].
 //!
 //! At `u` with gradient `g`: the ε-active set `A` holds the components at a
 //! bound (within `ε = min(ε₀, ‖r‖_∞)`) whose gradient pushes outward; the
-//! free components take the Newton step `d_F = −H_FF⁻¹ g_F` (Cholesky), the
-//! active ones the scaled gradient step `d_i = −g_i / H_ii`; the step is
+//! free components take the Gauss–Newton step `d_F = −H_FF⁻¹ g_F` (by the
+//! Riccati recursion of [`super::riccati`]), the active ones the scaled
+//! gradient step `d_i = −g_i / (2R)_ii`; the step is
 //! `u(α) = Π(u + α d)` with Armijo backtracking on
 //! `f(u) − f(u(α)) ≥ σ (α Σ_F −g_i d_i + Σ_A g_i (u_i − u_i(α)))`.
 //! Stops when the fixed-point residual `‖u − Π(u − ∇f(u))‖_∞ ≤ tolerance`.
@@ -27,10 +27,6 @@ pub(crate) struct ProjectedNewton {
     g: Vec<f64>,
     d: Vec<f64>,
     trial: Vec<f64>,
-    h: Vec<f64>,
-    factor: Vec<f64>,
-    rhs: Vec<f64>,
-    free: Vec<usize>,
     active: Vec<bool>,
 }
 
@@ -40,10 +36,6 @@ impl ProjectedNewton {
             g: vec![0.0; dim],
             d: vec![0.0; dim],
             trial: vec![0.0; dim],
-            h: vec![0.0; dim * dim],
-            factor: vec![0.0; dim * dim],
-            rhs: vec![0.0; dim],
-            free: Vec::with_capacity(dim),
             active: vec![false; dim],
         }
     }
@@ -78,8 +70,7 @@ impl ProjectedNewton {
                     finite: true,
                 };
             }
-            objective.hessian(u, &mut self.h);
-            self.direction(bounds, u, ACTIVE_EPSILON.min(residual));
+            self.direction(bounds, u, ACTIVE_EPSILON.min(residual), objective);
             let mut alpha = 1.0;
             let mut accepted = false;
             for _ in 0..MAX_BACKTRACKS {
@@ -129,77 +120,21 @@ impl ProjectedNewton {
     }
 
     /// The projected Newton direction into `self.d`, the active set into `self.active`.
-    fn direction(&mut self, bounds: StageBox<'_>, u: &[f64], epsilon: f64) {
-        let dim = u.len();
-        self.free.clear();
-        for i in 0..dim {
+    fn direction<M: Model>(
+        &mut self,
+        bounds: StageBox<'_>,
+        u: &[f64],
+        epsilon: f64,
+        objective: &mut Objective<'_, '_, '_, M>,
+    ) {
+        for i in 0..u.len() {
             let at_lower = u[i] <= bounds.lower(i) + epsilon && self.g[i] > 0.0;
             let at_upper = u[i] >= bounds.upper(i) - epsilon && self.g[i] < 0.0;
             self.active[i] = at_lower || at_upper;
             if self.active[i] {
-                self.d[i] = -self.g[i] / self.h[i * dim + i].max(1e-12);
-            } else {
-                self.free.push(i);
+                self.d[i] = -self.g[i] / objective.input_curvature(i);
             }
         }
-        let nf = self.free.len();
-        for (a, &i) in self.free.iter().enumerate() {
-            for (b, &j) in self.free.iter().enumerate() {
-                self.factor[a * nf + b] = self.h[i * dim + j];
-            }
-            self.rhs[a] = -self.g[i];
-        }
-        cholesky_solve(&mut self.factor[..nf * nf], nf, &mut self.rhs[..nf]);
-        for (a, &i) in self.free.iter().enumerate() {
-            self.d[i] = self.rhs[a];
-        }
-    }
-}
-
-/// Solves `A x = b` in place for symmetric positive definite `A` (row-major,
-/// overwritten by its Cholesky factor), `b` overwritten by `x`. Pivots below
-/// `1e-12` of the diagonal's scale are lifted, which keeps the direction a
-/// descent direction if rounding makes `A` semidefinite.
-fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) {
-    let scale = (0..n)
-        .fold(0.0, |m: f64, i| m.max(a[i * n + i].abs()))
-        .max(1e-300);
-    for j in 0..n {
-        let mut diag = a[j * n + j] - (0..j).map(|k| a[j * n + k] * a[j * n + k]).sum::<f64>();
-        if diag <= 1e-12 * scale {
-            diag = 1e-12 * scale;
-        }
-        let l = diag.sqrt();
-        a[j * n + j] = l;
-        for i in j + 1..n {
-            let v = a[i * n + j] - (0..j).map(|k| a[i * n + k] * a[j * n + k]).sum::<f64>();
-            a[i * n + j] = v / l;
-        }
-    }
-    for i in 0..n {
-        let v = b[i] - (0..i).map(|k| a[i * n + k] * b[k]).sum::<f64>();
-        b[i] = v / a[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let v = b[i] - (i + 1..n).map(|k| a[k * n + i] * b[k]).sum::<f64>();
-        b[i] = v / a[i * n + i];
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::cholesky_solve;
-
-    #[test]
-    fn cholesky_solves_a_spd_system() {
-        let mut a = [4.0, 2.0, 0.6, 2.0, 5.0, 1.0, 0.6, 1.0, 3.0];
-        let x = [1.0, -2.0, 0.5];
-        let mut b: Vec<f64> = (0..3)
-            .map(|i| (0..3).map(|j| a[i * 3 + j] * x[j]).sum())
-            .collect();
-        cholesky_solve(&mut a, 3, &mut b);
-        for i in 0..3 {
-            assert!((b[i] - x[i]).abs() < 1e-12);
-        }
+        objective.newton_direction(u, &self.active, &mut self.d);
     }
 }

@@ -21,7 +21,7 @@ use super::inner::{Objective, StageBox};
 use super::panoc::Panoc;
 use super::problem::{Dfhocp, Problem};
 use super::projected_newton::ProjectedNewton;
-use super::sensitivity::GaussNewtonHessian;
+use super::riccati::RiccatiStep;
 use super::violation::{self, Violation};
 
 /// Which method solves the inner (box-constrained) problems.
@@ -147,7 +147,7 @@ pub struct Cache {
     multipliers: Vec<f64>,
     states: Vec<f64>,
     evaluator: Evaluator,
-    hessian: GaussNewtonHessian,
+    riccati: RiccatiStep,
     panoc: Panoc,
     newton: ProjectedNewton,
     constraint_values: Vec<f64>,
@@ -172,7 +172,7 @@ impl Cache {
             multipliers: vec![0.0; slots],
             states: vec![0.0; (steps + 1) * n],
             evaluator: Evaluator::new(n, m, steps, max_neighbours),
-            hessian: GaussNewtonHessian::new(n, m, steps),
+            riccati: RiccatiStep::new(n, m, steps),
             panoc: Panoc::new(steps * m, settings.lbfgs_memory.max(1)),
             newton: ProjectedNewton::new(steps * m),
             constraint_values: vec![0.0; slots],
@@ -301,7 +301,7 @@ pub fn solve<M: Model>(
         outer += 1;
         let Cache {
             evaluator,
-            hessian,
+            riccati,
             panoc,
             newton,
             inputs,
@@ -310,7 +310,7 @@ pub fn solve<M: Model>(
         } = cache;
         let mut objective = Objective {
             evaluator,
-            hessian,
+            riccati,
             problem,
             penalty: Penalty {
                 y: Some(&multipliers[..]),
