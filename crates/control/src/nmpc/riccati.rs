@@ -286,3 +286,110 @@ fn solve_column(l: &[f64], size: usize, stride: usize, x: &mut [f64], j: usize, 
         x[i * n + j] = v / l[i * stride + i];
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nmpc::problem::{Bounds, Dfhocp, DfhocpData, Horizon};
+    use dynamics::Scalar;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A nonlinear plant with 2 states and 2 inputs.
+    struct Plant;
+    impl Model for Plant {
+        fn state_dim(&self) -> usize {
+            2
+        }
+        fn input_dim(&self) -> usize {
+            2
+        }
+        fn rhs<S: Scalar>(&self, _t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+            dx[0] = x[1] + u[0] * x[1].cos();
+            dx[1] = -x[0].sin() + u[1] + u[0] * u[1] * 0.3;
+        }
+    }
+
+    /// The reduced Newton step `−H_FF⁻¹ g_F` with the dense
+    /// `H = 2 blkdiag(R) + Σ S_kᵀ W_k S_k` built from products of the Jacobians.
+    #[test]
+    fn riccati_step_equals_the_dense_reduced_newton_step() {
+        let steps = 6;
+        let q = DMatrix::from_row_slice(2, 2, &[1.0, 0.2, 0.2, 0.5]);
+        let r = DMatrix::from_row_slice(2, 2, &[0.3, 0.05, 0.05, 0.2]);
+        let p = DMatrix::from_row_slice(2, 2, &[2.0, 0.1, 0.1, 1.0]);
+        let ocp = Dfhocp::new(
+            2,
+            2,
+            DfhocpData {
+                horizon: Horizon {
+                    steps,
+                    step: 0.2,
+                    substeps: 2,
+                },
+                target: vec![0.5, -0.3],
+                input_reference: vec![0.1, 0.0],
+                q: q.clone(),
+                r: r.clone(),
+                p: p.clone(),
+                input_bounds: Bounds::symmetric(2, 5.0),
+                state_bounds: None,
+                terminal_level: None,
+                position: vec![0, 1],
+            },
+        )
+        .expect("valid");
+        let problem = Problem {
+            model: &Plant,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &[1.0, 0.4],
+            neighbours: &[],
+        };
+        let u: Vec<f64> = (0..steps * 2)
+            .map(|i| 0.4 * (i as f64 * 0.9).sin())
+            .collect();
+        let mut ev = Evaluator::new(2, 2, steps, 0);
+        let penalty = Penalty { y: None, rho: 0.0 };
+        let mut g = vec![0.0; u.len()];
+        ev.value_and_gradient(&problem, &u, penalty, &mut g);
+        let active: Vec<bool> = (0..u.len()).map(|i| i % 5 == 1).collect();
+        let mut d = vec![f64::NAN; u.len()];
+        RiccatiStep::new(2, 2, steps).direction(&ev, &problem, &u, penalty, &active, &mut d);
+
+        let dim = steps * 2;
+        let mut h = DMatrix::<f64>::zeros(dim, dim);
+        for k in 0..steps {
+            h.view_mut((2 * k, 2 * k), (2, 2)).copy_from(&(&r * 2.0));
+        }
+        let a = |k: usize| DMatrix::from_row_slice(2, 2, &ev.a[4 * k..4 * k + 4]);
+        let b = |k: usize| DMatrix::from_row_slice(2, 2, &ev.b[4 * k..4 * k + 4]);
+        for k in 1..=steps {
+            let mut s = DMatrix::<f64>::zeros(2, dim);
+            for j in 0..k {
+                let mut block = b(j);
+                for i in j + 1..k {
+                    block = a(i) * block;
+                }
+                s.view_mut((0, 2 * j), (2, 2)).copy_from(&block);
+            }
+            let w = if k == steps { &p * 2.0 } else { &q * 2.0 };
+            h += s.transpose() * w * &s;
+        }
+        let free: Vec<usize> = (0..dim).filter(|&i| !active[i]).collect();
+        let hff = DMatrix::from_fn(free.len(), free.len(), |i, j| h[(free[i], free[j])]);
+        let gf = DVector::from_fn(free.len(), |i, _| -g[free[i]]);
+        let dense = hff.cholesky().expect("H ≻ 0").solve(&gf);
+        for (c, &i) in free.iter().enumerate() {
+            assert!(
+                (d[i] - dense[c]).abs() < 1e-10 * (1.0 + dense[c].abs()),
+                "input {i}: {} vs {}",
+                d[i],
+                dense[c]
+            );
+        }
+        assert!(
+            active.iter().zip(&d).all(|(&act, v)| !act || v.is_nan()),
+            "active components must be left untouched"
+        );
+    }
+}
