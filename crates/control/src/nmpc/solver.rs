@@ -66,7 +66,7 @@ impl Default for SolverSettings {
         Self {
             inner_solver: InnerSolver::ProjectedGaussNewton,
             tolerance: 1e-6,
-            initial_tolerance: 1e-3,
+            initial_tolerance: 1e-6,
             constraint_tolerance: 1e-6,
             max_inner_iterations: 500,
             max_outer_iterations: 30,
