@@ -36,6 +36,11 @@ impl Lbfgs {
         self.head = 0;
     }
 
+    /// Whether no pair is stored.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
     /// Stores the pair `(s, y)` if it passes the curvature test.
     pub(crate) fn update(&mut self, s: &[f64], y: &[f64]) {
         let sy = dot(s, y);

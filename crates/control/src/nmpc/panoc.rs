@@ -102,7 +102,13 @@ impl Panoc {
                 };
             }
             self.d.copy_from_slice(&self.r);
-            self.lbfgs.apply(&mut self.d);
+            if self.lbfgs.is_empty() {
+                // H = γ I: the direction is the projected-gradient step
+                // `u − ū`, the scale L-BFGS would learn (OpEn's convention).
+                self.d.iter_mut().for_each(|v| *v *= gamma);
+            } else {
+                self.lbfgs.apply(&mut self.d);
+            }
             let sigma = DECREASE_FRACTION * gamma * (1.0 - gamma * lipschitz) / 2.0;
             let rr = dot(&self.r, &self.r);
             let mut tau = 1.0;
