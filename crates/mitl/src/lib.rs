@@ -9,11 +9,14 @@
 //! No floating point enters the semantics.
 #![deny(missing_docs)]
 
+pub mod collective;
 pub mod formula;
+pub mod graph;
 pub mod interval;
 pub mod monitor;
 mod nnf;
 pub mod parse;
+pub mod plan;
 pub mod print;
 pub mod semantics;
 pub mod tba;

@@ -91,6 +91,12 @@ impl Time {
         self.numer().checked_mul(denom / self.denom())
     }
 
+    /// `ticks / denom`: the inverse of [`Time::to_ticks`]; `None` when
+    /// `denom` is not positive.
+    pub fn from_ticks(ticks: u64, denom: i128) -> Option<Time> {
+        (denom > 0).then(|| Time(Ratio::new(i128::from(ticks), denom)))
+    }
+
     /// An approximation for plotting and reporting, never for semantics.
     pub fn to_f64(&self) -> f64 {
         self.numer() as f64 / self.denom() as f64

@@ -162,6 +162,14 @@ impl TimedWord {
         self.cycle.as_ref()
     }
 
+    /// The time of the first letter.
+    pub fn start_time(&self) -> Time {
+        self.prefix
+            .first()
+            .or_else(|| self.cycle.as_ref().and_then(|c| c.letters.first()))
+            .map_or(Time::ZERO, |l| l.time)
+    }
+
     /// Whether the word is finite.
     pub fn is_finite(&self) -> bool {
         self.cycle.is_none()

@@ -204,6 +204,11 @@ impl Wts {
         self.outgoing[s.0].iter().map(|&t| &self.transitions[t])
     }
 
+    /// The indices in [`Wts::transitions`] of the transitions leaving `s`.
+    pub fn outgoing_indices(&self, s: StateId) -> &[usize] {
+        &self.outgoing[s.0]
+    }
+
     /// The timed run (Def. 2.12) that visits `prefix` once and then `cycle`
     /// forever, starting at time 0. With an empty `cycle` nothing repeats and
     /// the run is the finite prefix of a run.
@@ -240,6 +245,44 @@ impl Wts {
             cycle_start: prefix.len(),
             period,
         })
+    }
+
+    /// Checks that `run` is a timed run of this system (Def. 2.12): it
+    /// starts in an initial state at time 0, and every step, including the
+    /// one that closes the cycle, is a transition whose weight is the time
+    /// between the two visits.
+    pub fn check_run(&self, run: &TimedRun) -> Result<(), WtsError> {
+        let visits = run.visits();
+        let &(start, time) = visits.first().ok_or(WtsError::EmptyCycle)?;
+        if !self.initial.contains(&start) || !time.is_zero() {
+            return Err(WtsError::NotInitial(self.name(start).to_string()));
+        }
+        let mut steps: Vec<((StateId, Time), (StateId, Time))> =
+            visits.windows(2).map(|w| (w[0], w[1])).collect();
+        if let Some(period) = run.period() {
+            let (entry, entry_time) = *visits.get(run.cycle_start()).ok_or(WtsError::EmptyCycle)?;
+            let again = entry_time.checked_add(&period).ok_or(WordError::Overflow)?;
+            steps.push((visits[visits.len() - 1], (entry, again)));
+        }
+        for (step, ((from, t0), (to, t1))) in steps.into_iter().enumerate() {
+            let weight = t1.checked_sub(&t0);
+            if !self
+                .outgoing(from)
+                .any(|t| t.to == to && Some(t.weight) == weight)
+            {
+                return Err(WtsError::NoTransition {
+                    step,
+                    from: self.name(from).to_string(),
+                    to: format!(
+                        "{} after {}",
+                        self.name(to),
+                        weight.map_or("a negative time".to_string(), |w| w.to_string())
+                    ),
+                    action: None,
+                });
+            }
+        }
+        Ok(())
     }
 
     fn step_weight(&self, step: usize, from: StateId, to: &Step) -> Result<Time, WtsError> {
@@ -280,6 +323,21 @@ pub struct TimedRun {
 }
 
 impl TimedRun {
+    /// A run from its visits, the index where the cycle starts and the
+    /// cycle's period (`None` for a finite run). Nothing is checked here;
+    /// [`Wts::check_run`] checks a run against its system.
+    pub fn from_visits(
+        visits: Vec<(StateId, Time)>,
+        cycle_start: usize,
+        period: Option<Time>,
+    ) -> TimedRun {
+        TimedRun {
+            visits,
+            cycle_start,
+            period,
+        }
+    }
+
     /// The visited states with their time stamps: the prefix, then one pass of the cycle.
     pub fn visits(&self) -> &[(StateId, Time)] {
         &self.visits

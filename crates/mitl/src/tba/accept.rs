@@ -21,7 +21,9 @@
 
 use std::collections::HashMap;
 
-use crate::tba::automaton::{ClockConstraint, Cmp, LocId, Tba};
+use crate::graph::{accepting_components, tarjan, Arc, Graph};
+use crate::tba::automaton::{LocId, Tba};
+use crate::tba::ticked::{atom_mask, full_mask, Ticked, TickedEdge};
 use crate::time::{common_denominator, Time};
 use crate::word::TimedWord;
 
@@ -72,14 +74,11 @@ pub fn accepts_within(tba: &Tba, word: &TimedWord, max_states: usize) -> Result<
         return Err(AcceptError::TooManyAtoms(tba.atoms().len()));
     }
     let lasso = Lasso::new(tba, word)?;
-    let compiled = Compiled::new(tba, &lasso);
-    let graph = Product::explore(tba, &compiled, &lasso, max_states)?;
-    let full = if tba.acceptance().len() == 64 {
-        u64::MAX
-    } else {
-        (1u64 << tba.acceptance().len()) - 1
-    };
-    Ok(graph.has_accepting_scc(full))
+    let compiled = Ticked::new(tba, lasso.denom);
+    let graph = explore(tba, &compiled, &lasso, max_states)?;
+    let comp = tarjan(&graph);
+    let full = full_mask(tba.acceptance().len());
+    Ok(accepting_components(&graph, &comp, full).contains(&true))
 }
 
 /// The lasso in ticks: per position, its letter and the delay to the next.
@@ -140,133 +139,47 @@ impl Lasso {
     }
 }
 
-/// The atoms of `tba` in `props`, as a bit mask (at most 64 atoms).
-fn atom_mask(tba: &Tba, props: &std::collections::BTreeSet<String>) -> u64 {
-    tba.atoms()
-        .iter()
-        .enumerate()
-        .filter(|(_, a)| props.contains(*a))
-        .fold(0, |m, (i, _)| m | (1 << i))
-}
-
-/// A clock constraint in ticks.
-type Tick = (usize, Cmp, i128);
-
-/// An edge with its letter as bit masks and its guard in ticks.
-struct CompiledEdge {
-    present: u64,
-    absent: u64,
-    guard: Vec<Tick>,
-    resets: Vec<usize>,
-    target: LocId,
-    marks: u64,
-}
-
-/// The automaton in ticks, edges by source.
-struct Compiled {
-    by_source: Vec<Vec<CompiledEdge>>,
-    invariants: Vec<Vec<Tick>>,
-}
-
-impl Compiled {
-    fn new(tba: &Tba, lasso: &Lasso) -> Compiled {
-        let ticks = |cs: &[ClockConstraint]| -> Vec<Tick> {
-            cs.iter()
-                .map(|c| {
-                    (
-                        c.clock.index(),
-                        c.cmp,
-                        c.bound.to_ticks(lasso.denom).unwrap_or(i128::MAX),
-                    )
-                })
-                .collect()
-        };
-        let mut by_source: Vec<Vec<CompiledEdge>> =
-            (0..tba.locations().len()).map(|_| Vec::new()).collect();
-        for (i, e) in tba.edges().iter().enumerate() {
-            by_source[e.source.index()].push(CompiledEdge {
-                present: atom_mask(tba, &e.letter.present),
-                absent: atom_mask(tba, &e.letter.absent),
-                guard: ticks(&e.guard),
-                resets: e.resets.iter().map(|c| c.index()).collect(),
-                target: e.target,
-                marks: marks(tba, i),
-            });
-        }
-        let invariants = (0..tba.locations().len())
-            .map(|l| ticks(tba.invariant(LocId(l as u32))))
-            .collect();
-        Compiled {
-            by_source,
-            invariants,
-        }
-    }
-}
-
-/// Whether every constraint holds on the clock ticks `v`.
-fn holds(cs: &[Tick], v: &[u64]) -> bool {
-    cs.iter()
-        .all(|&(c, cmp, bound)| cmp.holds(i128::from(v[c]), bound))
-}
-
 /// A product state: location, position, clock ticks.
 type State = (LocId, usize, Vec<u64>);
 
-/// The reachable product graph: successors with their acceptance marks.
-struct Product {
-    succ: Vec<Vec<(usize, u64)>>,
-}
-
-impl Product {
-    fn explore(
-        tba: &Tba,
-        compiled: &Compiled,
-        lasso: &Lasso,
-        max_states: usize,
-    ) -> Result<Product, AcceptError> {
-        let mut ids: HashMap<State, usize> = HashMap::new();
-        let mut states: Vec<State> = Vec::new();
-        let mut succ = Vec::new();
-        let start = vec![lasso.first.min(lasso.cap); tba.clocks().len()];
-        for &l in tba.initial() {
-            intern(&mut ids, &mut states, (l, 0, start.clone()));
-        }
-        let mut next = 0;
-        while next < states.len() {
-            let (loc, pos, clocks) = states[next].clone();
-            let mut out = Vec::new();
-            for e in &compiled.by_source[loc.index()] {
-                if let Some(target) = step(compiled, lasso, e, (loc, pos), &clocks) {
-                    let id = intern(&mut ids, &mut states, target);
-                    out.push((id, e.marks));
-                }
-            }
-            if states.len() > max_states {
-                return Err(AcceptError::TooLarge(max_states));
-            }
-            succ.push(out);
-            next += 1;
-        }
-        Ok(Product { succ })
+/// Explores the reachable product into a graph whose arcs carry the
+/// acceptance marks of the edges taken.
+fn explore(
+    tba: &Tba,
+    compiled: &Ticked,
+    lasso: &Lasso,
+    max_states: usize,
+) -> Result<Graph, AcceptError> {
+    let mut ids: HashMap<State, usize> = HashMap::new();
+    let mut states: Vec<State> = Vec::new();
+    let mut graph = Graph::default();
+    let start = vec![lasso.first.min(lasso.cap); tba.clocks().len()];
+    for &l in tba.initial() {
+        let id = intern(&mut ids, &mut states, (l, 0, start.clone()));
+        graph.initial.push(id as u32);
     }
-
-    /// Whether some SCC with an internal edge has internal edges meeting every set.
-    fn has_accepting_scc(&self, full: u64) -> bool {
-        let comp = tarjan(&self.succ);
-        let mut seen: HashMap<usize, u64> = HashMap::new();
-        for (v, out) in self.succ.iter().enumerate() {
-            for &(w, m) in out {
-                if comp[v] == comp[w] {
-                    let acc = seen.entry(comp[v]).or_insert(0);
-                    *acc |= m;
-                    if *acc == full {
-                        return true;
-                    }
-                }
+    let mut next = 0;
+    while next < states.len() {
+        let (loc, pos, clocks) = states[next].clone();
+        let mut out = Vec::new();
+        for e in &compiled.by_source[loc.index()] {
+            if let Some(target) = step(compiled, lasso, e, (loc, pos), &clocks) {
+                let id = intern(&mut ids, &mut states, target);
+                let delay = lasso.delay[pos];
+                out.push(Arc {
+                    to: id as u32,
+                    delay,
+                    marks: e.marks,
+                });
             }
         }
-        false
+        if states.len() > max_states {
+            return Err(AcceptError::TooLarge(max_states));
+        }
+        graph.succ.push(out);
+        next += 1;
     }
+    Ok(graph)
 }
 
 fn intern(ids: &mut HashMap<State, usize>, states: &mut Vec<State>, s: State) -> usize {
@@ -278,106 +191,20 @@ fn intern(ids: &mut HashMap<State, usize>, states: &mut Vec<State>, s: State) ->
     states.len() - 1
 }
 
-/// The bitmask of acceptance sets met by taking edge `e`.
-fn marks(tba: &Tba, e: usize) -> u64 {
-    let edge = &tba.edges()[e];
-    tba.acceptance()
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.contains(e, edge))
-        .fold(0, |m, (i, _)| m | (1 << i))
-}
-
 /// The successor of `(loc, pos, clocks)` by `edge`, if enabled.
 fn step(
-    compiled: &Compiled,
+    compiled: &Ticked,
     lasso: &Lasso,
-    edge: &CompiledEdge,
+    edge: &TickedEdge,
     (loc, pos): (LocId, usize),
     clocks: &[u64],
 ) -> Option<State> {
-    let letter = lasso.props[pos];
-    let enabled = letter & edge.present == edge.present
-        && letter & edge.absent == 0
-        && holds(&edge.guard, clocks)
-        && holds(&compiled.invariants[loc.index()], clocks);
-    if !enabled {
-        return None;
-    }
-    let mut v = clocks.to_vec();
-    for &r in &edge.resets {
-        v[r] = 0;
-    }
-    if !holds(&compiled.invariants[edge.target.index()], &v) {
-        return None;
-    }
-    let d = lasso.delay[pos];
-    v.iter_mut()
-        .for_each(|x| *x = x.saturating_add(d).min(lasso.cap));
+    let v = compiled.step(
+        loc,
+        edge,
+        lasso.props[pos],
+        clocks,
+        (lasso.delay[pos], lasso.cap),
+    )?;
     Some((edge.target, lasso.next(pos), v))
-}
-
-/// Tarjan's strongly connected components, iteratively: the component of each vertex.
-pub(crate) fn tarjan(succ: &[Vec<(usize, u64)>]) -> Vec<usize> {
-    const NONE: usize = usize::MAX;
-    let n = succ.len();
-    let (mut index, mut low, mut comp) = (vec![NONE; n], vec![0; n], vec![NONE; n]);
-    let (mut stack, mut on_stack) = (Vec::new(), vec![false; n]);
-    let (mut counter, mut comps) = (0, 0);
-    for root in 0..n {
-        if index[root] != NONE {
-            continue;
-        }
-        let mut call: Vec<(usize, usize)> = vec![(root, 0)];
-        index[root] = counter;
-        low[root] = counter;
-        counter += 1;
-        stack.push(root);
-        on_stack[root] = true;
-        while let Some(&mut (v, ref mut i)) = call.last_mut() {
-            if let Some(&(w, _)) = succ[v].get(*i) {
-                *i += 1;
-                if index[w] == NONE {
-                    index[w] = counter;
-                    low[w] = counter;
-                    counter += 1;
-                    stack.push(w);
-                    on_stack[w] = true;
-                    call.push((w, 0));
-                } else if on_stack[w] {
-                    low[v] = low[v].min(index[w]);
-                }
-                continue;
-            }
-            call.pop();
-            if let Some(&(u, _)) = call.last() {
-                low[u] = low[u].min(low[v]);
-            }
-            if low[v] == index[v] {
-                while let Some(w) = stack.pop() {
-                    on_stack[w] = false;
-                    comp[w] = comps;
-                    if w == v {
-                        break;
-                    }
-                }
-                comps += 1;
-            }
-        }
-    }
-    comp
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tarjan_finds_cycles_and_singletons() {
-        let g = vec![vec![(1, 0)], vec![(2, 0)], vec![(1, 0), (3, 0)], vec![]];
-        let c = tarjan(&g);
-        assert_eq!(c[1], c[2]);
-        assert_ne!(c[0], c[1]);
-        assert_ne!(c[3], c[1]);
-    }
 }

@@ -15,6 +15,7 @@ pub mod degeneralize;
 pub mod dot;
 pub mod tck;
 mod tester;
+pub(crate) mod ticked;
 pub mod translate;
 
 pub use accept::{accepts, accepts_within, AcceptError};

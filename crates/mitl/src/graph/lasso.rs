@@ -1,0 +1,354 @@
+//! The optimal accepting lasso of a [`Graph`] under generalized Büchi
+//! acceptance: a path from an initial vertex to an anchor `v` (the prefix),
+//! then a cycle from `v` back to `v` whose arcs together meet every
+//! acceptance set, minimising `prefix duration + β · cycle duration`.
+//!
+//! One best-first (Dijkstra) search over two kinds of search states finds
+//! the exact optimum:
+//!
+//! * prefix states `u`, reached at cost `den·d` after `d` ticks;
+//! * cycle states `(w, mask, anchor)`: the cycle left `anchor`, is now at `w`
+//!   and has met the sets in `mask`; each cycle arc costs `num·delay`.
+//!
+//! From a prefix state in an accepting component, each arc inside that
+//! component starts a cycle anchored there; a cycle state `(anchor, full,
+//! anchor)` is a complete lasso. Costs are non-negative, so the first complete
+//! lasso popped is optimal among all lassos (`β = num/den`). Cycles never
+//! leave the anchor's strongly connected component, which bounds the search.
+//! The work is proportional to the search states cheaper than the optimum.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::hash::StateMap;
+use super::scc::{accepting_components, tarjan};
+use super::Graph;
+
+/// The weight β of the cycle, as a ratio `num/den` with `num, den > 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Cost {
+    /// Numerator of β.
+    pub num: u64,
+    /// Denominator of β.
+    pub den: u64,
+}
+
+impl Cost {
+    /// β = 1: the lasso's prefix plus one pass of its cycle.
+    pub const MAKESPAN: Cost = Cost { num: 1, den: 1 };
+
+    /// The scaled cost `den·prefix + num·cycle` of a lasso.
+    pub fn of(&self, prefix: u64, cycle: u64) -> u128 {
+        u128::from(self.den) * u128::from(prefix) + u128::from(self.num) * u128::from(cycle)
+    }
+}
+
+/// An accepting lasso: the arcs taken, as `(vertex, index into succ[vertex])`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Lasso {
+    /// The prefix, from an initial vertex to (not including) the anchor.
+    pub prefix: Vec<(u32, usize)>,
+    /// The cycle, from the anchor back to it; never empty.
+    pub cycle: Vec<(u32, usize)>,
+    /// The anchor vertex (where the cycle starts and ends).
+    pub anchor: u32,
+    /// The duration of the prefix, in ticks.
+    pub prefix_ticks: u64,
+    /// The duration of one pass of the cycle, in ticks.
+    pub cycle_ticks: u64,
+}
+
+/// Where the search ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Search {
+    /// The optimal lasso, with the number of search states expanded.
+    Found(Lasso, usize),
+    /// No accepting lasso exists.
+    Empty,
+    /// More than the allowed number of search states were stored.
+    Exhausted(usize),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Node {
+    Prefix(u32),
+    Cycle { at: u32, mask: u64, anchor: u32 },
+}
+
+/// The optimal accepting lasso of `graph` whose cycle meets every set of
+/// `full`, for the cycle weight `beta`, storing at most `max_states` search
+/// states.
+///
+/// # Complexity
+/// `O(S log S)` for the `S` search states cheaper than the optimum; at most
+/// `|V| + |V|² · 2^k` for `k` acceptance sets, far fewer in practice.
+pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) -> Search {
+    let comp = tarjan(graph);
+    let accepting = accepting_components(graph, &comp, full);
+    if !accepting.iter().any(|&a| a) {
+        return Search::Empty;
+    }
+    let mut best: StateMap<Node, u128> = StateMap::default();
+    let mut parent: StateMap<Node, (Node, usize)> = StateMap::default();
+    let mut heap = BinaryHeap::new();
+    for &v in &graph.initial {
+        if best.insert(Node::Prefix(v), 0).is_none() {
+            heap.push(Reverse((0u128, Node::Prefix(v))));
+        }
+    }
+    let mut expanded = 0;
+    while let Some(Reverse((cost, node))) = heap.pop() {
+        if best.get(&node).is_some_and(|&c| c < cost) {
+            continue;
+        }
+        expanded += 1;
+        if let Node::Cycle { at, mask, anchor } = node {
+            if at == anchor && mask & full == full {
+                return Search::Found(rebuild(graph, &parent, node), expanded);
+            }
+        }
+        moves(graph, &comp, &accepting, node, beta, |next, arc, step| {
+            let c = cost + step;
+            if best.get(&next).is_none_or(|&old| c < old) {
+                best.insert(next, c);
+                parent.insert(next, (node, arc));
+                heap.push(Reverse((c, next)));
+            }
+        });
+        if best.len() > max_states {
+            return Search::Exhausted(max_states);
+        }
+    }
+    Search::Empty
+}
+
+/// Calls `visit(next node, arc index, added cost)` for each search move from `node`.
+fn moves(
+    graph: &Graph,
+    comp: &[usize],
+    accepting: &[bool],
+    node: Node,
+    beta: Cost,
+    mut visit: impl FnMut(Node, usize, u128),
+) {
+    let from = match node {
+        Node::Prefix(u) => u,
+        Node::Cycle { at, .. } => at,
+    };
+    let here = comp[from as usize];
+    for (i, arc) in graph.succ[from as usize].iter().enumerate() {
+        let inside = comp[arc.to as usize] == here;
+        match node {
+            Node::Prefix(u) => {
+                visit(Node::Prefix(arc.to), i, beta.of(arc.delay, 0));
+                if inside && accepting[here] {
+                    let start = Node::Cycle {
+                        at: arc.to,
+                        mask: arc.marks,
+                        anchor: u,
+                    };
+                    visit(start, i, beta.of(0, arc.delay));
+                }
+            }
+            Node::Cycle { mask, anchor, .. } if inside => {
+                let next = Node::Cycle {
+                    at: arc.to,
+                    mask: mask | arc.marks,
+                    anchor,
+                };
+                visit(next, i, beta.of(0, arc.delay));
+            }
+            Node::Cycle { .. } => {}
+        }
+    }
+}
+
+/// The lasso ending at the complete cycle node `goal`: the arcs between
+/// prefix nodes form the prefix, the rest (from the arc that starts the
+/// cycle) the cycle.
+fn rebuild(graph: &Graph, parent: &StateMap<Node, (Node, usize)>, goal: Node) -> Lasso {
+    let mut steps = Vec::new();
+    let mut node = goal;
+    while let Some(&(p, arc)) = parent.get(&node) {
+        steps.push((p, node, arc));
+        node = p;
+    }
+    steps.reverse();
+    let (mut prefix, mut cycle) = (Vec::new(), Vec::new());
+    for (from, to, arc) in steps {
+        match (from, to) {
+            (Node::Prefix(u), Node::Prefix(_)) => prefix.push((u, arc)),
+            (Node::Prefix(u), _) | (Node::Cycle { at: u, .. }, _) => cycle.push((u, arc)),
+        }
+    }
+    let ticks = |path: &[(u32, usize)]| -> u64 {
+        path.iter()
+            .map(|&(v, a)| graph.succ[v as usize][a].delay)
+            .sum()
+    };
+    let anchor = match goal {
+        Node::Cycle { anchor, .. } | Node::Prefix(anchor) => anchor,
+    };
+    Lasso {
+        prefix_ticks: ticks(&prefix),
+        cycle_ticks: ticks(&cycle),
+        prefix,
+        cycle,
+        anchor,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::Arc;
+
+    fn graph(n: usize, arcs: &[(u32, u32, u64, u64)]) -> Graph {
+        let mut g = Graph {
+            succ: vec![Vec::new(); n],
+            initial: vec![0],
+        };
+        for &(a, to, delay, marks) in arcs {
+            g.succ[a as usize].push(Arc { to, delay, marks });
+        }
+        g
+    }
+
+    /// Every lasso of at most `len` arcs, by brute force: the independent reference.
+    fn brute_force(g: &Graph, full: u64, beta: Cost, len: usize) -> Option<u128> {
+        let mut best: Option<u128> = None;
+        let mut stack: Vec<Vec<(u32, usize)>> = vec![vec![]];
+        while let Some(path) = stack.pop() {
+            let at = path
+                .last()
+                .map_or(g.initial[0], |&(v, a)| g.succ[v as usize][a].to);
+            for split in 0..path.len() {
+                let (pre, cyc) = path.split_at(split);
+                let closes =
+                    g.succ[cyc[cyc.len() - 1].0 as usize][cyc[cyc.len() - 1].1].to == cyc[0].0;
+                let mask = cyc
+                    .iter()
+                    .fold(0, |m, &(v, a)| m | g.succ[v as usize][a].marks);
+                if closes && mask & full == full {
+                    let t = |p: &[(u32, usize)]| {
+                        p.iter().map(|&(v, a)| g.succ[v as usize][a].delay).sum()
+                    };
+                    let c = beta.of(t(pre), t(cyc));
+                    best = Some(best.map_or(c, |b: u128| b.min(c)));
+                }
+            }
+            if path.len() < len {
+                for a in 0..g.succ[at as usize].len() {
+                    let mut p = path.clone();
+                    p.push((at, a));
+                    stack.push(p);
+                }
+            }
+        }
+        best
+    }
+
+    fn found(s: Search) -> Lasso {
+        match s {
+            Search::Found(l, _) => l,
+            other => panic!("expected a lasso, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn prefers_a_short_cycle_far_away_only_when_beta_makes_it_worth() {
+        // 0 -1-> 1 with a self-loop of 10 meeting set 0; 0 -5-> 2 with a loop 2 -1-> 2 meeting it.
+        let g = graph(
+            3,
+            &[(0, 1, 1, 0), (1, 1, 10, 1), (0, 2, 5, 0), (2, 2, 1, 1)],
+        );
+        let l = found(optimal_lasso(&g, 1, Cost::MAKESPAN, 1000));
+        assert_eq!((l.prefix_ticks, l.cycle_ticks, l.anchor), (5, 1, 2));
+        let l = found(optimal_lasso(&g, 1, Cost { num: 1, den: 10 }, 1000));
+        assert_eq!((l.prefix_ticks, l.cycle_ticks, l.anchor), (1, 10, 1));
+    }
+
+    #[test]
+    fn a_cycle_must_meet_every_set_and_stay_in_its_component() {
+        // Sets 0 and 1 on two loops through 1; leaving to 3 never comes back.
+        let g = graph(
+            4,
+            &[
+                (0, 1, 1, 0),
+                (1, 2, 1, 1),
+                (2, 1, 1, 0),
+                (1, 1, 3, 2),
+                (1, 3, 1, 3),
+                (3, 3, 1, 0),
+            ],
+        );
+        let l = found(optimal_lasso(&g, 0b11, Cost::MAKESPAN, 1000));
+        assert_eq!((l.prefix_ticks, l.cycle_ticks), (1, 5));
+        assert_eq!(l.cycle.first().map(|c| c.0), Some(1));
+        assert_eq!(
+            optimal_lasso(&g, 0b100, Cost::MAKESPAN, 1000),
+            Search::Empty
+        );
+    }
+
+    #[test]
+    fn matches_brute_force_on_random_graphs() {
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        for _ in 0..300 {
+            let n = 1 + next(5) as usize;
+            let arcs: Vec<(u32, u32, u64, u64)> = (0..next(7))
+                .map(|_| {
+                    (
+                        next(n as u64) as u32,
+                        next(n as u64) as u32,
+                        1 + next(4),
+                        next(4),
+                    )
+                })
+                .collect();
+            let g = graph(n, &arcs);
+            let beta = Cost {
+                num: 1 + next(3),
+                den: 1 + next(3),
+            };
+            let reference = brute_force(&g, 0b11, beta, 5);
+            match optimal_lasso(&g, 0b11, beta, 100_000) {
+                Search::Found(l, _) => {
+                    let cost = beta.of(l.prefix_ticks, l.cycle_ticks);
+                    if let Some(r) = reference {
+                        assert!(cost <= r, "{arcs:?}: search {cost}, brute force {r}");
+                    }
+                    if l.prefix.len() + l.cycle.len() <= 5 {
+                        assert_eq!(reference, Some(cost), "{arcs:?}");
+                    }
+                    check_lasso(&g, &l, 0b11);
+                }
+                Search::Empty => assert_eq!(reference, None, "{arcs:?}"),
+                Search::Exhausted(_) => panic!("tiny graph exhausted the search"),
+            }
+        }
+    }
+
+    /// The lasso is a real path: it starts initially, its arcs chain, the cycle closes and meets every set.
+    fn check_lasso(g: &Graph, l: &Lasso, full: u64) {
+        let path: Vec<(u32, usize)> = l.prefix.iter().chain(&l.cycle).copied().collect();
+        assert!(g.initial.contains(&path[0].0));
+        for w in path.windows(2) {
+            assert_eq!(g.succ[w[0].0 as usize][w[0].1].to, w[1].0);
+        }
+        let last = l.cycle[l.cycle.len() - 1];
+        assert_eq!(g.succ[last.0 as usize][last.1].to, l.anchor);
+        assert_eq!(l.cycle[0].0, l.anchor);
+        let mask = l
+            .cycle
+            .iter()
+            .fold(0, |m, &(v, a)| m | g.succ[v as usize][a].marks);
+        assert_eq!(mask & full, full);
+    }
+}

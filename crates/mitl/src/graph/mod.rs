@@ -1,0 +1,47 @@
+//! Explicit graphs with timed, marked arcs, and the algorithms the planner
+//! and the acceptance check run on them: strongly connected components
+//! ([`scc`]) and the optimal accepting lasso ([`lasso`]).
+//!
+//! Products are explored into a [`Graph`] (reachable part only) and then
+//! searched; the graph does not know what its vertices mean, the products
+//! keep that ("products remember their origins").
+
+pub mod hash;
+pub mod lasso;
+pub mod scc;
+
+pub use hash::StateMap;
+pub use lasso::{optimal_lasso, Cost, Lasso, Search};
+pub use scc::{accepting_components, tarjan};
+
+/// An arc `from → to` taking `delay` ticks and meeting the acceptance sets in `marks`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Arc {
+    /// The target vertex.
+    pub to: u32,
+    /// The duration in ticks (positive in the planning products).
+    pub delay: u64,
+    /// The acceptance sets met, as a bit mask.
+    pub marks: u64,
+}
+
+/// A directed graph as successor lists, with a set of initial vertices.
+#[derive(Clone, Debug, Default)]
+pub struct Graph {
+    /// The arcs leaving each vertex.
+    pub succ: Vec<Vec<Arc>>,
+    /// The initial vertices.
+    pub initial: Vec<u32>,
+}
+
+impl Graph {
+    /// The number of vertices.
+    pub fn num_vertices(&self) -> usize {
+        self.succ.len()
+    }
+
+    /// The number of arcs.
+    pub fn num_arcs(&self) -> usize {
+        self.succ.iter().map(Vec::len).sum()
+    }
+}

@@ -1,0 +1,390 @@
+//! The planner of Chapter 5 against independent references: Example 5.1,
+//! and random two-agent problems compared with a brute-force enumeration of
+//! individual lasso runs checked by the monitor.
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use common::formulas::formulas_with;
+use mitl::collective::compose;
+use mitl::plan::{solve, Agent, Emptiness, Options, Outcome, PlanError, Problem};
+use mitl::{
+    check, parse, Formula, Interval, Semantics, Step, Time, TimedWord, Upper, Verdict, Wts,
+};
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+
+fn t(s: &str) -> Time {
+    s.parse().expect("time")
+}
+
+fn wts(states: &[(&str, &[&str])], transitions: &[(&str, &str, &str)]) -> Wts {
+    Wts::new(
+        states
+            .iter()
+            .map(|(n, l)| (n.to_string(), l.iter().map(|s| s.to_string()).collect()))
+            .collect(),
+        &[states[0].0.to_string()],
+        transitions
+            .iter()
+            .map(|(a, b, w)| (a.to_string(), None, b.to_string(), t(w)))
+            .collect(),
+    )
+    .expect("valid WTS")
+}
+
+fn agent(name: &str, wts: Wts, formula: &str, props: &[&str]) -> Agent {
+    Agent {
+        name: name.into(),
+        wts,
+        formula: parse(formula).expect("formula"),
+        propositions: props.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+/// The two WTSs of Fig. 5.1 as far as the runs of Example 5.1 show them.
+fn example_5_1(phi2: &str, team: Option<&str>, semantics: Semantics) -> Problem {
+    let t1 = wts(
+        &[("p1", &["green"]), ("p2", &[]), ("p3", &[])],
+        &[
+            ("p1", "p2", "1"),
+            ("p2", "p3", "1.5"),
+            ("p3", "p2", "0.5"),
+            ("p2", "p1", "2"),
+        ],
+    );
+    let t2 = wts(
+        &[("p1", &[]), ("p2", &[]), ("p3", &["red"])],
+        &[("p1", "p2", "2"), ("p2", "p3", "0.5"), ("p3", "p2", "2")],
+    );
+    Problem {
+        agents: vec![
+            agent("a1", t1, "G F[0,10] green", &["green"]),
+            agent("a2", t2, phi2, &["red"]),
+        ],
+        team: team.map(|f| parse(f).expect("team formula")),
+        semantics,
+    }
+}
+
+fn satisfied(f: &Formula, w: &TimedWord) -> bool {
+    satisfied_in(f, w, Semantics::Weak)
+}
+
+fn satisfied_in(f: &Formula, w: &TimedWord, semantics: Semantics) -> bool {
+    check(f, w, semantics).expect("lasso") == Verdict::Satisfied
+}
+
+/// The thesis's phi2' holds on agent 2's run only in the strict semantics
+/// (in the weak one, `G[0,2] !red` includes the red position itself). The
+/// thesis's team task `G F[0,5] (green && red)` is planned by the scenario
+/// `ex5.1-timed-plan.toml` (a product of about 2 million states: too slow for
+/// a debug test); here the untimed version.
+#[test]
+fn example_5_1_team_task_is_planned_and_holds() {
+    let problem = example_5_1(
+        "G (red -> G[0,2] !red)",
+        Some("G F (green && red)"),
+        Semantics::Strict,
+    );
+    let outcome = solve(&problem, &Options::default(), &mut ()).expect("plans");
+    let Outcome::Satisfiable(plan, stats) = outcome else {
+        panic!("Example 5.1 with the team task is satisfiable: {outcome:?}");
+    };
+    for (a, (run, word)) in problem.agents.iter().zip(plan.runs.iter().zip(&plan.words)) {
+        a.wts.check_run(run).expect("a run of the agent's WTS");
+        assert!(
+            satisfied_in(&a.formula, word, Semantics::Strict),
+            "{}",
+            a.name
+        );
+    }
+    let collective = compose(&plan.words).expect("composes");
+    assert!(satisfied_in(
+        problem.team.as_ref().expect("team"),
+        &collective,
+        Semantics::Strict
+    ));
+    let weak = example_5_1("G (red -> G[0,2] !red)", None, Semantics::Weak);
+    let outcome = solve(&weak, &Options::default(), &mut ()).expect("decides");
+    assert!(
+        matches!(
+            outcome,
+            Outcome::Unsatisfiable(Emptiness::Agent { index: 1, .. }, _)
+        ),
+        "{outcome:?}"
+    );
+    assert!(plan.cycle > Time::ZERO);
+    assert!(stats.global_product.is_some_and(|g| g.states > 0));
+}
+
+#[test]
+fn example_5_1_phi2_with_five_time_units_is_unsatisfiable_for_agent_2() {
+    // Agent 2 can only shuttle p2 <-> p3, meeting red every 2.5 time units.
+    let problem = example_5_1("G (red -> G[0,5] !red)", None, Semantics::Strict);
+    match solve(&problem, &Options::default(), &mut ()).expect("decides") {
+        Outcome::Unsatisfiable(Emptiness::Agent { name, .. }, stats) => {
+            assert_eq!(name, "a2");
+            assert!(stats.global_product.is_none(), "decided before the product");
+        }
+        other => panic!("expected agent a2's local product to be empty, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_team_task_can_make_individually_satisfiable_tasks_unsatisfiable() {
+    // Agent 2 reaches red at 2.5 at the earliest.
+    let problem = example_5_1("G F red", Some("F[0,2] red"), Semantics::Weak);
+    match solve(&problem, &Options::default(), &mut ()).expect("decides") {
+        Outcome::Unsatisfiable(Emptiness::Team, _) => {}
+        other => panic!("expected an empty global product, got {other:?}"),
+    }
+}
+
+#[test]
+fn beta_trades_prefix_for_cycle() {
+    // From s0, a quick loop far away (prefix 10, cycle 1) or a slow loop at once (prefix 0, cycle 4).
+    let w = wts(
+        &[("s0", &["p"]), ("far", &["p"])],
+        &[("s0", "s0", "4"), ("s0", "far", "10"), ("far", "far", "1")],
+    );
+    let problem = |beta: &str| {
+        let p = Problem {
+            agents: vec![agent("a", w.clone(), "G p", &["p"])],
+            team: None,
+            semantics: Semantics::Weak,
+        };
+        let options = Options {
+            beta: t(beta),
+            ..Options::default()
+        };
+        match solve(&p, &options, &mut ()).expect("plans") {
+            Outcome::Satisfiable(plan, _) => (plan.prefix, plan.cycle),
+            other => panic!("{other:?}"),
+        }
+    };
+    assert_eq!(problem("1"), (t("0"), t("4")));
+    assert_eq!(problem("5"), (t("10"), t("1")));
+}
+
+#[test]
+fn ill_formed_problems_are_errors() {
+    let mut p = example_5_1("G F red", None, Semantics::Weak);
+    p.agents[1].propositions.insert("green".into());
+    assert!(matches!(
+        solve(&p, &Options::default(), &mut ()),
+        Err(PlanError::SharedProposition { .. })
+    ));
+    let p = example_5_1("G F blue", None, Semantics::Weak);
+    let e = solve(&p, &Options::default(), &mut ()).expect_err("unknown atom");
+    assert_eq!(
+        e.to_string(),
+        "agent `a2`: the formula uses `blue`, which is not among its propositions (red)"
+    );
+    let p = example_5_1("G F red", None, Semantics::Weak);
+    let e = solve(
+        &p,
+        &Options {
+            max_states: 3,
+            ..Options::default()
+        },
+        &mut (),
+    )
+    .expect_err("limit");
+    assert!(
+        matches!(e, PlanError::TooManyStates { limit: 3, .. }),
+        "{e}"
+    );
+}
+
+// ---- random problems against brute force ----
+
+fn half(n: u64) -> Time {
+    Time::from_fraction(n, 2).expect("nonzero")
+}
+
+/// Small intervals in halves, bounded ones with `a ≤ b − a`.
+fn arb_interval() -> impl Strategy<Value = Interval> {
+    let bounded = (0u64..3, 0u64..3).prop_map(|(lo, extra)| {
+        let width = lo.max(1) + extra;
+        Interval::new(
+            half(lo),
+            true,
+            Upper::Finite {
+                bound: half(lo + width),
+                closed: true,
+            },
+        )
+        .expect("lo < hi")
+    });
+    prop_oneof![2 => Just(Interval::UNBOUNDED), 3 => bounded]
+}
+
+/// A WTS over `atoms` with 2-3 states, every state with a successor.
+fn arb_wts(atoms: [&'static str; 2]) -> impl Strategy<Value = Wts> {
+    let state = prop::collection::vec(any::<bool>(), 2);
+    (
+        prop::collection::vec(state, 2..=3),
+        prop::collection::vec((0usize..3, 0usize..3, 1u64..4), 1..4),
+    )
+        .prop_map(move |(labels, extra)| {
+            let n = labels.len();
+            let states = labels
+                .iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    let props: BTreeSet<String> = atoms
+                        .iter()
+                        .zip(l)
+                        .filter(|(_, &on)| on)
+                        .map(|(a, _)| a.to_string())
+                        .collect();
+                    (format!("s{i}"), props)
+                })
+                .collect();
+            let mut transitions: Vec<(String, Option<String>, String, Time)> = (0..n)
+                .map(|i| (format!("s{i}"), None, format!("s{}", (i + 1) % n), half(2)))
+                .collect();
+            for (a, b, w) in extra {
+                let (a, b) = (a % n, b % n);
+                if !transitions
+                    .iter()
+                    .any(|x| x.0 == format!("s{a}") && x.2 == format!("s{b}"))
+                {
+                    transitions.push((format!("s{a}"), None, format!("s{b}"), half(w)));
+                }
+            }
+            Wts::new(states, &["s0".to_string()], transitions).expect("valid")
+        })
+}
+
+/// `f` over `p`, `q`, `r` with its atoms renamed to `names`.
+fn rename(f: &Formula, names: [&str; 3]) -> Formula {
+    let text = f.to_string();
+    let mut out = String::new();
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        let boundary = |c: Option<&char>| c.is_none_or(|c| !c.is_alphanumeric() && *c != '_');
+        let prev_ok = out
+            .chars()
+            .last()
+            .is_none_or(|c| !c.is_alphanumeric() && c != '_');
+        match c {
+            'p' | 'q' | 'r' if prev_ok && boundary(chars.peek()) => {
+                out.push_str(names[(c as u8 - b'p') as usize]);
+            }
+            _ => out.push(c),
+        }
+    }
+    parse(&out).unwrap_or_else(|e| panic!("renamed `{out}`: {e}"))
+}
+
+/// Every lasso run with a prefix of at most 2 and a cycle of 1 to 3 steps.
+fn lasso_runs(w: &Wts) -> Vec<TimedWord> {
+    let names: Vec<String> = (0..w.num_states()).map(|i| format!("s{i}")).collect();
+    let mut seqs: Vec<Vec<String>> = vec![vec!["s0".into()]];
+    let mut all = Vec::new();
+    for _ in 0..5 {
+        let mut next = Vec::new();
+        for s in &seqs {
+            for n in &names {
+                let mut e = s.clone();
+                e.push(n.clone());
+                next.push(e);
+            }
+        }
+        all.extend(seqs.iter().cloned());
+        seqs = next;
+    }
+    all.extend(seqs);
+    let mut out = Vec::new();
+    for seq in all {
+        for split in 0..seq.len().min(3) {
+            if seq.len() - split > 3 {
+                continue;
+            }
+            let steps: Vec<Step> = seq.iter().map(|s| Step::to(s.clone())).collect();
+            if let Ok(run) = w.timed_run(&steps[..split], &steps[split..]) {
+                out.push(run.word(w).expect("small"));
+            }
+        }
+    }
+    out
+}
+
+/// Whether some combination of small lasso runs solves the problem.
+fn brute_force(p: &Problem) -> bool {
+    let candidates: Vec<Vec<TimedWord>> = p
+        .agents
+        .iter()
+        .map(|a| {
+            lasso_runs(&a.wts)
+                .into_iter()
+                .filter(|w| satisfied(&a.formula, w))
+                .collect()
+        })
+        .collect();
+    candidates[0].iter().any(|w0| {
+        candidates[1].iter().any(|w1| {
+            let g = compose(&[w0.clone(), w1.clone()]).expect("composes");
+            p.team.as_ref().is_none_or(|f| satisfied(f, &g))
+        })
+    })
+}
+
+fn random_problems(cases: u32, max_states: usize) {
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        max_global_rejects: 10 * cases,
+        ..Config::default()
+    };
+    let formulas = || formulas_with(2, 8, arb_interval().boxed());
+    let strategy = (
+        arb_wts(["p1", "q1"]),
+        arb_wts(["p2", "q2"]),
+        formulas(),
+        formulas(),
+        formulas(),
+    );
+    proptest!(config, |((w1, w2, f1, f2, fg) in strategy)| {
+        let problem = Problem {
+            agents: vec![
+                Agent { name: "a1".into(), wts: w1, formula: rename(&f1, ["p1", "q1", "p1"]), propositions: ["p1", "q1"].map(String::from).into() },
+                Agent { name: "a2".into(), wts: w2, formula: rename(&f2, ["p2", "q2", "q2"]), propositions: ["p2", "q2"].map(String::from).into() },
+            ],
+            team: Some(rename(&fg, ["p1", "p2", "q1"])),
+            semantics: Semantics::Weak,
+        };
+        let options = Options { max_states, ..Options::default() };
+        let outcome = solve(&problem, &options, &mut ());
+        prop_assume!(!matches!(outcome, Err(PlanError::TooManyStates { .. }) | Err(PlanError::Translate { .. })));
+        let outcome = outcome.expect("plans");
+        let reference = brute_force(&problem);
+        match outcome {
+            Outcome::Satisfiable(plan, _) => {
+                for (a, (run, word)) in problem.agents.iter().zip(plan.runs.iter().zip(&plan.words)) {
+                    prop_assert!(a.wts.check_run(run).is_ok());
+                    prop_assert!(satisfied(&a.formula, word), "{}: {} on {:?}", a.name, a.formula, word);
+                }
+                let g = compose(&plan.words).expect("composes");
+                prop_assert!(satisfied(problem.team.as_ref().expect("team"), &g));
+            }
+            Outcome::Unsatisfiable(why, _) => {
+                prop_assert!(!reference, "brute force found runs, the planner says {:?}", why);
+            }
+        }
+    });
+}
+
+#[test]
+fn random_problems_agree_with_brute_force() {
+    random_problems(12, 5_000);
+}
+
+#[test]
+#[ignore = "long run: cargo test -p mitl --release --test plan -- --ignored"]
+fn random_problems_agree_with_brute_force_long() {
+    random_problems(1_000, 200_000);
+}
