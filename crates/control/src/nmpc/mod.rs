@@ -4,9 +4,10 @@
 //!   terminal set (4.17d), neighbours' predicted trajectories (Remark 4.3).
 //! * [`terminal`]: terminal ingredients from the linearisation at the target
 //!   (quasi-infinite horizon: LQR gain, Lyapunov terminal weight, set level).
-//! * [`solver`]: [`solve`] with a reusable [`Cache`] — PANOC over the input
-//!   box inside an augmented-Lagrangian loop, adjoint gradients, warm starts
-//!   from [`Cache::shift`], and the independent [`violation`] check.
+//! * [`solver`]: [`solve`] with a reusable [`Cache`] — an
+//!   augmented-Lagrangian loop around a projected Gauss–Newton method over
+//!   the input box (Riccati step; PANOC selectable), adjoint gradients, warm
+//!   starts from [`Cache::shift`], and the independent [`violation`] check.
 //!
 //! A per-agent controller builds its [`Dfhocp`] and [`Cache`] once and, every
 //! sampling period, builds a [`Problem`] with the measured nominal state and

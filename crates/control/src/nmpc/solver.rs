@@ -1,7 +1,9 @@
 //! The solver of the DFHOCP (4.17): an augmented-Lagrangian loop (as in
-//! OpEn's ALM) around [`super::panoc`], with gradients from
-//! [`super::adjoint`], warm starts from the shifted previous solution, and
-//! the independent [`super::violation`] check after every solve.
+//! OpEn's ALM) around an inner box-constrained solver ([`InnerSolver`]:
+//! projected Gauss–Newton with a Riccati step by default, or PANOC), with
+//! gradients from the adjoint sweep, warm starts from the shifted previous
+//! solution, and the independent [`super::violation`] check after every
+//! solve. The choice and the parameters are measured in `docs/nmpc.md`.
 //!
 //! Outer iteration `ν`: solve `min_u J(u) + (ρ/2) Σ max(0, g(u) + y/ρ)²` over
 //! the input box to tolerance `ε_ν` (from `initial_tolerance` down to
@@ -27,10 +29,10 @@ use super::violation::{self, Violation};
 /// Which method solves the inner (box-constrained) problems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InnerSolver {
-    /// PANOC with L-BFGS ([`super::panoc`]): cheap iterations, gradient only.
+    /// PANOC with L-BFGS (`nmpc/panoc.rs`): cheap iterations, gradient only.
     Panoc,
-    /// Projected Gauss–Newton with the dense sensitivity Hessian
-    /// ([`super::projected_newton`]): few, costlier iterations.
+    /// Projected Gauss–Newton with a Riccati step over the free inputs
+    /// (`nmpc/projected_newton.rs`, `nmpc/riccati.rs`): few, costlier iterations.
     ProjectedGaussNewton,
 }
 
@@ -256,9 +258,10 @@ impl Cache {
 
 /// Solves the DFHOCP `problem` from `warm_start`, leaving the solution in
 /// `cache`. Allocates nothing in the iteration loop (the final check does,
-/// inside [`dynamics::rk4_step`]). Cost per inner iteration: about two
-/// simulations, one with Jacobians (`n + m` dual passes), and one adjoint
-/// sweep.
+/// inside [`dynamics::rk4_step`]). Cost per inner iteration: one simulation
+/// with Jacobians (`n + m` dual passes) and one adjoint sweep, plus, for the
+/// Gauss–Newton solver, one Riccati recursion `O(N (n³ + n² m + m³))`, and
+/// one plain simulation per line-search trial.
 ///
 /// Panics if the problem does not fit the cache (misuse).
 pub fn solve<M: Model>(

@@ -1,6 +1,6 @@
 //! Terminal ingredients of (4.17d) that make the nominal controller
 //! stabilising: the quasi-infinite-horizon construction (Chen & Allgöwer,
-//! the thesis's [58]) in discrete time, for the same discretisation as the
+//! the thesis's reference \[58\]) in discrete time, for the same discretisation as the
 //! DFHOCP.
 //!
 //! 1. Linearise the period map at the target: `A = ∂F/∂x`, `B = ∂F/∂u` at
