@@ -279,6 +279,14 @@ fn collision_constraints_against_moving_neighbours_hold() {
                 closest = closest.min(d);
             }
         }
+        let mut positions = vec![0.0; (VEHICLE_STEPS + 1) * 2];
+        cache.predicted_positions(&ocp, &mut positions);
+        for k in 0..=VEHICLE_STEPS {
+            assert_eq!(
+                positions[2 * k..2 * k + 2],
+                cache.states()[4 * k..4 * k + 2]
+            );
+        }
         assert!(
             closest < COLLISION + 1e-3,
             "no collision constraint active (closest {closest})"

@@ -12,7 +12,7 @@
 //! A per-agent controller builds its [`Dfhocp`] and [`Cache`] once and, every
 //! sampling period, builds a [`Problem`] with the measured nominal state and
 //! the neighbours' latest trajectories, calls [`solve`], applies
-//! `cache.inputs()[..m]`, sends `cache.states()` to its neighbours and calls
+//! `cache.inputs()[..m]`, sends [`Cache::predicted_positions`] to its neighbours and calls
 //! [`Cache::shift`] before the next period.
 //!
 //! ```

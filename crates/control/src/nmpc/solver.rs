@@ -198,6 +198,26 @@ impl Cache {
         &self.states
     }
 
+    /// Writes the predicted positions (the state components
+    /// `ocp.data().position`) at `k = 0, …, N` into `out`, row after row: the
+    /// data a neighbour's [`super::Neighbour::positions`] expects.
+    ///
+    /// Panics if `out` does not hold `(N + 1) × position.len()` numbers.
+    pub fn predicted_positions(&self, ocp: &Dfhocp, out: &mut [f64]) {
+        let position = &ocp.data.position;
+        let n = ocp.n;
+        assert_eq!(
+            out.len(),
+            (self.steps + 1) * position.len(),
+            "nmpc: position buffer of the wrong length"
+        );
+        for (k, row) in out.chunks_mut(position.len().max(1)).enumerate() {
+            for (o, &i) in row.iter_mut().zip(position) {
+                *o = self.states[k * n + i];
+            }
+        }
+    }
+
     /// Shifts the stored solution one period ahead for the next warm start:
     /// `u_k ← u_{k+1}`, the last input repeated, multipliers shifted likewise.
     pub fn shift(&mut self) {
