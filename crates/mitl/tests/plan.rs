@@ -9,6 +9,7 @@ use std::collections::BTreeSet;
 use common::formulas::formulas_with;
 use mitl::collective::compose;
 use mitl::plan::{solve, Agent, Emptiness, Options, Outcome, PlanError, Problem};
+use mitl::tba::Limits;
 use mitl::{
     check, parse, Formula, Interval, Semantics, Step, Time, TimedWord, Upper, Verdict, Wts,
 };
@@ -357,7 +358,8 @@ fn random_problems(cases: u32, max_states: usize) {
             team: Some(rename(&fg, ["p1", "p2", "q1"])),
             semantics: Semantics::Weak,
         };
-        let options = Options { max_states, ..Options::default() };
+        let limits = Limits { max_untils: 4, max_atoms: 4, max_locations: 400, max_edges: 8_000 };
+        let options = Options { max_states, limits, ..Options::default() };
         let outcome = solve(&problem, &options, &mut ());
         prop_assume!(!matches!(outcome, Err(PlanError::TooManyStates { .. }) | Err(PlanError::Translate { .. })));
         let outcome = outcome.expect("plans");
@@ -380,7 +382,7 @@ fn random_problems(cases: u32, max_states: usize) {
 
 #[test]
 fn random_problems_agree_with_brute_force() {
-    random_problems(12, 5_000);
+    random_problems(40, 5_000);
 }
 
 #[test]

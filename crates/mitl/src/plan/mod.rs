@@ -5,7 +5,7 @@
 //! such runs exist.
 //!
 //! The steps of Section 5.3, each exact:
-//! 1. translate every formula into a TBA ([`crate::tba::translate`]);
+//! 1. translate every formula into a TBA ([`crate::tba::translate()`]);
 //! 2. build each agent's local Büchi WTS ([`local`], Def. 5.4) and keep the
 //!    states that can still reach an accepting cycle; an agent without one
 //!    makes the problem unsatisfiable, decided without the others;
@@ -36,7 +36,7 @@ use crate::graph::lasso::{optimal_lasso, Cost, Search};
 use crate::monitor::Monitor;
 use crate::semantics::{Semantics, Verdict};
 use crate::tba::ticked::full_mask;
-use crate::tba::{translate, Tba, TranslateError};
+use crate::tba::{translate_within, Limits, Tba, TranslateError};
 use crate::time::{common_denominator, Time};
 use crate::word::{TimedWord, WordError};
 use crate::wts::{TimedRun, Wts, WtsError};
@@ -74,6 +74,8 @@ pub struct Options {
     pub beta: Time,
     /// The most states of any product or of the search.
     pub max_states: usize,
+    /// Bounds on the formulas' automata.
+    pub limits: Limits,
 }
 
 impl Default for Options {
@@ -81,6 +83,7 @@ impl Default for Options {
         Options {
             beta: Time::from_integer(1),
             max_states: 5_000_000,
+            limits: Limits::default(),
         }
     }
 }
@@ -267,22 +270,24 @@ pub fn solve(
         .agents
         .iter()
         .map(|a| {
-            translate(&a.formula, problem.semantics).map_err(|source| PlanError::Translate {
-                who: format!("agent `{}`", a.name),
-                source,
+            translate_within(&a.formula, problem.semantics, options.limits).map_err(|source| {
+                PlanError::Translate {
+                    who: format!("agent `{}`", a.name),
+                    source,
+                }
             })
         })
         .collect::<Result<Vec<Tba>, _>>()?;
     let team = match &problem.team {
         None => None,
-        Some(f) => {
-            Some(
-                translate(f, problem.semantics).map_err(|source| PlanError::Translate {
+        Some(f) => Some(
+            translate_within(f, problem.semantics, options.limits).map_err(|source| {
+                PlanError::Translate {
                     who: "team".to_string(),
                     source,
-                })?,
-            )
-        }
+                }
+            })?,
+        ),
     };
     stats.timings.translate = clock.elapsed();
     stats.agent_automata = automata.iter().map(automaton_stats).collect();
