@@ -1,4 +1,4 @@
-//! The command line: `marmot run`, `marmot check`, `marmot formula`.
+//! The command line: `marmot run`, `check`, `formula`, `translate`, `collective`.
 
 use std::path::PathBuf;
 
@@ -31,13 +31,14 @@ pub enum Command {
     /// Run a scenario file: read it, dispatch on its `kind`, write results (the main job).
     #[command(after_help = "\
 A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are errors; relative
-paths inside it are resolved against the file's directory. Known kinds: monitor, formation.
+paths inside it are resolved against the file's directory. Known kinds: monitor, formation,\ntimed-plan.
 
 Examples:
   marmot run                                       # embedded default: thesis Example 5.1
   marmot run scenarios/thesis/ex2.1-wts-runs.toml
   marmot run scenarios/thesis/ch3-formation.toml --out out/ch3  # figures, CSV traces
   marmot run scenarios/thesis/ex5.1-collective-words.toml --semantics strict --format json
+  marmot run scenarios/thesis/ex5.1-timed-plan.toml  # plan runs for individual and team tasks
   marmot run my.toml --out results/               # results/summary.json")]
     Run(RunArgs),
     /// Check an MITL formula against a timed word or a run of a WTS.
@@ -77,6 +78,19 @@ Examples:
   marmot translate --formula 'G F[0,10] green' --to tck > green.tck
   marmot translate --formula 'G[0,120] !obs' --out out/obs   # out/obs/summary.json, automaton.json")]
     Translate(TranslateArgs),
+    /// Compose agents' individual timed words into the collective timed word (Defs. 5.2-5.3).
+    #[command(after_help = "\
+FILE is a JSON (or TOML) object mapping agent names to timed words in the word format of
+`marmot check` (finite or lasso). The collective word has a position at every instant some
+agent reaches a new state (agents arriving together move together), labelled with the union
+of the agents' current letters. Lasso words compose into a lasso whose period is the least
+common multiple of theirs; if any word is finite, the result is finite and ends at the
+earliest last letter. With --format text the word is printed as JSON in the word format.
+
+Examples:
+  marmot collective --words plan-words.json
+  marmot collective --words words.json --format json --out out/collective")]
+    Collective(CollectiveArgs),
 }
 
 /// Output options shared by every command that produces results.
@@ -98,6 +112,20 @@ pub struct RunArgs {
     /// Evaluate every formula under this semantics, whatever the file says.
     #[arg(long, value_parser = parse_semantics)]
     pub semantics: Option<Semantics>,
+    /// Stop a planning search beyond this many states of any product (timed-plan).
+    #[arg(long, value_name = "N")]
+    pub max_states: Option<usize>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// `marmot collective`.
+#[derive(Args, Debug)]
+pub struct CollectiveArgs {
+    /// The words: a JSON or TOML object mapping agent names to words.
+    #[arg(long, value_name = "FILE")]
+    pub words: PathBuf,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -30,6 +30,7 @@ fn execute(cli: &Cli) -> anyhow::Result<u8> {
         Command::Run(args) => (commands::run::run(args)?, &args.output),
         Command::Formula(args) => (commands::formula::run(args)?, &args.output),
         Command::Translate(args) => (commands::translate::run(args)?, &args.output),
+        Command::Collective(args) => (commands::collective::run(args)?, &args.output),
         Command::Check(args) => match &args.batch {
             Some(path) => {
                 commands::batch::run(path, args.semantics)?;

@@ -2,6 +2,7 @@
 
 pub mod batch;
 pub mod check;
+pub mod collective;
 pub mod formula;
 pub mod run;
 pub mod translate;

@@ -14,6 +14,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<Report> {
     let options = RunOptions {
         semantics: args.semantics,
         write_files: args.output.out.is_some(),
+        max_states: args.max_states,
     };
     Ok(scenario::run(&source, options)?)
 }

@@ -6,6 +6,7 @@
 
 pub mod formation;
 pub mod monitor;
+pub mod timed_plan;
 
 use mitl::Semantics;
 use serde::Deserialize;
@@ -20,7 +21,7 @@ pub const DEFAULT: (&str, &str) = (
 );
 
 /// The kinds this version of Marmot runs.
-pub const KINDS: &[&str] = &["monitor", "formation"];
+pub const KINDS: &[&str] = &["monitor", "formation", "timed-plan"];
 
 /// Options of `marmot run` that apply across kinds.
 #[derive(Clone, Copy, Debug, Default)]
@@ -30,6 +31,8 @@ pub struct RunOptions {
     /// Whether traces and figures are wanted (`--out` was given); without
     /// it, kinds skip rendering them.
     pub write_files: bool,
+    /// Overrides the state limit of planning searches.
+    pub max_states: Option<usize>,
 }
 
 #[derive(Deserialize)]
@@ -49,6 +52,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     match kind.get_ref().as_str() {
         "monitor" => monitor::run(source, options),
         "formation" => formation::run(source, options),
+        "timed-plan" => timed_plan::run(source, options),
         other => Err(source.error_at(
             kind.span(),
             format!(

@@ -1,0 +1,42 @@
+//! `marmot collective`: the collective timed word (Defs. 5.2-5.3) of the
+//! agents' individual timed words, for users checking their own plans.
+
+use std::collections::BTreeMap;
+
+use anyhow::Context;
+use mitl::collective::compose;
+use serde_json::json;
+
+use crate::cli::CollectiveArgs;
+use crate::input::word_file::{word_to_json, RawWord};
+use crate::input::Source;
+use crate::report::{Answer, Report};
+
+/// Reads `{"agent": word, ...}`, composes the words in the file's order of
+/// names (sorted), and reports the collective word in the word format.
+pub fn run(args: &CollectiveArgs) -> anyhow::Result<Report> {
+    let source = Source::read(&args.words)?;
+    let raw: BTreeMap<String, RawWord> = source.json_or_toml()?;
+    anyhow::ensure!(
+        !raw.is_empty(),
+        "{}: no words: give an object mapping agent names to words",
+        source.name
+    );
+    let mut words = Vec::with_capacity(raw.len());
+    for (name, w) in &raw {
+        words.push(
+            w.build()
+                .map_err(|e| anyhow::anyhow!("{}: word of `{name}`: {e}", source.name))?,
+        );
+    }
+    let collective =
+        compose(&words).with_context(|| format!("{}: the words do not compose", source.name))?;
+    let word = word_to_json(&collective);
+    let text = serde_json::to_string_pretty(&word)? + "\n";
+    Ok(Report {
+        answer: Answer::Positive,
+        summary: json!({"agents": raw.keys().collect::<Vec<_>>(), "collective_word": word}),
+        text,
+        files: Vec::new(),
+    })
+}

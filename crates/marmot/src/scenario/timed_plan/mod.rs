@@ -1,0 +1,214 @@
+//! `kind = "timed-plan"`: cooperative timed planning with individual and
+//! team MITL tasks over weighted transition systems (thesis Chapter 5,
+//! Problem 5.1), solved exactly by [`mitl::plan::solve`].
+//!
+//! ```toml
+//! kind = "timed-plan"
+//! semantics = "weak"                  # or "strict"
+//! team = "G F[0,20] (meet1 && meet2)" # optional
+//! beta = 1                            # optional: cost = prefix + beta * cycle
+//! [[agents]]
+//! name = "a1"
+//! formula = "G F[0,10] green && G !obs"
+//! propositions = ["green", "obs"]     # optional: atoms besides the labels
+//! initial = ["s0"]
+//! states = [{ name = "s0", labels = ["green"] }, { name = "s1" }]
+//! transitions = [{ from = "s0", to = "s1", weight = 1 }, { from = "s1", to = "s0", weight = "3/2" }]
+//! ```
+//!
+//! `marmot run` exits 0 with the plan when the tasks are satisfiable, 1 with
+//! the product that became empty when not.
+
+mod raw;
+mod summary;
+
+use std::collections::BTreeSet;
+use std::time::Instant;
+
+use mitl::plan::{solve, Agent, Options, Outcome, PlanError, Problem, Progress};
+use mitl::{Formula, Time, Wts};
+
+use super::RunOptions;
+use crate::input::formula_text::parse_formula_in;
+use crate::input::{Located, Source};
+use crate::report::Report;
+use raw::{RawAgent, RawScenario};
+
+/// Runs a timed-plan scenario.
+pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
+    let raw: RawScenario = source.toml()?;
+    let (problem, spans) = build(source, &raw, options)?;
+    let beta = raw
+        .beta
+        .as_ref()
+        .map_or(Time::from_integer(1), |b| b.get_ref().0);
+    if beta.is_zero() {
+        let span = raw.beta.as_ref().map(|b| b.span()).unwrap_or_default();
+        return Err(source.error_at(
+            span,
+            "`beta` must be positive: it weighs the cycle duration",
+        ));
+    }
+    let max_states = options
+        .max_states
+        .or(raw.max_states)
+        .unwrap_or(Options::default().max_states);
+    let settings = Options {
+        beta,
+        max_states,
+        ..Options::default()
+    };
+    let started = Instant::now();
+    let mut bar = ProgressBar::new();
+    let outcome = solve(&problem, &settings, &mut bar).map_err(|e| located(source, &spans, e))?;
+    bar.finish();
+    let mut report = summary::report(source, &raw, &problem, &outcome, started.elapsed());
+    if let (true, Outcome::Satisfiable(plan, _)) = (options.write_files, &outcome) {
+        report.files =
+            summary::timelines(&problem, plan).map_err(|e| source.error(e.to_string()))?;
+    }
+    Ok(report)
+}
+
+/// Where each agent and formula is written, for errors.
+struct Spans {
+    names: Vec<String>,
+    agents: Vec<std::ops::Range<usize>>,
+    formulas: Vec<std::ops::Range<usize>>,
+    team: Option<std::ops::Range<usize>>,
+}
+
+fn build(
+    source: &Source,
+    raw: &RawScenario,
+    options: RunOptions,
+) -> Result<(Problem, Spans), Located> {
+    if raw.agents.is_empty() {
+        return Err(source.error("the scenario has no `[[agents]]`"));
+    }
+    let mut agents = Vec::with_capacity(raw.agents.len());
+    let mut spans = Spans {
+        names: Vec::new(),
+        agents: Vec::new(),
+        formulas: Vec::new(),
+        team: None,
+    };
+    let mut names = BTreeSet::new();
+    for entry in &raw.agents {
+        let a = entry.get_ref();
+        if !names.insert(a.name.clone()) {
+            return Err(
+                source.error_at(entry.span(), format!("agent `{}` is defined twice", a.name))
+            );
+        }
+        agents.push(agent(source, a, entry.span())?);
+        spans.names.push(a.name.clone());
+        spans.agents.push(entry.span());
+        spans.formulas.push(a.formula.span());
+    }
+    let team = match &raw.team {
+        None => None,
+        Some(t) => {
+            spans.team = Some(t.span());
+            Some(parse_formula_in(
+                source,
+                t.span(),
+                t.get_ref(),
+                "team formula",
+            )?)
+        }
+    };
+    let semantics = options.semantics.unwrap_or_else(|| raw.semantics.into());
+    Ok((
+        Problem {
+            agents,
+            team,
+            semantics,
+        },
+        spans,
+    ))
+}
+
+fn agent(source: &Source, a: &RawAgent, span: std::ops::Range<usize>) -> Result<Agent, Located> {
+    let what = format!("formula of agent `{}`", a.name);
+    let formula: Formula = parse_formula_in(source, a.formula.span(), a.formula.get_ref(), &what)?;
+    let states: Vec<(String, BTreeSet<String>)> = a
+        .states
+        .iter()
+        .map(|s| (s.name.clone(), s.labels.iter().cloned().collect()))
+        .collect();
+    let transitions = a
+        .transitions
+        .iter()
+        .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight.0))
+        .collect();
+    let wts = Wts::new(states, &a.initial, transitions)
+        .map_err(|e| source.error_at(span.clone(), format!("agent `{}`: {e}", a.name)))?;
+    let mut propositions: BTreeSet<String> = a.propositions.iter().cloned().collect();
+    for s in &a.states {
+        propositions.extend(s.labels.iter().cloned());
+    }
+    Ok(Agent {
+        name: a.name.clone(),
+        wts,
+        formula,
+        propositions,
+    })
+}
+
+/// A planning error, located at the entry it concerns where there is one.
+fn located(source: &Source, spans: &Spans, e: PlanError) -> Located {
+    let span = match &e {
+        PlanError::UnknownProposition { who, .. } | PlanError::Translate { who, .. } => {
+            formula_span(spans, who)
+        }
+        PlanError::SharedProposition { second, .. } => spans
+            .names
+            .iter()
+            .position(|n| n == second)
+            .map(|i| spans.agents[i].clone()),
+        _ => None,
+    };
+    match span {
+        Some(span) => source.error_at(span, e.to_string()),
+        None => source.error(e.to_string()),
+    }
+}
+
+/// The span of the formula of "agent `NAME`" (by position) or of the team.
+fn formula_span(spans: &Spans, who: &str) -> Option<std::ops::Range<usize>> {
+    if who == "team" {
+        return spans.team.clone();
+    }
+    let i = spans
+        .names
+        .iter()
+        .position(|n| who == format!("agent `{n}`"))?;
+    Some(spans.formulas[i].clone())
+}
+
+/// A spinner on standard error for long explorations (hidden when standard
+/// error is not a terminal).
+struct ProgressBar(indicatif::ProgressBar);
+
+impl ProgressBar {
+    fn new() -> ProgressBar {
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        ProgressBar(bar)
+    }
+
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+impl Progress for ProgressBar {
+    fn explored(&mut self, product: &str, states: usize) {
+        self.0.set_message(format!("{product}: {states} states"));
+        self.0.tick();
+    }
+}

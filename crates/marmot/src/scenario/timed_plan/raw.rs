@@ -1,0 +1,81 @@
+//! The `timed-plan` scenario as written (serde), before validation.
+
+use mitl::Semantics;
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::input::time_value::TimeValue;
+
+/// The whole file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScenario {
+    #[allow(dead_code)]
+    pub kind: String,
+    pub name: Option<String>,
+    pub description: Option<String>,
+    /// `"weak"` (default) or `"strict"`, for every formula.
+    #[serde(default)]
+    pub semantics: RawSemantics,
+    /// The team task φ_G, optional.
+    pub team: Option<Spanned<String>>,
+    /// The weight β of the cycle duration in the cost (default 1).
+    pub beta: Option<Spanned<TimeValue>>,
+    /// The most states of any product (default 5,000,000; `--max-states` overrides).
+    pub max_states: Option<usize>,
+    /// Notes about where the scenario comes from, reported in summary.json.
+    #[serde(default)]
+    pub notes: Vec<String>,
+    pub agents: Vec<Spanned<RawAgent>>,
+}
+
+/// The semantics as written.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawSemantics {
+    #[default]
+    Weak,
+    Strict,
+}
+
+impl From<RawSemantics> for Semantics {
+    fn from(s: RawSemantics) -> Semantics {
+        match s {
+            RawSemantics::Weak => Semantics::Weak,
+            RawSemantics::Strict => Semantics::Strict,
+        }
+    }
+}
+
+/// One agent: its WTS (Def. 5.1) and its task.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAgent {
+    pub name: String,
+    pub formula: Spanned<String>,
+    /// Atoms the agent knows besides its labels.
+    #[serde(default)]
+    pub propositions: Vec<String>,
+    pub initial: Vec<String>,
+    pub states: Vec<RawState>,
+    pub transitions: Vec<RawTransition>,
+}
+
+/// A state with its labels.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawState {
+    pub name: String,
+    #[serde(default)]
+    pub labels: Vec<String>,
+}
+
+/// A weighted transition.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTransition {
+    pub from: String,
+    pub to: String,
+    pub weight: TimeValue,
+    pub action: Option<String>,
+}

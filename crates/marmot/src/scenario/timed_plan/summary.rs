@@ -1,0 +1,219 @@
+//! The report of a timed-plan run: text, summary.json, and timelines of
+//! each agent's planned word and of the collective word.
+
+use std::time::Duration;
+
+use mitl::plan::{AutomatonStats, Emptiness, Outcome, Plan, Problem, ProductStats, Stats};
+use mitl::{Formula, TimedRun, Wts};
+use serde_json::{json, Value};
+
+use super::raw::RawScenario;
+use crate::input::word_file::word_to_json;
+use crate::input::Source;
+use crate::report::figure::FigureError;
+use crate::report::word_timeline::word_timeline;
+use crate::report::{Answer, OutputFile, Report};
+
+/// The report of `outcome`.
+pub fn report(
+    source: &Source,
+    raw: &RawScenario,
+    problem: &Problem,
+    outcome: &Outcome,
+    elapsed: Duration,
+) -> Report {
+    let title = raw.name.clone().unwrap_or_else(|| source.name.clone());
+    let mut summary = json!({
+        "kind": "timed-plan",
+        "scenario": source.name,
+        "name": raw.name,
+        "description": raw.description,
+        "notes": raw.notes,
+        "semantics": problem.semantics.name(),
+        "agents": problem.agents.iter().map(|a| json!({"name": a.name, "formula": a.formula.to_string()})).collect::<Vec<_>>(),
+        "team": problem.team.as_ref().map(ToString::to_string),
+    });
+    let (answer, text, stats) = match outcome {
+        Outcome::Satisfiable(plan, stats) => {
+            plan_summary(&mut summary, problem, plan);
+            (Answer::Positive, plan_text(&title, problem, plan), stats)
+        }
+        Outcome::Unsatisfiable(why, stats) => {
+            let reason = reason(problem, why, stats);
+            summary["status"] = json!("unsatisfiable");
+            summary["reason"] = json!(reason);
+            (
+                Answer::Negative,
+                format!("{title}\nunsatisfiable: {reason}\n"),
+                stats,
+            )
+        }
+    };
+    summary["stats"] = stats_json(problem, stats, elapsed);
+    Report {
+        answer,
+        summary,
+        text: text + &stats_text(stats, elapsed),
+        files: Vec::new(),
+    }
+}
+
+fn plan_summary(summary: &mut Value, problem: &Problem, plan: &Plan) {
+    summary["status"] = json!("satisfiable");
+    summary["makespan"] = json!(plan.prefix.checked_add(&plan.cycle).map(|t| t.to_string()));
+    summary["prefix_duration"] = json!(plan.prefix.to_string());
+    summary["cycle_duration"] = json!(plan.cycle.to_string());
+    let mut runs = serde_json::Map::new();
+    let mut words = serde_json::Map::new();
+    for (a, (run, word)) in problem.agents.iter().zip(plan.runs.iter().zip(&plan.words)) {
+        runs.insert(a.name.clone(), run_json(&a.wts, run));
+        words.insert(a.name.clone(), word_to_json(word));
+    }
+    summary["runs"] = Value::Object(runs);
+    summary["words"] = Value::Object(words);
+    summary["team_word"] = word_to_json(&plan.team_word);
+    summary["recheck"] = json!(
+        "passed: every run is a run of its WTS, every agent's word satisfies its formula and the collective word (Defs. 5.2-5.3) the team formula, by the monitor"
+    );
+}
+
+/// A run as `{"prefix": [{"state", "time"}], "cycle": [...], "period"}`.
+fn run_json(wts: &Wts, run: &TimedRun) -> Value {
+    let visits: Vec<Value> = run
+        .visits()
+        .iter()
+        .map(|&(s, t)| json!({"state": wts.name(s), "time": t.to_string()}))
+        .collect();
+    let (prefix, cycle) = visits.split_at(run.cycle_start());
+    json!({"prefix": prefix, "cycle": cycle, "period": run.period().map(|p| p.to_string())})
+}
+
+fn plan_text(title: &str, problem: &Problem, plan: &Plan) -> String {
+    let makespan = plan
+        .prefix
+        .checked_add(&plan.cycle)
+        .map_or("?".into(), |t| t.to_string());
+    let mut text = format!(
+        "{title}\nsatisfiable: makespan {makespan} (prefix {}, cycle {})\n",
+        plan.prefix, plan.cycle
+    );
+    for (a, run) in problem.agents.iter().zip(&plan.runs) {
+        let show = |v: &[(mitl::StateId, mitl::Time)]| -> String {
+            v.iter()
+                .map(|&(s, t)| format!("{}@{t}", a.wts.name(s)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let (prefix, cycle) = run.visits().split_at(run.cycle_start());
+        text += &format!("  {}: {} ({})\n", a.name, show(prefix), show(cycle));
+    }
+    text +=
+        "  re-checked: every word satisfies its formula, the collective word the team formula\n";
+    text
+}
+
+fn reason(problem: &Problem, why: &Emptiness, stats: &Stats) -> String {
+    match why {
+        Emptiness::Agent { index, name } => {
+            let states = stats.local_products.get(*index).map_or(0, |p| p.states);
+            format!(
+                "no run of agent `{name}`'s WTS satisfies its formula `{}` (its local Büchi WTS has {states} reachable states, none on an accepting cycle)",
+                problem.agents[*index].formula
+            )
+        }
+        Emptiness::Team => {
+            let states = stats.global_product.map_or(0, |p| p.states);
+            let team = problem
+                .team
+                .as_ref()
+                .map_or(String::new(), |f: &Formula| f.to_string());
+            format!(
+                "every agent can satisfy its own formula, but no combination of runs satisfies the team formula `{team}` (the global Büchi WTS has {states} reachable states, no accepting cycle)"
+            )
+        }
+    }
+}
+
+fn automaton_json(a: &AutomatonStats) -> Value {
+    json!({"locations": a.locations, "edges": a.edges, "clocks": a.clocks, "acceptance_sets": a.sets})
+}
+
+fn product_json(p: &ProductStats) -> Value {
+    json!({"states": p.states, "transitions": p.transitions, "live_states": p.live})
+}
+
+fn stats_json(problem: &Problem, stats: &Stats, elapsed: Duration) -> Value {
+    let mut agents = serde_json::Map::new();
+    for (i, a) in problem.agents.iter().enumerate() {
+        agents.insert(
+            a.name.clone(),
+            json!({
+                "automaton": stats.agent_automata.get(i).map(automaton_json),
+                "local_product": stats.local_products.get(i).map(product_json),
+            }),
+        );
+    }
+    let t = &stats.timings;
+    json!({
+        "ticks_per_time_unit": stats.scale.to_string(),
+        "agents": agents,
+        "team_automaton": stats.team_automaton.as_ref().map(automaton_json),
+        "global_product": stats.global_product.as_ref().map(|g| json!({"states": g.states, "transitions": g.transitions})),
+        "search_states_expanded": stats.search_expanded,
+        "time_s": {
+            "translate": t.translate.as_secs_f64(),
+            "local_products": t.local.as_secs_f64(),
+            "global_product": t.global.as_secs_f64(),
+            "search": t.search.as_secs_f64(),
+            "recheck": t.recheck.as_secs_f64(),
+            "total": elapsed.as_secs_f64(),
+        },
+    })
+}
+
+fn stats_text(stats: &Stats, elapsed: Duration) -> String {
+    let locals: Vec<String> = stats
+        .local_products
+        .iter()
+        .map(|p| p.states.to_string())
+        .collect();
+    let global = stats
+        .global_product
+        .map_or("not built".to_string(), |g| format!("{} states", g.states));
+    format!(
+        "  local Büchi WTS states: {}; global Büchi WTS: {global}; {:.2} s\n",
+        locals.join(", "),
+        elapsed.as_secs_f64()
+    )
+}
+
+/// A timeline per agent and one of the collective word, of the atoms of the formulas.
+pub fn timelines(problem: &Problem, plan: &Plan) -> Result<Vec<OutputFile>, FigureError> {
+    let mut files = Vec::new();
+    for (a, word) in problem.agents.iter().zip(&plan.words) {
+        if let Some(t) = word_timeline(&format!("agent {}", a.name), word, &[&a.formula]) {
+            files.push(OutputFile::timeline(
+                format!("figures/agent-{}.svg", safe(&a.name)),
+                &t,
+            )?);
+        }
+    }
+    let mut formulas: Vec<&Formula> = problem.agents.iter().map(|a| &a.formula).collect();
+    formulas.extend(problem.team.iter());
+    if let Some(t) = word_timeline("collective word", &plan.team_word, &formulas) {
+        files.push(OutputFile::timeline("figures/team.svg", &t)?);
+    }
+    Ok(files)
+}
+
+fn safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
