@@ -1,0 +1,457 @@
+//! Algorithm 1 for a team under the sequential priority procedure of
+//! Section 4.3.2.
+//!
+//! * Step 0: `x̄_i(0) = x_i(0)`; every agent announces its initial position
+//!   held over the horizon (before the first solve there is no prediction).
+//! * Step 1, in priority order `i = 1, …, N`: agent `i` reads each
+//!   neighbour's latest trajectory — the one computed in this period by a
+//!   neighbour of higher priority, the previous one shifted by a period for
+//!   the others — solves its DFHOCP (4.17) from `x̄_i(t_k)` and publishes
+//!   its predicted positions. `u_i = ū_i(t_k) + κ_i(x_i, x̄_i)` (4.8).
+//! * Steps 2-3: over `[t_k, t_{k+1})` the real state follows
+//!   `ẋ_i = f_i(x_i, u_i) + δ_i(t, x_i)` and the nominal state
+//!   `ẋ̄_i = f_i(x̄_i, ū_i(t_k))`, integrated together by Dormand–Prince
+//!   5(4) ([`dynamics::Dopri5`], adaptive, landing exactly on the output
+//!   times). With [`FeedbackUpdate::Continuous`] `κ_i` is evaluated on the
+//!   current states inside the integration (Lemma 4.1 is a continuous-time
+//!   statement); with [`FeedbackUpdate::Sampled`] it is held at its value
+//!   at `t_k`, as Algorithm 1 reads literally.
+//! * Step 4: `t_k ← t_{k+1}`.
+//!
+//! Fallback: a solve that does not end `Converged` (infeasible, iteration
+//! budget, non-finite) at `k > 0` is replaced by the previous solution
+//! shifted by one period (its last input repeated), re-simulated from
+//! `x̄_i(t_k)` to give the trajectory published; it is recorded as a
+//! fallback and the next solve starts from it. At `k = 0` there is nothing
+//! to fall back on: the run stops with [`LoopError::InitialInfeasible`].
+
+use std::convert::Infallible;
+
+use dynamics::{rk4_step, Dopri5, Model, Stepping, System};
+
+use super::agent::{Agent, Link, Team};
+use super::error::LoopError;
+use super::trace::{AgentTrace, SolveRecord, Trace};
+use super::transport::{shifted_into, Transport};
+use crate::nmpc::{
+    solve, Cache, ConstraintId, Neighbour, Problem, SolveReport, SolveStatus, SolverSettings,
+    WarmStart,
+};
+
+/// How the tube feedback `κ` enters over a sampling period.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FeedbackUpdate {
+    /// `κ(x(t), x̄(t))` at every instant (the setting of Lemma 4.1).
+    #[default]
+    Continuous,
+    /// `κ(x(t_k), x̄(t_k))` held over the period (Algorithm 1, Step 2, read literally).
+    Sampled,
+}
+
+/// Settings of a closed-loop run.
+#[derive(Clone, Copy, Debug)]
+pub struct LoopSettings {
+    /// Sampling periods to run (duration `periods · h`).
+    pub periods: usize,
+    /// Output samples per period (at least 1).
+    pub outputs_per_period: usize,
+    /// The integrator of the real and nominal states (its stepping is set to exact).
+    pub integrator: Dopri5,
+    /// How `κ` enters.
+    pub feedback: FeedbackUpdate,
+    /// The DFHOCP solver's settings.
+    pub solver: SolverSettings,
+}
+
+impl LoopSettings {
+    /// `periods` periods, 10 outputs per period, Dopri5 with `rtol = 1e-9`,
+    /// `atol = 1e-10`, continuous feedback, the solver's defaults.
+    pub fn new(periods: usize) -> LoopSettings {
+        LoopSettings {
+            periods,
+            outputs_per_period: 10,
+            integrator: Dopri5 {
+                rtol: 1e-9,
+                atol: 1e-10,
+                ..Dopri5::default()
+            },
+            feedback: FeedbackUpdate::Continuous,
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+/// One agent's controller state: its solver cache, its current plan (the
+/// inputs applied now and the shifted ones to fall back on), its buffers.
+struct Controller {
+    cache: Cache,
+    plan: Vec<f64>,
+    predicted: Vec<f64>,
+    received: Vec<Vec<f64>>,
+    state: Vec<f64>,
+    nominal: Vec<f64>,
+    restart_from_plan: bool,
+}
+
+impl Controller {
+    fn new<M: Model>(agent: &Agent<M>, solver: SolverSettings) -> Controller {
+        let data = agent.ocp.data();
+        let rows = (data.horizon.steps + 1) * data.position.len();
+        Controller {
+            cache: Cache::new(&agent.ocp, agent.links.len(), solver),
+            plan: vec![0.0; data.horizon.steps * agent.ocp.input_dim()],
+            predicted: vec![0.0; rows],
+            received: vec![vec![0.0; rows]; agent.links.len()],
+            state: agent.initial.clone(),
+            nominal: agent.initial.clone(),
+            restart_from_plan: false,
+        }
+    }
+
+    /// The position components of the nominal state, held over the horizon.
+    fn hold_position<M: Model>(&mut self, agent: &Agent<M>) {
+        let position = &agent.ocp.data().position;
+        for row in self.predicted.chunks_mut(position.len().max(1)) {
+            for (o, &c) in row.iter_mut().zip(position) {
+                *o = self.nominal[c];
+            }
+        }
+    }
+}
+
+/// Runs Algorithm 1 for `team` over `settings.periods` periods, exchanging
+/// trajectories over `transport`.
+///
+/// Errors: [`LoopError::InitialInfeasible`] when an agent's DFHOCP has no
+/// solution at `t = 0`; [`LoopError::Integration`] when a period cannot be
+/// integrated.
+pub fn run<M: Model, T: Transport>(
+    team: &Team<M>,
+    transport: &mut T,
+    settings: &LoopSettings,
+) -> Result<Trace, LoopError> {
+    let agents = team.agents();
+    let mut controllers: Vec<Controller> = agents
+        .iter()
+        .map(|a| Controller::new(a, settings.solver))
+        .collect();
+    let h = agents.first().map_or(0.0, |a| a.ocp.data().horizon.step);
+    let outputs = settings.outputs_per_period.max(1);
+    let mut trace = Trace {
+        agents: vec![AgentTrace::default(); agents.len()],
+        ..Trace::default()
+    };
+    for (i, (a, c)) in agents.iter().zip(&mut controllers).enumerate() {
+        c.hold_position(a);
+        transport.publish(i, 0, &c.predicted);
+    }
+    let integrator = Dopri5 {
+        stepping: Stepping::Exact,
+        ..settings.integrator
+    };
+    for k in 0..settings.periods {
+        let t_k = k as f64 * h;
+        trace.sampling_times.push(t_k);
+        for (i, (a, c)) in agents.iter().zip(&mut controllers).enumerate() {
+            let record = step_agent(a, c, k, t_k, transport, agents)?;
+            transport.publish(i, k, &c.predicted);
+            trace.agents[i].solves.push(record);
+        }
+        let times: Vec<f64> = (usize::from(k > 0)..=outputs)
+            .map(|j| t_k + h * j as f64 / outputs as f64)
+            .collect();
+        for (i, (a, c)) in agents.iter().zip(&mut controllers).enumerate() {
+            let span = (t_k, t_k + h);
+            integrate_period(
+                a,
+                c,
+                &integrator,
+                settings.feedback,
+                span,
+                &times,
+                &mut trace.agents[i],
+            )?;
+            shift_inputs(&mut c.plan, a.ocp.input_dim());
+        }
+        trace.times.extend(times);
+    }
+    trace.messages = count_messages(&trace, agents.len());
+    Ok(trace)
+}
+
+/// The number of publications: one per agent at Step 0 and one per solve.
+fn count_messages(trace: &Trace, agents: usize) -> u64 {
+    (agents + trace.agents.iter().map(|a| a.solves.len()).sum::<usize>()) as u64
+}
+
+/// Step 1 for one agent: read the neighbours, solve, fall back if needed.
+fn step_agent<M: Model, T: Transport>(
+    agent: &Agent<M>,
+    c: &mut Controller,
+    k: usize,
+    t_k: f64,
+    transport: &T,
+    team: &[Agent<M>],
+) -> Result<SolveRecord, LoopError> {
+    let dim = agent.ocp.data().position.len();
+    for (link, buffer) in agent.links.iter().zip(&mut c.received) {
+        if let Some(message) = transport.latest(link.neighbour) {
+            shifted_into(message, k, dim, buffer);
+        }
+    }
+    let neighbours: Vec<Neighbour<'_>> = agent
+        .links
+        .iter()
+        .zip(&c.received)
+        .map(|(link, positions)| Neighbour {
+            positions,
+            min_distance: link.min_distance,
+            max_distance: link.max_distance,
+        })
+        .collect();
+    let problem = Problem {
+        model: &agent.model,
+        ocp: &agent.ocp,
+        t0: t_k,
+        x0: &c.nominal,
+        neighbours: &neighbours,
+    };
+    let warm = if k == 0 {
+        WarmStart::Cold
+    } else if c.restart_from_plan {
+        WarmStart::Inputs(&c.plan)
+    } else {
+        WarmStart::Previous
+    };
+    let report = solve(&mut c.cache, &problem, warm);
+    let converged = report.status == SolveStatus::Converged;
+    if converged {
+        c.plan.copy_from_slice(c.cache.inputs());
+        c.cache.predicted_positions(&agent.ocp, &mut c.predicted);
+        c.cache.shift();
+    } else if k == 0 {
+        return Err(initial_infeasible(agent, &report, team));
+    } else {
+        predict(agent, &c.nominal, &c.plan, t_k, &mut c.predicted);
+    }
+    c.restart_from_plan = !converged;
+    Ok(SolveRecord {
+        period: k,
+        status: report.status,
+        fallback: !converged,
+        solve_time: report.time,
+        cost: report.cost,
+        inner_iterations: report.inner_iterations,
+        violation: report.violation.max,
+    })
+}
+
+/// The error for a DFHOCP without solution at `t = 0`, naming the constraint.
+fn initial_infeasible<M>(agent: &Agent<M>, report: &SolveReport, team: &[Agent<M>]) -> LoopError {
+    let (worst, violation, status) = match report.status {
+        SolveStatus::Infeasible { worst, violation } => (Some(worst), violation, "infeasible"),
+        SolveStatus::MaxIterations => (
+            report.violation.worst,
+            report.violation.max,
+            "iteration budget exhausted",
+        ),
+        _ => (
+            report.violation.worst,
+            report.violation.max,
+            "non-finite values",
+        ),
+    };
+    LoopError::InitialInfeasible {
+        agent: agent.label.clone(),
+        status: status.to_string(),
+        constraint: worst.map_or_else(
+            || "no constraint".to_string(),
+            |w| describe(w, &agent.links, team),
+        ),
+        violation,
+    }
+}
+
+/// A constraint of agent `links`' DFHOCP in words, components from 1 and
+/// neighbours by label.
+pub(crate) fn describe<M>(id: ConstraintId, links: &[Link], team: &[Agent<M>]) -> String {
+    let label = |n: usize| {
+        links
+            .get(n)
+            .and_then(|l| team.get(l.neighbour))
+            .map_or("?", |a| a.label.as_str())
+    };
+    match id {
+        ConstraintId::InputLower { stage, component } => {
+            format!("lower bound of input u_{} at step {stage}", component + 1)
+        }
+        ConstraintId::InputUpper { stage, component } => {
+            format!("upper bound of input u_{} at step {stage}", component + 1)
+        }
+        ConstraintId::StateLower { stage, component } => {
+            format!(
+                "lower bound of the tightened state x_{} at step {stage}",
+                component + 1
+            )
+        }
+        ConstraintId::StateUpper { stage, component } => {
+            format!(
+                "upper bound of the tightened state x_{} at step {stage}",
+                component + 1
+            )
+        }
+        ConstraintId::Collision { stage, neighbour } => {
+            format!(
+                "collision distance to agent {} at step {stage}",
+                label(neighbour)
+            )
+        }
+        ConstraintId::Connectivity { stage, neighbour } => {
+            format!(
+                "connectivity distance to agent {} at step {stage}",
+                label(neighbour)
+            )
+        }
+        ConstraintId::Terminal => "terminal set (4.17d)".to_string(),
+    }
+}
+
+/// The predicted positions of `inputs` from `x0` with the DFHOCP's own
+/// discretisation (RK4 substeps), for the fallback's publication.
+fn predict<M: Model>(agent: &Agent<M>, x0: &[f64], inputs: &[f64], t0: f64, out: &mut [f64]) {
+    let data = agent.ocp.data();
+    let (m, position) = (agent.ocp.input_dim(), &data.position);
+    let dt = data.horizon.step / data.horizon.substeps as f64;
+    let mut x = x0.to_vec();
+    let p = position.len().max(1);
+    for (s, row) in out.chunks_mut(p).enumerate() {
+        for (o, &c) in row.iter_mut().zip(position) {
+            *o = x[c];
+        }
+        if s < data.horizon.steps {
+            let u = &inputs[s * m..(s + 1) * m];
+            for j in 0..data.horizon.substeps {
+                let t = t0 + s as f64 * data.horizon.step + j as f64 * dt;
+                rk4_step(&agent.model, t, dt, &mut x, u);
+            }
+        }
+    }
+}
+
+/// `u_s ← u_{s+1}`, the last input repeated.
+fn shift_inputs(plan: &mut [f64], m: usize) {
+    if plan.len() > m {
+        plan.copy_within(m.., 0);
+        let len = plan.len();
+        plan.copy_within(len - 2 * m..len - m, len - m);
+    }
+}
+
+/// Real and nominal state side by side, `[x; x̄]`, over one period.
+struct Joint<'a, M> {
+    agent: &'a Agent<M>,
+    nominal_input: &'a [f64],
+    held: Option<Vec<f64>>,
+    input: Vec<f64>,
+    disturbance: Vec<f64>,
+}
+
+impl<M: Model> Joint<'_, M> {
+    /// The applied input at real state `x` and nominal state `xb`.
+    fn applied(&mut self, x: &[f64], xb: &[f64]) {
+        match &self.held {
+            Some(u) => self.input.copy_from_slice(u),
+            None => self
+                .agent
+                .feedback
+                .control(self.nominal_input, x, xb, &mut self.input),
+        }
+    }
+}
+
+impl<M: Model> System for Joint<'_, M> {
+    type Error = Infallible;
+
+    fn dim(&self) -> usize {
+        2 * self.agent.model.state_dim()
+    }
+
+    fn rhs(&mut self, t: f64, z: &[f64], dz: &mut [f64]) {
+        let n = self.agent.model.state_dim();
+        let (x, xb) = z.split_at(n);
+        self.applied(x, xb);
+        let (dx, dxb) = dz.split_at_mut(n);
+        self.agent.model.rhs(t, x, &self.input, dx);
+        (self.agent.disturbance)(t, x, xb, &mut self.disturbance);
+        for (d, w) in dx.iter_mut().zip(&self.disturbance) {
+            *d += w;
+        }
+        self.agent.model.rhs(t, xb, self.nominal_input, dxb);
+    }
+}
+
+/// Steps 2-3 for one agent over `span`, recording the signals at `times`.
+fn integrate_period<M: Model>(
+    agent: &Agent<M>,
+    c: &mut Controller,
+    integrator: &Dopri5,
+    feedback: FeedbackUpdate,
+    span: (f64, f64),
+    times: &[f64],
+    out: &mut AgentTrace,
+) -> Result<(), LoopError> {
+    let (n, m) = (agent.model.state_dim(), agent.model.input_dim());
+    let nominal_input = c.plan[..m].to_vec();
+    let held = (feedback == FeedbackUpdate::Sampled).then(|| {
+        let mut u = vec![0.0; m];
+        agent
+            .feedback
+            .control(&nominal_input, &c.state, &c.nominal, &mut u);
+        u
+    });
+    let mut joint = Joint {
+        agent,
+        nominal_input: &nominal_input,
+        held,
+        input: vec![0.0; m],
+        disturbance: vec![0.0; n],
+    };
+    let z0: Vec<f64> = c.state.iter().chain(&c.nominal).copied().collect();
+    let mut samples: Vec<Vec<f64>> = Vec::with_capacity(times.len());
+    let result = integrator.integrate(&mut joint, span.0, &z0, times, |_, z| {
+        samples.push(z.to_vec())
+    });
+    result.map_err(|e| LoopError::Integration {
+        agent: agent.label.clone(),
+        from: span.0,
+        to: span.1,
+        message: e.to_string(),
+    })?;
+    for (&t, z) in times.iter().zip(&samples) {
+        let (x, xb) = z.split_at(n);
+        joint.applied(x, xb);
+        (agent.disturbance)(t, x, xb, &mut joint.disturbance);
+        out.states.push(x.to_vec());
+        out.nominal.push(xb.to_vec());
+        out.inputs.push(joint.input.clone());
+        out.nominal_inputs.push(nominal_input.clone());
+        out.disturbances.push(joint.disturbance.clone());
+    }
+    if let Some(z) = samples.last() {
+        c.state.copy_from_slice(&z[..n]);
+        c.nominal.copy_from_slice(&z[n..]);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shift_repeats_the_last_input() {
+        let mut plan = vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        shift_inputs(&mut plan, 2);
+        assert_eq!(plan, [3.0, 4.0, 5.0, 6.0, 5.0, 6.0]);
+    }
+}

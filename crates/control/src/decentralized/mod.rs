@@ -1,0 +1,28 @@
+//! The decentralized tube-based NMPC scheme of Chapter 4 on top of
+//! [`crate::nmpc`] and [`crate::tube`]:
+//!
+//! | file | thesis |
+//! |---|---|
+//! | [`neighbours`] | the neighbour sets `N_i` from the sensing radii at `t = 0` (Section 4.2.2) |
+//! | [`transport`] | the exchange of predicted trajectories (Section 4.3.2, Remark 4.3) behind the [`Transport`] trait |
+//! | [`agent`] | an agent: plant, disturbance, DFHOCP (4.17), feedback `κ`, coupling constraints (4.16) |
+//! | [`closed_loop`] | Algorithm 1 under the sequential priority procedure, with the fallback policy |
+//! | [`trace`] | what a run records |
+//! | [`error`] | [`LoopError`] |
+//!
+//! The scheme, the protocol and the fallback are described in
+//! `docs/tube-nmpc.md`.
+
+pub mod agent;
+pub mod closed_loop;
+pub mod error;
+pub mod neighbours;
+pub mod trace;
+pub mod transport;
+
+pub use agent::{Agent, DisturbanceFn, Link, Team};
+pub use closed_loop::{run, FeedbackUpdate, LoopSettings};
+pub use error::LoopError;
+pub use neighbours::{distance, neighbour_sets};
+pub use trace::{AgentTrace, SolveRecord, Trace};
+pub use transport::{InProcess, Message, Transport};

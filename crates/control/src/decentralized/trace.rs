@@ -1,0 +1,65 @@
+//! What a closed-loop run records: per agent and output time the real and
+//! nominal states, the applied and nominal inputs and the disturbance; per
+//! agent and sampling period how its DFHOCP solve ended.
+
+use std::time::Duration;
+
+use crate::nmpc::SolveStatus;
+
+/// One DFHOCP solve of one agent at one sampling time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveRecord {
+    /// The period `k` (`t_k = k h`).
+    pub period: usize,
+    /// How the solver ended.
+    pub status: SolveStatus,
+    /// Whether the shifted previous solution was applied instead (the solve
+    /// did not converge to a feasible point).
+    pub fallback: bool,
+    /// Wall-clock time of the solve, as the solver measured it.
+    pub solve_time: Duration,
+    /// Cost (4.17a) of the solver's inputs.
+    pub cost: f64,
+    /// Inner iterations.
+    pub inner_iterations: usize,
+    /// Largest constraint violation of the solver's inputs (independent check).
+    pub violation: f64,
+}
+
+/// The signals of one agent at the output times [`Trace::times`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AgentTrace {
+    /// Real states `x_i(t)`.
+    pub states: Vec<Vec<f64>>,
+    /// Nominal states `x̄_i(t)`.
+    pub nominal: Vec<Vec<f64>>,
+    /// Applied inputs `u_i(t) = ū_i + κ_i` (4.8); at a sampling time the
+    /// value of the period that ends there.
+    pub inputs: Vec<Vec<f64>>,
+    /// Nominal inputs `ū_i(t)` (piecewise constant).
+    pub nominal_inputs: Vec<Vec<f64>>,
+    /// The disturbance `δ_i` that acted.
+    pub disturbances: Vec<Vec<f64>>,
+    /// One record per sampling period.
+    pub solves: Vec<SolveRecord>,
+}
+
+impl AgentTrace {
+    /// How many periods used the fallback.
+    pub fn fallbacks(&self) -> usize {
+        self.solves.iter().filter(|s| s.fallback).count()
+    }
+}
+
+/// A closed-loop run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace {
+    /// Output times, ascending from 0, every `h / outputs_per_period`.
+    pub times: Vec<f64>,
+    /// The sampling times `t_k` at which DFHOCPs were solved.
+    pub sampling_times: Vec<f64>,
+    /// One trace per agent, in priority order.
+    pub agents: Vec<AgentTrace>,
+    /// Trajectories published on the transport.
+    pub messages: u64,
+}
