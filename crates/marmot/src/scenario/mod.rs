@@ -7,6 +7,7 @@
 pub mod formation;
 pub mod monitor;
 pub mod timed_plan;
+pub mod tube_nmpc;
 
 use mitl::Semantics;
 use serde::Deserialize;
@@ -21,7 +22,7 @@ pub const DEFAULT: (&str, &str) = (
 );
 
 /// The kinds this version of Marmot runs.
-pub const KINDS: &[&str] = &["monitor", "formation", "timed-plan"];
+pub const KINDS: &[&str] = &["monitor", "formation", "timed-plan", "tube-nmpc"];
 
 /// Options of `marmot run` that apply across kinds.
 #[derive(Clone, Copy, Debug, Default)]
@@ -53,6 +54,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         "monitor" => monitor::run(source, options),
         "formation" => formation::run(source, options),
         "timed-plan" => timed_plan::run(source, options),
+        "tube-nmpc" => tube_nmpc::run(source, options),
         other => Err(source.error_at(
             kind.span(),
             format!(

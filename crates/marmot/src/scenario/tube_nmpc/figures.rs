@@ -1,0 +1,413 @@
+//! The run's files: CSV traces per agent and of the solves, and SVG figures
+//! analogous to thesis Figs. 4.2-4.10 (errors with nominal and real and the
+//! tube, trajectories with the tube around the nominal, the workspace,
+//! neighbour distances with their thresholds, inputs with their bounds).
+
+use control::decentralized::distance;
+use control::nmpc::SolveStatus;
+use control::tube::Region;
+
+use super::outcome::{design, Outcome};
+use crate::report::figure::{Band, Figure, FigureError, Level, Panel, Series};
+use crate::report::OutputFile;
+
+/// Figures are drawn for at most this many agents.
+const FIGURE_AGENTS: usize = 6;
+
+impl Outcome<'_> {
+    /// Traces and figures.
+    pub(super) fn files(&self) -> Result<Vec<OutputFile>, FigureError> {
+        let s = self.scenario;
+        let mut files: Vec<OutputFile> = (0..s.labels.len()).map(|i| self.agent_csv(i)).collect();
+        files.push(self.solves_csv());
+        for i in 0..s.labels.len().min(FIGURE_AGENTS) {
+            let label = &s.labels[i];
+            files.push(OutputFile::svg(
+                format!("figures/fig4.2-errors-agent-{label}.svg"),
+                &self.error_figure(i),
+            )?);
+            files.push(OutputFile::svg(
+                format!("figures/fig4.3-tube-agent-{label}.svg"),
+                &self.tube_figure(i),
+            )?);
+        }
+        files.push(OutputFile::svg(
+            "figures/fig4.8-workspace.svg",
+            &self.workspace_figure(),
+        )?);
+        if s.neighbours.iter().any(|n| !n.is_empty()) {
+            files.push(OutputFile::svg(
+                "figures/fig4.9-neighbour-distances.svg",
+                &self.distance_figure(),
+            )?);
+        }
+        files.push(OutputFile::svg(
+            "figures/fig4.10-inputs.svg",
+            &self.input_figure(),
+        )?);
+        Ok(files)
+    }
+
+    fn line(&self, f: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
+        self.trace
+            .times
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| (t, f(k)))
+            .collect()
+    }
+
+    /// Real and nominal error per component, the tube `ē ± r` around the nominal (Figs. 4.2, 4.4, 4.6).
+    fn error_figure(&self, i: usize) -> Figure {
+        let s = self.scenario;
+        let a = &self.trace.agents[i];
+        let r = design(s).radius;
+        let xd = &s.targets[i];
+        let n = xd.len();
+        let panels = (0..n)
+            .map(|c| {
+                let radius = if c < s.sets.state.dim() {
+                    r
+                } else {
+                    design(s).velocity_radius.unwrap_or(r)
+                };
+                Panel {
+                    title: format!("agent {}, component {}", s.labels[i], c + 1),
+                    y_label: format!("e_{}", c + 1),
+                    series: vec![
+                        Series {
+                            label: format!("e_{} (real)", c + 1),
+                            points: self.line(|k| a.states[k][c] - xd[c]),
+                        },
+                        Series {
+                            label: format!("ē_{} (nominal)", c + 1),
+                            points: self.line(|k| a.nominal[k][c] - xd[c]),
+                        },
+                    ],
+                    bands: vec![Band {
+                        label: "tube ē ± r".into(),
+                        lower: self.line(|k| a.nominal[k][c] - xd[c] - radius),
+                        upper: self.line(|k| a.nominal[k][c] - xd[c] + radius),
+                    }],
+                    levels: Vec::new(),
+                }
+            })
+            .collect();
+        Figure {
+            title: format!(
+                "Errors of agent {}: real e and nominal ē with the tube (cf. Fig. 4.2)",
+                s.labels[i]
+            ),
+            x_label: "time [s]".into(),
+            panels,
+        }
+    }
+
+    /// The trajectory in the plane of the first two position components,
+    /// with the tube's boundary: the nominal offset by `±r` along its normal
+    /// (Figs. 4.3, 4.5, 4.7).
+    fn tube_figure(&self, i: usize) -> Figure {
+        let s = self.scenario;
+        let a = &self.trace.agents[i];
+        let r = design(s).radius;
+        let (c0, c1) = plane(&s.position);
+        let real: Vec<(f64, f64)> = a.states.iter().map(|x| (x[c0], x[c1])).collect();
+        let nominal: Vec<(f64, f64)> = a.nominal.iter().map(|x| (x[c0], x[c1])).collect();
+        let (left, right) = offsets(&nominal, r);
+        Figure {
+            title: format!("Agent {}: real and nominal trajectory with the tube of radius {r:.4} (cf. Fig. 4.3)", s.labels[i]),
+            x_label: format!("x_{}", c0 + 1),
+            panels: vec![Panel {
+                title: String::new(),
+                y_label: format!("x_{}", c1 + 1),
+                series: vec![
+                    Series { label: "real x".into(), points: real },
+                    Series { label: "nominal x̄".into(), points: nominal },
+                    Series { label: "target".into(), points: circle(&s.targets[i], c0, c1, 0.05) },
+                ],
+                bands: vec![Band { label: "tube boundary".into(), lower: left, upper: right }],
+                levels: Vec::new(),
+            }],
+        }
+    }
+
+    /// All agents in the workspace with their bodies at start and target (Fig. 4.8).
+    fn workspace_figure(&self) -> Figure {
+        let s = self.scenario;
+        let (c0, c1) = plane(&s.position);
+        let mut series = Vec::new();
+        for (i, a) in self.trace.agents.iter().enumerate() {
+            series.push(Series {
+                label: format!("agent {}", s.labels[i]),
+                points: a.states.iter().map(|x| (x[c0], x[c1])).collect(),
+            });
+        }
+        for (i, a) in self.trace.agents.iter().enumerate() {
+            let body = s.bodies[i].unwrap_or(0.05);
+            series.push(Series {
+                label: format!("agent {} target", s.labels[i]),
+                points: circle(&s.targets[i], c0, c1, body),
+            });
+            if let Some(x0) = a.states.first() {
+                series.push(Series {
+                    label: format!("agent {} start", s.labels[i]),
+                    points: circle(x0, c0, c1, body),
+                });
+            }
+        }
+        let b = &s.sets.state;
+        let frame = if b.dim() > c1.max(c0) {
+            vec![
+                (b.lo[c0], b.lo[c1]),
+                (b.hi[c0], b.lo[c1]),
+                (b.hi[c0], b.hi[c1]),
+                (b.lo[c0], b.hi[c1]),
+                (b.lo[c0], b.lo[c1]),
+            ]
+        } else {
+            Vec::new()
+        };
+        series.push(Series {
+            label: "workspace W".into(),
+            points: frame,
+        });
+        Figure {
+            title: "The agents in the workspace (cf. Fig. 4.8)".into(),
+            x_label: format!("x_{}", c0 + 1),
+            panels: vec![Panel {
+                title: String::new(),
+                y_label: format!("x_{}", c1 + 1),
+                series,
+                ..Panel::default()
+            }],
+        }
+    }
+
+    /// Distances between neighbours, with the sensing radius (connectivity) and the collision distance (Fig. 4.9).
+    fn distance_figure(&self) -> Figure {
+        let s = self.scenario;
+        let pos = |x: &[f64]| s.position.iter().map(|&c| x[c]).collect::<Vec<f64>>();
+        let mut series = Vec::new();
+        let mut levels = Vec::new();
+        for (i, set) in s.neighbours.iter().enumerate() {
+            for &j in set
+                .iter()
+                .filter(|&&j| j > i || !s.neighbours[j].contains(&i))
+            {
+                series.push(Series {
+                    label: format!("‖x_{} − x_{}‖", s.labels[i], s.labels[j]),
+                    points: self.line(|k| {
+                        distance(
+                            &pos(&self.trace.agents[i].states[k]),
+                            &pos(&self.trace.agents[j].states[k]),
+                        )
+                    }),
+                });
+            }
+            if !set.is_empty() && !levels.iter().any(|l: &Level| l.y == s.sensing[i]) {
+                levels.push(Level {
+                    label: format!("sensing radius {}", s.sensing[i]),
+                    y: s.sensing[i],
+                });
+            }
+        }
+        if s.collision {
+            for (i, set) in s.neighbours.iter().enumerate() {
+                for &j in set {
+                    let y = s.bodies[i].unwrap_or(0.0) + s.bodies[j].unwrap_or(0.0);
+                    if !levels.iter().any(|l| l.y == y) {
+                        levels.push(Level {
+                            label: format!("collision r_i + r_j = {y}"),
+                            y,
+                        });
+                    }
+                }
+            }
+        }
+        Figure {
+            title: "Distances between neighbouring agents (cf. Fig. 4.9)".into(),
+            x_label: "time [s]".into(),
+            panels: vec![Panel {
+                title: String::new(),
+                y_label: "distance".into(),
+                series,
+                bands: Vec::new(),
+                levels,
+            }],
+        }
+    }
+
+    /// Applied inputs per agent with the bounds of `U` (Fig. 4.10).
+    fn input_figure(&self) -> Figure {
+        let s = self.scenario;
+        let panels = self
+            .trace
+            .agents
+            .iter()
+            .enumerate()
+            .take(FIGURE_AGENTS)
+            .map(|(i, a)| {
+                let m = a.inputs.first().map_or(0, Vec::len);
+                let series = (0..m)
+                    .map(|c| Series {
+                        label: format!("u_{}", c + 1),
+                        points: self.line(|k| a.inputs[k][c]),
+                    })
+                    .collect();
+                let levels = match &s.sets.input {
+                    Region::Box(b) => {
+                        let mut l = Vec::new();
+                        for c in 0..b.dim() {
+                            for (y, which) in [(b.lo[c], "lower"), (b.hi[c], "upper")] {
+                                if !l.iter().any(|x: &Level| x.y == y) {
+                                    l.push(Level {
+                                        label: format!("{which} bound of U ({y})"),
+                                        y,
+                                    });
+                                }
+                            }
+                        }
+                        l
+                    }
+                    Region::Ball { radius, .. } => vec![
+                        Level {
+                            label: format!("±radius of U ({radius})"),
+                            y: *radius,
+                        },
+                        Level {
+                            label: String::new(),
+                            y: -radius,
+                        },
+                    ],
+                };
+                Panel {
+                    title: format!("agent {}", s.labels[i]),
+                    y_label: "u".into(),
+                    series,
+                    bands: Vec::new(),
+                    levels,
+                }
+            });
+        Figure {
+            title: "Applied inputs u = ū + κ with the bounds of U (cf. Fig. 4.10)".into(),
+            x_label: "time [s]".into(),
+            panels: panels.collect(),
+        }
+    }
+
+    fn agent_csv(&self, i: usize) -> OutputFile {
+        let a = &self.trace.agents[i];
+        let n = a.states.first().map_or(0, Vec::len);
+        let m = a.inputs.first().map_or(0, Vec::len);
+        let mut header = vec!["t".to_string()];
+        header.extend((1..=n).map(|c| format!("x{c}")));
+        header.extend((1..=n).map(|c| format!("xbar{c}")));
+        header.extend((1..=m).map(|c| format!("u{c}")));
+        header.extend((1..=m).map(|c| format!("ubar{c}")));
+        header.extend((1..=n).map(|c| format!("w{c}")));
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        let rows = (0..self.trace.times.len()).map(|k| {
+            let mut row = vec![self.trace.times[k]];
+            for v in [
+                &a.states[k],
+                &a.nominal[k],
+                &a.inputs[k],
+                &a.nominal_inputs[k],
+                &a.disturbances[k],
+            ] {
+                row.extend(v.iter().copied());
+            }
+            row
+        });
+        OutputFile::csv(
+            format!("traces/agent-{}.csv", self.scenario.labels[i]),
+            &header,
+            rows,
+        )
+    }
+
+    fn solves_csv(&self) -> OutputFile {
+        let header = [
+            "t",
+            "agent",
+            "status",
+            "fallback",
+            "solve_ms",
+            "cost",
+            "inner_iterations",
+            "violation",
+        ];
+        let mut rows = Vec::new();
+        for (i, a) in self.trace.agents.iter().enumerate() {
+            for (k, r) in a.solves.iter().enumerate() {
+                let status = match r.status {
+                    SolveStatus::Converged => 0.0,
+                    SolveStatus::MaxIterations => 1.0,
+                    SolveStatus::Infeasible { .. } => 2.0,
+                    SolveStatus::NotFinite => 3.0,
+                };
+                let t = self
+                    .trace
+                    .sampling_times
+                    .get(k)
+                    .copied()
+                    .unwrap_or(f64::NAN);
+                rows.push(vec![
+                    t,
+                    (i + 1) as f64,
+                    status,
+                    f64::from(u8::from(r.fallback)),
+                    r.solve_time.as_secs_f64() * 1e3,
+                    r.cost,
+                    r.inner_iterations as f64,
+                    r.violation,
+                ]);
+            }
+        }
+        OutputFile::csv("traces/solves.csv", &header, rows)
+    }
+}
+
+/// The two state components drawn as the plane.
+fn plane(position: &[usize]) -> (usize, usize) {
+    match position {
+        [a, b, ..] => (*a, *b),
+        [a] => (*a, *a),
+        [] => (0, 0),
+    }
+}
+
+/// A circle of radius `r` around `x` in the plane `(c0, c1)`.
+fn circle(x: &[f64], c0: usize, c1: usize, r: f64) -> Vec<(f64, f64)> {
+    (0..=48)
+        .map(|k| {
+            let a = k as f64 / 48.0 * std::f64::consts::TAU;
+            (x[c0] + r * a.cos(), x[c1] + r * a.sin())
+        })
+        .collect()
+}
+
+/// A point of the plane.
+type Point = (f64, f64);
+
+/// The curves at distance `r` left and right of a polyline (its tube's boundary).
+fn offsets(points: &[Point], r: f64) -> (Vec<Point>, Vec<Point>) {
+    let mut left = Vec::with_capacity(points.len());
+    let mut right = Vec::with_capacity(points.len());
+    let mut normal = (0.0, 1.0);
+    for k in 0..points.len() {
+        let (a, b) = (
+            points[k.saturating_sub(1)],
+            points[(k + 1).min(points.len() - 1)],
+        );
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len = (dx * dx + dy * dy).sqrt();
+        if len > 1e-9 {
+            normal = (-dy / len, dx / len);
+        }
+        let p = points[k];
+        left.push((p.0 + r * normal.0, p.1 + r * normal.1));
+        right.push((p.0 - r * normal.0, p.1 - r * normal.1));
+    }
+    (left, right)
+}
