@@ -53,3 +53,199 @@ fn section_4_4_stays_in_the_tube_satisfies_the_constraints_and_converges() {
     assert_eq!(transport.messages(), (3 + 3 * periods) as u64);
     assert_eq!(trace.messages, transport.messages());
 }
+
+mod protocol {
+    //! The protocol and the fallback on small teams of integrators.
+
+    use std::cell::RefCell;
+
+    use control::decentralized::{
+        run, Agent, InProcess, Link, LoopError, LoopSettings, Message, Team, Transport,
+    };
+    use control::nmpc::{
+        solve, Bounds, Cache, Dfhocp, DfhocpData, Horizon, Problem, SolveStatus, SolverSettings,
+        WarmStart,
+    };
+    use control::tube::TubeFeedback;
+    use dynamics::{Model, Scalar};
+    use nalgebra::DMatrix;
+
+    /// `ẋ = u + d(t)` with a drift `d = 5` from `t = 1` on (in the nominal
+    /// model too, so the DFHOCP sees it coming and cannot avoid it).
+    struct Drifting;
+    impl Model for Drifting {
+        fn state_dim(&self) -> usize {
+            1
+        }
+        fn input_dim(&self) -> usize {
+            1
+        }
+        fn rhs<S: Scalar>(&self, t: f64, _x: &[S], u: &[S], dx: &mut [S]) {
+            dx[0] = u[0] + S::from(if t >= 1.0 { 5.0 } else { 0.0 });
+        }
+    }
+
+    fn agent(label: &str, initial: f64, target: f64, links: Vec<Link>) -> Agent<Drifting> {
+        let ocp = Dfhocp::new(
+            1,
+            1,
+            DfhocpData {
+                horizon: Horizon {
+                    steps: 5,
+                    step: 0.1,
+                    substeps: 1,
+                },
+                target: vec![target],
+                input_reference: vec![0.0],
+                q: DMatrix::identity(1, 1),
+                r: DMatrix::identity(1, 1) * 0.1,
+                p: DMatrix::identity(1, 1),
+                input_bounds: Bounds::symmetric(1, 1.0),
+                state_bounds: Some(Bounds::new(vec![-10.0], vec![1.0])),
+                terminal_level: None,
+                position: vec![0],
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        Agent {
+            label: label.into(),
+            model: Drifting,
+            disturbance: Box::new(|_, _, _, out| out[0] = 0.0),
+            ocp,
+            feedback: TubeFeedback::Proportional {
+                gain: 2.0,
+                directions: vec![1.0],
+            },
+            initial: vec![initial],
+            links,
+        }
+    }
+
+    #[test]
+    fn an_infeasible_solve_falls_back_to_the_shifted_previous_solution() {
+        let team =
+            Team::new(vec![agent("a", 0.0, 0.9, Vec::new())]).unwrap_or_else(|e| panic!("{e}"));
+        let trace = run(&team, &mut InProcess::new(1), &LoopSettings::new(15))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let a = &trace.agents[0];
+        // The drift of 5 against |u| <= 1 pushes x over 1 within the horizon from t = 0.5 on.
+        assert!(a.fallbacks() > 0);
+        assert_eq!(a.solves.len(), 15);
+        let first = a
+            .solves
+            .iter()
+            .position(|s| s.fallback)
+            .expect("a fallback");
+        assert!(
+            first > 0
+                && a.solves[..first]
+                    .iter()
+                    .all(|s| s.status == SolveStatus::Converged)
+        );
+        for s in a.solves.iter().filter(|s| s.fallback) {
+            assert_ne!(s.status, SolveStatus::Converged);
+        }
+        // The fallback applies the last converged plan shifted by one period:
+        // re-solve that (convex) DFHOCP here and compare its second input.
+        let per = 10;
+        let k = first - 1;
+        let x0 = &a.nominal[k * per];
+        let ocp = &team.agents()[0].ocp;
+        let mut cache = Cache::new(ocp, 0, SolverSettings::default());
+        let problem = Problem {
+            model: &Drifting,
+            ocp,
+            t0: k as f64 * 0.1,
+            x0,
+            neighbours: &[],
+        };
+        let report = solve(&mut cache, &problem, WarmStart::Cold);
+        assert_eq!(report.status, SolveStatus::Converged);
+        let applied = a.nominal_inputs[first * per + 1][0];
+        assert!(
+            (applied - cache.inputs()[1]).abs() < 1e-4,
+            "{applied} vs {}",
+            cache.inputs()[1]
+        );
+    }
+
+    #[test]
+    fn infeasibility_at_time_zero_is_an_error_naming_agent_and_constraint() {
+        let team =
+            Team::new(vec![agent("a", 1.5, 0.9, Vec::new())]).unwrap_or_else(|e| panic!("{e}"));
+        let err =
+            run(&team, &mut InProcess::new(1), &LoopSettings::new(3)).expect_err("infeasible");
+        let LoopError::InitialInfeasible {
+            agent,
+            constraint,
+            violation,
+            ..
+        } = &err
+        else {
+            panic!("{err}")
+        };
+        assert_eq!(agent, "a");
+        assert!(
+            constraint.starts_with("upper bound of the tightened state x_1"),
+            "{constraint}"
+        );
+        assert!(*violation > 0.0);
+    }
+
+    /// An [`InProcess`] transport that logs what each read returned.
+    struct Logged {
+        inner: InProcess,
+        reads: RefCell<Vec<(usize, usize)>>,
+        publishes: Vec<(usize, usize)>,
+    }
+
+    impl Transport for Logged {
+        fn publish(&mut self, agent: usize, period: usize, positions: &[f64]) {
+            self.publishes.push((agent, period));
+            self.inner.publish(agent, period, positions);
+        }
+        fn latest(&self, agent: usize) -> Option<Message<'_>> {
+            let m = self.inner.latest(agent);
+            if let Some(m) = &m {
+                self.reads.borrow_mut().push((agent, m.period));
+            }
+            m
+        }
+    }
+
+    /// Section 4.3.2: in period `k`, agent `i` sees the period-`k`
+    /// trajectories of higher-priority neighbours and the period-`k − 1`
+    /// ones of the others; publications come in label order.
+    #[test]
+    fn the_priority_procedure_reads_the_latest_trajectories() {
+        let link = |j| Link {
+            neighbour: j,
+            min_distance: Some(0.2),
+            max_distance: Some(5.0),
+        };
+        let team = Team::new(vec![
+            agent("1", -1.0, -0.5, vec![link(1)]),
+            agent("2", 0.0, 0.0, vec![link(0), link(2)]),
+            agent("3", 0.5, 0.6, vec![link(1)]),
+        ])
+        .unwrap_or_else(|e| panic!("{e}"));
+        let mut t = Logged {
+            inner: InProcess::new(3),
+            reads: RefCell::new(Vec::new()),
+            publishes: Vec::new(),
+        };
+        run(&team, &mut t, &LoopSettings::new(4)).unwrap_or_else(|e| panic!("{e}"));
+        let expected_publishes: Vec<(usize, usize)> = (0..3)
+            .map(|i| (i, 0))
+            .chain((0..4).flat_map(|k| (0..3).map(move |i| (i, k))))
+            .collect();
+        assert_eq!(t.publishes, expected_publishes);
+        // Reads per period: agent 1 reads 2; agent 2 reads 1 and 3; agent 3 reads 2.
+        let reads = t.reads.borrow();
+        assert_eq!(reads.len(), 4 * 4);
+        for k in 1..4 {
+            let r = &reads[4 * k..4 * k + 4];
+            assert_eq!(r, [(1, k - 1), (0, k), (2, k - 1), (1, k)], "period {k}");
+        }
+    }
+}

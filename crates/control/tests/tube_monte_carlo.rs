@@ -111,7 +111,6 @@ fn disturbance(kind: Kind, seed: u64, duration: f64) -> DisturbanceFn {
 fn monte_carlo(runs: usize, periods: usize) -> f64 {
     let duration = periods as f64 * S.sampling;
     let mut worst: f64 = 0.0;
-    let mut total = 0;
     for (constants, targets) in [
         (Constants::Thesis, S.desired),
         (
@@ -119,6 +118,7 @@ fn monte_carlo(runs: usize, periods: usize) -> f64 {
             [S.desired[0], [1.0, 0.0], S.desired[2]],
         ),
     ] {
+        let mut design_worst: f64 = 0.0;
         for kind in KINDS {
             for run_index in 0..runs {
                 let seed = 1000 * run_index as u64 + kind as u64;
@@ -134,7 +134,7 @@ fn monte_carlo(runs: usize, periods: usize) -> f64 {
                         i + 1,
                         design.radius
                     );
-                    worst = worst.max(d / design.radius);
+                    design_worst = design_worst.max(d / design.radius);
                 }
                 assert_eq!(
                     real_violations(&trace),
