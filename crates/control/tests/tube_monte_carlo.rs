@@ -141,11 +141,14 @@ fn monte_carlo(runs: usize, periods: usize) -> f64 {
                     0,
                     "{constants:?} {kind:?} seed {seed}"
                 );
-                total += 1;
             }
         }
+        let total = runs * KINDS.len();
+        eprintln!(
+            "{constants:?}: {total} closed loops of {duration} s, largest ‖x − x̄‖/r = {design_worst:.4}"
+        );
+        worst = worst.max(design_worst);
     }
-    eprintln!("{total} closed loops of {duration} s: largest ‖x − x̄‖/r = {worst:.4}");
     worst
 }
 
