@@ -14,8 +14,12 @@
 //! component starts a cycle anchored there; a cycle state `(anchor, full,
 //! anchor)` is a complete lasso. Costs are non-negative, so the first complete
 //! lasso popped is optimal among all lassos (`β = num/den`). Cycles never
-//! leave the anchor's strongly connected component, which bounds the search.
-//! The work is proportional to the search states cheaper than the optimum.
+//! leave the anchor's strongly connected component, and a cycle is only
+//! searched from its first vertex in the order of (distance from the initial
+//! vertices, index): every closed walk has exactly one such vertex, and
+//! entering the walk there is cheapest, so cycle states at earlier vertices
+//! are pruned without losing the optimum. The work is proportional to the
+//! search states cheaper than the optimum.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -88,6 +92,7 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
     if !accepting.iter().any(|&a| a) {
         return Search::Empty;
     }
+    let order = distances(graph);
     let mut best: StateMap<Node, u128> = StateMap::default();
     let mut parent: StateMap<Node, (Node, usize)> = StateMap::default();
     let mut heap = BinaryHeap::new();
@@ -107,14 +112,20 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
                 return Search::Found(rebuild(graph, &parent, node), expanded);
             }
         }
-        moves(graph, &comp, &accepting, node, beta, |next, arc, step| {
-            let c = cost + step;
-            if best.get(&next).is_none_or(|&old| c < old) {
-                best.insert(next, c);
-                parent.insert(next, (node, arc));
-                heap.push(Reverse((c, next)));
-            }
-        });
+        moves(
+            graph,
+            (&comp, &accepting, &order),
+            node,
+            beta,
+            |next, arc, step| {
+                let c = cost + step;
+                if best.get(&next).is_none_or(|&old| c < old) {
+                    best.insert(next, c);
+                    parent.insert(next, (node, arc));
+                    heap.push(Reverse((c, next)));
+                }
+            },
+        );
         if best.len() > max_states {
             return Search::Exhausted(max_states);
         }
@@ -125,8 +136,7 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
 /// Calls `visit(next node, arc index, added cost)` for each search move from `node`.
 fn moves(
     graph: &Graph,
-    comp: &[usize],
-    accepting: &[bool],
+    (comp, accepting, order): (&[usize], &[bool], &[u64]),
     node: Node,
     beta: Cost,
     mut visit: impl FnMut(Node, usize, u128),
@@ -136,12 +146,13 @@ fn moves(
         Node::Cycle { at, .. } => at,
     };
     let here = comp[from as usize];
+    let after = |w: u32, anchor: u32| (order[w as usize], w) >= (order[anchor as usize], anchor);
     for (i, arc) in graph.succ[from as usize].iter().enumerate() {
         let inside = comp[arc.to as usize] == here;
         match node {
             Node::Prefix(u) => {
                 visit(Node::Prefix(arc.to), i, beta.of(arc.delay, 0));
-                if inside && accepting[here] {
+                if inside && accepting[here] && after(arc.to, u) {
                     let start = Node::Cycle {
                         at: arc.to,
                         mask: arc.marks,
@@ -150,7 +161,7 @@ fn moves(
                     visit(start, i, beta.of(0, arc.delay));
                 }
             }
-            Node::Cycle { mask, anchor, .. } if inside => {
+            Node::Cycle { mask, anchor, .. } if inside && after(arc.to, anchor) => {
                 let next = Node::Cycle {
                     at: arc.to,
                     mask: mask | arc.marks,
@@ -161,6 +172,30 @@ fn moves(
             Node::Cycle { .. } => {}
         }
     }
+}
+
+/// The shortest duration from the initial vertices to each vertex
+/// (`u64::MAX` where unreachable), by Dijkstra's algorithm.
+fn distances(graph: &Graph) -> Vec<u64> {
+    let mut dist = vec![u64::MAX; graph.num_vertices()];
+    let mut heap = BinaryHeap::new();
+    for &v in &graph.initial {
+        dist[v as usize] = 0;
+        heap.push(Reverse((0u64, v)));
+    }
+    while let Some(Reverse((d, v))) = heap.pop() {
+        if d > dist[v as usize] {
+            continue;
+        }
+        for a in &graph.succ[v as usize] {
+            let nd = d.saturating_add(a.delay);
+            if nd < dist[a.to as usize] {
+                dist[a.to as usize] = nd;
+                heap.push(Reverse((nd, a.to)));
+            }
+        }
+    }
+    dist
 }
 
 /// The lasso ending at the complete cycle node `goal`: the arcs between

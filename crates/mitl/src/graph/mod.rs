@@ -6,13 +6,14 @@
 //! searched; the graph does not know what its vertices mean, the products
 //! keep that ("products remember their origins").
 
+pub mod bisimulation;
 pub mod hash;
 pub mod lasso;
 pub mod scc;
 
 pub use hash::StateMap;
 pub use lasso::{optimal_lasso, Cost, Lasso, Search};
-pub use scc::{accepting_components, tarjan};
+pub use scc::{accepting_components, can_reach_accepting, tarjan};
 
 /// An arc `from → to` taking `delay` ticks and meeting the acceptance sets in `marks`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

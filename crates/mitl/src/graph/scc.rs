@@ -76,6 +76,32 @@ pub fn accepting_components(graph: &Graph, comp: &[usize], full: u64) -> Vec<boo
         .collect()
 }
 
+/// Whether each vertex can reach a component of [`accepting_components`]
+/// (for `full`): the vertices that can still lie on an accepting run.
+pub fn can_reach_accepting(graph: &Graph, full: u64) -> Vec<bool> {
+    let comp = tarjan(graph);
+    let accepting = accepting_components(graph, &comp, full);
+    let mut pred: Vec<Vec<u32>> = vec![Vec::new(); graph.num_vertices()];
+    for (v, arcs) in graph.succ.iter().enumerate() {
+        for a in arcs {
+            pred[a.to as usize].push(v as u32);
+        }
+    }
+    let mut live: Vec<bool> = comp.iter().map(|&c| accepting[c]).collect();
+    let mut stack: Vec<u32> = (0..live.len() as u32)
+        .filter(|&v| live[v as usize])
+        .collect();
+    while let Some(v) = stack.pop() {
+        for &p in &pred[v as usize] {
+            if !live[p as usize] {
+                live[p as usize] = true;
+                stack.push(p);
+            }
+        }
+    }
+    live
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

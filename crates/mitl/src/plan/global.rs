@@ -147,6 +147,19 @@ impl GlobalProduct {
     pub fn agents(&self) -> usize {
         self.agents
     }
+
+    /// The product over `graph`, whose vertex `b` is this product's state `states[b]`.
+    pub(crate) fn with_states(&self, graph: Graph, states: &[u32]) -> GlobalProduct {
+        let keys = states
+            .iter()
+            .map(|&s| self.keys[s as usize].clone())
+            .collect();
+        GlobalProduct {
+            graph,
+            keys,
+            agents: self.agents,
+        }
+    }
 }
 
 /// The successor relation of the global Büchi WTS.

@@ -14,9 +14,7 @@
 //! entered, as Def. 5.5 words it) makes the first letter `L(π_init)` at time
 //! 0 part of the word, as Def. 2.13 asks.
 
-use std::collections::VecDeque;
-
-use crate::graph::{accepting_components, tarjan, Arc, Graph, StateMap};
+use crate::graph::{can_reach_accepting, Arc, Graph, StateMap};
 use crate::tba::automaton::{LocId, Tba};
 use crate::tba::ticked::{atom_mask, full_mask, Ticked};
 use crate::wts::{StateId, Wts};
@@ -123,7 +121,7 @@ impl LocalProduct {
             .map(|k| (StateId(k[0] as usize), LocId(k[1] as u32)))
             .collect();
         let sets = tba.acceptance().len();
-        let live = live_states(&graph, full_mask(sets));
+        let live = can_reach_accepting(&graph, full_mask(sets));
         Ok(LocalProduct {
             graph,
             origin,
@@ -131,6 +129,28 @@ impl LocalProduct {
             live,
             sets,
         })
+    }
+
+    /// A local product from its parts (for the bisimulation quotient).
+    pub(crate) fn from_parts(
+        graph: Graph,
+        origin: Vec<(StateId, LocId)>,
+        moves: Vec<Vec<MoveOrigin>>,
+        live: Vec<bool>,
+        sets: usize,
+    ) -> LocalProduct {
+        LocalProduct {
+            graph,
+            origin,
+            moves,
+            live,
+            sets,
+        }
+    }
+
+    /// The WTS state and TBA location of state `v`.
+    pub(crate) fn origin(&self, v: u32) -> (StateId, LocId) {
+        self.origin[v as usize]
     }
 
     /// Whether no initial state can reach an accepting cycle: no run of the
@@ -163,31 +183,6 @@ impl LocalProduct {
     pub fn sets(&self) -> usize {
         self.sets
     }
-}
-
-/// States that can reach an accepting strongly connected component.
-fn live_states(graph: &Graph, full: u64) -> Vec<bool> {
-    let comp = tarjan(graph);
-    let accepting = accepting_components(graph, &comp, full);
-    let mut pred: Vec<Vec<u32>> = vec![Vec::new(); graph.num_vertices()];
-    for (v, arcs) in graph.succ.iter().enumerate() {
-        for a in arcs {
-            pred[a.to as usize].push(v as u32);
-        }
-    }
-    let mut live: Vec<bool> = comp.iter().map(|&c| accepting[c]).collect();
-    let mut queue: VecDeque<u32> = (0..live.len() as u32)
-        .filter(|&v| live[v as usize])
-        .collect();
-    while let Some(v) = queue.pop_front() {
-        for &p in &pred[v as usize] {
-            if !live[p as usize] {
-                live[p as usize] = true;
-                queue.push_back(p);
-            }
-        }
-    }
-    live
 }
 
 fn key(pi: StateId, loc: LocId, clocks: &[u64]) -> Box<[u64]> {

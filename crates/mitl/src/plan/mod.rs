@@ -9,6 +9,7 @@
 //! 2. build each agent's local Büchi WTS ([`local`], Def. 5.4) and keep the
 //!    states that can still reach an accepting cycle; an agent without one
 //!    makes the problem unsatisfiable, decided without the others;
+//!    and reduce the live part by bisimulation ([`bisimulation`]);
 //! 3. explore the product of the local ones with the team TBA on the fly
 //!    ([`global`], Defs. 5.6 and 5.8);
 //! 4. search its optimal accepting lasso ([`crate::graph::lasso`]);
@@ -23,6 +24,7 @@
 //! All durations and clock constants are integers of one tick, `1/scale`
 //! with `scale` the least common multiple of every denominator.
 
+mod bisimulation;
 pub mod global;
 pub mod local;
 mod projection;
@@ -176,6 +178,8 @@ pub struct ProductStats {
     pub transitions: usize,
     /// States that can reach an accepting cycle (local products only).
     pub live: usize,
+    /// States of the bisimulation quotient of the live part (local products only).
+    pub reduced: usize,
 }
 
 /// What the planning cost.
@@ -317,6 +321,7 @@ pub fn solve(
             states: local.graph.num_vertices(),
             transitions: local.graph.num_arcs(),
             live: local.live_count(),
+            reduced: 0,
         });
         if local.is_empty() {
             stats.timings.local = clock.elapsed();
@@ -326,7 +331,11 @@ pub fn solve(
                 stats,
             ));
         }
-        locals.push(local);
+        let reduced = local.reduced();
+        if let Some(p) = stats.local_products.last_mut() {
+            p.reduced = reduced.graph.num_vertices();
+        }
+        locals.push(reduced);
     }
     stats.timings.local = clock.elapsed();
 
@@ -359,11 +368,17 @@ pub fn solve(
         product: product.clone(),
         limit,
     })?;
-    stats.global_product = Some(ProductStats {
-        states: global.graph.num_vertices(),
-        transitions: global.graph.num_arcs(),
-        live: 0,
-    });
+    let full = full_mask(total_sets);
+    let global = {
+        let reduced = global.reduced(&local_refs, full);
+        stats.global_product = Some(ProductStats {
+            states: global.graph.num_vertices(),
+            transitions: global.graph.num_arcs(),
+            live: 0,
+            reduced: reduced.graph.num_vertices(),
+        });
+        reduced
+    };
     stats.timings.global = clock.elapsed();
 
     let clock = Instant::now();

@@ -139,7 +139,7 @@ fn automaton_json(a: &AutomatonStats) -> Value {
 }
 
 fn product_json(p: &ProductStats) -> Value {
-    json!({"states": p.states, "transitions": p.transitions, "live_states": p.live})
+    json!({"states": p.states, "transitions": p.transitions, "live_states": p.live, "reduced_states": p.reduced})
 }
 
 fn stats_json(problem: &Problem, stats: &Stats, elapsed: Duration) -> Value {
@@ -158,7 +158,7 @@ fn stats_json(problem: &Problem, stats: &Stats, elapsed: Duration) -> Value {
         "ticks_per_time_unit": stats.scale.to_string(),
         "agents": agents,
         "team_automaton": stats.team_automaton.as_ref().map(automaton_json),
-        "global_product": stats.global_product.as_ref().map(|g| json!({"states": g.states, "transitions": g.transitions})),
+        "global_product": stats.global_product.as_ref().map(|g| json!({"states": g.states, "transitions": g.transitions, "reduced_states": g.reduced})),
         "search_states_expanded": stats.search_expanded,
         "time_s": {
             "translate": t.translate.as_secs_f64(),

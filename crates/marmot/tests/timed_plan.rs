@@ -1,0 +1,207 @@
+//! `kind = "timed-plan"` and `marmot collective`: plans re-checked here from
+//! the summary alone, unsatisfiable answers with their reason, located errors.
+
+mod common;
+
+use common::{bad, json, marmot, scratch, stderr, write};
+use mitl::{check, parse, Semantics, Verdict};
+
+fn word(v: &serde_json::Value) -> mitl::TimedWord {
+    let dir = scratch("timed-plan-word");
+    let path = write(&dir, "w.json", &v.to_string());
+    let o = marmot(&["check", "--formula", "true", "--word", &path]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let t = |s: &serde_json::Value| s.as_str().expect("exact time").parse().expect("time");
+    let letters = |k: &str| -> Vec<mitl::Letter> {
+        v[k].as_array()
+            .map(|ls| {
+                ls.iter()
+                    .map(|l| {
+                        let props: Vec<String> = l["props"]
+                            .as_array()
+                            .expect("props")
+                            .iter()
+                            .map(|p| p.as_str().expect("atom").to_string())
+                            .collect();
+                        mitl::Letter::new(props, t(&l["time"]))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    mitl::TimedWord::lasso(letters("prefix"), letters("cycle"), t(&v["period"])).expect("a lasso")
+}
+
+#[test]
+fn example_5_1_plan_reproduces_the_thesis_runs_and_satisfies_every_task() {
+    let o = marmot(&[
+        "run",
+        "scenarios/thesis/ex5.1-timed-plan.toml",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["status"], "satisfiable");
+    assert_eq!(s["makespan"], "7");
+    let states = |agent: &str| -> Vec<String> {
+        let run = &s["runs"][agent];
+        ["prefix", "cycle"]
+            .iter()
+            .flat_map(|k| run[k].as_array().expect("visits").iter())
+            .map(|v| {
+                format!(
+                    "{}@{}",
+                    v["state"].as_str().expect("state"),
+                    v["time"].as_str().expect("time")
+                )
+            })
+            .collect()
+    };
+    // The thesis's r1 and r2 of Example 5.1, up to t = 5.
+    assert_eq!(
+        states("agent1")[..5],
+        ["pi1@0", "pi2@1", "pi3@2.5", "pi2@3", "pi1@5"]
+    );
+    assert_eq!(
+        states("agent2")[..5],
+        ["pi1@0", "pi2@2", "pi3@2.5", "pi2@4.5", "pi3@5"]
+    );
+    let strict = |f: &str, w: &serde_json::Value| {
+        check(&parse(f).expect("formula"), &word(w), Semantics::Strict).expect("lasso")
+            == Verdict::Satisfied
+    };
+    assert!(strict("G F[0,10] green", &s["words"]["agent1"]));
+    assert!(strict("G (red -> G[0,2] !red)", &s["words"]["agent2"]));
+    assert!(strict("G F[0,5] (green && red)", &s["team_word"]));
+    assert!(s["stats"]["global_product"]["states"]
+        .as_u64()
+        .is_some_and(|n| n > 0));
+}
+
+#[test]
+fn unsatisfiable_tasks_exit_1_and_name_the_empty_product() {
+    let dir = scratch("timed-plan-unsat");
+    let file = write(
+        &dir,
+        "p.toml",
+        r#"kind = "timed-plan"
+team = "F[0,1] (p && q)"
+[[agents]]
+name = "a"
+formula = "G F p"
+initial = ["s0"]
+states = [{ name = "s0", labels = ["p"] }, { name = "s1" }]
+transitions = [{ from = "s0", to = "s1", weight = 1 }, { from = "s1", to = "s0", weight = 1 }]
+[[agents]]
+name = "b"
+formula = "G F q"
+initial = ["t0"]
+states = [{ name = "t0" }, { name = "t1", labels = ["q"] }]
+transitions = [{ from = "t0", to = "t1", weight = 2 }, { from = "t1", to = "t0", weight = 2 }]
+"#,
+    );
+    let o = marmot(&["run", &file, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["status"], "unsatisfiable");
+    assert!(
+        s["reason"]
+            .as_str()
+            .expect("reason")
+            .contains("team formula"),
+        "{}",
+        s["reason"]
+    );
+    let solo = file.replace("p.toml", "q.toml");
+    std::fs::write(
+        &solo,
+        std::fs::read_to_string(&file)
+            .expect("read")
+            .replace("formula = \"G F q\"", "formula = \"G !q && F q\""),
+    )
+    .expect("write");
+    let s = json(&marmot(&["run", &solo, "--format", "json"]));
+    assert!(
+        s["reason"].as_str().expect("reason").contains("agent `b`"),
+        "{}",
+        s["reason"]
+    );
+}
+
+#[test]
+fn bad_scenarios_are_located_errors() {
+    let dir = scratch("timed-plan-bad");
+    let base = |formula: &str, extra: &str| {
+        format!(
+            "kind = \"timed-plan\"\n{extra}[[agents]]\nname = \"a\"\nformula = \"{formula}\"\ninitial = [\"s0\"]\nstates = [{{ name = \"s0\", labels = [\"p\"] }}]\ntransitions = [{{ from = \"s0\", to = \"s0\", weight = 1 }}]\n"
+        )
+    };
+    let err = bad(&["run", &write(&dir, "a.toml", &base("G F blue", ""))]);
+    assert!(
+        err.contains("a.toml:4:11") && err.contains("`blue`"),
+        "{err}"
+    );
+    let err = bad(&["run", &write(&dir, "b.toml", &base("G F (p", ""))]);
+    assert!(err.contains("b.toml:4:"), "{err}");
+    let err = bad(&[
+        "run",
+        &write(&dir, "c.toml", &base("G p", "team = \"F r\"\n")),
+    ]);
+    assert!(err.contains("c.toml:2:") && err.contains("team"), "{err}");
+    let err = bad(&["run", &write(&dir, "d.toml", &base("G p", "colour = 1\n"))]);
+    assert!(err.contains("unknown field `colour`"), "{err}");
+    let err = bad(&[
+        "run",
+        &write(
+            &dir,
+            "e.toml",
+            &base("G p", "").replace("to = \"s0\"", "to = \"s9\""),
+        ),
+    ]);
+    assert!(err.contains("`s9` is not a state"), "{err}");
+    let err = bad(&[
+        "run",
+        &write(&dir, "f.toml", &base("G F p", "")),
+        "--max-states",
+        "0",
+    ]);
+    assert!(err.contains("exceeds 0 states"), "{err}");
+}
+
+#[test]
+fn collective_composes_the_thesis_words() {
+    let dir = scratch("collective");
+    let words = write(
+        &dir,
+        "words.json",
+        r#"{"a1": {"cycle": [{"props": ["green"], "time": 0}, {"time": 1}, {"time": 2.5}, {"time": 3}], "period": 5},
+            "a2": {"prefix": [{"time": 0}], "cycle": [{"time": 2}, {"props": ["red"], "time": 2.5}], "period": 2.5}}"#,
+    );
+    let o = marmot(&["collective", "--words", &words, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let w = &json(&o)["collective_word"];
+    let letters: Vec<String> = ["prefix", "cycle"]
+        .iter()
+        .flat_map(|k| w[k].as_array().expect("letters").iter())
+        .map(|l| format!("{}{}", l["props"], l["time"].as_str().expect("time")))
+        .collect();
+    let thesis = [
+        r#"["green"]0"#,
+        "[]1",
+        "[]2",
+        r#"["red"]2.5"#,
+        r#"["red"]3"#,
+        "[]4.5",
+        r#"["green","red"]5"#,
+    ];
+    assert_eq!(letters[..7], thesis, "the thesis's w_G of Example 5.1");
+    assert_eq!(w["period"], "5");
+    let bad_words = write(
+        &dir,
+        "bad.json",
+        r#"{"a": {"prefix": [{"time": 1}, {"time": 0}]}}"#,
+    );
+    let err = bad(&["collective", "--words", &bad_words]);
+    assert!(err.contains("word of `a`"), "{err}");
+}
