@@ -249,3 +249,33 @@ mod protocol {
         }
     }
 }
+
+/// `FeedbackUpdate::Sampled` holds `u = ū + κ(x(t_k), x̄(t_k))` over each
+/// period (Algorithm 1 read literally); `Continuous` varies within it.
+#[test]
+fn sampled_feedback_is_held_over_each_period() {
+    use control::decentralized::FeedbackUpdate;
+    for (feedback, held) in [
+        (FeedbackUpdate::Sampled, true),
+        (FeedbackUpdate::Continuous, false),
+    ] {
+        let (team, design) = team(Constants::Thesis, S.desired, 10, |_| thesis_disturbance());
+        let settings = LoopSettings {
+            feedback,
+            ..LoopSettings::new(20)
+        };
+        let trace = run(&team, &mut InProcess::new(3), &settings).unwrap_or_else(|e| panic!("{e}"));
+        let a = &trace.agents[0];
+        // Samples 1..=10 lie in period 0, then 10 per period.
+        let mut varies = false;
+        for k in 0..20 {
+            let first = &a.inputs[k * 10 + 1];
+            for j in 2..=10 {
+                let u = &a.inputs[k * 10 + j];
+                varies |= (u[0] - first[0]).abs() + (u[1] - first[1]).abs() > 1e-12;
+            }
+        }
+        assert_eq!(varies, !held, "{feedback:?}");
+        assert!(max_deviation(&trace).iter().all(|d| *d <= design.radius));
+    }
+}
