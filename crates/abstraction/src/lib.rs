@@ -42,6 +42,7 @@ pub mod decomposition;
 pub mod discretization;
 pub mod error;
 pub mod graph;
+pub mod synthesis;
 pub mod transition;
 pub mod wts;
 
