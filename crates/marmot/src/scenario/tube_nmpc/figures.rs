@@ -18,10 +18,12 @@ impl Outcome<'_> {
     /// Traces and figures.
     pub(super) fn files(&self) -> Result<Vec<OutputFile>, FigureError> {
         let s = self.scenario;
-        let mut files: Vec<OutputFile> = (0..s.labels.len()).map(|i| self.agent_csv(i)).collect();
+        let mut files: Vec<OutputFile> = (0..s.roster.labels.len())
+            .map(|i| self.agent_csv(i))
+            .collect();
         files.push(self.solves_csv());
-        for i in 0..s.labels.len().min(FIGURE_AGENTS) {
-            let label = &s.labels[i];
+        for i in 0..s.roster.labels.len().min(FIGURE_AGENTS) {
+            let label = &s.roster.labels[i];
             files.push(OutputFile::svg(
                 format!("figures/fig4.2-errors-agent-{label}.svg"),
                 &self.error_figure(i),
@@ -35,7 +37,7 @@ impl Outcome<'_> {
             "figures/fig4.8-workspace.svg",
             &self.workspace_figure(),
         )?);
-        if s.neighbours.iter().any(|n| !n.is_empty()) {
+        if s.roster.neighbours.iter().any(|n| !n.is_empty()) {
             files.push(OutputFile::svg(
                 "figures/fig4.9-neighbour-distances.svg",
                 &self.distance_figure(),
@@ -62,7 +64,7 @@ impl Outcome<'_> {
         let s = self.scenario;
         let a = &self.trace.agents[i];
         let r = design(s).radius;
-        let xd = &s.targets[i];
+        let xd = &s.roster.targets[i];
         let n = xd.len();
         let panels = (0..n)
             .map(|c| {
@@ -72,7 +74,7 @@ impl Outcome<'_> {
                     design(s).velocity_radius.unwrap_or(r)
                 };
                 Panel {
-                    title: format!("agent {}, component {}", s.labels[i], c + 1),
+                    title: format!("agent {}, component {}", s.roster.labels[i], c + 1),
                     y_label: format!("e_{}", c + 1),
                     series: vec![
                         Series {
@@ -96,7 +98,7 @@ impl Outcome<'_> {
         Figure {
             title: format!(
                 "Errors of agent {}: real e and nominal ē with the tube (cf. Fig. 4.2)",
-                s.labels[i]
+                s.roster.labels[i]
             ),
             x_label: "time [s]".into(),
             panels,
@@ -110,12 +112,12 @@ impl Outcome<'_> {
         let s = self.scenario;
         let a = &self.trace.agents[i];
         let r = design(s).radius;
-        let (c0, c1) = plane(&s.position);
+        let (c0, c1) = plane(&s.roster.position);
         let real: Vec<(f64, f64)> = a.states.iter().map(|x| (x[c0], x[c1])).collect();
         let nominal: Vec<(f64, f64)> = a.nominal.iter().map(|x| (x[c0], x[c1])).collect();
         let (left, right) = offsets(&nominal, r);
         Figure {
-            title: format!("Agent {}: real and nominal trajectory with the tube of radius {r:.4} (cf. Fig. 4.3)", s.labels[i]),
+            title: format!("Agent {}: real and nominal trajectory with the tube of radius {r:.4} (cf. Fig. 4.3)", s.roster.labels[i]),
             x_label: format!("x_{}", c0 + 1),
             panels: vec![Panel {
                 title: String::new(),
@@ -123,7 +125,7 @@ impl Outcome<'_> {
                 series: vec![
                     Series { label: "real x".into(), points: real },
                     Series { label: "nominal x̄".into(), points: nominal },
-                    Series { label: "target".into(), points: circle(&s.targets[i], c0, c1, 0.05) },
+                    Series { label: "target".into(), points: circle(&s.roster.targets[i], c0, c1, 0.05) },
                 ],
                 bands: vec![Band { label: "tube boundary".into(), lower: left, upper: right }],
                 levels: Vec::new(),
@@ -134,23 +136,23 @@ impl Outcome<'_> {
     /// All agents in the workspace with their bodies at start and target (Fig. 4.8).
     fn workspace_figure(&self) -> Figure {
         let s = self.scenario;
-        let (c0, c1) = plane(&s.position);
+        let (c0, c1) = plane(&s.roster.position);
         let mut series = Vec::new();
         for (i, a) in self.trace.agents.iter().enumerate() {
             series.push(Series {
-                label: format!("agent {}", s.labels[i]),
+                label: format!("agent {}", s.roster.labels[i]),
                 points: a.states.iter().map(|x| (x[c0], x[c1])).collect(),
             });
         }
         for (i, a) in self.trace.agents.iter().enumerate() {
-            let body = s.bodies[i].unwrap_or(0.05);
+            let body = s.roster.bodies[i].unwrap_or(0.05);
             series.push(Series {
-                label: format!("agent {} target", s.labels[i]),
-                points: circle(&s.targets[i], c0, c1, body),
+                label: format!("agent {} target", s.roster.labels[i]),
+                points: circle(&s.roster.targets[i], c0, c1, body),
             });
             if let Some(x0) = a.states.first() {
                 series.push(Series {
-                    label: format!("agent {} start", s.labels[i]),
+                    label: format!("agent {} start", s.roster.labels[i]),
                     points: circle(x0, c0, c1, body),
                 });
             }
@@ -186,16 +188,22 @@ impl Outcome<'_> {
     /// Distances between neighbours, with the sensing radius (connectivity) and the collision distance (Fig. 4.9).
     fn distance_figure(&self) -> Figure {
         let s = self.scenario;
-        let pos = |x: &[f64]| s.position.iter().map(|&c| x[c]).collect::<Vec<f64>>();
+        let pos = |x: &[f64]| {
+            s.roster
+                .position
+                .iter()
+                .map(|&c| x[c])
+                .collect::<Vec<f64>>()
+        };
         let mut series = Vec::new();
         let mut levels = Vec::new();
-        for (i, set) in s.neighbours.iter().enumerate() {
+        for (i, set) in s.roster.neighbours.iter().enumerate() {
             for &j in set
                 .iter()
-                .filter(|&&j| j > i || !s.neighbours[j].contains(&i))
+                .filter(|&&j| j > i || !s.roster.neighbours[j].contains(&i))
             {
                 series.push(Series {
-                    label: format!("‖x_{} − x_{}‖", s.labels[i], s.labels[j]),
+                    label: format!("‖x_{} − x_{}‖", s.roster.labels[i], s.roster.labels[j]),
                     points: self.line(|k| {
                         distance(
                             &pos(&self.trace.agents[i].states[k]),
@@ -204,17 +212,17 @@ impl Outcome<'_> {
                     }),
                 });
             }
-            if !set.is_empty() && !levels.iter().any(|l: &Level| l.y == s.sensing[i]) {
+            if !set.is_empty() && !levels.iter().any(|l: &Level| l.y == s.roster.sensing[i]) {
                 levels.push(Level {
-                    label: format!("sensing radius {}", s.sensing[i]),
-                    y: s.sensing[i],
+                    label: format!("sensing radius {}", s.roster.sensing[i]),
+                    y: s.roster.sensing[i],
                 });
             }
         }
-        if s.collision {
-            for (i, set) in s.neighbours.iter().enumerate() {
+        if s.roster.collision {
+            for (i, set) in s.roster.neighbours.iter().enumerate() {
                 for &j in set {
-                    let y = s.bodies[i].unwrap_or(0.0) + s.bodies[j].unwrap_or(0.0);
+                    let y = s.roster.bodies[i].unwrap_or(0.0) + s.roster.bodies[j].unwrap_or(0.0);
                     if !levels.iter().any(|l| l.y == y) {
                         levels.push(Level {
                             label: format!("collision r_i + r_j = {y}"),
@@ -281,7 +289,7 @@ impl Outcome<'_> {
                     ],
                 };
                 Panel {
-                    title: format!("agent {}", s.labels[i]),
+                    title: format!("agent {}", s.roster.labels[i]),
                     y_label: "u".into(),
                     series,
                     bands: Vec::new(),
@@ -320,7 +328,7 @@ impl Outcome<'_> {
             row
         });
         OutputFile::csv(
-            format!("traces/agent-{}.csv", self.scenario.labels[i]),
+            format!("traces/agent-{}.csv", self.scenario.roster.labels[i]),
             &header,
             rows,
         )

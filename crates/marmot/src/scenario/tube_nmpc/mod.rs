@@ -25,8 +25,8 @@ mod figures;
 mod model;
 mod outcome;
 mod raw;
+mod roster;
 
-use std::ops::Range;
 use std::time::Instant;
 
 use control::decentralized::{run as run_loop, InProcess, LoopError, LoopSettings, Team};
@@ -36,6 +36,7 @@ use self::design::{Designs, Sets};
 use self::model::Order;
 use self::outcome::Outcome;
 use self::raw::RawScenario;
+use self::roster::Roster;
 use super::RunOptions;
 use crate::input::{Located, Source};
 use crate::report::Report;
@@ -47,18 +48,10 @@ struct Scenario {
     sets: Sets,
     designs: Designs,
     team: Team<Plant>,
-    labels: Vec<String>,
-    neighbours: Vec<Vec<usize>>,
-    sensing: Vec<f64>,
-    bodies: Vec<Option<f64>>,
-    collision: bool,
-    connectivity: bool,
-    position: Vec<usize>,
-    targets: Vec<Vec<f64>>,
+    roster: Roster,
     settings: LoopSettings,
     tolerance: f64,
     disturbance_bound: f64,
-    agent_spans: Vec<Range<usize>>,
     notes: Vec<String>,
 }
 
@@ -67,15 +60,16 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let raw: RawScenario = source.toml()?;
     let scenario = build::build(source, &raw)?;
     let started = Instant::now();
-    let mut transport = InProcess::new(scenario.labels.len());
+    let mut transport = InProcess::new(scenario.roster.labels.len());
     let trace = run_loop(&scenario.team, &mut transport, &scenario.settings).map_err(|e| {
         let span = match &e {
             LoopError::InitialInfeasible { agent, .. } | LoopError::Integration { agent, .. } => {
                 scenario
+                    .roster
                     .labels
                     .iter()
                     .position(|l| l == agent)
-                    .map(|i| scenario.agent_spans[i].clone())
+                    .map(|i| scenario.roster.spans[i].clone())
             }
             LoopError::Team { .. } => None,
         };

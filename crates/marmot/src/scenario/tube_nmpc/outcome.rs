@@ -58,7 +58,7 @@ impl<'a> Outcome<'a> {
         thesis: Option<&RawThesis>,
         wall: f64,
     ) -> Outcome<'a> {
-        let metrics = (0..scenario.labels.len())
+        let metrics = (0..scenario.roster.labels.len())
             .map(|i| measure(scenario, trace, i))
             .collect::<Vec<_>>();
         let mut notes = scenario.notes.clone();
@@ -144,14 +144,14 @@ impl<'a> Outcome<'a> {
         let a = &s.team.agents()[i];
         let ocp = a.ocp.data();
         let error_set = (s.order == Order::First).then(|| {
-            let minus: Vec<f64> = s.targets[i].iter().map(|x| -x).collect();
+            let minus: Vec<f64> = s.roster.targets[i].iter().map(|x| -x).collect();
             box_json(&d.tightened_state.translated(&minus))
         });
         json!({
-            "label": s.labels[i],
+            "label": s.roster.labels[i],
             "initial": a.initial,
-            "target": s.targets[i],
-            "neighbours": s.neighbours[i].iter().map(|&j| s.labels[j].clone()).collect::<Vec<_>>(),
+            "target": s.roster.targets[i],
+            "neighbours": s.roster.neighbours[i].iter().map(|&j| s.roster.labels[j].clone()).collect::<Vec<_>>(),
             "tube_radius": d.radius,
             "velocity_tube_radius": d.velocity_radius,
             "tightened_state": box_json(&d.tightened_state),
@@ -162,7 +162,7 @@ impl<'a> Outcome<'a> {
             "dfhocp_input_bounds": {"lower": ocp.input_bounds.lower, "upper": ocp.input_bounds.upper},
             "input_reference": ocp.input_reference,
             "terminal_level": ocp.terminal_level,
-            "links": a.links.iter().map(|l| json!({"neighbour": s.labels[l.neighbour], "min_distance": l.min_distance, "max_distance": l.max_distance})).collect::<Vec<_>>(),
+            "links": a.links.iter().map(|l| json!({"neighbour": s.roster.labels[l.neighbour], "min_distance": l.min_distance, "max_distance": l.max_distance})).collect::<Vec<_>>(),
             "final_error": m.final_error,
             "final_nominal_error": m.final_nominal_error,
             "max_tube_deviation": m.max_tube_deviation,
@@ -229,7 +229,7 @@ impl<'a> Outcome<'a> {
         let mut out = format!(
             "{}\n  {} agent(s), {} periods of h = {}, tube radius {:.4}, {} samples, {:.2} s wall\n",
             s.name,
-            s.labels.len(),
+            s.roster.labels.len(),
             s.settings.periods,
             s.team.agents().first().map_or(0.0, |a| a.ocp.data().horizon.step),
             d.radius,
@@ -242,7 +242,7 @@ impl<'a> Outcome<'a> {
         for (i, m) in self.metrics.iter().enumerate() {
             out += &format!(
                 "  agent {}: final ||e|| {:.4}, max ||x - xbar|| {:.4} (radius {:.4}), violations {}, fallbacks {}\n",
-                s.labels[i], m.final_error, m.max_tube_deviation, d.radius, m.violations(), self.trace.agents[i].fallbacks()
+                s.roster.labels[i], m.final_error, m.max_tube_deviation, d.radius, m.violations(), self.trace.agents[i].fallbacks()
             );
         }
         out += &format!(
@@ -274,7 +274,13 @@ fn measure(s: &Scenario, trace: &Trace, i: usize) -> AgentMetrics {
         max_abs_input: vec![0.0; s.team.agents()[i].ocp.input_dim()],
         ..AgentMetrics::default()
     };
-    let pos = |x: &[f64]| s.position.iter().map(|&c| x[c]).collect::<Vec<f64>>();
+    let pos = |x: &[f64]| {
+        s.roster
+            .position
+            .iter()
+            .map(|&c| x[c])
+            .collect::<Vec<f64>>()
+    };
     for k in 0..trace.times.len() {
         let (x, xb, u) = (&a.states[k], &a.nominal[k], &a.inputs[k]);
         let dev: Vec<f64> = x.iter().zip(xb).map(|(x, y)| x - y).collect();
@@ -295,13 +301,15 @@ fn measure(s: &Scenario, trace: &Trace, i: usize) -> AgentMetrics {
             *mx = mx.max(ui.abs());
         }
         m.max_disturbance_norm = m.max_disturbance_norm.max(norm(&a.disturbances[k]));
-        for &j in &s.neighbours[i] {
+        for &j in &s.roster.neighbours[i] {
             let dist = distance(&pos(x), &pos(&trace.agents[j].states[k]));
             m.min_neighbour_distance =
                 Some(m.min_neighbour_distance.unwrap_or(f64::INFINITY).min(dist));
             m.max_neighbour_distance = Some(m.max_neighbour_distance.unwrap_or(0.0).max(dist));
-            m.connectivity += usize::from(s.connectivity && dist >= s.sensing[i]);
-            if let (true, Some(bi), Some(bj)) = (s.collision, s.bodies[i], s.bodies[j]) {
+            m.connectivity += usize::from(s.roster.connectivity && dist >= s.roster.sensing[i]);
+            if let (true, Some(bi), Some(bj)) =
+                (s.roster.collision, s.roster.bodies[i], s.roster.bodies[j])
+            {
                 m.collision += usize::from(dist <= bi + bj);
             }
         }
@@ -311,7 +319,7 @@ fn measure(s: &Scenario, trace: &Trace, i: usize) -> AgentMetrics {
         x.map_or(f64::NAN, |x| {
             norm(
                 &x.iter()
-                    .zip(&s.targets[i])
+                    .zip(&s.roster.targets[i])
                     .map(|(a, b)| a - b)
                     .collect::<Vec<_>>(),
             )
@@ -355,15 +363,15 @@ fn thesis_notes(s: &Scenario, t: &RawThesis, notes: &mut Vec<String>) {
         .iter()
         .flatten()
         .enumerate()
-        .take(s.labels.len())
+        .take(s.roster.labels.len())
     {
-        let minus: Vec<f64> = s.targets[i].iter().map(|x| -x).collect();
+        let minus: Vec<f64> = s.roster.targets[i].iter().map(|x| -x).collect();
         let ours = d.tightened_state.translated(&minus);
         for (c, [lo, hi]) in printed.iter().enumerate().take(ours.dim()) {
             if !close(*lo, ours.lo[c]) || !close(*hi, ours.hi[c]) {
                 notes.push(format!(
                     "agent {}: the thesis prints {lo} <= e_{} <= {hi} in the tightened error set, but W tightened by the tube and shifted by -x_d gives [{:.4}, {:.4}]",
-                    s.labels[i], c + 1, ours.lo[c], ours.hi[c]
+                    s.roster.labels[i], c + 1, ours.lo[c], ours.hi[c]
                 ));
             }
         }

@@ -18,8 +18,7 @@ pub(super) struct RawScenario {
     pub(super) sets: Spanned<RawSets>,
     pub(super) tube: Spanned<RawTube>,
     pub(super) weights: Spanned<RawWeights>,
-    #[serde(default)]
-    pub(super) team: RawTeam,
+    pub(super) team: Option<Spanned<RawTeam>>,
     pub(super) agents: Vec<Spanned<RawAgent>>,
     #[serde(default)]
     pub(super) thesis: Option<RawThesis>,
