@@ -390,3 +390,104 @@ fn random_problems_agree_with_brute_force() {
 fn random_problems_agree_with_brute_force_long() {
     random_problems(1_000, 200_000);
 }
+
+/// The TChecker exports are well formed: every declaration has its shape,
+/// every edge joins declared locations of its process, every clock and
+/// variable used is declared, every process has an initial location.
+#[test]
+fn tck_exports_are_well_formed() {
+    use std::collections::{BTreeMap, BTreeSet};
+    let problem = example_5_1(
+        "G (red -> G[0,2] !red)",
+        Some("G F[0,5] (green && red)"),
+        Semantics::Strict,
+    );
+    let exports = mitl::plan::tck_exports(&problem, &Options::default()).expect("exports");
+    assert_eq!(
+        exports.iter().map(|e| e.name.as_str()).collect::<Vec<_>>(),
+        ["local-a1.tck", "local-a2.tck", "global.tck"]
+    );
+    for e in &exports {
+        let (mut names, mut locations, mut initial) =
+            (BTreeSet::new(), BTreeMap::new(), BTreeSet::new());
+        let mut edges = Vec::new();
+        for line in e.text.lines().filter(|l| !l.starts_with('#')) {
+            let (head, attrs) = line
+                .split_once('{')
+                .map_or((line, ""), |(h, a)| (h, a.trim_end_matches('}')));
+            let parts: Vec<&str> = head.split(':').collect();
+            match parts[0] {
+                "system" | "event" | "process" => assert_eq!(parts.len(), 2, "{line}"),
+                "clock" => {
+                    assert_eq!(parts.len(), 3, "{line}");
+                    names.insert(parts[2].to_string());
+                }
+                "int" => {
+                    assert_eq!(parts.len(), 6, "{line}");
+                    names.insert(parts[5].to_string());
+                }
+                "location" => {
+                    assert_eq!(parts.len(), 3, "{line}");
+                    locations
+                        .entry(parts[1].to_string())
+                        .or_insert_with(BTreeSet::new)
+                        .insert(parts[2].to_string());
+                    if attrs.contains("initial:") {
+                        initial.insert(parts[1].to_string());
+                    }
+                    edges.push(attrs.to_string());
+                }
+                "edge" => {
+                    assert_eq!(parts.len(), 5, "{line}");
+                    edges.push(attrs.to_string());
+                    let process = &locations[parts[1]];
+                    assert!(
+                        process.contains(parts[2])
+                            || e.text
+                                .contains(&format!("location:{}:{}{{", parts[1], parts[2])),
+                        "{line}"
+                    );
+                    assert!(
+                        e.text
+                            .contains(&format!("location:{}:{}{{", parts[1], parts[3])),
+                        "undeclared target: {line}"
+                    );
+                }
+                other => panic!("unknown declaration `{other}` in {}: {line}", e.name),
+            }
+        }
+        assert_eq!(
+            initial.len(),
+            locations.len(),
+            "{}: a process without initial location",
+            e.name
+        );
+        for attrs in edges {
+            for attr in attrs.split(" : ") {
+                let Some((key, body)) = attr.split_once(':') else {
+                    continue;
+                };
+                if key == "labels" || key == "initial" {
+                    continue;
+                }
+                for ident in body
+                    .split(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+                    .filter(|t| t.starts_with(|c: char| c.is_ascii_alphabetic()))
+                {
+                    assert!(
+                        names.contains(ident),
+                        "{}: `{ident}` is not declared ({attr})",
+                        e.name
+                    );
+                }
+            }
+        }
+        for label in &e.labels {
+            assert!(
+                e.text.contains(label.as_str()),
+                "{}: label {label} never used",
+                e.name
+            );
+        }
+    }
+}

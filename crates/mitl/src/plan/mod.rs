@@ -28,6 +28,7 @@ mod bisimulation;
 pub mod global;
 pub mod local;
 mod projection;
+pub mod tck;
 
 use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
@@ -270,29 +271,7 @@ pub fn solve(
     }
     let mut stats = Stats::default();
     let clock = Instant::now();
-    let automata = problem
-        .agents
-        .iter()
-        .map(|a| {
-            translate_within(&a.formula, problem.semantics, options.limits).map_err(|source| {
-                PlanError::Translate {
-                    who: format!("agent `{}`", a.name),
-                    source,
-                }
-            })
-        })
-        .collect::<Result<Vec<Tba>, _>>()?;
-    let team = match &problem.team {
-        None => None,
-        Some(f) => Some(
-            translate_within(f, problem.semantics, options.limits).map_err(|source| {
-                PlanError::Translate {
-                    who: "team".to_string(),
-                    source,
-                }
-            })?,
-        ),
-    };
+    let (automata, team) = automata(problem, options)?;
     stats.timings.translate = clock.elapsed();
     stats.agent_automata = automata.iter().map(automaton_stats).collect();
     stats.team_automaton = team.as_ref().map(automaton_stats);
@@ -412,6 +391,66 @@ pub fn solve(
     let plan = recheck(problem, projected, scale)?;
     stats.timings.recheck = clock.elapsed();
     Ok(Outcome::Satisfiable(plan, stats))
+}
+
+/// A TChecker file of the symbolic products (see [`tck`]): its name, its
+/// text and the labels of its acceptance condition.
+pub struct TckExport {
+    /// `local-<agent>.tck` or `global.tck`.
+    pub name: String,
+    /// The TChecker system.
+    pub text: String,
+    /// The labels to pass to `tck-liveness -l`.
+    pub labels: Vec<String>,
+}
+
+/// The TChecker exports of every local Büchi WTS and of the global one.
+///
+/// # Errors
+/// As [`solve`] for ill-formed problems and formulas beyond the limits.
+pub fn tck_exports(problem: &Problem, options: &Options) -> Result<Vec<TckExport>, PlanError> {
+    check_propositions(problem)?;
+    let (automata, team) = automata(problem, options)?;
+    let scale = scale(problem, automata.iter().chain(&team))?;
+    let mut out: Vec<TckExport> = problem
+        .agents
+        .iter()
+        .zip(&automata)
+        .map(|(a, tba)| {
+            let (text, labels) = tck::local_tck(a, tba, scale);
+            TckExport {
+                name: format!("local-{}.tck", a.name),
+                text,
+                labels,
+            }
+        })
+        .collect();
+    let (text, labels) = tck::global_tck(&problem.agents, &automata, team.as_ref(), scale);
+    out.push(TckExport {
+        name: "global.tck".to_string(),
+        text,
+        labels,
+    });
+    Ok(out)
+}
+
+/// The TBA of every agent's formula and of the team's.
+fn automata(problem: &Problem, options: &Options) -> Result<(Vec<Tba>, Option<Tba>), PlanError> {
+    let translate = |f: &Formula, who: String| {
+        translate_within(f, problem.semantics, options.limits)
+            .map_err(|source| PlanError::Translate { who, source })
+    };
+    let agents = problem
+        .agents
+        .iter()
+        .map(|a| translate(&a.formula, format!("agent `{}`", a.name)))
+        .collect::<Result<Vec<Tba>, _>>()?;
+    let team = problem
+        .team
+        .as_ref()
+        .map(|f| translate(f, "team".to_string()))
+        .transpose()?;
+    Ok((agents, team))
 }
 
 /// Re-checks the projection (see the module docs) and makes it a [`Plan`].

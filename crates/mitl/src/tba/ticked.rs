@@ -61,7 +61,7 @@ impl Ticked {
                 guard: ticks(&e.guard),
                 resets: e.resets.iter().map(|c| c.index()).collect(),
                 target: e.target,
-                marks: marks(tba, i),
+                marks: edge_marks(tba, i),
             });
         }
         let invariants: Vec<Vec<Tick>> = (0..tba.locations().len())
@@ -188,7 +188,7 @@ pub(crate) fn atom_mask(tba: &Tba, props: &BTreeSet<String>) -> u64 {
 }
 
 /// The bitmask of acceptance sets met by taking edge `e`.
-fn marks(tba: &Tba, e: usize) -> u64 {
+pub(crate) fn edge_marks(tba: &Tba, e: usize) -> u64 {
     let edge = &tba.edges()[e];
     tba.acceptance()
         .iter()

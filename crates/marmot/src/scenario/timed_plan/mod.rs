@@ -25,13 +25,13 @@ mod summary;
 use std::collections::BTreeSet;
 use std::time::Instant;
 
-use mitl::plan::{solve, Agent, Options, Outcome, PlanError, Problem, Progress};
+use mitl::plan::{solve, tck_exports, Agent, Options, Outcome, PlanError, Problem, Progress};
 use mitl::{Formula, Time, Wts};
 
 use super::RunOptions;
 use crate::input::formula_text::parse_formula_in;
 use crate::input::{Located, Source};
-use crate::report::Report;
+use crate::report::{OutputFile, Report};
 use raw::{RawAgent, RawScenario};
 
 /// Runs a timed-plan scenario.
@@ -66,6 +66,23 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     if let (true, Outcome::Satisfiable(plan, _)) = (options.write_files, &outcome) {
         report.files =
             summary::timelines(&problem, plan).map_err(|e| source.error(e.to_string()))?;
+    }
+    if options.write_files && raw.tck {
+        let exports = tck_exports(&problem, &settings).map_err(|e| located(source, &spans, e))?;
+        let mut checks = serde_json::Map::new();
+        for e in exports {
+            let command = format!(
+                "tck-liveness -a couvscc -l {} products/{}",
+                e.labels.join(","),
+                e.name
+            );
+            checks.insert(e.name.clone(), serde_json::Value::String(command));
+            report.files.push(OutputFile {
+                name: format!("products/{}", e.name).into(),
+                contents: e.text,
+            });
+        }
+        report.summary["tck"] = serde_json::Value::Object(checks);
     }
     Ok(report)
 }

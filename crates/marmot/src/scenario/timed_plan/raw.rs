@@ -23,6 +23,9 @@ pub struct RawScenario {
     pub beta: Option<Spanned<TimeValue>>,
     /// The most states of any product (default 5,000,000; `--max-states` overrides).
     pub max_states: Option<usize>,
+    /// Write TChecker exports of the products into `--out DIR/products/`.
+    #[serde(default)]
+    pub tck: bool,
     /// Notes about where the scenario comes from, reported in summary.json.
     #[serde(default)]
     pub notes: Vec<String>,

@@ -1,0 +1,351 @@
+//! TChecker exports of the symbolic products (Defs. 5.5, 5.7 and 5.9), so
+//! that an independent model checker can confirm emptiness verdicts:
+//! `tck-liveness -a couvscc -l LABELS FILE`, with the labels the file's header
+//! lists. Each WTS becomes a timed automaton whose transitions take exactly
+//! their weight; the agents' and the team's automata keep their clocks, so
+//! the checker does the clock reasoning itself (nothing of our explicit
+//! products enters the file). Constants are integers of the problem's tick.
+//!
+//! Per agent `i`, one process:
+//! * `start` (initial, urgent) moves to `at<π>_<s>` for each initial pair;
+//! * `at<π>_<s>` (urgent: `y_i <= 0`): the agent has just reached `π`, its
+//!   automaton is in `s`; for each edge `e` of the automaton from `s` whose
+//!   letter constraint `L(π)` satisfies and each WTS transition `t = π → π'`
+//!   of weight `w`, an edge to `tr<t>_<s'>_<m>` with `e`'s guard, the source
+//!   invariant, the target invariant after the resets, and `e`'s resets;
+//! * `tr<t>_<s'>_<m>` (invariant `y_i <= w`) carries the labels `acc<i>_<k>` of
+//!   the acceptance sets `m` of `e` (all of them `acc<i>_0` when the automaton
+//!   has no set) and moves to `at<π'>_<s'>` at `y_i = w`.
+//!
+//! The global export adds integer variables `pos<i>` (agent `i`'s WTS state)
+//! and `arr` (someone arrived and the team has not read yet), and a team
+//! process running the degeneralized team automaton: it reads the collective
+//! letter (a condition on the `pos<i>`) when `arr == 1`, strictly after its
+//! previous reading (clock `team_z > 0`; the first reading, at time 0, from
+//! `team_init`), and agents leave a region only after that reading
+//! (`arr == 0`). Interleavings where the team reads before every arrival of
+//! an instant deadlock (an agent is urgent but may not leave, and the team may
+//! not read twice at one instant), so the infinite runs are exactly the
+//! collective runs of Def. 5.2 with the team's letters read once per instant.
+//! The team's accepting locations carry the label `team_acc`.
+
+use std::collections::{BTreeSet, VecDeque};
+use std::fmt::Write;
+
+use super::Agent;
+use crate::tba::automaton::{ClockConstraint, Edge, LetterConstraint, Tba};
+use crate::tba::degeneralize;
+use crate::tba::ticked::edge_marks;
+use crate::wts::StateId;
+
+/// The local Büchi WTS of `agent` with its automaton `tba` (Def. 5.5), times
+/// in ticks of `1/scale`; returns the file and the labels to check.
+pub fn local_tck(agent: &Agent, tba: &Tba, scale: i128) -> (String, Vec<String>) {
+    let mut s = String::new();
+    let labels = acceptance_labels(0, tba);
+    header(
+        &mut s,
+        &format!("local Büchi WTS of agent {} (Def. 5.5)", agent.name),
+        scale,
+        &labels,
+    );
+    let _ = writeln!(s, "system:local_{}\nevent:go", ident(&agent.name));
+    agent_process(&mut s, 0, agent, tba, scale, false);
+    (s, labels)
+}
+
+/// The global Büchi WTS (Defs. 5.7, 5.9) of `agents` with their automata and
+/// the team automaton; returns the file and the labels to check.
+pub fn global_tck(
+    agents: &[Agent],
+    automata: &[Tba],
+    team: Option<&Tba>,
+    scale: i128,
+) -> (String, Vec<String>) {
+    let mut labels: Vec<String> = automata
+        .iter()
+        .enumerate()
+        .flat_map(|(i, t)| acceptance_labels(i, t))
+        .collect();
+    if team.is_some() {
+        labels.push("team_acc".to_string());
+    }
+    let mut s = String::new();
+    header(&mut s, "global Büchi WTS (Defs. 5.7, 5.9)", scale, &labels);
+    s.push_str("system:global\nevent:go\nint:1:0:1:0:arr\n");
+    for (i, a) in agents.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "int:1:0:{}:0:pos{i}",
+            a.wts.num_states().saturating_sub(1)
+        );
+    }
+    for (i, (a, tba)) in agents.iter().zip(automata).enumerate() {
+        agent_process(&mut s, i, a, tba, scale, true);
+    }
+    if let Some(team) = team {
+        team_process(&mut s, agents, team, scale);
+    }
+    (s, labels)
+}
+
+fn header(s: &mut String, what: &str, scale: i128, labels: &[String]) {
+    let _ = writeln!(
+        s,
+        "# Marmot: {what}; one time unit = {scale} here\n# check: tck-liveness -a couvscc -l {} FILE",
+        labels.join(",")
+    );
+}
+
+/// The labels of agent `i`'s acceptance sets; an automaton without sets
+/// accepts every infinite run, so its agent's transits all carry `acc<i>_0`.
+fn acceptance_labels(i: usize, tba: &Tba) -> Vec<String> {
+    (0..tba.acceptance().len().max(1))
+        .map(|k| format!("acc{i}_{k}"))
+        .collect()
+}
+
+/// One agent's process (see the module docs); `global` adds the team's variables.
+fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: i128, global: bool) {
+    let wts = &agent.wts;
+    let y = format!("y{i}");
+    let _ = writeln!(s, "clock:1:{y}");
+    for k in 0..tba.clocks().len() {
+        let _ = writeln!(s, "clock:1:a{i}_c{k}");
+    }
+    let p = format!("agent{i}");
+    let _ = writeln!(
+        s,
+        "# agent {i}: {}\nprocess:{p}\nlocation:{p}:start{{initial: : invariant:{y}<=0}}",
+        agent.name
+    );
+    let mut seen: BTreeSet<(usize, u32)> = BTreeSet::new();
+    let mut queue: VecDeque<(usize, u32)> = VecDeque::new();
+    for &pi in wts.initial() {
+        for &l in tba.initial() {
+            let mut act = vec![format!("{y}=0")];
+            if global {
+                act.extend([format!("pos{i}={}", pi.0), "arr=1".to_string()]);
+            }
+            let _ = writeln!(
+                s,
+                "edge:{p}:start:at{}_{}:go{{do:{}}}",
+                pi.0,
+                l.0,
+                act.join(";")
+            );
+            if seen.insert((pi.0, l.0)) {
+                queue.push_back((pi.0, l.0));
+            }
+        }
+    }
+    let mut transits: BTreeSet<(usize, u32, u64)> = BTreeSet::new();
+    let mut lines = String::new();
+    while let Some((pi, l)) = queue.pop_front() {
+        let _ = writeln!(s, "location:{p}:at{pi}_{l}{{invariant:{y}<=0}}");
+        for (e_index, e) in tba
+            .edges()
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.source.0 == l)
+        {
+            if !e.letter.matches(wts.label(StateId(pi))) {
+                continue;
+            }
+            let Some(mut guard) = edge_guard(tba, e, &|k| format!("a{i}_c{k}"), scale) else {
+                continue;
+            };
+            if global {
+                guard.push("arr==0".to_string());
+            }
+            let mut act: Vec<String> = e
+                .resets
+                .iter()
+                .map(|c| format!("a{i}_c{}=0", c.0))
+                .collect();
+            act.push(format!("{y}=0"));
+            let marks = if tba.acceptance().is_empty() {
+                1
+            } else {
+                edge_marks(tba, e_index)
+            };
+            for &t in wts.outgoing_indices(StateId(pi)) {
+                let tr = &wts.transitions()[t];
+                let w = ticks(&tr.weight, scale);
+                let transit = format!("tr{t}_{}_{marks}", e.target.0);
+                let _ = writeln!(
+                    lines,
+                    "edge:{p}:at{pi}_{l}:{transit}:go{{{}}}",
+                    attrs(&guard, &act)
+                );
+                if transits.insert((t, e.target.0, marks)) {
+                    let acc: Vec<String> = (0..64)
+                        .filter(|k| marks >> k & 1 == 1)
+                        .map(|k| format!("acc{i}_{k}"))
+                        .collect();
+                    let label = if acc.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" : labels:{}", acc.join(","))
+                    };
+                    let _ = writeln!(s, "location:{p}:{transit}{{invariant:{y}<={w}{label}}}");
+                    let mut arrive = vec![format!("{y}=0")];
+                    if global {
+                        arrive.extend([format!("pos{i}={}", tr.to.0), "arr=1".to_string()]);
+                    }
+                    let _ = writeln!(
+                        lines,
+                        "edge:{p}:{transit}:at{}_{}:go{{provided:{y}>={w}&&{y}<={w} : do:{}}}",
+                        tr.to.0,
+                        e.target.0,
+                        arrive.join(";")
+                    );
+                }
+                if seen.insert((tr.to.0, e.target.0)) {
+                    queue.push_back((tr.to.0, e.target.0));
+                }
+            }
+        }
+    }
+    s.push_str(&lines);
+}
+
+/// The team process over the degeneralized team automaton (see the module docs).
+fn team_process(s: &mut String, agents: &[Agent], team: &Tba, scale: i128) {
+    let team = degeneralize(team);
+    for k in 0..team.clocks().len() {
+        let _ = writeln!(s, "clock:1:g_c{k}");
+    }
+    s.push_str("clock:1:team_z\nprocess:team\nlocation:team:team_init{initial:}\n");
+    let accepting: BTreeSet<u32> = match team.acceptance().first() {
+        Some(crate::tba::AcceptanceSet::Locations(set)) => set.iter().map(|l| l.0).collect(),
+        _ => (0..team.locations().len() as u32).collect(),
+    };
+    for l in 0..team.locations().len() as u32 {
+        let label = if accepting.contains(&l) {
+            "{labels:team_acc}"
+        } else {
+            "{}"
+        };
+        let _ = writeln!(s, "location:team:g{l}{label}");
+    }
+    for e in team.edges() {
+        let Some(letter) = letter_condition(agents, &e.letter) else {
+            continue;
+        };
+        let Some(mut guard) = edge_guard(&team, e, &|k| format!("g_c{k}"), scale) else {
+            continue;
+        };
+        guard.extend([letter, "arr==1".to_string()]);
+        let mut act: Vec<String> = e.resets.iter().map(|c| format!("g_c{}=0", c.0)).collect();
+        act.extend(["team_z=0".to_string(), "arr=0".to_string()]);
+        let mut delayed = guard.clone();
+        delayed.push("team_z>0".to_string());
+        let _ = writeln!(
+            s,
+            "edge:team:g{}:g{}:go{{{}}}",
+            e.source.0,
+            e.target.0,
+            attrs(&delayed, &act)
+        );
+        if team.initial().contains(&e.source) {
+            let _ = writeln!(
+                s,
+                "edge:team:team_init:g{}:go{{{}}}",
+                e.target.0,
+                attrs(&guard, &act)
+            );
+        }
+    }
+}
+
+/// The collective letter constraint as a condition on the agents' `pos<i>`;
+/// `None` when no state of any agent carries a required atom.
+fn letter_condition(agents: &[Agent], letter: &LetterConstraint) -> Option<String> {
+    let holders = |atom: &str| -> Vec<String> {
+        agents
+            .iter()
+            .enumerate()
+            .flat_map(|(i, a)| {
+                (0..a.wts.num_states())
+                    .filter(move |&k| a.wts.label(StateId(k)).contains(atom))
+                    .map(move |k| format!("pos{i}=={k}"))
+            })
+            .collect()
+    };
+    let mut parts = Vec::new();
+    for atom in &letter.present {
+        let h = holders(atom);
+        if h.is_empty() {
+            return None;
+        }
+        parts.push(format!("({})", h.join("||")));
+    }
+    for atom in &letter.absent {
+        parts.extend(holders(atom).into_iter().map(|c| c.replace("==", "!=")));
+    }
+    Some(if parts.is_empty() {
+        "1".to_string()
+    } else {
+        parts.join("&&")
+    })
+}
+
+/// The guard of `e` with the source invariant and the target invariant after
+/// the resets (constraints on reset clocks decided on 0); `None` when the
+/// target invariant fails on a reset clock.
+fn edge_guard(
+    tba: &Tba,
+    e: &Edge,
+    clock: &dyn Fn(u32) -> String,
+    scale: i128,
+) -> Option<Vec<String>> {
+    let mut guard: Vec<String> = e
+        .guard
+        .iter()
+        .chain(tba.invariant(e.source))
+        .map(|c| constraint(c, clock, scale))
+        .collect();
+    for c in tba.invariant(e.target) {
+        if e.resets.contains(&c.clock) {
+            if !c.cmp.holds(0, ticks(&c.bound, scale)) {
+                return None;
+            }
+        } else {
+            guard.push(constraint(c, clock, scale));
+        }
+    }
+    Some(guard)
+}
+
+fn constraint(c: &ClockConstraint, clock: &dyn Fn(u32) -> String, scale: i128) -> String {
+    format!(
+        "{}{}{}",
+        clock(c.clock.0),
+        c.cmp.symbol(),
+        ticks(&c.bound, scale)
+    )
+}
+
+fn attrs(guard: &[String], act: &[String]) -> String {
+    let mut out = Vec::new();
+    if !guard.is_empty() {
+        out.push(format!("provided:{}", guard.join("&&")));
+    }
+    if !act.is_empty() {
+        out.push(format!("do:{}", act.join(";")));
+    }
+    out.join(" : ")
+}
+
+fn ticks(t: &crate::time::Time, scale: i128) -> i128 {
+    t.to_ticks(scale)
+        .expect("the scale covers every time of the problem")
+}
+
+/// A TChecker identifier from a user's name.
+fn ident(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect()
+}
