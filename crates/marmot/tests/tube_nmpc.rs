@@ -332,3 +332,54 @@ fn unknown_keys_are_refused() {
     let err = bad(&["run", &path]);
     assert!(err.contains("unknown field `horizn`"), "{err}");
 }
+
+/// Remark 4.9: an agent with its own model and tube; the coupling uses both radii.
+#[test]
+fn heterogeneous_agent_gets_its_own_tube() {
+    let own = "[[agents]]\ninitial = [-2.9, -4.0]\ntarget = [0.9, -2.8]\nmodel = { f = [\"0.1*tanh(x2/2) + 0.25*x1^2 + 2*u1\", \"0.25*x1^2 + 1.2*u2\"], w = [\"0.2*sin(t)\", \"0.2*cos(t)\"] }\ntube = { disturbance_bound = 0.2, radius = 0.25 }\n";
+    let (path, _) = variant(
+        "heterogeneous",
+        "[[agents]]\ninitial = [-2.9, -4.0]\ntarget = [0.9, -2.8]\n",
+        own,
+    );
+    let o = marmot(&["run", &path, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    let a = &s["agents"];
+    assert!((f(&a[2]["tube_radius"]) - 0.25).abs() < 1e-12);
+    assert!(a[0]["tube_design"].is_null());
+    let constants = a[2]["tube_design"]["constants"]
+        .as_array()
+        .expect("own design");
+    assert!(constants
+        .iter()
+        .any(|c| c["symbol"] == "L" && c["source"] == "computed"));
+    let link = a[1]["links"]
+        .as_array()
+        .expect("links")
+        .iter()
+        .find(|l| l["neighbour"] == "3")
+        .expect("2 -> 3")
+        .clone();
+    assert!(
+        (f(&link["max_distance"]) - (5.0 - 0.3 - 0.25)).abs() < 1e-12,
+        "{link}"
+    );
+    assert!(f(&a[2]["max_tube_deviation"]) <= 0.25);
+    assert_eq!(a[2]["violations"]["total"], 0);
+}
+
+#[test]
+fn agent_model_of_other_dimension_is_refused() {
+    let own = "[[agents]]\ninitial = [-2.9, -4.0]\ntarget = [0.9, -2.8]\nmodel = { builtin = \"unicycle\" }\n";
+    let (path, _) = variant(
+        "other-dimension",
+        "[[agents]]\ninitial = [-2.9, -4.0]\ntarget = [0.9, -2.8]\n",
+        own,
+    );
+    let err = bad(&["run", &path]);
+    assert!(
+        err.contains("agent 3: its model has 3 states and 2 inputs"),
+        "{err}"
+    );
+}

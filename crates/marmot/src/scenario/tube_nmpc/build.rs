@@ -14,8 +14,8 @@ use dynamics::models::Plant;
 use dynamics::{Dopri5, Model};
 use nalgebra::{DMatrix, DVector};
 
-use super::design::{read_designs, read_sets};
-use super::model::{disturbance_fn, read_model};
+use super::design::{read_designs, read_sets, Designs, Sets};
+use super::model::{disturbance_fn, read_model, BuiltModel};
 use super::raw::{RawFeedback, RawScenario, RawSimulation, RawTerminal, RawWeight, RawWeights};
 use super::roster::{read_roster, Roster};
 use super::Scenario;
@@ -29,37 +29,51 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
     let designs = read_designs(source, &model.plant, model.order, &sets, &raw.tube)?;
     let mut notes = designs.notes.clone();
     let (horizon, periods) = read_timing(source, &raw.simulation, &mut notes)?;
-    let bounds = dfhocp_bounds(&designs.used, &mut notes);
     let roster = read_roster(source, raw, model.order, n)?;
     let weights = read_weights(source, raw, horizon.step, n, m)?;
+    let own = own_models(source, raw, &model, &sets, &roster, &mut notes)?;
+    let design_of = |i: usize| own[i].as_ref().map_or(&designs.used, |(_, d)| &d.used);
     let mut agents = Vec::new();
     let mut pairs = Vec::new();
-    for i in 0..roster.labels.len() {
+    let mut state_bounds = Vec::new();
+    for (i, agent_own) in own.iter().enumerate() {
         let at = |msg: String| {
             source.error_at(
                 roster.spans[i].clone(),
                 format!("agent {}: {msg}", roster.labels[i]),
             )
         };
-        let ocp = agent_ocp(&model.plant, &weights, &bounds, horizon, &roster, i).map_err(at)?;
-        let links = agent_links(&roster, &designs.used, i, &mut pairs).map_err(at)?;
+        let agent_model = agent_own.as_ref().map_or(&model, |(m, _)| m);
+        let mut agent_notes = Vec::new();
+        let bounds = dfhocp_bounds(design_of(i), &mut agent_notes);
+        if i == 0 || agent_own.is_some() {
+            notes.extend(agent_notes);
+        }
+        let ocp =
+            agent_ocp(&agent_model.plant, &weights, &bounds, horizon, &roster, i).map_err(at)?;
+        let radii: Vec<f64> = (0..roster.labels.len())
+            .map(|j| design_of(j).radius)
+            .collect();
+        let links = agent_links(&roster, &radii, i, &mut pairs).map_err(at)?;
         agents.push(Agent {
             label: roster.labels[i].clone(),
-            model: model.plant.clone(),
-            disturbance: disturbance_fn(&model),
+            model: agent_model.plant.clone(),
+            disturbance: disturbance_fn(agent_model),
             ocp,
-            feedback: designs.used.feedback.clone(),
+            feedback: design_of(i).feedback.clone(),
             initial: roster.initial[i].clone(),
             links,
         });
+        state_bounds.push(bounds.state);
     }
-    check_data(&mut notes, &roster, &pairs, &bounds.state);
+    check_data(&mut notes, &roster, &pairs, &state_bounds);
     let team = Team::new(agents).map_err(|e| source.error(e.to_string()))?;
     Ok(Scenario {
         name: raw.name.clone().unwrap_or_else(|| source.name.clone()),
         order: model.order,
         sets,
         designs,
+        own_designs: own.into_iter().map(|o| o.map(|(_, d)| d)).collect(),
         team,
         settings: loop_settings(raw.simulation.get_ref(), periods),
         tolerance: raw.simulation.get_ref().tube_tolerance,
@@ -67,6 +81,54 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
         roster,
         notes,
     })
+}
+
+/// The agents' own models and tube designs (Remark 4.9), where given: the
+/// same dimensions and order as `[model]`, the same sets, the agent's
+/// `tube` or the shared one.
+fn own_models(
+    source: &Source,
+    raw: &RawScenario,
+    shared: &BuiltModel,
+    sets: &Sets,
+    roster: &Roster,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Option<(BuiltModel, Designs)>>, Located> {
+    let dims = |m: &BuiltModel| (m.order, m.plant.state_dim(), m.plant.input_dim());
+    let mut out = Vec::new();
+    for (i, a) in raw.agents.iter().enumerate() {
+        let a = a.get_ref();
+        if a.model.is_none() && a.tube.is_none() {
+            out.push(None);
+            continue;
+        }
+        let model = match &a.model {
+            Some(m) => read_model(source, m)?,
+            None => read_model(source, &raw.model)?,
+        };
+        if dims(&model) != dims(shared) {
+            let span = a
+                .model
+                .as_ref()
+                .map_or(roster.spans[i].clone(), |m| m.span());
+            let msg = format!(
+                "agent {}: its model has {} states and {} inputs (order {:?}), [model] has {} and {} (order {:?}): the sets are shared",
+                roster.labels[i], model.plant.state_dim(), model.plant.input_dim(), model.order,
+                shared.plant.state_dim(), shared.plant.input_dim(), shared.order
+            );
+            return Err(source.error_at(span, msg));
+        }
+        let tube = a.tube.as_ref().unwrap_or(&raw.tube);
+        let designs = read_designs(source, &model.plant, model.order, sets, tube)?;
+        notes.extend(
+            designs
+                .notes
+                .iter()
+                .map(|n| format!("agent {}: {n}", roster.labels[i])),
+        );
+        out.push(Some((model, designs)));
+    }
+    Ok(out)
 }
 
 /// `h`, `N`, substeps and the number of periods of `[simulation]`.
@@ -272,7 +334,7 @@ fn agent_ocp(
 /// tubes; the pairs are collected for the data checks.
 fn agent_links(
     roster: &Roster,
-    design: &TubeDesign,
+    radii: &[f64],
     i: usize,
     pairs: &mut Vec<(usize, usize, PairDistances)>,
 ) -> Result<Vec<Link>, String> {
@@ -282,13 +344,8 @@ fn agent_links(
         if roster.collision && (roster.bodies[i].is_none() || roster.bodies[j].is_none()) {
             return Err("collision avoidance needs body_radius".into());
         }
-        let d = tighten_pair(
-            roster.sensing[i],
-            body(i) + body(j),
-            design.radius,
-            design.radius,
-        )
-        .map_err(|e| format!("neighbour {}: {e}", roster.labels[j]))?;
+        let d = tighten_pair(roster.sensing[i], body(i) + body(j), radii[i], radii[j])
+            .map_err(|e| format!("neighbour {}: {e}", roster.labels[j]))?;
         pairs.push((i, j, d));
         links.push(Link {
             neighbour: j,
@@ -306,10 +363,11 @@ fn check_data(
     notes: &mut Vec<String>,
     roster: &Roster,
     pairs: &[(usize, usize, PairDistances)],
-    state: &Bounds,
+    states: &[Bounds],
 ) {
     let labels = &roster.labels;
     for (i, x0) in roster.initial.iter().enumerate() {
+        let state = &states[i];
         let inside = x0
             .iter()
             .zip(state.lower.iter().zip(&state.upper))

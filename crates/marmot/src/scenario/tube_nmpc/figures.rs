@@ -7,7 +7,7 @@ use control::decentralized::distance;
 use control::nmpc::SolveStatus;
 use control::tube::Region;
 
-use super::outcome::{design, Outcome};
+use super::outcome::Outcome;
 use crate::report::figure::{Band, Figure, FigureError, Level, Panel, Series};
 use crate::report::OutputFile;
 
@@ -63,7 +63,7 @@ impl Outcome<'_> {
     fn error_figure(&self, i: usize) -> Figure {
         let s = self.scenario;
         let a = &self.trace.agents[i];
-        let r = design(s).radius;
+        let r = s.design(i).radius;
         let xd = &s.roster.targets[i];
         let n = xd.len();
         let panels = (0..n)
@@ -71,7 +71,7 @@ impl Outcome<'_> {
                 let radius = if c < s.sets.state.dim() {
                     r
                 } else {
-                    design(s).velocity_radius.unwrap_or(r)
+                    s.design(i).velocity_radius.unwrap_or(r)
                 };
                 Panel {
                     title: format!("agent {}, component {}", s.roster.labels[i], c + 1),
@@ -111,7 +111,7 @@ impl Outcome<'_> {
     fn tube_figure(&self, i: usize) -> Figure {
         let s = self.scenario;
         let a = &self.trace.agents[i];
-        let r = design(s).radius;
+        let r = s.design(i).radius;
         let (c0, c1) = plane(&s.roster.position);
         let real: Vec<(f64, f64)> = a.states.iter().map(|x| (x[c0], x[c1])).collect();
         let nominal: Vec<(f64, f64)> = a.nominal.iter().map(|x| (x[c0], x[c1])).collect();

@@ -46,13 +46,25 @@ struct Scenario {
     name: String,
     order: Order,
     sets: Sets,
+    /// The design of `[model]` with `[tube]`.
     designs: Designs,
+    /// Per agent, its own design when it has its own model or tube.
+    own_designs: Vec<Option<Designs>>,
     team: Team<Plant>,
     roster: Roster,
     settings: LoopSettings,
     tolerance: f64,
     disturbance_bound: f64,
     notes: Vec<String>,
+}
+
+impl Scenario {
+    /// The tube design agent `i` runs with.
+    fn design(&self, i: usize) -> &control::tube::TubeDesign {
+        self.own_designs[i]
+            .as_ref()
+            .map_or(&self.designs.used, |d| &d.used)
+    }
 }
 
 /// Reads, validates, runs and reports a tube-NMPC scenario.

@@ -5,7 +5,7 @@
 
 use control::decentralized::{distance, Trace};
 use control::nmpc::SolveStatus;
-use control::tube::{BoxSet, Constant, Region, Source as ConstantSource, TubeDesign};
+use control::tube::{BoxSet, Constant, Region, Source as ConstantSource};
 use serde_json::{json, Value};
 
 use super::model::Order;
@@ -140,7 +140,7 @@ impl<'a> Outcome<'a> {
 
     fn agent_json(&self, i: usize, m: &AgentMetrics) -> Value {
         let s = self.scenario;
-        let d = &s.designs.used;
+        let d = s.design(i);
         let a = &s.team.agents()[i];
         let ocp = a.ocp.data();
         let error_set = (s.order == Order::First).then(|| {
@@ -154,6 +154,10 @@ impl<'a> Outcome<'a> {
             "neighbours": s.roster.neighbours[i].iter().map(|&j| s.roster.labels[j].clone()).collect::<Vec<_>>(),
             "tube_radius": d.radius,
             "velocity_tube_radius": d.velocity_radius,
+            "tube_design": s.own_designs[i].as_ref().map(|o| json!({
+                "constants": o.used.constants.iter().map(constant_json).collect::<Vec<_>>(),
+                "computed": o.computed.as_ref().map(|c| c.constants.iter().map(constant_json).collect::<Vec<_>>()),
+            })),
             "tightened_state": box_json(&d.tightened_state),
             "tightened_error_set": error_set,
             "tightened_velocity": d.tightened_velocity.as_ref().map(region_json),
@@ -242,7 +246,7 @@ impl<'a> Outcome<'a> {
         for (i, m) in self.metrics.iter().enumerate() {
             out += &format!(
                 "  agent {}: final ||e|| {:.4}, max ||x - xbar|| {:.4} (radius {:.4}), violations {}, fallbacks {}\n",
-                s.roster.labels[i], m.final_error, m.max_tube_deviation, d.radius, m.violations(), self.trace.agents[i].fallbacks()
+                s.roster.labels[i], m.final_error, m.max_tube_deviation, s.design(i).radius, m.violations(), self.trace.agents[i].fallbacks()
             );
         }
         out += &format!(
@@ -265,7 +269,7 @@ impl<'a> Outcome<'a> {
 /// The metrics of agent `i`, from the trace.
 fn measure(s: &Scenario, trace: &Trace, i: usize) -> AgentMetrics {
     let a = &trace.agents[i];
-    let d = &s.designs.used;
+    let d = s.design(i);
     let p = match s.order {
         Order::First => s.sets.state.dim(),
         Order::Second(p) => p,
@@ -366,7 +370,7 @@ fn thesis_notes(s: &Scenario, t: &RawThesis, notes: &mut Vec<String>) {
         .take(s.roster.labels.len())
     {
         let minus: Vec<f64> = s.roster.targets[i].iter().map(|x| -x).collect();
-        let ours = d.tightened_state.translated(&minus);
+        let ours = s.design(i).tightened_state.translated(&minus);
         for (c, [lo, hi]) in printed.iter().enumerate().take(ours.dim()) {
             if !close(*lo, ours.lo[c]) || !close(*hi, ours.hi[c]) {
                 notes.push(format!(
@@ -398,9 +402,4 @@ pub(super) fn region_json(r: &Region) -> Value {
         Region::Box(b) => box_json(b),
         Region::Ball { dim, radius } => json!({"ball": {"dim": dim, "radius": radius}}),
     }
-}
-
-/// The design the run used (for the figures).
-pub(super) fn design(s: &Scenario) -> &TubeDesign {
-    &s.designs.used
 }

@@ -200,6 +200,11 @@ pub(super) struct RawTeam {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawAgent {
     pub(super) label: Option<String>,
+    /// This agent's own model (Remark 4.9: heterogeneous agents), with the
+    /// same state and input dimensions as `[model]`.
+    pub(super) model: Option<Spanned<RawModel>>,
+    /// This agent's own `[tube]` (for its own model).
+    pub(super) tube: Option<Spanned<RawTube>>,
     pub(super) initial: Vec<f64>,
     pub(super) target: Vec<f64>,
     pub(super) sensing: Option<f64>,
