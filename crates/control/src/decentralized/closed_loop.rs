@@ -94,14 +94,24 @@ struct Controller {
 }
 
 impl Controller {
-    fn new<M: Model>(agent: &Agent<M>, solver: SolverSettings) -> Controller {
+    /// Buffers for `agent`; until a neighbour's first message arrives, its
+    /// trajectory is taken as its initial position held (what `team`'s
+    /// Step 0 publishes, so a transport that loses it changes nothing).
+    fn new<M: Model>(agent: &Agent<M>, team: &[Agent<M>], solver: SolverSettings) -> Controller {
         let data = agent.ocp.data();
         let rows = (data.horizon.steps + 1) * data.position.len();
+        let held = |j: usize| -> Vec<f64> {
+            let x0 = &team[j].initial;
+            let position = &team[j].ocp.data().position;
+            (0..=data.horizon.steps)
+                .flat_map(|_| position.iter().map(|&c| x0[c]))
+                .collect()
+        };
         Controller {
             cache: Cache::new(&agent.ocp, agent.links.len(), solver),
             plan: vec![0.0; data.horizon.steps * agent.ocp.input_dim()],
             predicted: vec![0.0; rows],
-            received: vec![vec![0.0; rows]; agent.links.len()],
+            received: agent.links.iter().map(|l| held(l.neighbour)).collect(),
             state: agent.initial.clone(),
             nominal: agent.initial.clone(),
             restart_from_plan: false,
@@ -133,7 +143,7 @@ pub fn run<M: Model, T: Transport>(
     let agents = team.agents();
     let mut controllers: Vec<Controller> = agents
         .iter()
-        .map(|a| Controller::new(a, settings.solver))
+        .map(|a| Controller::new(a, agents, settings.solver))
         .collect();
     let h = agents.first().map_or(0.0, |a| a.ocp.data().horizon.step);
     let outputs = settings.outputs_per_period.max(1);

@@ -22,7 +22,9 @@ pub trait Transport {
     /// Agent `agent` announces the trajectory it predicted at period `period`.
     fn publish(&mut self, agent: usize, period: usize, positions: &[f64]);
 
-    /// The latest trajectory agent `agent` published, if any.
+    /// The latest trajectory agent `agent` published, if any. When it
+    /// returns `None`, a controller keeps the buffer it filled last, not
+    /// shifted (before any message: the neighbour's initial position held).
     fn latest(&self, agent: usize) -> Option<Message<'_>>;
 }
 
