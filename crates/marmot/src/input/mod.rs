@@ -5,6 +5,7 @@ pub mod file_or;
 pub mod formula_text;
 pub mod location;
 pub mod run_spec;
+pub mod semantics_value;
 pub mod time_value;
 pub mod word_file;
 pub mod wts_file;

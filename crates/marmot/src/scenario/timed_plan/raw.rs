@@ -1,10 +1,11 @@
 //! The `timed-plan` scenario as written (serde), before validation.
 
-use mitl::Semantics;
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::input::semantics_value::SemanticsValue;
 use crate::input::time_value::TimeValue;
+use crate::input::wts_file::RawTransition;
 
 /// The whole file.
 #[derive(Deserialize)]
@@ -16,7 +17,7 @@ pub struct RawScenario {
     pub description: Option<String>,
     /// `"weak"` (default) or `"strict"`, for every formula.
     #[serde(default)]
-    pub semantics: RawSemantics,
+    pub semantics: SemanticsValue,
     /// The team task φ_G, optional.
     pub team: Option<Spanned<String>>,
     /// The weight β of the cycle duration in the cost (default 1).
@@ -30,24 +31,6 @@ pub struct RawScenario {
     #[serde(default)]
     pub notes: Vec<String>,
     pub agents: Vec<Spanned<RawAgent>>,
-}
-
-/// The semantics as written.
-#[derive(Clone, Copy, Debug, Default, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RawSemantics {
-    #[default]
-    Weak,
-    Strict,
-}
-
-impl From<RawSemantics> for Semantics {
-    fn from(s: RawSemantics) -> Semantics {
-        match s {
-            RawSemantics::Weak => Semantics::Weak,
-            RawSemantics::Strict => Semantics::Strict,
-        }
-    }
 }
 
 /// One agent: its WTS (Def. 5.1) and its task.
@@ -71,14 +54,4 @@ pub struct RawState {
     pub name: String,
     #[serde(default)]
     pub labels: Vec<String>,
-}
-
-/// A weighted transition.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTransition {
-    pub from: String,
-    pub to: String,
-    pub weight: TimeValue,
-    pub action: Option<String>,
 }
