@@ -65,6 +65,11 @@ fn section_4_4_runs_inside_its_tubes_and_reports_every_field() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let s = json(&o);
+    let written: Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json is JSON");
+    assert_eq!(written["agents"], s["agents"]);
     assert_eq!(s["kind"], "tube-nmpc");
     assert_eq!(s["passed"], true);
     let agents = s["agents"].as_array().expect("agents");
