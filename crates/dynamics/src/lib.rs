@@ -35,7 +35,7 @@ pub mod system;
 
 pub use dopri5::{Dopri5, IntegrationError, Stats, Stepping};
 pub use jacobian::{jacobians, Jacobians};
-pub use model::{rk4_step, Model, Scalar};
+pub use model::{rk4_step, rk4_step_in, Model, Scalar};
 pub use random::SplitMix64;
 pub use rigid_body::{Disturbance, PitchSingular, RigidBody};
 pub use system::System;

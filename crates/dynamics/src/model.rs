@@ -42,14 +42,22 @@ pub fn rk4_step<M: Model, S: Scalar>(model: &M, t: f64, h: f64, x: &mut [S], u: 
     );
     if n <= STACK {
         let mut buf = [S::from(0.0); 5 * STACK];
-        rk4_in(model, t, h, x, u, &mut buf[..5 * n]);
+        rk4_step_in(model, t, h, x, u, &mut buf[..5 * n]);
     } else {
-        rk4_in(model, t, h, x, u, &mut vec![S::from(0.0); 5 * n]);
+        rk4_step_in(model, t, h, x, u, &mut vec![S::from(0.0); 5 * n]);
     }
 }
 
-/// [`rk4_step`] with the four stages and the stage state in `buf` (`5 n`).
-fn rk4_in<M: Model, S: Scalar>(model: &M, t: f64, h: f64, x: &mut [S], u: &[S], buf: &mut [S]) {
+/// [`rk4_step`] with the four stages and the stage state in the caller's
+/// `buf` (length `5 n`), for loops that must not allocate.
+pub fn rk4_step_in<M: Model, S: Scalar>(
+    model: &M,
+    t: f64,
+    h: f64,
+    x: &mut [S],
+    u: &[S],
+    buf: &mut [S],
+) {
     let n = x.len();
     let (k1, rest) = buf.split_at_mut(n);
     let (k2, rest) = rest.split_at_mut(n);

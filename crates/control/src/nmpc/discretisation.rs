@@ -3,48 +3,22 @@
 //! `A_k = ∂x_{k+1}/∂x_k`, `B_k = ∂x_{k+1}/∂u_k` of that map from forward-mode
 //! dual numbers (one `Dual64` pass per column).
 //!
-//! The step performs the same floating-point operations as
-//! [`dynamics::rk4_step`] (a test checks they agree bit for bit) but works in
-//! buffers allocated once, so the solver's iteration loop never allocates.
+//! The step is [`dynamics::rk4_step_in`] in buffers allocated once, so the
+//! solver's iteration loop never allocates.
 
-use dynamics::{Model, Scalar};
+use dynamics::{rk4_step_in, Model, Scalar};
 use num_dual::Dual64;
 
 /// Stage buffers of one RK4 step over the scalar `S`.
 #[derive(Debug, Clone)]
 pub(crate) struct Rk4<S> {
-    k: [Vec<S>; 4],
-    stage: Vec<S>,
+    buf: Vec<S>,
 }
 
 impl<S: Scalar> Rk4<S> {
     pub(crate) fn new(n: usize) -> Self {
-        let zero = || vec![S::from(0.0); n];
         Self {
-            k: [zero(), zero(), zero(), zero()],
-            stage: zero(),
-        }
-    }
-
-    /// One RK4 step of length `h` from `t`, overwriting `x`.
-    fn step<M: Model>(&mut self, model: &M, t: f64, h: f64, x: &mut [S], u: &[S]) {
-        let [k1, k2, k3, k4] = &mut self.k;
-        let stage = &mut self.stage;
-        model.rhs(t, x, u, k1);
-        for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k1.iter())) {
-            *s = *xi + *ki * (0.5 * h);
-        }
-        model.rhs(t + 0.5 * h, stage, u, k2);
-        for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k2.iter())) {
-            *s = *xi + *ki * (0.5 * h);
-        }
-        model.rhs(t + 0.5 * h, stage, u, k3);
-        for (s, (xi, ki)) in stage.iter_mut().zip(x.iter().zip(k3.iter())) {
-            *s = *xi + *ki * h;
-        }
-        model.rhs(t + h, stage, u, k4);
-        for i in 0..x.len() {
-            x[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0);
+            buf: vec![S::from(0.0); 5 * n],
         }
     }
 
@@ -60,7 +34,7 @@ impl<S: Scalar> Rk4<S> {
     ) {
         let dt = h / substeps as f64;
         for s in 0..substeps {
-            self.step(model, t + s as f64 * dt, dt, x, u);
+            rk4_step_in(model, t + s as f64 * dt, dt, x, u, &mut self.buf);
         }
     }
 }
