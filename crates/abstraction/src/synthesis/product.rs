@@ -40,6 +40,13 @@ impl<'a, C: Coupling> ProductWts<'a, C> {
         self.abstraction
     }
 
+    /// The actions `(l_i, l_j…)` of agent `i`'s WTS (Def. 6.2) met so far,
+    /// and the transitions they enable.
+    pub fn explored(&self, agent: usize) -> (usize, usize) {
+        let cache = &self.cache[agent];
+        (cache.len(), cache.values().map(Vec::len).sum())
+    }
+
     /// `Post_i(l_i, pr_i(l))`, cached.
     fn post(&mut self, agent: usize, tuple: &[u32]) -> &[u32] {
         let graph = self.abstraction.coupling().graph();

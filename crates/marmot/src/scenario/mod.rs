@@ -4,6 +4,7 @@
 //! location; relative paths are resolved against the scenario file's
 //! directory; each kind validates its raw file once into built models, then runs.
 
+pub mod coupled;
 pub mod formation;
 pub mod monitor;
 pub mod timed_plan;
@@ -22,7 +23,7 @@ pub const DEFAULT: (&str, &str) = (
 );
 
 /// The kinds this version of Marmot runs.
-pub const KINDS: &[&str] = &["monitor", "formation", "timed-plan", "tube-nmpc"];
+pub const KINDS: &[&str] = &["monitor", "formation", "timed-plan", "tube-nmpc", "coupled-abstraction"];
 
 /// Options of `marmot run` that apply across kinds.
 #[derive(Clone, Copy, Debug, Default)]
@@ -55,6 +56,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         "formation" => formation::run(source, options),
         "timed-plan" => timed_plan::run(source, options),
         "tube-nmpc" => tube_nmpc::run(source, options),
+        "coupled-abstraction" => coupled::run(source, options),
         other => Err(source.error_at(
             kind.span(),
             format!(

@@ -1,0 +1,141 @@
+//! Validation of the raw scenario into an abstraction, initial cells and
+//! formulas; every error is located in the file.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::ops::Range;
+
+use abstraction::{
+    time_step_interval, Abstraction, Boundedness, CellId, Cells, Consensus, Constants, Cuboid,
+    Decomposition, Discretization, Graph, Region, TimeStep,
+};
+use mitl::Formula;
+
+use super::raw::{RawRegion, RawScenario};
+use crate::input::formula_text::parse_formula_in;
+use crate::input::{Located, Source};
+
+/// A validated scenario.
+pub(super) struct Built {
+    pub(super) abstraction: Abstraction<Consensus>,
+    pub(super) bounds: Boundedness,
+    pub(super) interval: (f64, f64),
+    pub(super) positions: Vec<Vec<f64>>,
+    pub(super) initial: Vec<CellId>,
+    pub(super) formulas: Vec<Formula>,
+}
+
+/// Validates `raw`.
+pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located> {
+    let n = raw.agents.len();
+    let at = |span: Range<usize>, e: String| source.error_at(span, e);
+    let edges: Vec<(usize, usize)> = raw
+        .graph
+        .get_ref()
+        .edges
+        .iter()
+        .map(|&[a, b]| (a.wrapping_sub(1), b.wrapping_sub(1)))
+        .collect();
+    if raw.graph.get_ref().edges.iter().flatten().any(|&a| a == 0) {
+        return Err(at(raw.graph.span(), "agents are numbered from 1".into()));
+    }
+    let graph = Graph::new(n, &edges).map_err(|e| at(raw.graph.span(), format!("graph: {e}")))?;
+    let a = raw.abstraction.get_ref();
+    let span = raw.abstraction.span();
+    let fail = |e: abstraction::AbstractionError| at(span.clone(), format!("abstraction: {e}"));
+    let dim = a.lo.len();
+    let roi = Cuboid::new(a.lo.clone(), a.hi.clone()).ok_or_else(|| {
+        at(
+            span.clone(),
+            "abstraction: the region of interest needs lo < hi on every axis".into(),
+        )
+    })?;
+    let bounds = Boundedness::with_margin(&graph, a.v_max, a.r_bar_margin).map_err(fail)?;
+    let constants = Constants::consensus(&graph, &bounds);
+    let disc = match a.dt {
+        Some(dt) => Discretization::check(constants, a.lambda, a.v_max, a.d_max, dt),
+        None => Discretization::choose(constants, a.lambda, a.v_max, a.d_max, TimeStep::Largest),
+    }
+    .map_err(fail)?;
+    let interval = time_step_interval(&constants, a.lambda, a.v_max, a.d_max).map_err(fail)?;
+    let regions = raw
+        .regions
+        .iter()
+        .map(|r| region(source, r, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let s = Decomposition::new(n, dim, regions)
+        .map_err(|e| at(span.clone(), format!("regions: {e}")))?;
+    let cells = Cells::compliant(roi, a.d_max, &s).map_err(fail)?;
+    let abstraction = Abstraction::new(Consensus::new(graph, dim), cells, disc).map_err(fail)?;
+    let mut positions = Vec::with_capacity(n);
+    let mut initial = Vec::with_capacity(n);
+    let mut formulas = Vec::with_capacity(n);
+    for (i, agent) in raw.agents.iter().enumerate() {
+        let g = agent.get_ref();
+        let cell = abstraction.cell_of(&g.position).map_err(|_| {
+            at(
+                agent.span(),
+                format!(
+                    "agent {}: position {:?} lies outside the region of interest",
+                    i + 1,
+                    g.position
+                ),
+            )
+        })?;
+        let what = format!("agent {}", i + 1);
+        let f = parse_formula_in(source, g.formula.span(), g.formula.get_ref(), &what)?;
+        let sigma = abstraction::synthesis::services_of(&abstraction, i);
+        if let Some(atom) = f.atoms().into_iter().find(|a| !sigma.contains(*a)) {
+            let known: Vec<&str> = sigma.iter().map(String::as_str).collect();
+            return Err(at(
+                g.formula.span(),
+                format!(
+                    "agent {}: the formula uses `{atom}`, which no region offers to this agent (its services: {})",
+                    i + 1,
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ),
+            ));
+        }
+        positions.push(g.position.clone());
+        initial.push(cell);
+        formulas.push(f);
+    }
+    Ok(Built {
+        abstraction,
+        bounds,
+        interval,
+        positions,
+        initial,
+        formulas,
+    })
+}
+
+/// One region, with its services keyed by 0-based agent.
+fn region(source: &Source, r: &toml::Spanned<RawRegion>, agents: usize) -> Result<Region, Located> {
+    let g = r.get_ref();
+    let mut services: BTreeMap<usize, BTreeSet<String>> = BTreeMap::new();
+    for (key, list) in &g.services {
+        let agent = key
+            .parse::<usize>()
+            .ok()
+            .filter(|&a| (1..=agents).contains(&a))
+            .ok_or_else(|| {
+                source.error_at(
+                    r.span(),
+                    format!(
+                        "region `{}`: services are keyed by agent number 1..={agents}, got `{key}`",
+                        g.name
+                    ),
+                )
+            })?;
+        services
+            .entry(agent - 1)
+            .or_default()
+            .extend(list.iter().cloned());
+    }
+    Region::new(g.name.clone(), g.lo.clone(), g.hi.clone(), services)
+        .map_err(|e| source.error_at(r.span(), format!("region `{}`: {e}", g.name)))
+}
