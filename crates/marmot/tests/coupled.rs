@@ -1,0 +1,234 @@
+//! `kind = "coupled-abstraction"` as a user runs it: Section 6.6 with its
+//! summary and files, invalid files (exit 2, located), and tasks the
+//! coupling makes unsatisfiable (exit 1).
+
+mod common;
+
+use common::{json, marmot, scratch, stderr, write};
+
+const THESIS: &str = "scenarios/thesis/ch6-five-agents.toml";
+
+fn thesis_text() -> String {
+    std::fs::read_to_string(common::root().join(THESIS)).expect("thesis scenario")
+}
+
+/// The thesis scenario with `from` replaced by `to` (which must occur).
+fn variant(name: &str, from: &str, to: &str) -> String {
+    let text = thesis_text();
+    assert!(text.contains(from), "{from}");
+    let dir = scratch(&format!("coupled-{name}"));
+    write(&dir, "scenario.toml", &text.replacen(from, to, 1))
+}
+
+/// The times of the letters of a word (prefix then cycle) holding `service`.
+fn times_with(word: &serde_json::Value, service: &str) -> Vec<f64> {
+    let mut letters: Vec<&serde_json::Value> =
+        word["prefix"].as_array().expect("prefix").iter().collect();
+    letters.extend(word["cycle"].as_array().expect("cycle"));
+    letters
+        .iter()
+        .filter(|l| l[0].as_array().expect("props").iter().any(|p| p == service))
+        .map(|l| l[1].as_str().expect("time").parse().expect("decimal"))
+        .collect()
+}
+
+#[test]
+fn thesis_section_6_6_synthesises_and_verifies_the_closed_loop() {
+    let dir = scratch("coupled-thesis");
+    let out = dir.join("out");
+    let o = marmot(&[
+        "run",
+        THESIS,
+        "--format",
+        "json",
+        "--out",
+        out.to_str().expect("path"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["kind"], "coupled-abstraction");
+    assert_eq!(
+        s["edges"],
+        serde_json::json!([[1, 2], [2, 3], [3, 4], [4, 5]])
+    );
+    let c = &s["constants"];
+    // The path of five: λ2 = 2 - 2cos(π/5), K2 = 2√5·4·sqrt(λ_max)/λ2².
+    let pi = std::f64::consts::PI;
+    let (l2, lmax) = (
+        2.0 - 2.0 * (pi / 5.0).cos(),
+        2.0 - 2.0 * (4.0 * pi / 5.0).cos(),
+    );
+    let k2 = 2.0 * 5f64.sqrt() * 4.0 * lmax.sqrt() / (l2 * l2);
+    let num = |v: &serde_json::Value| v.as_f64().expect("number");
+    assert!((num(&c["K2"]) - k2).abs() < 1e-9 * k2);
+    assert!((num(&c["R_bar"]) - 1.01 * k2 * 1e4).abs() < 1e-6 * k2 * 1e4);
+    assert!((num(&c["M"]) - 2f64.sqrt() * num(&c["R_bar"])).abs() < 1e-6 * num(&c["M"]));
+    assert!((num(&c["L1"]) - 2f64.sqrt()).abs() < 1e-12);
+    assert_eq!(num(&c["L2"]), 2.0);
+    assert!((num(&c["L"]) - 14.0).abs() < 1e-12);
+    let (lo, hi) = (num(&c["dt_interval"][0]), num(&c["dt_interval"][1]));
+    assert!(lo < 1e-4 && 1e-4 < hi && hi < 1.95e-4, "[{lo}, {hi}]");
+    assert!(num(&c["ball_radius"]) > 0.099 && num(&c["ball_radius"]) < 0.101);
+    for b in c["input_bounds"].as_array().expect("bounds") {
+        assert!(num(b) <= 1e4);
+    }
+    // Table 6.1 analogue: layer 1 is the product of the agents' successor sets.
+    let table = s["product"]["table"].as_array().expect("table");
+    let first: u64 = s["per_agent"]
+        .as_array()
+        .expect("agents")
+        .iter()
+        .map(|a| a["successors_of_initial"].as_u64().expect("count"))
+        .product();
+    assert_eq!(table[0]["reachable_states"].as_u64(), Some(first));
+    assert_eq!(table[0]["thesis_reachable_states"], 4);
+    assert_eq!(s["product"]["stopped_at_step"], 2);
+    for a in s["per_agent"].as_array().expect("agents") {
+        assert_eq!(a["cells"], s["cells"]["count"]);
+        assert!(a["transitions_explored"].as_u64().expect("count") >= 5);
+    }
+    // The runs and words: every agent's word meets its windows.
+    assert_eq!(s["synthesis"]["method"], "selection");
+    let runs = s["synthesis"]["runs"].as_array().expect("runs");
+    let within = |agent: usize, service: &str, a: f64, b: f64| {
+        let times = times_with(&runs[agent]["word"], service);
+        assert!(
+            times.iter().any(|&t| a - 1e-12 <= t && t <= b + 1e-12),
+            "agent {}: {service} at {times:?}",
+            agent + 1
+        );
+    };
+    within(0, "meet12", 0.0012, 0.0017);
+    within(1, "meet21", 0.0012, 0.0017);
+    within(2, "meet35", 0.0015, 0.0018);
+    within(3, "grey1", 0.0001, 0.0005);
+    within(3, "grey2", 0.0007, 0.0012);
+    within(4, "meet53", 0.0012, 0.0018);
+    assert!(times_with(&runs[0]["word"], "obs1").is_empty());
+    assert!(times_with(&runs[4]["word"], "obs2").is_empty());
+    // The closed loop: verified, within v_max, and the service words read
+    // off the continuous positions meet the same windows.
+    let v = &s["verification"];
+    assert_eq!(v["passed"], true);
+    for u in v["max_input"].as_array().expect("inputs") {
+        assert!(num(u) <= 1e4);
+    }
+    let words = v["service_words"].as_array().expect("words");
+    let t = times_with(&words[0], "meet12");
+    assert!(
+        t.iter().any(|&t| (0.0012..=0.0017 + 1e-12).contains(&t)),
+        "{t:?}"
+    );
+    for f in [
+        "summary.json",
+        "traces/closed_loop.csv",
+        "traces/runs.csv",
+        "figures/cells.svg",
+        "figures/reachable.svg",
+        "figures/runs.svg",
+    ] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|_| panic!("{f} written"));
+        assert!(!text.is_empty(), "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("traces/closed_loop.csv")).expect("trace");
+    assert!(csv.starts_with("t,x1_1,x1_2,x2_1"));
+    let steps = v["steps_simulated"].as_u64().expect("steps") as usize;
+    assert_eq!(csv.lines().count(), 1 + 1 + 8 * steps);
+}
+
+#[test]
+fn invalid_scenarios_exit_2_with_their_location() {
+    let cases = [
+        (
+            "thesis-dt",
+            "\ndt = 1e-4\n",
+            "\ndt = 0.1\n",
+            vec![":39:1:", "violates (6.9)", "[τ-, τ+]"],
+        ),
+        (
+            "unknown-key",
+            "\nv_max = 1e4\n",
+            "\nv_maxx = 1e4\n",
+            vec![":40:1:", "unknown field `v_maxx`"],
+        ),
+        (
+            "foreign-service",
+            "formula = \"F[0.0012,0.0017] meet21\"",
+            "formula = \"F[0.0012,0.0017] meet12\"",
+            vec![":100:11:", "agent 2", "`meet12`", "meet21"],
+        ),
+        (
+            "bad-agent-number",
+            "services = { 4 = [\"grey1\"] }",
+            "services = { 9 = [\"grey1\"] }",
+            vec![":68:1:", "agent number 1..=5", "`9`"],
+        ),
+        (
+            "outside",
+            "position = [4, -5]",
+            "position = [40, -5]",
+            vec![":113:1:", "agent 5", "outside the region of interest"],
+        ),
+        (
+            "bad-formula",
+            "formula = \"F[0.0015,0.0018] meet35\"",
+            "formula = \"F[0.0018,0.0015] meet35\"",
+            vec![":105:", "agent 3"],
+        ),
+    ];
+    for (name, from, to, wanted) in cases {
+        let path = variant(name, from, to);
+        let o = marmot(&["run", &path]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        for w in wanted {
+            assert!(err.contains(w), "{name}: missing `{w}` in\n{err}");
+        }
+    }
+}
+
+/// Agent 4 must reach grey 2 by step 3 (0.3 ms): 1.2 away at one cell
+/// (0.175) per step it needs 7 steps, so no run of T_p satisfies φ4 and
+/// the centralised product says so: exit 1.
+#[test]
+fn an_unreachable_deadline_is_unsatisfiable() {
+    let text = thesis_text()
+        .replacen(
+            "F[0.0001,0.0005] grey1 && F[0.0007,0.0012] grey2",
+            "F[0,0.0003] grey2",
+            1,
+        )
+        .replacen("selections = 10", "selections = 1", 1);
+    // Two agents only, so that the centralised product stays small.
+    let two = two_agent_variant(&text);
+    let dir = scratch("coupled-unsat");
+    let path = write(&dir, "scenario.toml", &two);
+    let o = marmot(&["run", &path, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["synthesis"]["method"], "none");
+    assert!(s["synthesis"]["centralized_states"].as_u64().expect("ran") > 0);
+}
+
+/// Agents 3 and 4 of the thesis scenario alone (agent 4 renumbered 2).
+fn two_agent_variant(text: &str) -> String {
+    let start = text.find("[[regions]]").expect("regions");
+    let header = text[..start]
+        .replacen(
+            "edges = [[1, 2], [2, 3], [3, 4], [4, 5]]",
+            "edges = [[1, 2]]",
+            1,
+        )
+        .replacen(
+            "lo = [-4, -7]\nhi = [8, 7]",
+            "lo = [5, 0]\nhi = [7.5, 3.5]",
+            1,
+        );
+    format!(
+        "{header}[[regions]]\nname = \"grey 2\"\nlo = [6.2, 1.2]\nhi = [7.2, 1.8]\nservices = {{ 2 = [\"grey2\"] }}\n\n\
+         [[regions]]\nname = \"goal\"\nlo = [5, 3]\nhi = [5.5, 3.5]\nservices = {{ 1 = [\"goal\"] }}\n\n\
+         [[agents]]\nposition = [5.6, 3]\nformula = \"F[0,0.001] goal\"\n\n\
+         [[agents]]\nposition = [6, 3]\nformula = \"F[0,0.0003] grey2\"\n"
+    )
+}
