@@ -1,0 +1,349 @@
+//! Cost of cooperative planning (Chapter 5) on grid worlds: translation of
+//! the task formulas, the local Büchi WTS of one agent (Def. 5.4), and the
+//! global Büchi WTS of 2 to 6 agents (Defs. 5.6, 5.8) with the optimal lasso
+//! search, through [`mitl::plan::solve`].
+//!
+//! `cargo bench -p mitl --bench plan` runs the criterion groups (whole
+//! `solve` calls, and `translate` alone). With `PLAN_TABLE=1` the binary
+//! instead solves every case of the tables (larger ones included) and prints
+//! the sizes and per-phase times of [`mitl::plan::Stats`], the best of
+//! `PLAN_REPS` runs (default 3); `PLAN_GROUP=translate|local|global` to one
+//! table and `PLAN_CASE=<name>` to one case,
+//! for measuring its peak RSS with `/usr/bin/time -f %M`. The results are in
+//! `docs/benchmarks.md` ("Planning (Chapter 5)").
+
+#![allow(missing_docs)]
+
+mod fixtures;
+
+use std::time::Duration;
+
+use criterion::{black_box, BenchmarkId, Criterion, Throughput};
+use fixtures::{agent_task, all_meet, formula_of, meet_window, recharge, safe, single, Grid};
+use mitl::plan::{solve, Options, Outcome, Problem, Progress, Stats};
+use mitl::tba::translate;
+use mitl::Semantics;
+
+/// One planning problem of the tables.
+struct Case {
+    /// Unique name (for `PLAN_CASE`).
+    name: String,
+    /// The problem.
+    problem: Problem,
+    /// Whether criterion times it too (small enough for 10 samples).
+    timed: bool,
+}
+
+/// Formula families for the translation: `(name, formula)`.
+fn formulas() -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for t in [5, 10, 20, 40, 80] {
+        out.push((format!("recharge T={t}"), recharge(1, t)));
+    }
+    out.push(("safe".into(), safe(1)));
+    for (a, b) in [(2, 5), (10, 25), (40, 100)] {
+        out.push((format!("meet [{a},{b}]"), meet_window(1, a, b)));
+    }
+    out.push(("task T=12".into(), agent_task(1, 12)));
+    out.push((
+        "task T=12 && meet [10,25]".into(),
+        format!("{} && {}", agent_task(1, 12), meet_window(1, 10, 25)),
+    ));
+    for k in 1..=3 {
+        let parts: Vec<String> = (1..=k).map(|j| recharge(j, 10)).collect();
+        out.push((format!("{k} x recharge T=10"), parts.join(" && ")));
+    }
+    for n in [2, 4, 6] {
+        out.push((
+            format!("team G F meet n={n}"),
+            format!("G F {}", all_meet(n)),
+        ));
+        out.push((
+            format!("team G F[0,20] meet n={n}"),
+            format!("G F[0,20] {}", all_meet(n)),
+        ));
+    }
+    out
+}
+
+/// One agent alone, three families: square grids with the recharge period
+/// growing with the side (the reachable part grows with both); a 20 x 20
+/// grid with growing periods (the clock's range grows); and the untimed
+/// task `G F meet1 && G !obs1` on large grids (thousands of regions).
+fn local_cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for (side, timed) in [(5, true), (10, true), (15, false), (20, false), (25, false)] {
+        let t = 2 * side as u64;
+        out.push(Case {
+            name: format!("local {side}x{side} T={t}"),
+            problem: single(Grid::new(side, side), &agent_task(1, t)),
+            timed,
+        });
+    }
+    for t in [5, 10, 20] {
+        out.push(Case {
+            name: format!("local 20x20 T={t}"),
+            problem: single(Grid::new(20, 20), &agent_task(1, t)),
+            timed: false,
+        });
+    }
+    for (side, timed) in [(10, true), (30, true), (60, false), (100, false)] {
+        out.push(Case {
+            name: format!("local {side}x{side} untimed"),
+            problem: single(Grid::new(side, side), &format!("G F meet1 && {}", safe(1))),
+            timed,
+        });
+    }
+    out
+}
+
+/// `n` agents on one grid size, each recharging every `t` and avoiding
+/// obstacles, meeting in the centre infinitely often (`G F (meet1 && ...)`),
+/// or without a team task. `2x3 T=6 n=4 meet` is the first to stop at the
+/// state limit (in the lasso search).
+fn global_cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    let mut case = |rows, cols, t, n, team: bool| {
+        let task = format!("G F {}", all_meet(n));
+        let label = if team { "meet" } else { "no team" };
+        out.push(Case {
+            name: format!("global {rows}x{cols} T={t} n={n} {label}"),
+            problem: fixtures::team_problem(
+                Grid::new(rows, cols),
+                n,
+                t,
+                team.then_some(task.as_str()),
+            ),
+            timed: n <= 3 && rows * cols <= 6,
+        });
+    };
+    for n in 2..=4 {
+        case(2, 2, 4, n, true);
+    }
+    for n in 2..=4 {
+        case(2, 3, 6, n, true);
+    }
+    for n in 2..=6 {
+        case(2, 2, 4, n, false);
+    }
+    for n in 2..=3 {
+        case(3, 3, 8, n, false);
+    }
+    out
+}
+
+/// The largest count each product reported, for the cases that stop at the limit.
+#[derive(Default)]
+struct Largest(Vec<(String, usize)>);
+
+impl Progress for Largest {
+    fn explored(&mut self, product: &str, states: usize) {
+        match self.0.iter_mut().find(|(p, _)| p == product) {
+            Some(entry) => entry.1 = entry.1.max(states),
+            None => self.0.push((product.to_string(), states)),
+        }
+    }
+}
+
+fn options() -> Options {
+    Options::default()
+}
+
+fn stats(outcome: &Outcome) -> &Stats {
+    match outcome {
+        Outcome::Satisfiable(_, s) | Outcome::Unsatisfiable(_, s) => s,
+    }
+}
+
+fn verdict(outcome: &Outcome) -> String {
+    match outcome {
+        Outcome::Satisfiable(plan, _) => format!("sat {}+{}", plan.prefix, plan.cycle),
+        Outcome::Unsatisfiable(..) => "unsat".into(),
+    }
+}
+
+fn bench_translate(c: &mut Criterion) {
+    let mut group = c.benchmark_group("plan/translate");
+    for (name, src) in formulas() {
+        let f = formula_of(&src);
+        let clock = std::time::Instant::now();
+        // Criterion times the ones that take well under a second.
+        if translate(&f, Semantics::Weak).is_err() || clock.elapsed() > Duration::from_millis(100) {
+            continue;
+        }
+        group.bench_function(BenchmarkId::from_parameter(&name), |b| {
+            b.iter(|| translate(black_box(&f), Semantics::Weak).expect("translates"))
+        });
+    }
+    group.finish();
+}
+
+fn bench_solve(c: &mut Criterion, group: &str, cases: Vec<Case>) {
+    let mut group = c.benchmark_group(group);
+    for case in cases.into_iter().filter(|c| c.timed) {
+        let outcome = solve(&case.problem, &options(), &mut ()).expect("within the limits");
+        let s = stats(&outcome);
+        let states = s.local_products.iter().map(|p| p.states).sum::<usize>()
+            + s.global_product.map_or(0, |g| g.states);
+        group.throughput(Throughput::Elements(states as u64));
+        group.bench_function(BenchmarkId::from_parameter(&case.name), |b| {
+            b.iter(|| solve(black_box(&case.problem), &options(), &mut ()).expect("solves"))
+        });
+    }
+    group.finish();
+}
+
+/// The best of `reps` runs of each phase, with the sizes of the first.
+fn measure(problem: &Problem, reps: usize) -> Result<(Stats, String), String> {
+    let mut best: Option<(Stats, String)> = None;
+    for _ in 0..reps {
+        let mut seen = Largest::default();
+        let outcome = solve(problem, &options(), &mut seen).map_err(|e| {
+            let reached: Vec<String> = seen.0.iter().map(|(p, n)| format!("{p}: {n}")).collect();
+            format!("{e} [states counted before: {}]", reached.join(", "))
+        })?;
+        let s = stats(&outcome).clone();
+        best = Some(match best {
+            None => (s, verdict(&outcome)),
+            Some((mut b, v)) => {
+                let (t, n) = (&mut b.timings, s.timings);
+                t.translate = t.translate.min(n.translate);
+                t.local = t.local.min(n.local);
+                t.global = t.global.min(n.global);
+                t.search = t.search.min(n.search);
+                t.recheck = t.recheck.min(n.recheck);
+                (b, v)
+            }
+        });
+    }
+    best.ok_or_else(|| "no run".into())
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Microseconds per state (`-` without states).
+fn per_state(d: Duration, states: usize) -> String {
+    if states == 0 {
+        "-".into()
+    } else {
+        format!("{:.2}", d.as_secs_f64() * 1e6 / states as f64)
+    }
+}
+
+fn print_translations(only: Option<&str>) {
+    println!("| formula | locations | edges | clocks | sets | translate (µs) |");
+    println!("|---|---:|---:|---:|---:|---:|");
+    for (name, src) in formulas() {
+        if only.is_some_and(|o| o != name) {
+            continue;
+        }
+        let f = formula_of(&src);
+        let mut best = Duration::MAX;
+        let (mut tba, mut runs) = (None, 0);
+        // Repeated only while cheap: the largest take seconds.
+        while tba.is_none() || best < Duration::from_millis(100) && runs < 5 {
+            let clock = std::time::Instant::now();
+            let t = translate(&f, Semantics::Weak);
+            best = best.min(clock.elapsed());
+            tba = Some(t);
+            runs += 1;
+        }
+        let tba = match tba.expect("translated") {
+            Ok(tba) => tba,
+            Err(e) => {
+                println!("| `{src}` | {e} (after {:.0} ms) | | | | |", ms(best));
+                continue;
+            }
+        };
+        println!(
+            "| `{src}` | {} | {} | {} | {} | {:.0} |",
+            tba.locations().len(),
+            tba.edges().len(),
+            tba.clocks().len(),
+            tba.acceptance().len(),
+            best.as_secs_f64() * 1e6
+        );
+    }
+}
+
+fn print_cases(cases: Vec<Case>, only: Option<&str>, reps: usize) {
+    println!(
+        "| case | local states | local trans | live | reduced | local (ms) | local µs/state | \
+         global states | global trans | reduced | global (ms) | global µs/state | \
+         search expanded | search (ms) | recheck (ms) | result |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    for case in cases {
+        if only.is_some_and(|o| o != case.name) {
+            continue;
+        }
+        match measure(&case.problem, reps) {
+            Err(e) => println!("| {} | {e} |", case.name),
+            Ok((s, v)) => {
+                let sum = |f: fn(&mitl::plan::ProductStats) -> usize| {
+                    s.local_products.iter().map(f).sum::<usize>()
+                };
+                let (ls, lt) = (sum(|p| p.states), sum(|p| p.transitions));
+                let g = s.global_product.unwrap_or_default();
+                let t = s.timings;
+                println!(
+                    "| {} | {ls} | {lt} | {} | {} | {:.1} | {} | {} | {} | {} | {:.1} | {} | {} | {:.1} | {:.1} | {v} |",
+                    case.name,
+                    sum(|p| p.live),
+                    sum(|p| p.reduced),
+                    ms(t.local),
+                    per_state(t.local, ls),
+                    g.states,
+                    g.transitions,
+                    g.reduced,
+                    ms(t.global),
+                    per_state(t.global, g.states),
+                    s.search_expanded,
+                    ms(t.search),
+                    ms(t.recheck),
+                );
+            }
+        }
+    }
+}
+
+fn tables() {
+    let only = std::env::var("PLAN_CASE").ok();
+    let reps = std::env::var("PLAN_REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(3);
+    let only = only.as_deref();
+    let group = std::env::var("PLAN_GROUP").ok();
+    let wanted = |g: &str| group.as_deref().is_none_or(|w| w == g);
+    if wanted("translate") {
+        println!("### Translation\n");
+        print_translations(only);
+    }
+    if wanted("local") {
+        println!("\n### Local Büchi WTS (one agent)\n");
+        print_cases(local_cases(), only, reps);
+    }
+    if wanted("global") {
+        println!("\n### Global Büchi WTS and search\n");
+        print_cases(global_cases(), only, reps);
+    }
+}
+
+fn main() {
+    if std::env::var_os("PLAN_TABLE").is_some() {
+        tables();
+        return;
+    }
+    let mut c = Criterion::default()
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .configure_from_args();
+    bench_translate(&mut c);
+    bench_solve(&mut c, "plan/local", local_cases());
+    bench_solve(&mut c, "plan/global", global_cases());
+    c.final_summary();
+}
