@@ -5,7 +5,7 @@
 mod common;
 
 use common::formulas::formulas_with;
-use common::words::arb_lasso;
+use common::words::{arb_lasso, lasso_from};
 use mitl::tba::{accepts, degeneralize, translate, translate_within, Limits, Tba};
 use mitl::{check, parse, Formula, Interval, Letter, Semantics, Time, TimedWord, Upper, Verdict};
 use proptest::prelude::*;
@@ -38,6 +38,32 @@ fn arb_small_interval() -> impl Strategy<Value = Interval> {
     prop_oneof![2 => Just(Interval::UNBOUNDED), 5 => bounded, 2 => unbounded]
 }
 
+/// Narrow bounded intervals in quarters, `a > b − a`: width 1-2 quarters,
+/// lower bound up to 9 quarters, so `⌈b/(b−a)⌉` runs from 3 to 10 (the
+/// many-slot regime of chains and groups).
+fn arb_narrow_interval() -> impl Strategy<Value = Interval> {
+    (1u64..=2, 0u64..=7, any::<bool>(), any::<bool>()).prop_map(|(width, extra, lc, uc)| {
+        let lo = width + 1 + extra;
+        Interval::new(
+            q(lo),
+            lc,
+            Upper::Finite {
+                bound: q(lo + width),
+                closed: uc,
+            },
+        )
+        .expect("lo < hi")
+    })
+}
+
+/// Dense lassos (letters 1-2 quarters apart, up to 6 in the prefix and 4 in
+/// the cycle), so that narrow windows far away hold many positions at once.
+fn arb_dense_lasso() -> impl Strategy<Value = TimedWord> {
+    let steps = |n: std::ops::RangeInclusive<usize>| prop::collection::vec((0u8..8, 1u64..=2), n);
+    (0u64..4, steps(0..=6), steps(1..=4), 1u64..=4)
+        .prop_map(|(first, pre, cyc, extra)| lasso_from(first, &pre, &cyc, extra))
+}
+
 fn agree(
     f: &Formula,
     tba: &Tba,
@@ -61,16 +87,36 @@ fn small(max_locations: usize) -> Limits {
 }
 
 fn property(cases: u32, depth: u32, words: usize, max_locations: usize) {
+    let strategy = (
+        formulas_with(depth, 16, arb_small_interval().boxed()),
+        prop::collection::vec(arb_lasso(), words),
+    );
+    agreement(cases, max_locations, strategy);
+}
+
+/// Narrow intervals on dense and ordinary lassos.
+fn narrow_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
+    let lassos = prop_oneof![2 => arb_dense_lasso(), 1 => arb_lasso()];
+    let strategy = (
+        formulas_with(depth, 8, arb_narrow_interval().boxed()),
+        prop::collection::vec(lassos, words),
+    );
+    agreement(cases, max_locations, strategy);
+}
+
+/// For every drawn formula and both semantics, the automaton (if within
+/// `max_locations`) accepts each drawn word iff the monitor says it holds.
+fn agreement(
+    cases: u32,
+    max_locations: usize,
+    strategy: impl Strategy<Value = (Formula, Vec<TimedWord>)>,
+) {
     let config = Config {
         cases,
         failure_persistence: None,
         max_global_rejects: cases * 4,
         ..Config::default()
     };
-    let strategy = (
-        formulas_with(depth, 16, arb_small_interval().boxed()),
-        prop::collection::vec(arb_lasso(), words),
-    );
     proptest!(config, |((f, ws) in strategy)| {
         for semantics in BOTH {
             let tba = translate_within(&f, semantics, small(max_locations));
@@ -92,6 +138,17 @@ fn translation_agrees_with_the_monitor() {
 #[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
 fn translation_agrees_with_the_monitor_long() {
     property(1_500, 3, 10, 3_000);
+}
+
+#[test]
+fn narrow_translation_agrees_with_the_monitor() {
+    narrow_property(24, 2, 5, 400);
+}
+
+#[test]
+#[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
+fn narrow_translation_agrees_with_the_monitor_long() {
+    narrow_property(1_000, 2, 10, 6_000);
 }
 
 fn t(s: &str) -> Time {
@@ -180,13 +237,11 @@ fn meeting(semantics: Semantics) {
             ),
         ],
     );
-    assert_eq!(tba.clocks().len(), 19);
+    // Positive occurrence: only groups, `⌊1.7/0.5⌋ + 2 = 5` of them, two clocks each, and `y`.
+    assert_eq!(tba.clocks().len(), 11);
 }
 
-/// `b/(b−a) = 3.4`: 3,417 locations and 400,000-470,000 edges, about two
-/// minutes in a debug build, so it runs with the long run.
 #[test]
-#[ignore = "large automaton: run with --release -- --ignored"]
 fn meeting_within_1_2_to_1_7() {
     meeting(Semantics::Weak);
     meeting(Semantics::Strict);
@@ -248,4 +303,47 @@ fn red_not_again_within_2() {
         Semantics::Strict,
         &[(w2, true), (close, false)],
     );
+}
+
+/// Letters at 0, 1, 2, 3, then every quarter from 3.5 to 4.75, then 6 (times
+/// in quarters below), `p` exactly at the quarters in `ps`; a cycle without `p`
+/// every 5.
+fn quarter_word(ps: &[u64]) -> TimedWord {
+    let times = [0u64, 4, 8, 12, 14, 15, 16, 17, 18, 19, 24];
+    let pre: Vec<(u8, u64)> = times
+        .iter()
+        .zip(std::iter::once(&0).chain(&times))
+        .map(|(&t, &before)| (u8::from(ps.contains(&t)), t - before))
+        .collect();
+    lasso_from(0, &pre, &[(0, 1)], 20)
+}
+
+/// `⌈4.25/0.25⌉ = 17` slots: refused before (the limit was 12), now
+/// translated. (Dense words over such windows make the exact acceptance
+/// product large; the property tests cover the many-slot regime.) About 80 s
+/// in a debug build, so it runs with the long run.
+#[test]
+#[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
+fn narrow_far_window() {
+    let words = |f_holds: bool| {
+        vec![
+            (quarter_word(&[17]), f_holds),
+            (quarter_word(&[16]), f_holds),
+            (quarter_word(&[15, 18]), !f_holds),
+            (quarter_word(&[]), !f_holds),
+            (quarter_word(&[4, 8, 12, 14, 15, 18, 19, 24]), !f_holds),
+        ]
+    };
+    for sem in BOTH {
+        thesis("F[4,4.25] p", sem, &words(true));
+        thesis("G[4,4.25] !p", sem, &words(false));
+    }
+    // Open ends: neither 4 nor 4.25 lies in (4, 4.25), and no position lies between.
+    for sem in BOTH {
+        thesis(
+            "F(4,4.25) p",
+            sem,
+            &[(quarter_word(&[16]), false), (quarter_word(&[17]), false)],
+        );
+    }
 }

@@ -35,7 +35,7 @@ use crate::tba::automaton::Cmp;
 use crate::time::Time;
 
 /// A tester-local clock.
-pub(crate) type Local = u8;
+pub(crate) type Local = u16;
 
 /// The timing of one until, after the strict adjustment of its interval.
 #[derive(Clone, Debug)]
@@ -48,27 +48,42 @@ pub(crate) struct Spec {
     upper: Option<(Time, Cmp)>,
     /// `b − a` and the comparison for touching windows.
     gap: (Time, Cmp),
-    /// Most chains / pending groups.
+    /// Most chains / pending groups (`0` when that polarity is not verified).
     max_chains: usize,
     max_groups: usize,
+    /// Whether true guesses are verified (groups, current/deferred obligations).
+    verify_true: bool,
+    /// Whether false guesses are verified (chains, the earliest false position).
+    verify_false: bool,
     semantics: Semantics,
+}
+
+/// Which guesses of an until its tester verifies: the formula's polarity
+/// decides (docs/translation.md, "Polarity").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Verify {
+    /// True guesses must be right (the until occurs positively).
+    pub(crate) truths: bool,
+    /// False guesses must be right (the until occurs negatively).
+    pub(crate) falsities: bool,
 }
 
 /// Why an until has no tester.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) enum SpecError {
-    /// `⌈b/(b−a)⌉` is beyond the slot limit.
-    TooNarrow(u64),
+    /// The tester would need this many clocks, more than a [`Local`] names.
+    TooManyClocks(u64),
     /// Arithmetic overflow.
     Overflow,
 }
 
-/// The most slots (chains or groups) a tester may have.
-pub(crate) const MAX_SLOTS: u64 = 12;
-
 impl Spec {
     /// The tester of an until with interval `i` under `semantics`.
-    pub(crate) fn new(i: &Interval, semantics: Semantics) -> Result<Spec, SpecError> {
+    pub(crate) fn new(
+        i: &Interval,
+        semantics: Semantics,
+        verify: Verify,
+    ) -> Result<Spec, SpecError> {
         let (lower, mut lower_closed) = (i.lower(), i.lower_closed());
         if semantics == Semantics::Strict && lower.is_zero() {
             lower_closed = false;
@@ -81,6 +96,8 @@ impl Spec {
             gap: (Time::ZERO, Cmp::Le),
             max_chains: 0,
             max_groups: 0,
+            verify_true: verify.truths,
+            verify_false: verify.falsities,
             semantics,
         };
         if let Upper::Finite { bound, closed } = i.upper() {
@@ -88,13 +105,25 @@ impl Spec {
             let both_open = !lower_closed && !closed;
             spec.upper = Some((bound, if closed { Cmp::Le } else { Cmp::Lt }));
             spec.gap = (width, if both_open { Cmp::Lt } else { Cmp::Le });
-            let k = ceil_ratio(bound, width)?;
-            if k > MAX_SLOTS {
-                return Err(SpecError::TooNarrow(k));
+            let chains = if verify.falsities {
+                ceil_ratio(bound, width)?
+            } else {
+                0
+            };
+            let groups = if verify.truths {
+                floor_ratio(bound, width)?.saturating_add(2)
+            } else {
+                0
+            };
+            let clocks = chains
+                .saturating_add(groups)
+                .saturating_mul(2)
+                .saturating_add(1);
+            if clocks > u64::from(Local::MAX) {
+                return Err(SpecError::TooManyClocks(clocks));
             }
-            let floor = floor_ratio(bound, width)?;
-            spec.max_chains = usize::try_from(k).map_err(|_| SpecError::Overflow)?;
-            spec.max_groups = usize::try_from(floor).map_err(|_| SpecError::Overflow)? + 2;
+            spec.max_chains = usize::try_from(chains).map_err(|_| SpecError::Overflow)?;
+            spec.max_groups = usize::try_from(groups).map_err(|_| SpecError::Overflow)?;
         }
         Ok(spec)
     }
@@ -115,15 +144,16 @@ impl Spec {
         }
     }
 
-    /// Whether the tester has a Büchi set (unbounded intervals).
+    /// Whether the tester has a Büchi set (unbounded intervals whose true
+    /// guesses are verified).
     pub(crate) fn has_acceptance(&self) -> bool {
-        self.upper.is_none()
+        self.upper.is_none() && self.verify_true
     }
 
     /// Every way to read one position with `φ = phi`, `ψ = psi` and guess `g`.
     pub(crate) fn step(&self, state: &State, phi: bool, psi: bool, g: bool) -> Vec<Move> {
         let start = Partial::new(state.clone());
-        let mut parts = match state {
+        let parts = match state {
             State::Bounded(_) => self.bounded(start, phi, psi, g),
             State::Unbounded(u) => {
                 let mut p = start;
@@ -131,10 +161,6 @@ impl Spec {
                 self.unbounded(p, phi, psi, g)
             }
         };
-        for p in &mut parts {
-            let active = self.active(&p.state);
-            p.canonical(self.clocks(), active);
-        }
         parts.into_iter().map(Partial::finish).collect()
     }
 
@@ -173,56 +199,23 @@ impl Spec {
         let Some(p) = self.group_deadlines(p) else {
             return Vec::new();
         };
-        let add = |p: Partial| {
-            if g {
-                self.add_true(p)
-            } else {
-                self.add_false(p)
-            }
+        let add = |p: Partial| match (g, self.verify_true, self.verify_false) {
+            (true, true, _) => self.add_true(p),
+            (false, _, true) => self.add_false(p),
+            _ => vec![p],
         };
         self.order(p, phi, psi, add, |p| self.bounded_psi(p), cut_bounded)
     }
 
     fn unbounded(&self, p: Partial, phi: bool, psi: bool, g: bool) -> Vec<Partial> {
         let add = |p: Partial| {
-            vec![if g {
-                unbounded_true(p)
-            } else {
-                unbounded_false(p)
+            vec![match (g, self.verify_true, self.verify_false) {
+                (true, true, _) => unbounded_true(p),
+                (false, _, true) => unbounded_false(p),
+                _ => p,
             }]
         };
         self.order(p, phi, psi, add, |p| self.unbounded_psi(p), cut_unbounded)
-    }
-
-    /// The clocks whose value matters in `state`, as a bit mask.
-    fn active(&self, state: &State) -> u64 {
-        let bit = |c: Local| 1u64 << c;
-        let pair = |(f, l): (Local, Local)| bit(f) | bit(l);
-        match state {
-            State::Bounded(b) => {
-                let y = if b.covered > 0 { bit(Y) } else { 0 };
-                let chains = (0..b.chains).map(|i| pair(self.chain(b, i)));
-                // A covered group only waits for its final coverage: `x_l`.
-                let groups = (0..b.groups).map(|i| {
-                    let (f, l) = self.group(b, i);
-                    if i < b.covered {
-                        bit(l)
-                    } else {
-                        bit(f) | bit(l)
-                    }
-                });
-                chains.chain(groups).fold(y, |m, x| m | x)
-            }
-            State::Unbounded(u) => {
-                let f = if u.forbid { bit(FORBID) } else { 0 };
-                let c = u.current.map_or(0, bit);
-                let d = match (u.current, u.deferred) {
-                    (Some(c), true) => bit(other(c)),
-                    _ => 0,
-                };
-                f | c | d
-            }
-        }
     }
 
     /// `x ⋈ b`, the upper end, as a constraint.
@@ -231,13 +224,13 @@ impl Spec {
     }
 
     /// The clocks `(x_f, x_l)` of chain `i` (oldest first) of `s`.
-    fn chain(&self, s: &Bounded, i: u8) -> (Local, Local) {
+    fn chain(&self, s: &Bounded, i: u16) -> (Local, Local) {
         let pair = (usize::from(s.chain_start) + usize::from(i)) % self.max_chains;
         pair_clocks(1 + 2 * pair)
     }
 
     /// The clocks `(x_f, x_l)` of group `i` (oldest first) of `s`.
-    fn group(&self, s: &Bounded, i: u8) -> (Local, Local) {
+    fn group(&self, s: &Bounded, i: u16) -> (Local, Local) {
         let pair = (usize::from(s.group_start) + usize::from(i)) % self.max_groups;
         pair_clocks(1 + 2 * self.max_chains + 2 * pair)
     }
@@ -275,8 +268,7 @@ impl Spec {
             let alive = d == s.chains || q.constrain(self.chain(&s, d).1, le, b);
             if dead && alive {
                 let c = q.state.bounded_mut();
-                c.chain_start =
-                    ((usize::from(c.chain_start) + usize::from(d)) % self.max_chains) as u8;
+                c.chain_start = rotate(c.chain_start, d, self.max_chains);
                 c.chains -= d;
                 if c.chains == 0 {
                     c.chain_start = 0;
@@ -317,7 +309,7 @@ impl Spec {
                 return None;
             }
             let c = p.state.bounded_mut();
-            c.chain_start = ((usize::from(c.chain_start) + 1) % self.max_chains) as u8;
+            c.chain_start = rotate(c.chain_start, 1, self.max_chains);
             c.chains -= 1;
         }
         let s = *p.state.bounded();
@@ -379,13 +371,17 @@ impl Spec {
         (p.state.bounded().covered == 0 || p.constrain(Y, cmp, gap)).then_some(p)
     }
 
-    /// The `k` oldest uncovered groups reach `x_f ∈ I'` (covered ones are a prefix).
+    /// The `k` oldest uncovered groups reach `x_f ∈ I'` (covered ones are a
+    /// prefix). Their first members lie in one window `now − I'` of width
+    /// `b − a`, and between two of them lies a whole component of length
+    /// `≥ b − a` in the run that groups by components, so `k ≤ 3` loses no
+    /// correct run (docs/translation.md).
     fn first_coverage(&self, p: Partial) -> Vec<Partial> {
         let (a, reach) = (self.lower, self.reach);
         let (b, le) = self.inside();
         let s = *p.state.bounded();
         let mut out = Vec::new();
-        for k in 0..=(s.groups - s.covered) {
+        for k in 0..=(s.groups - s.covered).min(MAX_FIRST_COVERED) {
             let mut q = p.clone();
             let ok = k == 0
                 || (q.constrain(self.group(&s, s.covered + k - 1).0, reach, a)
@@ -399,7 +395,11 @@ impl Spec {
         out
     }
 
-    /// The `k` oldest closed covered groups reach `x_l ∈ I'` and are discharged.
+    /// The `k` oldest closed covered groups reach `x_l ∈ I'` and are
+    /// discharged. At most one group stays covered: in the run that groups
+    /// by components a `ψ` covering a group finally covers every older one
+    /// (docs/translation.md), so `k ≥ covered − 1` loses no correct run and
+    /// keeps the tester's states quadratic in the ring size.
     fn final_coverage(&self, p: Partial) -> Vec<Partial> {
         let (a, reach) = (self.lower, self.reach);
         let (b, le) = self.inside();
@@ -410,15 +410,14 @@ impl Spec {
             s.covered
         };
         let mut out = Vec::new();
-        for k in 0..=closed {
+        for k in s.covered.saturating_sub(1)..=closed {
             let mut q = p.clone();
             let ok = k == 0
                 || (q.constrain(self.group(&s, k - 1).1, reach, a)
                     && q.constrain(self.group(&s, 0).1, le, b));
             if ok && (k == closed || q.constrain(self.group(&s, k).1, reach.negate(), a)) {
                 let g = q.state.bounded_mut();
-                g.group_start =
-                    ((usize::from(g.group_start) + usize::from(k)) % self.max_groups) as u8;
+                g.group_start = rotate(g.group_start, k, self.max_groups);
                 g.groups -= k;
                 g.covered -= k;
                 if g.groups == 0 {
@@ -473,6 +472,15 @@ impl Spec {
     }
 }
 
+/// The ring offset `start` moved on by `by` slots in a ring of `n`.
+fn rotate(start: u16, by: u16, n: usize) -> u16 {
+    if by == 0 {
+        return start;
+    }
+    // `start + by < 2n` and `n` fits a `Local`, so the result does too.
+    ((usize::from(start) + usize::from(by)) % n) as u16
+}
+
 /// `⌊x / y⌋` for `y > 0`.
 fn floor_ratio(x: Time, y: Time) -> Result<u64, SpecError> {
     let num = x
@@ -499,6 +507,9 @@ fn ceil_ratio(x: Time, y: Time) -> Result<u64, SpecError> {
     let q = num.checked_add(den - 1).ok_or(SpecError::Overflow)? / den;
     u64::try_from(q).map_err(|_| SpecError::Overflow)
 }
+
+/// The most groups one `ψ` covers first in a run that groups by components.
+const MAX_FIRST_COVERED: u16 = 3;
 
 /// The clock `y` of the gap rule.
 const Y: Local = 0;
@@ -556,11 +567,11 @@ fn cut_unbounded(mut p: Partial) -> Option<Partial> {
 /// `covered`, and only the newest group may be `open` (accepting members).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub(crate) struct Bounded {
-    chain_start: u8,
-    chains: u8,
-    group_start: u8,
-    groups: u8,
-    covered: u8,
+    chain_start: u16,
+    chains: u16,
+    group_start: u16,
+    groups: u16,
+    covered: u16,
     open: bool,
 }
 
@@ -643,8 +654,8 @@ impl State {
 pub(crate) struct Move {
     /// The conjunction of `(clock, ⋈, constant)`.
     pub(crate) guard: Vec<(Local, Cmp, Time)>,
-    /// Reset clocks, as a bit mask.
-    pub(crate) resets: u64,
+    /// The clocks reset.
+    pub(crate) resets: Vec<Local>,
     /// The next state.
     pub(crate) target: State,
     /// Whether the move meets the tester's Büchi set.
@@ -656,7 +667,7 @@ pub(crate) struct Move {
 struct Partial {
     state: State,
     guard: Vec<(Local, Cmp, Time)>,
-    fresh: u64,
+    fresh: Vec<Local>,
     accepting: bool,
 }
 
@@ -665,18 +676,20 @@ impl Partial {
         Partial {
             state,
             guard: Vec::new(),
-            fresh: 0,
+            fresh: Vec::new(),
             accepting: false,
         }
     }
 
     fn reset(&mut self, c: Local) {
-        self.fresh |= 1 << c;
+        if !self.fresh.contains(&c) {
+            self.fresh.push(c);
+        }
     }
 
     /// Requires `c ⋈ bound`; `false` when it is decidedly false.
     fn constrain(&mut self, c: Local, cmp: Cmp, bound: Time) -> bool {
-        if self.fresh & (1 << c) != 0 {
+        if self.fresh.contains(&c) {
             return cmp.holds(Time::ZERO, bound);
         }
         // An active clock was reset at an earlier position, and positions
@@ -700,20 +713,14 @@ impl Partial {
         (yes, no)
     }
 
-    /// Resets every clock the target does not use, so equal states carry equal clocks.
-    fn canonical(&mut self, total: usize, active: u64) {
-        let all = if total >= 64 {
-            u64::MAX
-        } else {
-            (1u64 << total) - 1
-        };
-        self.fresh |= all & !active;
-    }
-
     fn finish(self) -> Move {
         Move {
             guard: self.guard,
-            resets: self.fresh,
+            resets: {
+                let mut r = self.fresh;
+                r.sort_unstable();
+                r
+            },
             target: self.state,
             accepting: self.accepting,
         }

@@ -18,7 +18,7 @@ use crate::semantics::Semantics;
 use crate::tba::automaton::{
     AcceptanceSet, ClockConstraint, ClockId, Cmp, Edge, LetterConstraint, LocId, Tba,
 };
-use crate::tba::tester::{Move, Spec, SpecError, State};
+use crate::tba::tester::{Move, Spec, SpecError, State, Verify};
 
 /// Why a formula was not translated.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -29,9 +29,10 @@ pub enum TranslateError {
     /// More atoms than [`Limits::max_atoms`].
     #[error("the formula has {0} atomic propositions; at most {1} are translated")]
     TooManyAtoms(usize, usize),
-    /// An interval `⟨a, b⟩` with `⌈b/(b−a)⌉` above the slot limit.
-    #[error("the interval {0} is too narrow for its upper bound: b/(b-a) is about {1}, at most 12 are translated")]
-    TooNarrow(String, u64),
+    /// An interval `⟨a, b⟩` whose tester needs more clocks than a tester
+    /// can name (65,535; about `4·b/(b−a)`, see docs/translation.md).
+    #[error("the interval {0} needs {1} clocks in its tester; at most 65535 are represented")]
+    TooManyClocks(String, u64),
     /// The automaton outgrew [`Limits::max_locations`] or [`Limits::max_edges`].
     #[error("the automaton exceeds {0} locations or {1} edges")]
     TooLarge(usize, usize),
@@ -109,12 +110,13 @@ pub fn translate_within(
             limits.max_atoms,
         ));
     }
+    let verify = program.polarity();
     let specs = program
         .untils
         .iter()
         .map(|&n| match &program.nodes[n] {
-            Node::Until(i, _, _) => Spec::new(i, semantics).map_err(|e| match e {
-                SpecError::TooNarrow(k) => TranslateError::TooNarrow(i.to_string(), k),
+            Node::Until(i, _, _) => Spec::new(i, semantics, verify[n]).map_err(|e| match e {
+                SpecError::TooManyClocks(k) => TranslateError::TooManyClocks(i.to_string(), k),
                 SpecError::Overflow => TranslateError::Overflow,
             }),
             _ => unreachable!("translate: an until index names a boolean node"),
@@ -229,6 +231,49 @@ impl Program {
                 self.not(u)
             }
         }
+    }
+
+    /// Which guesses each node's value must not get wrong. The root must
+    /// not be true when the formula is false (`truths`); a negation swaps
+    /// the two, `∧`, `∨` and until pass them on (they are monotone), `↔`
+    /// needs both. A tester verifies only the guesses its until needs: the
+    /// computed values then under- (over-) approximate the true ones, and
+    /// the correct guesses still pass (docs/translation.md, "Polarity").
+    fn polarity(&self) -> Vec<Verify> {
+        let none = Verify {
+            truths: false,
+            falsities: false,
+        };
+        let mut need = vec![none; self.nodes.len()];
+        need[self.root].truths = true;
+        // Post-order: operands come before the nodes that use them.
+        for n in (0..self.nodes.len()).rev() {
+            let v = need[n];
+            let both = v.truths || v.falsities;
+            let (children, pass) = match self.nodes[n] {
+                Node::Not(a) => (
+                    vec![a],
+                    Verify {
+                        truths: v.falsities,
+                        falsities: v.truths,
+                    },
+                ),
+                Node::And(a, b) | Node::Or(a, b) | Node::Until(_, a, b) => (vec![a, b], v),
+                Node::Iff(a, b) => (
+                    vec![a, b],
+                    Verify {
+                        truths: both,
+                        falsities: both,
+                    },
+                ),
+                Node::True | Node::False | Node::Atom(_) => (vec![], v),
+            };
+            for c in children {
+                need[c].truths |= pass.truths;
+                need[c].falsities |= pass.falsities;
+            }
+        }
+        need
     }
 
     /// The value of every node for the atom valuation `letter` and the until guesses `guess` (bit masks).
@@ -407,11 +452,7 @@ impl<'p> Builder<'p> {
                         }));
                         let g = simplify(g)?;
                         let mut r = r.clone();
-                        r.extend(
-                            (0..64u32)
-                                .filter(|c| mv.resets & (1 << c) != 0)
-                                .map(|c| ClockId(offset + c)),
-                        );
+                        r.extend(mv.resets.iter().map(|&c| ClockId(offset + u32::from(c))));
                         let mut s = s.clone();
                         s.push(mv.target.clone());
                         Some((g, r, s, if mv.accepting { m | bit } else { m }))
