@@ -145,6 +145,17 @@ fn assert_closed_loop(problem: &Problem<'_, Consensus>, runs: &[CellRun]) {
     }
     assert!(lp.max_input.iter().all(|&u| u <= 10.0));
     synthesis::verify(&lp, &problem.formulas, problem.semantics).expect("service words hold");
+    // The check can fail: the negated tasks are violated by the same words.
+    let negated: Vec<mitl::Formula> = problem
+        .formulas
+        .iter()
+        .cloned()
+        .map(mitl::Formula::not)
+        .collect();
+    assert!(matches!(
+        synthesis::verify(&lp, &negated, problem.semantics),
+        Err(synthesis::SynthesisError::Bug(_))
+    ));
 }
 
 const TASKS: [&str; 2] = ["F[0.9,1.8] goal1", "F[0.9,1.8] goal2"];
@@ -257,6 +268,12 @@ fn an_inconsistent_pair_of_runs_is_reported_at_its_first_bad_step() {
     ];
     let e = consistency::check(&abs, &runs).expect_err("a jump across the region");
     assert_eq!((e.agent, e.step, e.to), (1, 0, far));
+    // Realising such runs is refused: the jump has no feedback law.
+    let x0: Vec<f64> = START.iter().flatten().copied().collect();
+    assert!(matches!(
+        synthesis::simulate(&abs, &x0, &runs, 2),
+        Err(synthesis::SynthesisError::Bug(_))
+    ));
     // Staying put is consistent only where the coupling allows it: the
     // pair's drift at 0.9 apart moves each ball by 0.077 < 0.09, so yes.
     let stay: Vec<CellRun> = start.iter().map(|&l| CellRun::stay(l)).collect();

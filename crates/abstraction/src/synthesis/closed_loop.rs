@@ -196,14 +196,13 @@ pub fn verify(
     semantics: Semantics,
 ) -> Result<(), SynthesisError> {
     for (i, (word, f)) in closed_loop.service_words.iter().zip(formulas).enumerate() {
-        match Monitor::new(f, semantics).check(word) {
-            Ok(Verdict::Satisfied) => {}
-            Ok(v) => return Err(SynthesisError::Bug(format!(
-                "agent {}: the monitor says {} for the service word of the continuous trajectory",
-                i + 1,
-                v.name()
-            ))),
-            Err(e) => return Err(SynthesisError::Bug(format!("agent {}: {e}", i + 1))),
+        let verdict = Monitor::new(f, semantics).check(word);
+        if verdict != Ok(Verdict::Satisfied) {
+            let said = verdict.map_or_else(|e| e.to_string(), |v| v.name().to_string());
+            return Err(SynthesisError::Bug(format!(
+                "agent {}: the monitor says `{said}` for the service word of the continuous trajectory",
+                i + 1
+            )));
         }
     }
     Ok(())
