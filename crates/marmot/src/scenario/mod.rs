@@ -23,7 +23,13 @@ pub const DEFAULT: (&str, &str) = (
 );
 
 /// The kinds this version of Marmot runs.
-pub const KINDS: &[&str] = &["monitor", "formation", "timed-plan", "tube-nmpc", "coupled-abstraction"];
+pub const KINDS: &[&str] = &[
+    "monitor",
+    "formation",
+    "timed-plan",
+    "tube-nmpc",
+    "coupled-abstraction",
+];
 
 /// Options of `marmot run` that apply across kinds.
 #[derive(Clone, Copy, Debug, Default)]
