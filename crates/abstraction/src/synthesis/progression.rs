@@ -23,8 +23,9 @@
 //! monitor anyway.
 //!
 //! The generic MITL → TBA translation of `mitl` accepts the same words but
-//! is far larger (`◇[1.2,1.7] meet ∧ □[0,2] ¬obs` exceeds its 200,000
-//! locations), because it must handle arbitrary time stamps.
+//! needs clocks for arbitrary time stamps (12 for `◇[1.2,1.7] meet ∧
+//! □[0,2] ¬obs`), which multiply the product's states; this automaton has
+//! none (`docs/coupled-synthesis.md`).
 
 use std::collections::{BTreeSet, HashMap};
 use std::hash::Hash;
