@@ -16,7 +16,7 @@
 
 mod fixtures;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{black_box, BenchmarkId, Criterion, Throughput};
 use fixtures::{agent_task, all_meet, formula_of, meet_window, recharge, safe, single, Grid};
@@ -72,7 +72,13 @@ fn formulas() -> Vec<(String, String)> {
 /// task `G F meet1 && G !obs1` on large grids (thousands of regions).
 fn local_cases() -> Vec<Case> {
     let mut out = Vec::new();
-    for (side, timed) in [(5, true), (10, true), (15, false), (20, false), (25, false)] {
+    for (side, timed) in [
+        (5, true),
+        (10, false),
+        (15, false),
+        (20, false),
+        (25, false),
+    ] {
         let t = 2 * side as u64;
         out.push(Case {
             name: format!("local {side}x{side} T={t}"),
@@ -132,16 +138,53 @@ fn global_cases() -> Vec<Case> {
     out
 }
 
-/// The largest count each product reported, for the cases that stop at the limit.
+/// The progress reports of each product: the largest count (for the cases
+/// that stop at the limit) and the exploration rate between the first and
+/// the last report (reports come every 65,536 states, so this rate excludes
+/// the liveness check and the quotient that the phase timings include).
 #[derive(Default)]
-struct Largest(Vec<(String, usize)>);
+struct Reports(Vec<Report>);
 
-impl Progress for Largest {
+struct Report {
+    product: String,
+    first: (Instant, usize),
+    last: (Instant, usize),
+}
+
+impl Report {
+    /// States per second between the first and the last report.
+    fn rate(&self) -> Option<f64> {
+        let secs = (self.last.0 - self.first.0).as_secs_f64();
+        (self.last.1 > self.first.1 && secs > 0.0)
+            .then(|| (self.last.1 - self.first.1) as f64 / secs)
+    }
+}
+
+impl Progress for Reports {
     fn explored(&mut self, product: &str, states: usize) {
-        match self.0.iter_mut().find(|(p, _)| p == product) {
-            Some(entry) => entry.1 = entry.1.max(states),
-            None => self.0.push((product.to_string(), states)),
+        let now = (Instant::now(), states);
+        match self.0.iter_mut().find(|r| r.product == product) {
+            Some(r) => r.last = now,
+            None => self.0.push(Report {
+                product: product.to_string(),
+                first: now,
+                last: now,
+            }),
         }
+    }
+}
+
+impl Reports {
+    /// The best exploration rate of the local products and of the global one.
+    fn rates(&self) -> (Option<f64>, Option<f64>) {
+        let best = |global: bool| {
+            self.0
+                .iter()
+                .filter(|r| r.product.starts_with("global") == global)
+                .filter_map(Report::rate)
+                .reduce(f64::max)
+        };
+        (best(false), best(true))
     }
 }
 
@@ -193,30 +236,59 @@ fn bench_solve(c: &mut Criterion, group: &str, cases: Vec<Case>) {
     group.finish();
 }
 
-/// The best of `reps` runs of each phase, with the sizes of the first.
-fn measure(problem: &Problem, reps: usize) -> Result<(Stats, String), String> {
-    let mut best: Option<(Stats, String)> = None;
+/// What the table shows of one case: the best of `reps` runs of each phase
+/// and of each exploration rate, with the sizes and verdict of the first.
+struct Measured {
+    stats: Stats,
+    verdict: String,
+    rates: (Option<f64>, Option<f64>),
+}
+
+fn measure(problem: &Problem, reps: usize) -> Result<Measured, String> {
+    let mut best: Option<Measured> = None;
+    let max = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, y) => x.or(y),
+    };
     for _ in 0..reps {
-        let mut seen = Largest::default();
+        let mut seen = Reports::default();
         let outcome = solve(problem, &options(), &mut seen).map_err(|e| {
-            let reached: Vec<String> = seen.0.iter().map(|(p, n)| format!("{p}: {n}")).collect();
-            format!("{e} [states counted before: {}]", reached.join(", "))
+            let reached: Vec<String> = seen
+                .0
+                .iter()
+                .map(|r| format!("{}: {}", r.product, r.last.1))
+                .collect();
+            if reached.is_empty() {
+                e.to_string()
+            } else {
+                format!("{e} [last progress report: {}]", reached.join(", "))
+            }
         })?;
-        let s = stats(&outcome).clone();
+        let (s, rates) = (stats(&outcome).clone(), seen.rates());
         best = Some(match best {
-            None => (s, verdict(&outcome)),
-            Some((mut b, v)) => {
-                let (t, n) = (&mut b.timings, s.timings);
+            None => Measured {
+                stats: s,
+                verdict: verdict(&outcome),
+                rates,
+            },
+            Some(mut b) => {
+                let (t, n) = (&mut b.stats.timings, s.timings);
                 t.translate = t.translate.min(n.translate);
                 t.local = t.local.min(n.local);
                 t.global = t.global.min(n.global);
                 t.search = t.search.min(n.search);
                 t.recheck = t.recheck.min(n.recheck);
-                (b, v)
+                b.rates = (max(b.rates.0, rates.0), max(b.rates.1, rates.1));
+                b
             }
         });
     }
     best.ok_or_else(|| "no run".into())
+}
+
+/// A rate in millions of states per second (`-` below two progress reports).
+fn mega(rate: Option<f64>) -> String {
+    rate.map_or("-".into(), |r| format!("{:.2}", r / 1e6))
 }
 
 fn ms(d: Duration) -> f64 {
@@ -271,17 +343,21 @@ fn print_translations(only: Option<&str>) {
 fn print_cases(cases: Vec<Case>, only: Option<&str>, reps: usize) {
     println!(
         "| case | local states | local trans | live | reduced | local (ms) | local µs/state | \
-         global states | global trans | reduced | global (ms) | global µs/state | \
-         search expanded | search (ms) | recheck (ms) | result |"
+         local explore (M states/s) | global states | global trans | reduced | global (ms) | \
+         global µs/state | global explore (M states/s) | search expanded | search (ms) | \
+         recheck (ms) | result |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    println!(
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
     for case in cases {
         if only.is_some_and(|o| o != case.name) {
             continue;
         }
         match measure(&case.problem, reps) {
             Err(e) => println!("| {} | {e} |", case.name),
-            Ok((s, v)) => {
+            Ok(m) => {
+                let s = &m.stats;
                 let sum = |f: fn(&mitl::plan::ProductStats) -> usize| {
                     s.local_products.iter().map(f).sum::<usize>()
                 };
@@ -289,20 +365,23 @@ fn print_cases(cases: Vec<Case>, only: Option<&str>, reps: usize) {
                 let g = s.global_product.unwrap_or_default();
                 let t = s.timings;
                 println!(
-                    "| {} | {ls} | {lt} | {} | {} | {:.1} | {} | {} | {} | {} | {:.1} | {} | {} | {:.1} | {:.1} | {v} |",
+                    "| {} | {ls} | {lt} | {} | {} | {:.1} | {} | {} | {} | {} | {} | {:.1} | {} | {} | {} | {:.1} | {:.1} | {} |",
                     case.name,
                     sum(|p| p.live),
                     sum(|p| p.reduced),
                     ms(t.local),
                     per_state(t.local, ls),
+                    mega(m.rates.0),
                     g.states,
                     g.transitions,
                     g.reduced,
                     ms(t.global),
                     per_state(t.global, g.states),
+                    mega(m.rates.1),
                     s.search_expanded,
                     ms(t.search),
                     ms(t.recheck),
+                    m.verdict,
                 );
             }
         }
