@@ -287,87 +287,25 @@ pub fn solve(
     stats.scale = scale;
 
     let clock = Instant::now();
-    let mut locals = Vec::with_capacity(problem.agents.len());
-    for (index, (agent, tba)) in problem.agents.iter().zip(&automata).enumerate() {
-        let product = format!("local Büchi WTS of agent `{}`", agent.name);
-        let mut tick = |n| progress.explored(&product, n);
-        let local = LocalProduct::build(&agent.wts, tba, scale, options.max_states, &mut tick)
-            .map_err(|Exhausted(limit)| PlanError::TooManyStates {
-                product: product.clone(),
-                limit,
-            })?;
-        stats.local_products.push(ProductStats {
-            states: local.graph.num_vertices(),
-            transitions: local.graph.num_arcs(),
-            live: local.live_count(),
-            reduced: 0,
-        });
-        if local.is_empty() {
+    let locals = match local_products(problem, &automata, scale, options, progress, &mut stats)? {
+        Ok(locals) => locals,
+        Err(empty) => {
             stats.timings.local = clock.elapsed();
-            let name = agent.name.clone();
-            return Ok(Outcome::Unsatisfiable(
-                Emptiness::Agent { index, name },
-                stats,
-            ));
+            return Ok(Outcome::Unsatisfiable(empty, stats));
         }
-        let reduced = local.reduced();
-        if let Some(p) = stats.local_products.last_mut() {
-            p.reduced = reduced.graph.num_vertices();
-        }
-        locals.push(reduced);
-    }
+    };
     stats.timings.local = clock.elapsed();
 
     let clock = Instant::now();
     let local_refs: Vec<&LocalProduct> = locals.iter().collect();
-    let mut offsets = Vec::with_capacity(locals.len());
-    let mut next = 0u32;
-    for l in &locals {
-        offsets.push(next);
-        next += l.sets() as u32;
-    }
     let systems: Vec<&Wts> = problem.agents.iter().map(|a| &a.wts).collect();
-    let pairs: Vec<(&Wts, &LocalProduct)> = systems
-        .iter()
-        .copied()
-        .zip(local_refs.iter().copied())
-        .collect();
-    let team_automaton = team.as_ref().map(|t| TeamAutomaton::new(t, scale, &pairs));
-    let product = "global Büchi WTS".to_string();
-    let mut tick = |n| progress.explored(&product, n);
-    let global = GlobalProduct::build(
-        &local_refs,
-        team_automaton.as_ref(),
-        &offsets,
-        next,
-        options.max_states,
-        &mut tick,
-    )
-    .map_err(|Exhausted(limit)| PlanError::TooManyStates {
-        product: product.clone(),
-        limit,
-    })?;
     let full = full_mask(total_sets);
-    let global = {
-        let reduced = global.reduced(&local_refs, full);
-        stats.global_product = Some(ProductStats {
-            states: global.graph.num_vertices(),
-            transitions: global.graph.num_arcs(),
-            live: 0,
-            reduced: reduced.graph.num_vertices(),
-        });
-        reduced
-    };
+    let inputs = (&local_refs[..], &systems[..], team.as_ref(), scale);
+    let global = global_product(inputs, full, options, progress, &mut stats)?;
     stats.timings.global = clock.elapsed();
 
     let clock = Instant::now();
-    let beta = cost(options.beta)?;
-    let lasso = match optimal_lasso(
-        &global.graph,
-        full_mask(total_sets),
-        beta,
-        options.max_states,
-    ) {
+    let lasso = match optimal_lasso(&global.graph, full, cost(options.beta)?, options.max_states) {
         Search::Found(lasso, expanded) => {
             stats.search_expanded = expanded;
             lasso
@@ -391,6 +329,89 @@ pub fn solve(
     let plan = recheck(problem, projected, scale)?;
     stats.timings.recheck = clock.elapsed();
     Ok(Outcome::Satisfiable(plan, stats))
+}
+
+/// Each agent's local Büchi WTS, reduced by bisimulation; the first agent
+/// whose local product is empty instead (decided without the others).
+fn local_products(
+    problem: &Problem,
+    automata: &[Tba],
+    scale: i128,
+    options: &Options,
+    progress: &mut dyn Progress,
+    stats: &mut Stats,
+) -> Result<Result<Vec<LocalProduct>, Emptiness>, PlanError> {
+    let mut locals = Vec::with_capacity(problem.agents.len());
+    for (index, (agent, tba)) in problem.agents.iter().zip(automata).enumerate() {
+        let product = format!("local Büchi WTS of agent `{}`", agent.name);
+        let mut tick = |n| progress.explored(&product, n);
+        let local = LocalProduct::build(&agent.wts, tba, scale, options.max_states, &mut tick)
+            .map_err(|Exhausted(limit)| PlanError::TooManyStates {
+                product: product.clone(),
+                limit,
+            })?;
+        let mut sizes = ProductStats {
+            states: local.graph.num_vertices(),
+            transitions: local.graph.num_arcs(),
+            live: local.live_count(),
+            reduced: 0,
+        };
+        if local.is_empty() {
+            stats.local_products.push(sizes);
+            let name = agent.name.clone();
+            return Ok(Err(Emptiness::Agent { index, name }));
+        }
+        let reduced = local.reduced();
+        sizes.reduced = reduced.graph.num_vertices();
+        stats.local_products.push(sizes);
+        locals.push(reduced);
+    }
+    Ok(Ok(locals))
+}
+
+/// The global Büchi WTS of the reduced local products and the team
+/// automaton, explored on the fly, then reduced by bisimulation.
+fn global_product(
+    (locals, systems, team, scale): (&[&LocalProduct], &[&Wts], Option<&Tba>, i128),
+    full: u64,
+    options: &Options,
+    progress: &mut dyn Progress,
+    stats: &mut Stats,
+) -> Result<GlobalProduct, PlanError> {
+    let mut offsets = Vec::with_capacity(locals.len());
+    let mut next = 0u32;
+    for l in locals {
+        offsets.push(next);
+        next += l.sets() as u32;
+    }
+    let pairs: Vec<(&Wts, &LocalProduct)> = systems
+        .iter()
+        .copied()
+        .zip(locals.iter().copied())
+        .collect();
+    let team_automaton = team.map(|t| TeamAutomaton::new(t, scale, &pairs));
+    let product = "global Büchi WTS".to_string();
+    let mut tick = |n| progress.explored(&product, n);
+    let global = GlobalProduct::build(
+        locals,
+        team_automaton.as_ref(),
+        &offsets,
+        next,
+        options.max_states,
+        &mut tick,
+    )
+    .map_err(|Exhausted(limit)| PlanError::TooManyStates {
+        product: product.clone(),
+        limit,
+    })?;
+    let reduced = global.reduced(locals, full);
+    stats.global_product = Some(ProductStats {
+        states: global.graph.num_vertices(),
+        transitions: global.graph.num_arcs(),
+        live: 0,
+        reduced: reduced.graph.num_vertices(),
+    });
+    Ok(reduced)
 }
 
 /// A TChecker file of the symbolic products (see [`tck`]): its name, its
