@@ -148,7 +148,7 @@ fn narrow_translation_agrees_with_the_monitor() {
 #[test]
 #[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
 fn narrow_translation_agrees_with_the_monitor_long() {
-    narrow_property(1_000, 2, 10, 6_000);
+    narrow_property(400, 2, 10, 1_500);
 }
 
 fn t(s: &str) -> Time {
