@@ -41,19 +41,35 @@ fn arb_small_interval() -> impl Strategy<Value = Interval> {
 /// Narrow bounded intervals in quarters, `a > b − a`: width 1-2 quarters,
 /// lower bound up to 9 quarters, so `⌈b/(b−a)⌉` runs from 3 to 10 (the
 /// many-slot regime of chains and groups).
-fn arb_narrow_interval() -> impl Strategy<Value = Interval> {
-    (1u64..=2, 0u64..=7, any::<bool>(), any::<bool>()).prop_map(|(width, extra, lc, uc)| {
-        let lo = width + 1 + extra;
-        Interval::new(
-            q(lo),
-            lc,
-            Upper::Finite {
-                bound: q(lo + width),
-                closed: uc,
-            },
-        )
-        .expect("lo < hi")
-    })
+fn arb_narrow_interval() -> BoxedStrategy<Interval> {
+    narrow_intervals(1..=2, 0..=7)
+}
+
+/// Intervals refused before (`⌈b/(b−a)⌉ > 12`): width 1 quarter, lower bound
+/// 12-16 quarters, so 13-17 slots.
+fn arb_far_interval() -> BoxedStrategy<Interval> {
+    narrow_intervals(1..=1, 10..=14)
+}
+
+/// Bounded intervals of `width` quarters from `width + 1 + extra` quarters on.
+fn narrow_intervals(
+    width: std::ops::RangeInclusive<u64>,
+    extra: std::ops::RangeInclusive<u64>,
+) -> BoxedStrategy<Interval> {
+    (width, extra, any::<bool>(), any::<bool>())
+        .prop_map(|(width, extra, lc, uc)| {
+            let lo = width + 1 + extra;
+            Interval::new(
+                q(lo),
+                lc,
+                Upper::Finite {
+                    bound: q(lo + width),
+                    closed: uc,
+                },
+            )
+            .expect("lo < hi")
+        })
+        .boxed()
 }
 
 /// Dense lassos (letters 1-2 quarters apart, up to 6 in the prefix and 4 in
@@ -98,8 +114,18 @@ fn property(cases: u32, depth: u32, words: usize, max_locations: usize) {
 fn narrow_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
     let lassos = prop_oneof![2 => arb_dense_lasso(), 1 => arb_lasso()];
     let strategy = (
-        formulas_with(depth, 8, arb_narrow_interval().boxed()),
+        formulas_with(depth, 8, arb_narrow_interval()),
         prop::collection::vec(lassos, words),
+    );
+    agreement(cases, max_locations, strategy);
+}
+
+/// Intervals of 13-17 slots on ordinary lassos (dense ones would hold so
+/// many positions per window that the exact acceptance product explodes).
+fn far_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
+    let strategy = (
+        formulas_with(depth, 8, arb_far_interval()),
+        prop::collection::vec(arb_lasso(), words),
     );
     agreement(cases, max_locations, strategy);
 }
@@ -149,6 +175,17 @@ fn narrow_translation_agrees_with_the_monitor() {
 #[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
 fn narrow_translation_agrees_with_the_monitor_long() {
     narrow_property(400, 2, 10, 1_500);
+}
+
+#[test]
+fn far_narrow_translation_agrees_with_the_monitor() {
+    far_property(20, 2, 5, 700);
+}
+
+#[test]
+#[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
+fn far_narrow_translation_agrees_with_the_monitor_long() {
+    far_property(200, 2, 10, 1_500);
 }
 
 fn t(s: &str) -> Time {

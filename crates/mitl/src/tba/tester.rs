@@ -20,7 +20,11 @@
 //!   verified by a first coverage (a `ψ` with `x_f ∈ I'`), a final coverage
 //!   after the group is closed (a `ψ` with `x_l ∈ I'`), and every `ψ` in
 //!   between at most `b − a` after the previous one (clock `y`). At most
-//!   `⌈b/(b−a)⌉ + 2` groups are pending in a correct run.
+//!   `⌊b/(b−a)⌋ + 2` groups are pending and one is covered in a correct run.
+//!
+//! Each tester verifies only the guesses its until's polarity needs (true,
+//! false or both; [`Verify`]), and resets a clock only when its slot is
+//! allocated: the explicit products zero inactive clocks themselves.
 //! * **Unbounded `I' = ⟨a, ∞)`**: the earliest false position of a segment
 //!   implies the others (one clock); true positions wait in line, the current
 //!   obligation and the latest deferred one (two clocks), and a Büchi set asks

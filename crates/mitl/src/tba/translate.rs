@@ -69,8 +69,8 @@ impl Default for Limits {
 /// word satisfies the formula at position 0 (see the module docs).
 ///
 /// # Errors
-/// [`TranslateError`] when the formula exceeds [`Limits::default`] or an
-/// interval is too narrow for its bound.
+/// [`TranslateError`] when the formula or its automaton exceeds
+/// [`Limits::default`] (every non-punctual interval is translated otherwise).
 ///
 /// ```
 /// use mitl::{parse, Semantics};
