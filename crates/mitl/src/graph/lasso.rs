@@ -18,7 +18,9 @@
 //! searched from its first vertex in the order of (distance from the initial
 //! vertices, index): every closed walk has exactly one such vertex, and
 //! entering the walk there is cheapest, so cycle states at earlier vertices
-//! are pruned without losing the optimum. The work is proportional to the
+//! are pruned without losing the optimum. The search is A*: a cycle state's
+//! priority adds the longest distance to an arc of a set it still misses, a
+//! consistent lower bound (see `set_distances`). The work is proportional to the
 //! search states cheaper than the optimum.
 
 use std::cmp::Reverse;
@@ -93,16 +95,28 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
         return Search::Empty;
     }
     let order = distances(graph);
+    let to_sets = set_distances(graph, full);
+    let estimate = |node: Node| -> Option<u128> {
+        match node {
+            Node::Prefix(_) => Some(0),
+            Node::Cycle { at, mask, .. } => to_sets
+                .iter()
+                .filter(|(set, _)| mask & set == 0)
+                .map(|(_, d)| d[at as usize])
+                .try_fold(0, |m: u64, d| (d != u64::MAX).then_some(m.max(d)))
+                .map(|d| beta.of(0, d)),
+        }
+    };
     let mut best: StateMap<Node, u128> = StateMap::default();
     let mut parent: StateMap<Node, (Node, usize)> = StateMap::default();
     let mut heap = BinaryHeap::new();
     for &v in &graph.initial {
         if best.insert(Node::Prefix(v), 0).is_none() {
-            heap.push(Reverse((0u128, Node::Prefix(v))));
+            heap.push(Reverse((0u128, 0u128, Node::Prefix(v))));
         }
     }
     let mut expanded = 0;
-    while let Some(Reverse((cost, node))) = heap.pop() {
+    while let Some(Reverse((_, cost, node))) = heap.pop() {
         if best.get(&node).is_some_and(|&c| c < cost) {
             continue;
         }
@@ -120,9 +134,11 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
             |next, arc, step| {
                 let c = cost + step;
                 if best.get(&next).is_none_or(|&old| c < old) {
-                    best.insert(next, c);
-                    parent.insert(next, (node, arc));
-                    heap.push(Reverse((c, next)));
+                    if let Some(h) = estimate(next) {
+                        best.insert(next, c);
+                        parent.insert(next, (node, arc));
+                        heap.push(Reverse((c + h, c, next)));
+                    }
                 }
             },
         );
@@ -172,6 +188,52 @@ fn moves(
             Node::Cycle { .. } => {}
         }
     }
+}
+
+/// For each acceptance set of `full`, its bit and the shortest duration from
+/// each vertex to the end of an arc meeting it (`u64::MAX`: never). The
+/// largest of these over the sets a cycle state still misses is a lower
+/// bound on the rest of its cycle, and a consistent one (each arc lowers it
+/// by at most its duration), so the search stays exact as an A* search.
+fn set_distances(graph: &Graph, full: u64) -> Vec<(u64, Vec<u64>)> {
+    let mut pred: Vec<Vec<(u32, u64)>> = vec![Vec::new(); graph.num_vertices()];
+    for (v, arcs) in graph.succ.iter().enumerate() {
+        for a in arcs {
+            pred[a.to as usize].push((v as u32, a.delay));
+        }
+    }
+    (0..64)
+        .map(|k| 1u64 << k)
+        .filter(|set| full & set != 0)
+        .map(|set| {
+            let mut dist = vec![u64::MAX; graph.num_vertices()];
+            let mut heap = BinaryHeap::new();
+            for (v, arcs) in graph.succ.iter().enumerate() {
+                if let Some(d) = arcs
+                    .iter()
+                    .filter(|a| a.marks & set != 0)
+                    .map(|a| a.delay)
+                    .min()
+                {
+                    dist[v] = d;
+                    heap.push(Reverse((d, v as u32)));
+                }
+            }
+            while let Some(Reverse((d, v))) = heap.pop() {
+                if d > dist[v as usize] {
+                    continue;
+                }
+                for &(u, delay) in &pred[v as usize] {
+                    let nd = d.saturating_add(delay);
+                    if nd < dist[u as usize] {
+                        dist[u as usize] = nd;
+                        heap.push(Reverse((nd, u)));
+                    }
+                }
+            }
+            (set, dist)
+        })
+        .collect()
 }
 
 /// The shortest duration from the initial vertices to each vertex
