@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 use toml::Spanned;
 
-use mitl::Semantics;
+use crate::input::semantics_value::SemanticsValue;
 
 /// The whole file.
 #[derive(Deserialize)]
@@ -17,7 +17,7 @@ pub(super) struct RawScenario {
     pub(super) description: Option<String>,
     /// `"weak"` (default) or `"strict"`, for every formula.
     #[serde(default)]
-    pub(super) semantics: RawSemantics,
+    pub(super) semantics: SemanticsValue,
     /// Where the data come from and what was chosen, reported in summary.json.
     #[serde(default)]
     pub(super) notes: Vec<String>,
@@ -28,24 +28,6 @@ pub(super) struct RawScenario {
     #[serde(default)]
     pub(super) regions: Vec<Spanned<RawRegion>>,
     pub(super) agents: Vec<Spanned<RawAgent>>,
-}
-
-/// The semantics as written.
-#[derive(Clone, Copy, Debug, Default, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub(super) enum RawSemantics {
-    #[default]
-    Weak,
-    Strict,
-}
-
-impl From<RawSemantics> for Semantics {
-    fn from(s: RawSemantics) -> Semantics {
-        match s {
-            RawSemantics::Weak => Semantics::Weak,
-            RawSemantics::Strict => Semantics::Strict,
-        }
-    }
 }
 
 /// The communication graph: 1-based edges.
