@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, marmot, scratch, stderr, write};
+use common::{json, marmot, run_into, scratch, stderr, write};
 
 const THESIS: &str = "scenarios/thesis/ch6-five-agents.toml";
 
@@ -34,18 +34,7 @@ fn times_with(word: &serde_json::Value, service: &str) -> Vec<f64> {
 
 #[test]
 fn thesis_section_6_6_synthesises_and_verifies_the_closed_loop() {
-    let dir = scratch("coupled-thesis");
-    let out = dir.join("out");
-    let o = marmot(&[
-        "run",
-        THESIS,
-        "--format",
-        "json",
-        "--out",
-        out.to_str().expect("path"),
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = json(&o);
+    let (s, out) = run_into("coupled-thesis", THESIS);
     assert_eq!(s["kind"], "coupled-abstraction");
     assert_eq!(
         s["edges"],

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{marmot, scratch, stderr};
+use common::{marmot, run_into, scratch, stderr};
 
 fn svg(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -15,17 +15,9 @@ fn svg(path: &Path) -> String {
     text
 }
 
-/// Runs `scenario` with `--out` into a fresh directory, expecting exit 0.
-fn run_into(name: &str, scenario: &str) -> std::path::PathBuf {
-    let out = scratch(name);
-    let o = marmot(&["run", scenario, "--out", &out.display().to_string()]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    out
-}
-
 #[test]
 fn monitor_scenario_writes_a_timeline_per_word() {
-    let out = run_into(
+    let (_, out) = run_into(
         "figures-ex5.1",
         "scenarios/thesis/ex5.1-collective-words.toml",
     );
@@ -49,7 +41,7 @@ fn monitor_scenario_writes_a_timeline_per_word() {
 
 #[test]
 fn wts_runs_get_their_timelines_too() {
-    let out = run_into("figures-ex2.1", "scenarios/thesis/ex2.1-wts-runs.toml");
+    let (_, out) = run_into("figures-ex2.1", "scenarios/thesis/ex2.1-wts-runs.toml");
     let names: Vec<String> = std::fs::read_dir(out.join("figures"))
         .expect("figures/")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())

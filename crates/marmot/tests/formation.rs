@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, marmot, scratch, stderr, stdout, write};
+use common::{json, marmot, run_into, scratch, stderr, stdout, write};
 
 const THESIS: &str = "scenarios/thesis/ch3-formation.toml";
 
@@ -22,18 +22,7 @@ fn variant(name: &str, from: &str, to: &str) -> String {
 
 #[test]
 fn thesis_section_3_6_holds_its_envelopes_and_converges() {
-    let dir = scratch("formation-thesis");
-    let out = dir.join("out");
-    let o = marmot(&[
-        "run",
-        THESIS,
-        "--format",
-        "json",
-        "--out",
-        out.to_str().expect("path"),
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = json(&o);
+    let (s, out) = run_into("formation-thesis", THESIS);
     assert_eq!(s["edges"], serde_json::json!([[1, 2], [2, 3], [2, 4]]));
     assert_eq!(s["C_col"], serde_json::json!([5.25, 5.25, 5.25]));
     assert_eq!(s["C_con"], serde_json::json!([9.75, 9.75, 9.75]));

@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{bad, json, marmot, scratch, stderr, write};
+use common::{bad, json, marmot, run_into, scratch, stderr, write};
 use serde_json::Value;
 
 const THESIS: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
@@ -53,18 +53,7 @@ fn f(v: &Value) -> f64 {
 
 #[test]
 fn section_4_4_runs_inside_its_tubes_and_reports_every_field() {
-    let dir = scratch("tube-nmpc-thesis");
-    let out = dir.join("out");
-    let o = marmot(&[
-        "run",
-        THESIS,
-        "--format",
-        "json",
-        "--out",
-        out.to_str().expect("path"),
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = json(&o);
+    let (s, out) = run_into("tube-nmpc-thesis", THESIS);
     let written: Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
     )

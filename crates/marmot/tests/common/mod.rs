@@ -77,3 +77,19 @@ pub fn bad(args: &[&str]) -> String {
     assert!(!err.contains("panicked"), "{err}");
     err
 }
+
+/// Runs `marmot run SCENARIO --format json --out DIR` into a fresh `DIR`,
+/// expecting exit 0; returns the summary printed and `DIR`.
+pub fn run_into(name: &str, scenario: &str) -> (serde_json::Value, PathBuf) {
+    let out = scratch(name).join("out");
+    let o = marmot(&[
+        "run",
+        scenario,
+        "--format",
+        "json",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    (json(&o), out)
+}
