@@ -9,6 +9,7 @@ use common::words::{arb_lasso, lasso_from};
 use mitl::tba::{accepts, degeneralize, translate, translate_within, Limits, Tba};
 use mitl::{check, parse, Formula, Interval, Letter, Semantics, Time, TimedWord, Upper, Verdict};
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 use proptest::test_runner::Config;
 
 const BOTH: [Semantics; 2] = [Semantics::Weak, Semantics::Strict];
@@ -72,6 +73,38 @@ fn narrow_intervals(
         .boxed()
 }
 
+/// Intervals `⟨0, b⟩` in quarters, `b` from 1 to 8 quarters, any closedness
+/// (the `⟨0, b⟩` testers once nested; the strict semantics opens `0`).
+fn arb_zero_interval() -> BoxedStrategy<Interval> {
+    (1u64..=8, any::<bool>(), any::<bool>())
+        .prop_map(|(b, lc, uc)| {
+            Interval::new(
+                q(0),
+                lc,
+                Upper::Finite {
+                    bound: q(b),
+                    closed: uc,
+                },
+            )
+            .expect("0 < b")
+        })
+        .boxed()
+}
+
+/// Formulas of depth ≤ 2 whose untils all have `⟨0, b⟩` intervals (with
+/// every connective, `↔` and negations, so both polarities), below an outer
+/// `G`, `F` or `U` with a small interval: every inner until is nested, so its
+/// tester is the `⟨0, b⟩` one, not the root one.
+fn arb_nested_zero_formula() -> impl Strategy<Value = Formula> {
+    let inner = || formulas_with(2, 8, arb_zero_interval());
+    (0u8..4, arb_small_interval(), inner(), inner()).prop_map(|(k, i, a, b)| match k {
+        0 => Formula::always(i, a),
+        1 => Formula::eventually(i, a),
+        2 => Formula::until(i, a, b),
+        _ => Formula::not(Formula::release(i, a, b)),
+    })
+}
+
 /// Dense lassos (letters 1-2 quarters apart, up to 6 in the prefix and 4 in
 /// the cycle), so that narrow windows far away hold many positions at once.
 fn arb_dense_lasso() -> impl Strategy<Value = TimedWord> {
@@ -130,6 +163,16 @@ fn far_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
     agreement(cases, max_locations, strategy);
 }
 
+/// Nested `⟨0, b⟩` untils on dense and ordinary lassos.
+fn zero_property(cases: u32, words: usize, max_locations: usize) {
+    let lassos = prop_oneof![1 => arb_dense_lasso(), 1 => arb_lasso()];
+    let strategy = (
+        arb_nested_zero_formula(),
+        prop::collection::vec(lassos, words),
+    );
+    agreement(cases, max_locations, strategy);
+}
+
 /// For every drawn formula and both semantics, the automaton (if within
 /// `max_locations`) accepts each drawn word iff the monitor says it holds.
 fn agreement(
@@ -164,6 +207,84 @@ fn translation_agrees_with_the_monitor() {
 #[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
 fn translation_agrees_with_the_monitor_long() {
     property(1_500, 3, 10, 3_000);
+}
+
+#[test]
+fn zero_translation_agrees_with_the_monitor() {
+    zero_property(400, 8, 600);
+}
+
+#[test]
+#[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
+fn zero_translation_agrees_with_the_monitor_long() {
+    zero_property(800, 10, 3_000);
+}
+
+/// How often the drawn formulas contain each tester kind
+/// (docs/translation.md): root untils with two-sided and unbounded
+/// intervals, nested `⟨0, b⟩` untils, nested untils with `a > 0`.
+#[derive(Debug, Default)]
+struct KindCounts {
+    root_two_sided: usize,
+    root_unbounded: usize,
+    nested_zero: usize,
+    nested_window: usize,
+}
+
+/// Adds to `k` the kinds of the operators of `f`, `nested` if `f` is below
+/// a temporal operator (the translation's notion, on the formula tree).
+fn count_kinds(f: &Formula, nested: bool, k: &mut KindCounts) {
+    if let Some(i) = f.interval() {
+        let zero = i.lower().is_zero() && !i.is_unbounded();
+        match (nested, zero, i.is_unbounded()) {
+            (false, _, true) => k.root_unbounded += 1,
+            (false, false, false) => k.root_two_sided += 1,
+            (true, true, _) => k.nested_zero += 1,
+            (true, false, _) => k.nested_window += 1,
+            (false, true, _) => {}
+        }
+    }
+    let below = nested || f.interval().is_some();
+    f.children()
+        .into_iter()
+        .for_each(|c| count_kinds(c, below, k));
+}
+
+/// The number of formulas out of `n` drawn from `strategy` that contain each kind.
+fn kind_distribution(strategy: impl Strategy<Value = Formula>, n: usize) -> KindCounts {
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let mut total = KindCounts::default();
+    for _ in 0..n {
+        let f = strategy.new_tree(&mut runner).expect("draws").current();
+        let mut k = KindCounts::default();
+        count_kinds(&f, false, &mut k);
+        total.root_two_sided += usize::from(k.root_two_sided > 0);
+        total.root_unbounded += usize::from(k.root_unbounded > 0);
+        total.nested_zero += usize::from(k.nested_zero > 0);
+        total.nested_window += usize::from(k.nested_window > 0);
+    }
+    total
+}
+
+/// The generators of the property tests reach every tester kind often: at
+/// least a tenth of the main property's formulas have root untils with
+/// two-sided and unbounded intervals and nested untils with `a > 0`; nested
+/// `⟨0, b⟩` untils are rarer there (about 3 %), so the zero property draws
+/// them in every formula.
+#[test]
+fn generators_reach_every_tester_kind() {
+    let main = kind_distribution(formulas_with(2, 16, arb_small_interval().boxed()), 1_000);
+    println!("main property: {main:?} of 1000");
+    assert!(main.root_two_sided >= 100, "{main:?}");
+    assert!(main.root_unbounded >= 100, "{main:?}");
+    assert!(main.nested_zero >= 10, "{main:?}");
+    assert!(main.nested_window >= 100, "{main:?}");
+    let zero = kind_distribution(arb_nested_zero_formula(), 1_000);
+    println!("zero property: {zero:?} of 1000");
+    assert!(zero.nested_zero >= 500, "{zero:?}");
+    let narrow = kind_distribution(formulas_with(2, 8, arb_narrow_interval()), 1_000);
+    println!("narrow property: {narrow:?} of 1000");
+    assert!(narrow.nested_window >= 100, "{narrow:?}");
 }
 
 #[test]
@@ -274,14 +395,43 @@ fn meeting(semantics: Semantics) {
             ),
         ],
     );
-    // Positive occurrence: only groups, `⌊1.7/0.5⌋ + 2 = 5` of them, two clocks each, and `y`.
-    assert_eq!(tba.clocks().len(), 11);
+    // A root until: one clock, the time since the first position.
+    assert_eq!(tba.clocks().len(), 1);
 }
 
 #[test]
 fn meeting_within_1_2_to_1_7() {
     meeting(Semantics::Weak);
     meeting(Semantics::Strict);
+}
+
+/// The clocks of the common shapes: a root until (any interval) or an
+/// until with `⟨0, b⟩` needs one clock, and the root untils share theirs.
+#[test]
+fn common_shapes_need_one_clock_per_kind() {
+    let cases = [
+        ("F[0,20] p", 1),
+        ("G F[0,10] green", 1),
+        ("p U[0,5] q", 1),
+        ("G F[0,20] (meet1 && meet2)", 1),
+        ("F[1.2,1.7] meet12 && G[0,2] !obs1", 1),
+        ("F[10,25] mission13", 1),
+        ("G (p -> F[0,5] q)", 1),
+        ("G (p <-> F(0,5] q)", 2),
+        ("G (p -> q U[0,5) r) && F[2,3] r", 2),
+    ];
+    for (text, clocks) in cases {
+        for sem in BOTH {
+            let tba = translate(&parse(text).expect("parses"), sem).expect("translates");
+            println!(
+                "{text} ({sem}): {} locations, {} edges, {} clocks",
+                tba.locations().len(),
+                tba.edges().len(),
+                tba.clocks().len()
+            );
+            assert_eq!(tba.clocks().len(), clocks, "{text} ({sem})");
+        }
+    }
 }
 
 #[test]

@@ -30,8 +30,23 @@
 //!   obligation and the latest deferred one (two clocks), and a Büchi set asks
 //!   for infinitely many discharges or empty lines.
 //!
+//! * **Root untils** (not below any temporal operator: only their value at
+//!   position 0 matters): a one-shot tester verifies the guess at position 0
+//!   against one clock shared by all root untils, the time since the first
+//!   position ([`root`]).
+//! * **`I' = ⟨0, b⟩`**: the earliest pending true position and the latest
+//!   false one suffice, one clock each ([`zero`]).
+//!
 //! At one position, weak: add the guess, process `ψ`, then the cut if `φ` is
-//! false; strict: process `ψ`, the cut, then add the guess.
+//! false; strict: process `ψ`, the cut, then add the guess (and, for
+//! `⟨0, b⟩` testers with an open `0` under weak semantics, `ψ`, the guess,
+//! then the cut; [`Order`]).
+
+mod root;
+mod zero;
+
+pub(crate) use root::Root;
+pub(crate) use zero::Zero;
 
 use crate::interval::{Interval, Upper};
 use crate::semantics::Semantics;
@@ -60,6 +75,31 @@ pub(crate) struct Spec {
     /// Whether false guesses are verified (chains, the earliest false position).
     verify_false: bool,
     semantics: Semantics,
+    /// Which construction checks the until.
+    kind: Kind,
+}
+
+/// The tester constructions (docs/translation.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// Chains and groups (bounded) or the unbounded line, at every position.
+    Window,
+    /// The until is not below any temporal operator: position 0 only.
+    Root,
+    /// Bounded with lower bound `0`, below a temporal operator.
+    Zero,
+}
+
+/// The order of the three steps at one position (docs/translation.md,
+/// "Timing facts" and "Lower bound 0").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Order {
+    /// Add the guess, process `ψ`, then the cut (weak).
+    AddPsiCut,
+    /// Process `ψ`, add the guess, then the cut (weak, `⟨0, b⟩` open at `0`).
+    PsiAddCut,
+    /// Process `ψ`, the cut, then add the guess (strict).
+    PsiCutAdd,
 }
 
 /// Which guesses of an until its tester verifies: the formula's polarity
@@ -82,11 +122,14 @@ pub(crate) enum SpecError {
 }
 
 impl Spec {
-    /// The tester of an until with interval `i` under `semantics`.
+    /// The tester of an until with interval `i` under `semantics`; `root`
+    /// when the until is not below any temporal operator, so that only its
+    /// value at position 0 is used.
     pub(crate) fn new(
         i: &Interval,
         semantics: Semantics,
         verify: Verify,
+        root: bool,
     ) -> Result<Spec, SpecError> {
         let (lower, mut lower_closed) = (i.lower(), i.lower_closed());
         if semantics == Semantics::Strict && lower.is_zero() {
@@ -103,12 +146,17 @@ impl Spec {
             verify_true: verify.truths,
             verify_false: verify.falsities,
             semantics,
+            kind: Kind::Window,
         };
         if let Upper::Finite { bound, closed } = i.upper() {
             let width = bound.checked_sub(&lower).ok_or(SpecError::Overflow)?;
             let both_open = !lower_closed && !closed;
             spec.upper = Some((bound, if closed { Cmp::Le } else { Cmp::Lt }));
             spec.gap = (width, if both_open { Cmp::Lt } else { Cmp::Le });
+            if root || lower.is_zero() {
+                spec.kind = if root { Kind::Root } else { Kind::Zero };
+                return Ok(spec);
+            }
             let chains = if verify.falsities {
                 ceil_ratio(bound, width)?
             } else {
@@ -128,28 +176,41 @@ impl Spec {
             }
             spec.max_chains = usize::try_from(chains).map_err(|_| SpecError::Overflow)?;
             spec.max_groups = usize::try_from(groups).map_err(|_| SpecError::Overflow)?;
+        } else if root {
+            spec.kind = Kind::Root;
         }
         Ok(spec)
     }
 
-    /// The number of local clocks: `1 + 2·chains + 2·groups`, or 3 unbounded.
+    /// Whether the tester is a root tester, whose one clock (the time since
+    /// the first position) all root testers share.
+    pub(crate) fn is_root(&self) -> bool {
+        self.kind == Kind::Root
+    }
+
+    /// The number of local clocks: `1 + 2·chains + 2·groups`, 3 unbounded,
+    /// 2 for `⟨0, b⟩` and 1 (the shared one) at the root.
     pub(crate) fn clocks(&self) -> usize {
-        match self.upper {
-            Some(_) => 1 + 2 * (self.max_chains + self.max_groups),
-            None => 3,
+        match (self.kind, self.upper) {
+            (Kind::Root, _) => 1,
+            (Kind::Zero, _) => 2,
+            (Kind::Window, Some(_)) => 1 + 2 * (self.max_chains + self.max_groups),
+            (Kind::Window, None) => 3,
         }
     }
 
     /// The empty state.
     pub(crate) fn initial(&self) -> State {
-        match self.upper {
-            Some(_) => State::Bounded(Bounded::default()),
-            None => State::Unbounded(Unbounded::default()),
+        match (self.kind, self.upper) {
+            (Kind::Root, _) => State::Root(Root::default()),
+            (Kind::Zero, _) => State::Zero(Zero::default()),
+            (Kind::Window, Some(_)) => State::Bounded(Bounded::default()),
+            (Kind::Window, None) => State::Unbounded(Unbounded::default()),
         }
     }
 
     /// Whether the tester has a Büchi set (unbounded intervals whose true
-    /// guesses are verified).
+    /// guesses are verified; a root tester's pending obligation included).
     pub(crate) fn has_acceptance(&self) -> bool {
         self.upper.is_none() && self.verify_true
     }
@@ -164,10 +225,23 @@ impl Spec {
                 p.accepting = u.current.is_none();
                 self.unbounded(p, phi, psi, g)
             }
+            State::Root(_) => self.root(start, phi, psi, g),
+            State::Zero(_) => self.zero(start, phi, psi, g),
         };
         parts.into_iter().map(Partial::finish).collect()
     }
 
+    /// The order of the steps at one position for this tester.
+    fn step_order(&self) -> Order {
+        match (self.semantics, self.kind, self.reach) {
+            (Semantics::Strict, ..) => Order::PsiCutAdd,
+            (Semantics::Weak, Kind::Zero, Cmp::Gt) => Order::PsiAddCut,
+            (Semantics::Weak, ..) => Order::AddPsiCut,
+        }
+    }
+
+    /// Adds the guess (`add`), processes `ψ` if it holds (`proc_psi`) and
+    /// the cut if `φ` does not (`cut`), in [`Spec::step_order`].
     fn order<F, G>(
         &self,
         p: Partial,
@@ -181,21 +255,27 @@ impl Spec {
         F: Fn(Partial) -> Vec<Partial>,
         G: Fn(Partial) -> Vec<Partial>,
     {
-        let psi_then = |ps: Vec<Partial>| -> Vec<Partial> {
-            let ps: Vec<Partial> = if psi {
+        let add_all =
+            |ps: Vec<Partial>| -> Vec<Partial> { ps.into_iter().flat_map(&add).collect() };
+        let psi_all = |ps: Vec<Partial>| -> Vec<Partial> {
+            if psi {
                 ps.into_iter().flat_map(&proc_psi).collect()
             } else {
                 ps
-            };
+            }
+        };
+        let cut_all = |ps: Vec<Partial>| -> Vec<Partial> {
             if phi {
                 ps
             } else {
                 ps.into_iter().filter_map(cut).collect()
             }
         };
-        match self.semantics {
-            Semantics::Weak => psi_then(add(p)),
-            Semantics::Strict => psi_then(vec![p]).into_iter().flat_map(add).collect(),
+        let p = vec![p];
+        match self.step_order() {
+            Order::AddPsiCut => cut_all(psi_all(add_all(p))),
+            Order::PsiAddCut => cut_all(add_all(psi_all(p))),
+            Order::PsiCutAdd => add_all(cut_all(psi_all(p))),
         }
     }
 
@@ -597,31 +677,35 @@ pub(crate) enum State {
     Bounded(Bounded),
     /// Unbounded interval.
     Unbounded(Unbounded),
+    /// A root until.
+    Root(Root),
+    /// An interval `⟨0, b⟩`.
+    Zero(Zero),
 }
 
 impl State {
     fn bounded(&self) -> &Bounded {
         match self {
             State::Bounded(b) => b,
-            State::Unbounded(_) => unreachable!("tester: bounded step on an unbounded state"),
+            _ => unreachable!("tester: bounded step on another state"),
         }
     }
     fn bounded_mut(&mut self) -> &mut Bounded {
         match self {
             State::Bounded(b) => b,
-            State::Unbounded(_) => unreachable!("tester: bounded step on an unbounded state"),
+            _ => unreachable!("tester: bounded step on another state"),
         }
     }
     fn unbounded(&self) -> &Unbounded {
         match self {
             State::Unbounded(u) => u,
-            State::Bounded(_) => unreachable!("tester: unbounded step on a bounded state"),
+            _ => unreachable!("tester: unbounded step on another state"),
         }
     }
     fn unbounded_mut(&mut self) -> &mut Unbounded {
         match self {
             State::Unbounded(u) => u,
-            State::Bounded(_) => unreachable!("tester: unbounded step on a bounded state"),
+            _ => unreachable!("tester: unbounded step on another state"),
         }
     }
 
@@ -648,6 +732,8 @@ impl State {
                 }
                 s.join(" ")
             }
+            State::Root(r) => r.describe().to_string(),
+            State::Zero(z) => z.describe(),
         }
     }
 }

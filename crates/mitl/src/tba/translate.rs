@@ -111,14 +111,17 @@ pub fn translate_within(
         ));
     }
     let verify = program.polarity();
+    let nested = program.nested();
     let specs = program
         .untils
         .iter()
         .map(|&n| match &program.nodes[n] {
-            Node::Until(i, _, _) => Spec::new(i, semantics, verify[n]).map_err(|e| match e {
-                SpecError::TooManyClocks(k) => TranslateError::TooManyClocks(i.to_string(), k),
-                SpecError::Overflow => TranslateError::Overflow,
-            }),
+            Node::Until(i, _, _) => {
+                Spec::new(i, semantics, verify[n], !nested[n]).map_err(|e| match e {
+                    SpecError::TooManyClocks(k) => TranslateError::TooManyClocks(i.to_string(), k),
+                    SpecError::Overflow => TranslateError::Overflow,
+                })
+            }
             _ => unreachable!("translate: an until index names a boolean node"),
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -276,6 +279,25 @@ impl Program {
         need
     }
 
+    /// Which nodes are below some temporal operator (an operand of an until,
+    /// or below one): only these are read at positions other than 0. An
+    /// until that is not nested is a *root until* (docs/translation.md).
+    fn nested(&self) -> Vec<bool> {
+        let mut nested = vec![false; self.nodes.len()];
+        // Post-order: a node's users come after it.
+        for n in (0..self.nodes.len()).rev() {
+            let children = match self.nodes[n] {
+                Node::Until(_, a, b) => vec![a, b],
+                _ if !nested[n] => vec![],
+                Node::Not(a) => vec![a],
+                Node::And(a, b) | Node::Or(a, b) | Node::Iff(a, b) => vec![a, b],
+                Node::True | Node::False | Node::Atom(_) => vec![],
+            };
+            children.into_iter().for_each(|c| nested[c] = true);
+        }
+        nested
+    }
+
     /// The value of every node for the atom valuation `letter` and the until guesses `guess` (bit masks).
     fn values(&self, letter: u64, guess: u64) -> Vec<bool> {
         let mut v = vec![false; self.nodes.len()];
@@ -313,7 +335,12 @@ struct Builder<'p> {
     program: &'p Program,
     specs: &'p [Spec],
     limits: Limits,
+    /// The first automaton clock of each tester (root testers share one).
     offsets: Vec<u32>,
+    /// The name of every automaton clock.
+    clock_names: Vec<String>,
+    /// The guess bits of the root untils, unconstrained after position 0.
+    root_guesses: u64,
     keys: Vec<Key>,
     ids: HashMap<Key, usize>,
     edges: Vec<(usize, Shape, LetterConstraint)>,
@@ -323,16 +350,29 @@ struct Builder<'p> {
 impl<'p> Builder<'p> {
     fn new(program: &'p Program, specs: &'p [Spec], limits: Limits) -> Builder<'p> {
         let mut offsets = Vec::new();
-        let mut total = 0u32;
-        for s in specs {
-            offsets.push(total);
-            total += u32::try_from(s.clocks()).unwrap_or(u32::MAX);
+        let mut clock_names = Vec::new();
+        let mut root_clock = None;
+        let mut root_guesses = 0;
+        for (t, s) in specs.iter().enumerate() {
+            let total = u32::try_from(clock_names.len()).unwrap_or(u32::MAX);
+            if s.is_root() {
+                root_guesses |= 1 << t;
+                offsets.push(*root_clock.get_or_insert_with(|| {
+                    clock_names.push("x_start".to_string());
+                    total
+                }));
+            } else {
+                offsets.push(total);
+                clock_names.extend((0..s.clocks()).map(|c| format!("x{t}_{c}")));
+            }
         }
         Builder {
             program,
             specs,
             limits,
             offsets,
+            clock_names,
+            root_guesses,
             keys: Vec::new(),
             ids: HashMap::new(),
             edges: Vec::new(),
@@ -373,6 +413,10 @@ impl<'p> Builder<'p> {
         let n_atoms = self.program.atoms.len();
         for letter in 0..(1u64 << n_atoms) {
             for guess in 0..(1u64 << self.specs.len()) {
+                // A root until's guess is read at position 0 only.
+                if started && guess & self.root_guesses != 0 {
+                    continue;
+                }
                 let v = self.program.values(letter, guess);
                 if !started && !v[self.program.root] {
                     continue;
@@ -462,7 +506,12 @@ impl<'p> Builder<'p> {
         }
         partial
             .into_iter()
-            .map(|(g, r, s, m)| Ok((g, r, self.intern((true, s))?, m)))
+            .map(|(g, mut r, s, m)| {
+                // Root testers share their clock, and reset it together.
+                r.sort_unstable();
+                r.dedup();
+                Ok((g, r, self.intern((true, s))?, m))
+            })
             .collect()
     }
 
@@ -519,8 +568,7 @@ impl<'p> Builder<'p> {
     }
 
     fn clock_name(&self, c: ClockId) -> String {
-        let t = self.offsets.iter().rposition(|&o| o <= c.0).unwrap_or(0);
-        format!("x{}_{}", t, c.0 - self.offsets[t])
+        self.clock_names[c.index()].clone()
     }
 }
 
