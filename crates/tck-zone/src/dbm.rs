@@ -109,6 +109,32 @@ impl Dbm {
         }
     }
 
+    /// Intersects a canonical zone with `x_i - x_j ≺ c` and closes it again
+    /// in `O(n²)` (only paths through the new edge `i → j` can shorten);
+    /// returns whether the result is non-empty (if not, the zone is garbage).
+    pub fn intersect(&mut self, i: usize, j: usize, b: Bound) -> bool {
+        if b >= self.get(i, j) {
+            return true;
+        }
+        if b.add(self.get(j, i)) < Bound::LE_ZERO {
+            return false;
+        }
+        let n = self.dim;
+        for k in 0..n {
+            let ki = self.m[k * n + i].add(b);
+            if ki == Bound::INF {
+                continue;
+            }
+            for l in 0..n {
+                let via = ki.add(self.m[j * n + l]);
+                if via < self.m[k * n + l] {
+                    self.m[k * n + l] = via;
+                }
+            }
+        }
+        true
+    }
+
     /// Floyd–Warshall closure; returns whether the zone is non-empty (an
     /// empty zone has a negative cycle, seen on the diagonal).
     pub fn canonicalize(&mut self) -> bool {

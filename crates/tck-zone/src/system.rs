@@ -113,6 +113,8 @@ struct Builder {
     ints: Vec<IntVar>,
     processes: Vec<Process>,
     process_lines: Vec<usize>,
+    /// `(process, location name)` → location index.
+    locations: HashMap<(usize, String), usize>,
 }
 
 /// Parses a TChecker file of the subset.
@@ -278,10 +280,9 @@ impl Builder {
     }
 
     fn location_index(&self, p: usize, f: (&str, usize)) -> Result<usize, Syntax> {
-        self.processes[p]
-            .locations
-            .iter()
-            .position(|l| l.name == f.0)
+        self.locations
+            .get(&(p, f.0.to_string()))
+            .copied()
             .ok_or_else(|| {
                 Syntax::at(
                     f.1,
@@ -332,6 +333,8 @@ impl Builder {
             }
         }
         let process = &mut self.processes[p];
+        self.locations
+            .insert((p, loc.name.clone()), process.locations.len());
         process.locations.push(loc);
         process.edges.push(Vec::new());
         Ok(())

@@ -97,12 +97,11 @@ impl<'a> ZoneGraph<'a> {
                 let Some((ints, resets)) = self.execute(&edge.statements, &s.ints) else {
                     continue;
                 };
+                // The zone already lies in the source invariant (step 4's
+                // first intersection): it was intersected with it, and the
+                // extrapolation keeps every bound up to the constants.
                 let mut zone = s.zone.clone();
-                for l in self.locations(&s.locations) {
-                    constrain(&mut zone, &l.invariant);
-                }
-                constrain(&mut zone, &edge.guard);
-                if !zone.canonicalize() {
+                if !intersect(&mut zone, &edge.guard) {
                     continue;
                 }
                 for (x, c) in resets {
@@ -144,18 +143,12 @@ impl<'a> ZoneGraph<'a> {
         if !invariants.iter().all(|g| g.ints_hold(&ints)) {
             return None;
         }
-        for g in &invariants {
-            constrain(&mut zone, g);
-        }
-        if !zone.canonicalize() {
+        if !invariants.iter().all(|g| intersect(&mut zone, g)) {
             return None;
         }
         if !self.locations(&locations).any(|l| l.urgent) {
             zone.up();
-            for g in &invariants {
-                constrain(&mut zone, g);
-            }
-            if !zone.canonicalize() {
+            if !invariants.iter().all(|g| intersect(&mut zone, g)) {
                 return None;
             }
         }
@@ -203,10 +196,9 @@ impl<'a> ZoneGraph<'a> {
     }
 }
 
-fn constrain(zone: &mut Dbm, g: &Guard) {
-    for &(i, j, b) in &g.clocks {
-        zone.constrain(i, j, b);
-    }
+/// Intersects a canonical zone with the clock part of `g`; whether non-empty.
+fn intersect(zone: &mut Dbm, g: &Guard) -> bool {
+    g.clocks.iter().all(|&(i, j, b)| zone.intersect(i, j, b))
 }
 
 /// Each clock's greatest constant over every guard, invariant and reset

@@ -104,6 +104,20 @@ proptest! {
     }
 
     #[test]
+    fn incremental_intersection_is_the_closure(cs in arb_constraints(), extra in arb_constraints()) {
+        let (mut z, nonempty) = zone(&cs);
+        prop_assume!(nonempty);
+        let mut all = cs.clone();
+        all.extend(&extra);
+        let (reference, reference_nonempty) = zone(&all);
+        let nonempty = extra.iter().all(|&(i, j, c, s)| z.intersect(i, j, bound(c, s)));
+        prop_assert_eq!(nonempty, reference_nonempty, "{:?} + {:?}", cs, extra);
+        if nonempty {
+            prop_assert_eq!(z, reference);
+        }
+    }
+
+    #[test]
     fn up_is_the_time_successors(cs in arb_constraints()) {
         let (mut z, nonempty) = zone(&cs);
         prop_assume!(nonempty);

@@ -56,10 +56,8 @@ fn a_strict_invariant_excludes_its_bound() {
         Verdict::NonEmpty
     );
     // x > 1 and x < 2 together, after an exact x == 1: empty.
-    let t = one(
-        "location:P:l0{initial:}\nlocation:P:l1{labels:acc}\n\
-         edge:P:l0:l1:a{provided:x==1&&x>1}\nedge:P:l1:l1:a\n",
-    );
+    let t = one("location:P:l0{initial:}\nlocation:P:l1{labels:acc}\n\
+         edge:P:l0:l1:a{provided:x==1&&x>1}\nedge:P:l1:l1:a\n");
     assert_eq!(verdict(&t, &["acc"]), Verdict::Empty);
 }
 
@@ -71,7 +69,10 @@ fn no_time_passes_in_an_urgent_location() {
          edge:P:l0:l1:a{provided:x>0}\nedge:P:l1:l1:a\n",
     );
     assert_eq!(verdict(&t, &["acc"]), Verdict::Empty);
-    assert_eq!(verdict(&t.replace("x>0", "x>=0"), &["acc"]), Verdict::NonEmpty);
+    assert_eq!(
+        verdict(&t.replace("x>0", "x>=0"), &["acc"]),
+        Verdict::NonEmpty
+    );
 }
 
 #[test]
@@ -91,11 +92,9 @@ fn an_urgent_process_stops_time_for_all() {
 fn a_cycle_after_more_time_than_any_constant() {
     // y is never reset: l1 is reached after three 1-unit loops, and its loop
     // keeps y growing beyond every constant (the extrapolation folds it).
-    let t = one(
-        "location:P:l0{initial:}\nlocation:P:l1{labels:acc}\n\
+    let t = one("location:P:l0{initial:}\nlocation:P:l1{labels:acc}\n\
          edge:P:l0:l0:a{provided:x==1 : do:x=0}\nedge:P:l0:l1:a{provided:y>=3}\n\
-         edge:P:l1:l1:a{provided:x==1 : do:x=0}\n",
-    );
+         edge:P:l1:l1:a{provided:x==1 : do:x=0}\n");
     assert_eq!(verdict(&t, &["acc"]), Verdict::NonEmpty);
     // The same loop bounded by y ≤ 5 runs at most a few times.
     let bounded = t.replace(
@@ -110,9 +109,8 @@ fn zeno_cycles_count_as_couvscc_counts_them() {
     // Each loop needs x ≥ 1 since its last reset and y ≤ 2 overall: at most
     // two loops, empty. Without the lower bound an infinite Zeno run
     // (all at time 0) loops forever: non-empty, as couvscc says.
-    let t = one(
-        "location:P:l0{initial: : labels:acc}\nedge:P:l0:l0:a{provided:x>=1&&y<=2 : do:x=0}\n",
-    );
+    let t =
+        one("location:P:l0{initial: : labels:acc}\nedge:P:l0:l0:a{provided:x>=1&&y<=2 : do:x=0}\n");
     assert_eq!(verdict(&t, &["acc"]), Verdict::Empty);
     assert_eq!(
         verdict(&t.replace("x>=1&&", ""), &["acc"]),
@@ -127,7 +125,11 @@ fn every_label_is_needed_on_one_cycle() {
              process:Q\nlocation:Q:q0{initial:}\nlocation:Q:q1{labels:b}\nedge:Q:q0:q1:a\n";
     // Q reaches b but never cycles through it: only P's cycle remains, without b.
     assert_eq!(verdict(t, &["a"]), Verdict::NonEmpty);
-    assert_eq!(verdict(t, &["a", "b"]), Verdict::NonEmpty, "P loops while Q sits in q1");
+    assert_eq!(
+        verdict(t, &["a", "b"]),
+        Verdict::NonEmpty,
+        "P loops while Q sits in q1"
+    );
     // A label no location carries is never visited.
     assert_eq!(verdict(t, &["a", "never"]), Verdict::Empty);
     // b only on a transient location of a cycle-free process, a only before it.
@@ -153,7 +155,10 @@ fn bounded_integers_guard_and_block() {
              location:P:l0{initial:}\nlocation:P:l1{labels:acc : invariant:i==1}\n\
              edge:P:l0:l1:a{do:i=2}\nedge:P:l1:l1:a\n";
     assert_eq!(verdict(t, &["acc"]), Verdict::Empty);
-    assert_eq!(verdict(&t.replace("do:i=2", "do:i=3-2"), &["acc"]), Verdict::NonEmpty);
+    assert_eq!(
+        verdict(&t.replace("do:i=2", "do:i=3-2"), &["acc"]),
+        Verdict::NonEmpty
+    );
 }
 
 #[test]
@@ -184,7 +189,9 @@ fn input_outside_the_subset_is_refused_where_it_is() {
     assert!(message.contains("no initial location"), "{message}");
     let (line, _, _) = error("event:a\n");
     assert_eq!(line, 1);
-    let (_, _, message) = error(&format!("{base}edge:P:l0:l0:a{{provided:x<1 : provided:x<2}}\n"));
+    let (_, _, message) = error(&format!(
+        "{base}edge:P:l0:l0:a{{provided:x<1 : provided:x<2}}\n"
+    ));
     assert!(message.contains("twice"), "{message}");
 }
 

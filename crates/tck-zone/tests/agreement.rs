@@ -1,0 +1,425 @@
+//! The point of the crate: Marmot's planner (integer clock ticks on explicit
+//! products, `mitl::plan::solve`) and this zone-graph checker, run on the
+//! TChecker exports of the same random two-agent problems
+//! (`mitl::plan::tck_exports`), give the same emptiness verdicts:
+//! * the local Büchi WTS of agent `i` (Def. 5.5) is empty ⇔ `local-i.tck` is;
+//! * the problem is unsatisfiable ⇔ `global.tck` (Defs. 5.7, 5.9) is empty.
+//!
+//! The planner stops at the first agent whose local product is empty, so
+//! the agents after it are not compared. The problem generator is a copy of
+//! the one of `crates/mitl/tests/plan.rs` (test code of another crate).
+//!
+//! The exports break two of TChecker's rules, which the checker enforces
+//! (see `docs/tck-zone.md`): the `start` edges come before the locations
+//! they enter are declared, and the global export writes a team letter whose
+//! atom several WTS states carry as a disjunction `(pos0==1||pos1==2)`,
+//! which TChecker's grammar does not have. [`repaired`] applies the fixes
+//! proposed for the export before checking, and
+//! `exports_follow_tcheckers_rules` records the bugs.
+
+use std::cell::RefCell;
+use std::collections::BTreeSet;
+
+use mitl::plan::{solve, tck_exports, Agent, Emptiness, Options, Outcome, PlanError, Problem};
+use mitl::tba::Limits;
+use mitl::{parse, Formula, Interval, Semantics, Time, Upper, Wts};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use tck_zone::{check, CheckError, Verdict};
+
+fn half(n: u64) -> Time {
+    Time::from_fraction(n, 2).expect("nonzero")
+}
+
+/// Small intervals in halves, bounded ones with `a ≤ b − a`.
+fn arb_interval() -> impl Strategy<Value = Interval> {
+    let bounded = (0u64..3, 0u64..3).prop_map(|(lo, extra)| {
+        let width = lo.max(1) + extra;
+        Interval::new(
+            half(lo),
+            true,
+            Upper::Finite {
+                bound: half(lo + width),
+                closed: true,
+            },
+        )
+        .expect("lo < hi")
+    });
+    prop_oneof![2 => Just(Interval::UNBOUNDED), 3 => bounded]
+}
+
+/// Formulas over `p`, `q`, `r` with every connective and temporal operator.
+fn arb_formula() -> impl Strategy<Value = Formula> {
+    let leaf = prop_oneof![
+        1 => Just(Formula::True),
+        1 => Just(Formula::False),
+        6 => prop_oneof![Just("p"), Just("q"), Just("r")].prop_map(Formula::atom),
+    ];
+    leaf.prop_recursive(2, 8, 2, move |inner| {
+        let i = arb_interval;
+        prop_oneof![
+            inner.clone().prop_map(Formula::not),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::and(a, b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::or(a, b)),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::implies(a, b)),
+            (i(), inner.clone()).prop_map(|(i, a)| Formula::eventually(i, a)),
+            (i(), inner.clone()).prop_map(|(i, a)| Formula::always(i, a)),
+            (i(), inner.clone(), inner.clone()).prop_map(|(i, a, b)| Formula::until(i, a, b)),
+            (i(), inner.clone(), inner).prop_map(|(i, a, b)| Formula::release(i, a, b)),
+        ]
+    })
+}
+
+/// A WTS over `atoms` with 2-3 states, every state with a successor.
+fn arb_wts(atoms: [&'static str; 2]) -> impl Strategy<Value = Wts> {
+    let state = prop::collection::vec(any::<bool>(), 2);
+    (
+        prop::collection::vec(state, 2..=3),
+        prop::collection::vec((0usize..3, 0usize..3, 1u64..4), 1..4),
+    )
+        .prop_map(move |(labels, extra)| {
+            let n = labels.len();
+            let states = labels
+                .iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    let props: BTreeSet<String> = atoms
+                        .iter()
+                        .zip(l)
+                        .filter(|(_, &on)| on)
+                        .map(|(a, _)| a.to_string())
+                        .collect();
+                    (format!("s{i}"), props)
+                })
+                .collect();
+            let mut transitions: Vec<(String, Option<String>, String, Time)> = (0..n)
+                .map(|i| (format!("s{i}"), None, format!("s{}", (i + 1) % n), half(2)))
+                .collect();
+            for (a, b, w) in extra {
+                let (a, b) = (a % n, b % n);
+                if !transitions
+                    .iter()
+                    .any(|x| x.0 == format!("s{a}") && x.2 == format!("s{b}"))
+                {
+                    transitions.push((format!("s{a}"), None, format!("s{b}"), half(w)));
+                }
+            }
+            Wts::new(states, &["s0".to_string()], transitions).expect("valid")
+        })
+}
+
+/// `f` over `p`, `q`, `r` with its atoms renamed to `names`.
+fn rename(f: &Formula, names: [&str; 3]) -> Formula {
+    let text = f.to_string();
+    let mut out = String::new();
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        let boundary = |c: Option<&char>| c.is_none_or(|c| !c.is_alphanumeric() && *c != '_');
+        let prev_ok = out
+            .chars()
+            .last()
+            .is_none_or(|c| !c.is_alphanumeric() && c != '_');
+        match c {
+            'p' | 'q' | 'r' if prev_ok && boundary(chars.peek()) => {
+                out.push_str(names[(c as u8 - b'p') as usize]);
+            }
+            _ => out.push(c),
+        }
+    }
+    parse(&out).unwrap_or_else(|e| panic!("renamed `{out}`: {e}"))
+}
+
+fn arb_problem() -> impl Strategy<Value = Problem> {
+    (
+        arb_wts(["p1", "q1"]),
+        arb_wts(["p2", "q2"]),
+        arb_formula(),
+        arb_formula(),
+        arb_formula(),
+    )
+        .prop_map(|(w1, w2, f1, f2, fg)| Problem {
+            agents: vec![
+                Agent {
+                    name: "a1".into(),
+                    wts: w1,
+                    formula: rename(&f1, ["p1", "q1", "p1"]),
+                    propositions: ["p1", "q1"].map(String::from).into(),
+                },
+                Agent {
+                    name: "a2".into(),
+                    wts: w2,
+                    formula: rename(&f2, ["p2", "q2", "q2"]),
+                    propositions: ["p2", "q2"].map(String::from).into(),
+                },
+            ],
+            team: Some(rename(&fg, ["p1", "p2", "q1"])),
+            semantics: Semantics::Weak,
+        })
+}
+
+/// What [`repaired`] had to change in an export.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Repairs {
+    /// An edge came before the declaration of a location it joins.
+    reordered: bool,
+    /// A guard had a disjunction.
+    split: bool,
+}
+
+/// The export in TChecker's rules, by the two fixes proposed for
+/// `mitl::plan::tck` (see `docs/tck-zone.md`): every `edge` after every
+/// other declaration (TChecker wants locations declared before the edges
+/// that join them; the `start` edges come first), and every edge whose guard
+/// has `(a||b||…)` conjuncts split into one edge per choice of a disjunct in
+/// each (TChecker has no `||`). Neither changes the transitions.
+fn repaired(text: &str) -> (String, Repairs) {
+    let mut repairs = Repairs::default();
+    let mut declarations = String::new();
+    let mut edges = String::new();
+    let mut seen_locations: BTreeSet<&str> = BTreeSet::new();
+    for line in text.lines() {
+        if let Some(rest) = line.strip_prefix("location:") {
+            seen_locations.insert(rest.split('{').next().unwrap_or(rest));
+            declarations.push_str(line);
+            declarations.push('\n');
+            continue;
+        }
+        let Some(rest) = line.strip_prefix("edge:") else {
+            declarations.push_str(line);
+            declarations.push('\n');
+            continue;
+        };
+        let fields: Vec<&str> = rest.split('{').next().unwrap_or(rest).split(':').collect();
+        if fields.len() >= 3
+            && !fields[1..3]
+                .iter()
+                .all(|l| seen_locations.contains(format!("{}:{l}", fields[0]).as_str()))
+        {
+            repairs.reordered = true;
+        }
+        for edge in split_disjunctions(line) {
+            repairs.split |= edge != line;
+            edges.push_str(&edge);
+            edges.push('\n');
+        }
+    }
+    (declarations + &edges, repairs)
+}
+
+/// One edge line per choice of a disjunct in each `(a||b||…)` conjunct of its guard.
+fn split_disjunctions(line: &str) -> Vec<String> {
+    let Some(start) = line.find("provided:").filter(|_| line.contains("||")) else {
+        return vec![line.to_string()];
+    };
+    let value_start = start + "provided:".len();
+    let value_end = line[value_start..]
+        .find([' ', '}'])
+        .map_or(line.len(), |i| value_start + i);
+    let mut choices: Vec<Vec<&str>> = vec![Vec::new()];
+    for conjunct in line[value_start..value_end].split("&&") {
+        let options: Vec<&str> = match conjunct.strip_prefix('(').and_then(|c| c.strip_suffix(')'))
+        {
+            Some(inner) if inner.contains("||") => inner.split("||").collect(),
+            _ => vec![conjunct],
+        };
+        choices = choices
+            .into_iter()
+            .flat_map(|c| {
+                options.iter().map(move |o| {
+                    let mut c = c.clone();
+                    c.push(o);
+                    c
+                })
+            })
+            .collect();
+    }
+    choices
+        .into_iter()
+        .map(|c| {
+            format!(
+                "{}{}{}",
+                &line[..value_start],
+                c.join("&&"),
+                &line[value_end..]
+            )
+        })
+        .collect()
+}
+
+/// What one comparison found.
+#[derive(Default, Debug)]
+struct Tally {
+    problems: usize,
+    satisfiable: usize,
+    agent_empty: usize,
+    team_empty: usize,
+    local_files: usize,
+    global_files: usize,
+    reordered: usize,
+    split: usize,
+    skipped_planner: usize,
+    skipped_checker: usize,
+}
+
+fn verdict(text: &str, labels: &[String], max_states: usize) -> Result<Verdict, CheckError> {
+    check(text, labels, max_states).map(|r| r.verdict)
+}
+
+/// Compares the planner and the checker on one problem; `Err` on a disagreement.
+fn compare(problem: &Problem, max_states: usize, tally: &mut Tally) -> Result<(), String> {
+    let limits = Limits {
+        max_untils: 4,
+        max_atoms: 4,
+        max_locations: 400,
+        max_edges: 8_000,
+    };
+    let options = Options {
+        max_states,
+        limits,
+        ..Options::default()
+    };
+    let outcome = match solve(problem, &options, &mut ()) {
+        Err(PlanError::TooManyStates { .. } | PlanError::Translate { .. }) => {
+            tally.skipped_planner += 1;
+            return Ok(());
+        }
+        other => other.map_err(|e| format!("planner: {e}"))?,
+    };
+    let exports = tck_exports(problem, &options).map_err(|e| format!("export: {e}"))?;
+    let (global, locals) = exports.split_last().ok_or("no exports")?;
+    // Which local verdicts the planner decided, and its global one.
+    let (decided, expect_local, global_empty) = match &outcome {
+        Outcome::Satisfiable(..) => (locals.len(), None, false),
+        Outcome::Unsatisfiable(Emptiness::Agent { index, .. }, _) => {
+            (index + 1, Some(*index), true)
+        }
+        Outcome::Unsatisfiable(Emptiness::Team, _) => (locals.len(), None, true),
+    };
+    let mut local_verdicts = Vec::new();
+    let mut repairs = Vec::new();
+    for e in &locals[..decided] {
+        let (text, r) = repaired(&e.text);
+        repairs.push(r);
+        match verdict(&text, &e.labels, max_states) {
+            Err(CheckError::TooManyStates(_)) => {
+                tally.skipped_checker += 1;
+                return Ok(());
+            }
+            other => local_verdicts.push(other.map_err(|err| format!("{}: {err}", e.name))?),
+        }
+    }
+    let (text, r) = repaired(&global.text);
+    repairs.push(r);
+    let global_verdict = match verdict(&text, &global.labels, max_states) {
+        Err(CheckError::TooManyStates(_)) => {
+            tally.skipped_checker += 1;
+            return Ok(());
+        }
+        other => other.map_err(|err| format!("{}: {err}", global.name))?,
+    };
+    tally.problems += 1;
+    tally.local_files += decided;
+    tally.global_files += 1;
+    tally.reordered += repairs.iter().filter(|r| r.reordered).count();
+    tally.split += repairs.iter().filter(|r| r.split).count();
+    match &outcome {
+        Outcome::Satisfiable(..) => tally.satisfiable += 1,
+        Outcome::Unsatisfiable(Emptiness::Agent { .. }, _) => tally.agent_empty += 1,
+        Outcome::Unsatisfiable(Emptiness::Team, _) => tally.team_empty += 1,
+    }
+    for (i, v) in local_verdicts.iter().enumerate() {
+        let planner_empty = expect_local == Some(i);
+        if (*v == Verdict::Empty) != planner_empty {
+            return Err(format!(
+                "local product of agent {i}: planner says empty = {planner_empty}, checker says {v:?}\n{}",
+                locals[i].text
+            ));
+        }
+    }
+    if (global_verdict == Verdict::Empty) != global_empty {
+        return Err(format!(
+            "global product: planner says {outcome:?}, checker says {global_verdict:?}\n{text}"
+        ));
+    }
+    Ok(())
+}
+
+fn agreement(cases: u32, max_states: usize) -> Tally {
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let tally = RefCell::new(Tally::default());
+    let result = runner.run(&arb_problem(), |problem| {
+        compare(&problem, max_states, &mut tally.borrow_mut()).map_err(TestCaseError::fail)
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let tally = tally.into_inner();
+    eprintln!("{tally:?}");
+    tally
+}
+
+/// A problem whose team letter needs a disjunction: `p1` holds in two states of agent 1.
+fn two_holders() -> Problem {
+    let wts = |a: &str| {
+        let s = |n: &str, l: &[&str]| (n.to_string(), l.iter().map(|x| x.to_string()).collect());
+        Wts::new(
+            vec![s("s0", &[a]), s("s1", &[a]), s("s2", &[])],
+            &["s0".to_string()],
+            ["s0", "s1", "s2"]
+                .iter()
+                .zip(["s1", "s2", "s0"])
+                .map(|(x, y)| (x.to_string(), None, y.to_string(), half(2)))
+                .collect(),
+        )
+        .expect("valid")
+    };
+    let agent = |name: &str, a: &str| Agent {
+        name: name.into(),
+        wts: wts(a),
+        formula: parse(&format!("G F {a}")).expect("formula"),
+        propositions: [a.to_string()].into(),
+    };
+    Problem {
+        agents: vec![agent("a1", "p1"), agent("a2", "p2")],
+        team: Some(parse("G F (p1 && p2)").expect("team")),
+        semantics: Semantics::Weak,
+    }
+}
+
+#[test]
+fn repaired_exports_agree_on_a_known_problem() {
+    let mut tally = Tally::default();
+    compare(&two_holders(), 20_000, &mut tally).expect("agree");
+    assert_eq!((tally.problems, tally.satisfiable), (1, 1), "{tally:?}");
+    assert_eq!((tally.reordered, tally.split), (3, 1), "{tally:?}");
+}
+
+/// The exports must parse by TChecker's rules: they do not yet (edges
+/// before their locations, `||`), see `docs/tck-zone.md`.
+#[test]
+#[ignore = "export bugs in mitl::plan::tck (edge before its location; `||`), see docs/tck-zone.md"]
+fn exports_follow_tcheckers_rules() {
+    for e in tck_exports(&two_holders(), &Options::default()).expect("exports") {
+        match check(&e.text, &e.labels, 100_000) {
+            Err(CheckError::Parse(err)) => panic!("{}: {err}", e.name),
+            other => assert!(other.is_ok(), "{other:?}"),
+        }
+    }
+}
+
+#[test]
+fn the_checker_agrees_with_the_planner_on_random_problems() {
+    let tally = agreement(30, 10_000);
+    assert!(tally.problems >= 15, "too few problems compared: {tally:?}");
+}
+
+#[test]
+#[ignore = "long run: cargo test -p tck-zone --release --test agreement -- --ignored"]
+fn the_checker_agrees_with_the_planner_on_random_problems_long() {
+    let tally = agreement(400, 200_000);
+    assert!(tally.problems >= 300, "{tally:?}");
+}
