@@ -1,23 +1,191 @@
 //! The local Büchi WTS `T_i ⊗ A_i` of one agent (Def. 5.4), explored from
-//! its initial states.
+//! its initial states, for any [`LabelledSystem`] `T_i` (a [`Wts`], or a
+//! system a client explores on the fly).
 //!
-//! A state `(π, s, ν)` is the agent arriving in region `π` with its TBA in
+//! A state `(π, s, ν)` is the agent arriving in state `π` with its TBA in
 //! location `s` and clock ticks `ν`, before reading the letter `L(π)`. A
 //! transition reads `L(π)` by an enabled edge of `A_i` (guard and source
 //! invariant on `ν`, target invariant after the resets), then takes a
-//! transition `π → π'` of `T_i`: every clock not reset advances by its weight,
-//! capped at `c_max + 1` ticks, above every constant, so strict and non-strict
-//! guards stay distinguishable (the "∞" of Def. 5.4). The transition carries
-//! the acceptance marks of the TBA edge (generalized Büchi on edges).
+//! transition `π → π'` of `T_i`: every clock not reset advances by its
+//! duration, capped at `c_max + 1` ticks, above every constant, so strict
+//! and non-strict guards stay distinguishable (the "∞" of Def. 5.4). Clocks
+//! that no continuation of the target location tests are set to 0 (they
+//! cannot influence acceptance). The transition carries the acceptance
+//! marks of the TBA edge (generalized Büchi on edges, Def. 5.5).
 //!
 //! Reading the letter of the state being left (rather than of the state
 //! entered, as Def. 5.5 words it) makes the first letter `L(π_init)` at time
 //! 0 part of the word, as Def. 2.13 asks.
 
+use std::collections::BTreeSet;
+
+use super::system::LabelledSystem;
 use crate::graph::{can_reach_accepting, Arc, Graph, StateMap};
 use crate::tba::automaton::{LocId, Tba};
 use crate::tba::ticked::{atom_mask, full_mask, Ticked};
 use crate::wts::{StateId, Wts};
+
+/// The reachable product of a labelled system with a TBA (Def. 5.4), with
+/// the origin of every state and transition.
+pub(crate) struct Explored<S> {
+    /// States and transitions, with durations in ticks and acceptance marks.
+    pub graph: Graph,
+    /// The system's states met, by index.
+    pub states: Vec<S>,
+    /// Their labels, parallel to `states`.
+    pub labels: Vec<BTreeSet<String>>,
+    /// The system state index and TBA location of each product state.
+    pub origin: Vec<(u32, LocId)>,
+    /// Per product transition, parallel to `graph.succ`: the index of the
+    /// system's successor (in the order of [`LabelledSystem::successors`])
+    /// and of the TBA edge.
+    pub moves: Vec<Vec<(u32, u32)>>,
+}
+
+impl<S> Explored<S> {
+    /// The index in `states` of product state `v`'s system state.
+    pub fn system_state(&self, v: u32) -> usize {
+        self.origin[v as usize].0 as usize
+    }
+}
+
+/// The system's states met so far, each expanded at most once: its label,
+/// its letter as a mask of the TBA's atoms, its successors by index.
+struct Systems<S> {
+    ids: StateMap<S, u32>,
+    states: Vec<S>,
+    labels: Vec<BTreeSet<String>>,
+    letters: Vec<u64>,
+    successors: Vec<Option<Vec<(u32, u64)>>>,
+}
+
+impl<S: Clone + Eq + std::hash::Hash> Systems<S> {
+    fn new() -> Systems<S> {
+        Systems {
+            ids: StateMap::default(),
+            states: Vec::new(),
+            labels: Vec::new(),
+            letters: Vec::new(),
+            successors: Vec::new(),
+        }
+    }
+
+    /// The index of `state`, labelling it when it is new.
+    fn intern<Y: LabelledSystem<State = S>>(&mut self, system: &mut Y, tba: &Tba, state: S) -> u32 {
+        if let Some(&id) = self.ids.get(&state) {
+            return id;
+        }
+        let id = self.states.len() as u32;
+        let label = system.label(&state);
+        self.letters.push(atom_mask(tba, &label));
+        self.labels.push(label);
+        self.successors.push(None);
+        self.ids.insert(state.clone(), id);
+        self.states.push(state);
+        id
+    }
+
+    /// Asks the system for the successors of state `id` once.
+    ///
+    /// # Panics
+    /// On a transition of zero ticks (time must advance, Def. 2.11).
+    fn expand<Y: LabelledSystem<State = S>>(
+        &mut self,
+        system: &mut Y,
+        tba: &Tba,
+        id: u32,
+        scale: i128,
+    ) {
+        if self.successors[id as usize].is_some() {
+            return;
+        }
+        let state = self.states[id as usize].clone();
+        let next = system
+            .successors(&state, scale)
+            .into_iter()
+            .map(|(to, delay)| {
+                assert!(delay > 0, "a transition of the system takes zero ticks");
+                (self.intern(system, tba, to), delay)
+            })
+            .collect();
+        self.successors[id as usize] = Some(next);
+    }
+}
+
+/// Explores `system ⊗ tba` (see the module docs) with times in ticks of
+/// `1/scale`, storing at most `max_states` states; `tick` is called with
+/// the count every 65,536 states.
+///
+/// # Errors
+/// [`Exhausted`] when the limit is reached.
+pub(crate) fn explore<Y: LabelledSystem>(
+    system: &mut Y,
+    tba: &Tba,
+    scale: i128,
+    max_states: usize,
+    tick: &mut dyn FnMut(usize),
+) -> Result<Explored<Y::State>, Exhausted> {
+    let ticked = Ticked::new(tba, scale);
+    let cap = ticks(&tba.largest_constant(), scale) + 1;
+    let mut systems = Systems::new();
+    let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
+    let mut keys: Vec<Box<[u64]>> = Vec::new();
+    let mut graph = Graph::default();
+    let start = vec![0u64; tba.clocks().len()];
+    for pi in system.initial() {
+        let pi = systems.intern(system, tba, pi);
+        for &s in tba.initial() {
+            let id = intern(&mut ids, &mut keys, key(pi, s, &start));
+            graph.initial.push(id);
+        }
+    }
+    let mut moves = Vec::new();
+    let mut next = 0;
+    while next < keys.len() {
+        let (pi, loc) = (keys[next][0] as u32, LocId(keys[next][1] as u32));
+        let clocks = keys[next][2..].to_vec();
+        systems.expand(system, tba, pi, scale);
+        let letter = systems.letters[pi as usize];
+        let successors = systems.successors[pi as usize]
+            .as_deref()
+            .unwrap_or_default();
+        let (mut arcs, mut origins) = (Vec::new(), Vec::new());
+        for edge in &ticked.by_source[loc.index()] {
+            for (k, &(to, delay)) in successors.iter().enumerate() {
+                let Some(v) = ticked.step(loc, edge, letter, &clocks, (delay, cap)) else {
+                    continue;
+                };
+                let to = intern(&mut ids, &mut keys, key(to, edge.target, &v));
+                arcs.push(Arc {
+                    to,
+                    delay,
+                    marks: edge.marks,
+                });
+                origins.push((k as u32, edge.index as u32));
+            }
+        }
+        if keys.len() > max_states {
+            return Err(Exhausted(max_states));
+        }
+        graph.succ.push(arcs);
+        moves.push(origins);
+        next += 1;
+        if next % 65_536 == 0 {
+            tick(next);
+        }
+    }
+    let origin = keys
+        .iter()
+        .map(|k| (k[0] as u32, LocId(k[1] as u32)))
+        .collect();
+    Ok(Explored {
+        graph,
+        states: systems.states,
+        labels: systems.labels,
+        origin,
+        moves,
+    })
+}
 
 /// Where a local transition comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,69 +229,30 @@ impl LocalProduct {
         max_states: usize,
         tick: &mut dyn FnMut(usize),
     ) -> Result<LocalProduct, Exhausted> {
-        let ticked = Ticked::new(tba, scale);
-        let cap = ticks(&tba.largest_constant(), scale) + 1;
-        let weights: Vec<u64> = wts
-            .transitions()
+        let explored = explore(&mut &*wts, tba, scale, max_states, tick)?;
+        let origin = explored
+            .origin
             .iter()
-            .map(|t| ticks(&t.weight, scale))
+            .map(|&(s, loc)| (explored.states[s as usize], loc))
             .collect();
-        let letters: Vec<u64> = (0..wts.num_states())
-            .map(|s| atom_mask(tba, wts.label(StateId(s))))
-            .collect();
-        let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
-        let mut keys: Vec<Box<[u64]>> = Vec::new();
-        let mut graph = Graph::default();
-        let start = vec![0u64; tba.clocks().len()];
-        for &pi in wts.initial() {
-            for &s in tba.initial() {
-                let id = intern(&mut ids, &mut keys, key(pi, s, &start));
-                graph.initial.push(id);
-            }
-        }
-        let mut moves = Vec::new();
-        let mut next = 0;
-        while next < keys.len() {
-            let (pi, loc) = (StateId(keys[next][0] as usize), LocId(keys[next][1] as u32));
-            let clocks = keys[next][2..].to_vec();
-            let (mut arcs, mut origins) = (Vec::new(), Vec::new());
-            for edge in &ticked.by_source[loc.index()] {
-                for &t in wts.outgoing_indices(pi) {
-                    let tr = &wts.transitions()[t];
-                    let Some(v) = ticked.step(loc, edge, letters[pi.0], &clocks, (weights[t], cap))
-                    else {
-                        continue;
-                    };
-                    let to = intern(&mut ids, &mut keys, key(tr.to, edge.target, &v));
-                    arcs.push(Arc {
-                        to,
-                        delay: weights[t],
-                        marks: edge.marks,
-                    });
-                    origins.push(MoveOrigin {
-                        transition: t,
-                        edge: edge.index,
-                    });
-                }
-            }
-            if keys.len() > max_states {
-                return Err(Exhausted(max_states));
-            }
-            graph.succ.push(arcs);
-            moves.push(origins);
-            next += 1;
-            if next % 65_536 == 0 {
-                tick(next);
-            }
-        }
-        let origin = keys
+        let moves = explored
+            .moves
             .iter()
-            .map(|k| (StateId(k[0] as usize), LocId(k[1] as u32)))
+            .zip(&explored.origin)
+            .map(|(arcs, &(s, _))| {
+                let outgoing = wts.outgoing_indices(explored.states[s as usize]);
+                arcs.iter()
+                    .map(|&(k, edge)| MoveOrigin {
+                        transition: outgoing[k as usize],
+                        edge: edge as usize,
+                    })
+                    .collect()
+            })
             .collect();
         let sets = tba.acceptance().len();
-        let live = can_reach_accepting(&graph, full_mask(sets));
+        let live = can_reach_accepting(&explored.graph, full_mask(sets));
         Ok(LocalProduct {
-            graph,
+            graph: explored.graph,
             origin,
             moves,
             live,
@@ -185,8 +314,8 @@ impl LocalProduct {
     }
 }
 
-fn key(pi: StateId, loc: LocId, clocks: &[u64]) -> Box<[u64]> {
-    [pi.0 as u64, u64::from(loc.0)]
+fn key(pi: u32, loc: LocId, clocks: &[u64]) -> Box<[u64]> {
+    [u64::from(pi), u64::from(loc.0)]
         .into_iter()
         .chain(clocks.iter().copied())
         .collect()

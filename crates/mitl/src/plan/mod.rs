@@ -23,11 +23,16 @@
 //!
 //! All durations and clock constants are integers of one tick, `1/scale`
 //! with `scale` the least common multiple of every denominator.
+//!
+//! The local Büchi WTS is built for any [`LabelledSystem`] explored on the
+//! fly; [`optimal_run`] plans one such system against one TBA (steps 2, 4
+//! and 5 without a team), for clients whose systems are too large to list.
 
 mod bisimulation;
 pub mod global;
 pub mod local;
 mod projection;
+pub mod system;
 pub mod tck;
 
 use std::collections::BTreeSet;
@@ -45,6 +50,7 @@ use crate::word::{TimedWord, WordError};
 use crate::wts::{TimedRun, Wts, WtsError};
 use global::{GlobalProduct, TeamAutomaton};
 use local::{Exhausted, LocalProduct};
+pub use system::{optimal_run, LabelledSystem, SystemPlan, SystemRun, SystemRunError};
 
 /// One agent: its WTS (Def. 5.1), its formula over its own propositions.
 #[derive(Clone, Debug)]
