@@ -1,0 +1,141 @@
+//! The single-automaton exports (`mitl::tba::tck`): formulas whose
+//! satisfiability over timed words is known by the semantics of MITL give
+//! the matching verdict with the labels `accepting,div` (the `div` process
+//! makes an accepting cycle also let time diverge), and the exports of random
+//! formulas stay inside the subset.
+//!
+//! The export has a bug (see `docs/tck-zone.md`): the labels sit on
+//! locations a process may stay in, so an automaton that stops in an
+//! accepting location while `div` cycles alone is accepted (and `div` may
+//! stay in `div1` while the automaton loops without time passing).
+//! `an_automaton_that_stops_is_not_accepted` records it; the other tests
+//! check the export with the proposed fix applied by [`with_moves`].
+
+use mitl::tba::tck::to_tck;
+use mitl::{parse, translate, Formula, Semantics};
+use proptest::prelude::*;
+use tck_zone::{check, CheckError, Verdict};
+
+fn labels() -> Vec<String> {
+    vec!["accepting".into(), "div".into()]
+}
+
+/// The proposed fix: an integer `tba_moved`, set by every edge of the
+/// automaton, guards and clears `div`'s return edge, so that a cycle through
+/// `div` moves the automaton; and `div1` is left at once (`div_z<=0`, just
+/// reset), so that `div` cannot sit in it while the automaton loops in zero
+/// time. A cycle through both labels then moves the automaton infinitely
+/// often, with a time unit between two returns of `div`.
+fn with_moves(text: &str) -> String {
+    let mut out = String::new();
+    for line in text.lines() {
+        if line == "process:tba" {
+            out.push_str("int:1:0:1:0:tba_moved\n");
+        }
+        if line == "location:div:div1{labels:div}" {
+            out.push_str("location:div:div1{labels:div : invariant:div_z<=0}");
+        } else if line.starts_with("edge:tba:") {
+            out.push_str(&line.replace("}", ";tba_moved=1}"));
+        } else if line == "edge:div:div1:div0:div_tock{}" {
+            out.push_str("edge:div:div1:div0:div_tock{provided:tba_moved==1 : do:tba_moved=0}");
+        } else {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn export(formula: &str) -> String {
+    let f = parse(formula).expect("formula");
+    let tba = translate(&f, Semantics::Weak).expect("translates");
+    to_tck(&tba, "phi").expect("exports")
+}
+
+fn verdict_of(text: &str) -> Verdict {
+    check(text, &labels(), 200_000)
+        .unwrap_or_else(|e| panic!("{e}\n{text}"))
+        .verdict
+}
+
+fn verdict(formula: &str) -> Verdict {
+    let text = with_moves(&export(formula));
+    assert!(text.contains("provided:tba_moved==1"), "the fix applies");
+    check(&text, &labels(), 200_000)
+        .unwrap_or_else(|e| panic!("{formula}: {e}\n{text}"))
+        .verdict
+}
+
+#[test]
+fn known_satisfiable_formulas_are_non_empty() {
+    for f in ["true", "p", "G F p", "G F[0,1] p", "F[1,2] p", "p U[2,3] q"] {
+        assert_eq!(verdict(f), Verdict::NonEmpty, "{f}");
+    }
+}
+
+/// `F[0,1] p && G !p` is unsatisfiable, but its automaton may stop in its
+/// accepting location `[pending | forbid]` while `div` cycles alone.
+#[test]
+#[ignore = "export bug in mitl::tba::tck: the automaton need not move on the accepting cycle; see docs/tck-zone.md"]
+fn an_automaton_that_stops_is_not_accepted() {
+    assert_eq!(verdict_of(&export("F[0,1] p && G !p")), Verdict::Empty);
+}
+
+#[test]
+fn the_fix_changes_the_verdict_of_an_automaton_that_stops() {
+    let text = export("F[0,1] p && G !p");
+    assert_eq!(verdict_of(&text), Verdict::NonEmpty, "the bug, as exported");
+    assert_eq!(verdict_of(&with_moves(&text)), Verdict::Empty);
+}
+
+#[test]
+fn known_unsatisfiable_formulas_are_empty() {
+    for f in [
+        "false",
+        "p && !p",
+        "F[0,1] p && G !p",
+        "G p && F !p",
+        "(G[0,2] p) && F[0,1] !p",
+    ] {
+        assert_eq!(verdict(f), Verdict::Empty, "{f}");
+    }
+}
+
+fn arb_formula() -> impl Strategy<Value = Formula> {
+    let leaf = prop_oneof![Just("p"), Just("q")].prop_map(Formula::atom);
+    leaf.prop_recursive(2, 6, 2, |inner| {
+        let i = || {
+            (0u64..3, 1u64..3).prop_map(|(a, w)| {
+                mitl::Interval::new(
+                    mitl::Time::from_integer(a),
+                    true,
+                    mitl::Upper::Finite {
+                        bound: mitl::Time::from_integer(a + w),
+                        closed: true,
+                    },
+                )
+                .expect("a < b")
+            })
+        };
+        prop_oneof![
+            inner.clone().prop_map(Formula::not),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::and(a, b)),
+            (i(), inner.clone()).prop_map(|(i, a)| Formula::eventually(i, a)),
+            (i(), inner.clone(), inner).prop_map(|(i, a, b)| Formula::until(i, a, b)),
+        ]
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn exports_of_random_formulas_are_inside_the_subset(f in arb_formula()) {
+        let tba = translate(&f, Semantics::Weak).expect("translates");
+        let text = to_tck(&tba, "phi").expect("exports");
+        match check(&text, &labels(), 5_000) {
+            Ok(_) | Err(CheckError::TooManyStates(_)) => {}
+            Err(e) => prop_assert!(false, "{}: {}\n{}", f, e, text),
+        }
+    }
+}
