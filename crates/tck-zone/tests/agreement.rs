@@ -420,6 +420,6 @@ fn the_checker_agrees_with_the_planner_on_random_problems() {
 #[test]
 #[ignore = "long run: cargo test -p tck-zone --release --test agreement -- --ignored"]
 fn the_checker_agrees_with_the_planner_on_random_problems_long() {
-    let tally = agreement(400, 200_000);
-    assert!(tally.problems >= 300, "{tally:?}");
+    let tally = agreement(2_000, 200_000);
+    assert!(tally.problems >= 1_500, "{tally:?}");
 }
