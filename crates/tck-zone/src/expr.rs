@@ -198,7 +198,7 @@ fn lex(text: &str) -> Result<Vec<(Tok, usize)>, Syntax> {
 /// An untyped expression tree, typed afterwards into guards or terms.
 #[derive(Debug)]
 enum Node {
-    Int(i64),
+    Int(i64, usize),
     Name(Var, usize),
     Neg(Box<Node>, usize),
     Not(Box<Node>, usize),
@@ -208,8 +208,11 @@ enum Node {
 impl Node {
     fn offset(&self) -> usize {
         match self {
-            Node::Int(_) => 0,
-            Node::Name(_, o) | Node::Neg(_, o) | Node::Not(_, o) | Node::Bin(_, _, _, o) => *o,
+            Node::Int(_, o)
+            | Node::Name(_, o)
+            | Node::Neg(_, o)
+            | Node::Not(_, o)
+            | Node::Bin(_, _, _, o) => *o,
         }
     }
 }
@@ -231,16 +234,12 @@ impl Parser<'_> {
     }
 
     fn eat(&mut self, op: &str) -> bool {
-        if self.peek() == Some(&Tok::Op(Self::intern(op))) {
+        if matches!(self.peek(), Some(Tok::Op(o)) if *o == op) {
             self.pos += 1;
             true
         } else {
             false
         }
-    }
-
-    fn intern(op: &str) -> &'static str {
-        OPS.into_iter().find(|o| *o == op).unwrap_or("")
     }
 
     /// `and := cmp ('&&' cmp)*`
@@ -302,7 +301,7 @@ impl Parser<'_> {
         match self.peek().cloned() {
             Some(Tok::Int(v)) => {
                 self.pos += 1;
-                Ok(Node::Int(v))
+                Ok(Node::Int(v, o))
             }
             Some(Tok::Ident(name)) => {
                 self.pos += 1;
@@ -318,18 +317,14 @@ impl Parser<'_> {
         }
     }
 
-    fn at_op(&mut self, ops: &[&str]) -> Option<usize> {
+    fn at_op(&mut self, ops: &[&'static str]) -> Option<usize> {
         self.at_any(ops).map(|(_, o)| o)
     }
 
-    fn at_any(&mut self, ops: &[&str]) -> Option<(&'static str, usize)> {
+    /// Consumes one of `ops` if it comes next: which, and where.
+    fn at_any(&mut self, ops: &[&'static str]) -> Option<(&'static str, usize)> {
         let o = self.offset();
-        for op in ops {
-            if self.eat(op) {
-                return Some((Self::intern(op), o));
-            }
-        }
-        None
+        ops.iter().find(|op| self.eat(op)).map(|&op| (op, o))
     }
 
     fn finish(&self) -> Result<(), Syntax> {
@@ -382,7 +377,7 @@ fn flatten(node: Node, out: &mut Vec<Node>) {
 
 fn mentions_clock(n: &Node) -> bool {
     match n {
-        Node::Int(_) => false,
+        Node::Int(..) => false,
         Node::Name(v, _) => matches!(v, Var::Clock(_)),
         Node::Neg(a, _) | Node::Not(a, _) => mentions_clock(a),
         Node::Bin(_, a, b, _) => mentions_clock(a) || mentions_clock(b),
@@ -427,7 +422,7 @@ fn clock_constraint(n: Node, out: &mut Vec<(usize, usize, Bound)>) -> Result<(),
 /// The value of a term without variables, if it is one (and does not overflow).
 fn constant(n: &Node) -> Option<i64> {
     match n {
-        Node::Int(v) => Some(*v),
+        Node::Int(v, _) => Some(*v),
         Node::Neg(a, _) => constant(a)?.checked_neg(),
         Node::Bin(op, a, b, _) => {
             let (a, b) = (constant(a)?, constant(b)?);
@@ -472,7 +467,7 @@ fn int_formula(n: Node) -> Result<IntFormula, Syntax> {
 
 fn term(n: Node) -> Result<Term, Syntax> {
     Ok(match n {
-        Node::Int(v) => Term::Const(v),
+        Node::Int(v, _) => Term::Const(v),
         Node::Name(Var::Int(v), _) => Term::Var(v),
         Node::Name(Var::Clock(_), o) => {
             return Err(Syntax::at(o, "a clock cannot appear in an integer term"))

@@ -313,14 +313,7 @@ impl Builder {
                 "initial" => loc.initial = flag(a)?,
                 "urgent" => loc.urgent = flag(a)?,
                 "invariant" => loc.invariant = self.guard(a)?,
-                "labels" => {
-                    loc.labels = a
-                        .value
-                        .split(',')
-                        .filter(|l| !a.value.trim().is_empty() || !l.is_empty())
-                        .map(|l| ident((l.trim(), a.value_at)).map(str::to_string))
-                        .collect::<Result<_, _>>()?
-                }
+                "labels" => loc.labels = labels(a)?,
                 "committed" => {
                     return Err(Syntax::at(a.key_at, "`committed:` is outside the subset"))
                 }
@@ -495,6 +488,17 @@ fn unique<'a, 'b>(attrs: &'b [Attr<'a>]) -> Result<&'b [Attr<'a>], Syntax> {
         }
     }
     Ok(attrs)
+}
+
+/// `labels:L1,L2,…` (an empty value: no label).
+fn labels(a: &Attr) -> Result<Vec<String>, Syntax> {
+    if a.value.is_empty() {
+        return Ok(Vec::new());
+    }
+    a.value
+        .split(',')
+        .map(|l| ident((l.trim(), a.value_at)).map(str::to_string))
+        .collect()
 }
 
 fn flag(a: &Attr) -> Result<bool, Syntax> {

@@ -1,0 +1,42 @@
+//! The binary: `empty` exit 0, `non-empty` exit 1, located errors exit 2.
+
+use std::process::Command;
+
+fn run(text: &str, args: &[&str]) -> (i32, String, String) {
+    let dir = std::env::temp_dir().join(format!("tck-zone-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dir.join(format!("f{}.tck", text.len()));
+    std::fs::write(&file, text).expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_tck-zone"))
+        .arg(&file)
+        .args(args)
+        .output()
+        .expect("runs");
+    let _ = std::fs::remove_file(&file);
+    (
+        out.status.code().expect("exit code"),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const LOOP: &str = "system:s\nevent:a\nclock:1:x\nprocess:P\n\
+                    location:P:l0{initial: : labels:acc}\nedge:P:l0:l0:a{provided:x>=1 : do:x=0}\n";
+
+#[test]
+fn verdicts_are_printed_and_returned() {
+    let (code, out, err) = run(LOOP, &["--labels", "acc"]);
+    assert_eq!((code, out.trim()), (1, "non-empty"), "{err}");
+    let (code, out, _) = run(LOOP, &["--labels", "acc,other"]);
+    assert_eq!((code, out.trim()), (0, "empty"));
+}
+
+#[test]
+fn bad_input_is_located() {
+    let (code, _, err) = run(&LOOP.replace("x>=1", "x>=1||x<1"), &["-l", "acc"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("line 6, column 29"), "{err}");
+    let (code, _, err) = run(LOOP, &["--bogus"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("usage"), "{err}");
+}
