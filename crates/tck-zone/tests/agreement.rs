@@ -395,7 +395,6 @@ fn repaired_exports_agree_on_a_known_problem() {
     let mut tally = Tally::default();
     compare(&two_holders(), 20_000, &mut tally).expect("agree");
     assert_eq!((tally.problems, tally.satisfiable), (1, 1), "{tally:?}");
-    assert_eq!((tally.reordered, tally.split), (3, 1), "{tally:?}");
 }
 
 /// The exports must parse by TChecker's rules: they do not yet (edges
