@@ -182,6 +182,39 @@ fn selection_finds_consistent_accepting_runs_realised_by_the_laws() {
     assert_closed_loop(&problem, &runs);
 }
 
+/// Recurrence, which an unbounded `G` over an until makes (Step 1 is the
+/// TBA of the formula, so every MITL task is exact): agent 1 must be in
+/// its goal at least every 0.45 (5 steps) and out of it as often, agent 2
+/// in and out of its goal infinitely often. Each cycle must leave and
+/// re-enter a goal; the runs are consistent, the monitor accepts the words
+/// and the laws realise them, both by selection and by Step 4 alone.
+#[test]
+fn recurrence_tasks_are_synthesised_with_cycles_through_the_goals() {
+    let abs = pair_with([[0.2, 0.2], [0.5, 0.5]], [[1.0, 0.2], [1.3, 0.5]]);
+    let tasks = [
+        "G F[0,0.45] goal1 && G F[0,0.45] !goal1",
+        "G F goal2 && G F !goal2",
+    ];
+    let problem = problem(&abs, tasks);
+    for selections in [10, 0] {
+        let options = Options {
+            selections,
+            seed: 7,
+            max_states: 1_000_000,
+        };
+        let result = synthesis::synthesize(&problem, &options).expect("synthesis");
+        assert_eq!(result.centralized.is_some(), selections == 0);
+        let (runs, words) = result.runs.expect("satisfiable");
+        for (i, run) in runs.iter().enumerate() {
+            let inside = |l: &CellId| !abs.cells().services(i, *l).is_empty();
+            assert!(run.cycle.iter().any(inside) && !run.cycle.iter().all(inside));
+        }
+        assert_consistent(&abs, &runs);
+        assert_words(&problem, &words);
+        assert_closed_loop(&problem, &runs);
+    }
+}
+
 /// Goals that pull the pair apart against the coupling: whichever step
 /// finds the runs (selection or the centralised product), they are
 /// consistent, satisfy the formulas and are realised by the laws.

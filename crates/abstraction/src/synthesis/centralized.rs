@@ -3,28 +3,31 @@
 //! is projected onto consistent individual runs (Def. 6.4).
 //!
 //! `T_p` (Def. 6.3, [`super::product`]) is explored on the fly together
-//! with the automaton of the conjunction, over the letters
-//! `L_p(l) = ∪_i L_i(l_i)`. Because the agents' services are disjoint (Section 6.4),
-//! each `φ_i` reads only agent `i`'s part of `L_p`, so this is the same as
-//! the product of `T_p` with the agents' own TBAs: exact, and complete for
-//! the abstraction (it searches all runs of `T_p`).
+//! with the TBA of the conjunction (`mitl::translate`), over the letters
+//! `L_p(l) = ∪_i L_i(l_i)`, every transition lasting `δt` ([`super::buchi`]:
+//! the local Büchi WTS of Def. 5.4 with `T_p` as the system). Because the
+//! agents' services are disjoint (Section 6.4), each `φ_i` reads only agent
+//! `i`'s part of `L_p`, so the conjunction accepts exactly the runs whose
+//! every agent's word satisfies its formula: the search is exact, and
+//! complete for the abstraction (it searches all runs of `T_p`).
 
 use std::collections::BTreeSet;
 
-use mitl::{Formula, Semantics, TimedWord};
+use mitl::plan::LabelledSystem;
+use mitl::{Formula, Semantics, Time, TimedWord};
 
 use crate::cells::CellId;
 use crate::coupling::Coupling;
+use crate::synthesis::buchi::{step_ticks, Automaton};
 use crate::synthesis::product::{ProductWts, Tuple};
-use crate::synthesis::progression::accepting_lasso;
 use crate::synthesis::run::CellRun;
-use crate::synthesis::{exact, word_of, SynthesisError};
+use crate::synthesis::{exact, SynthesisError};
 
 /// What Step 4 explored and found.
 #[derive(Clone, Debug)]
 pub struct Centralized {
-    /// The states of `T_p ⊗ A_p` explored (pairs of a reachable tuple and
-    /// a residual of the conjunction).
+    /// The states of `T_p ⊗ A_p` explored (triples of a reachable tuple, a
+    /// location of the TBA of the conjunction and its clock ticks).
     pub buchi_states: usize,
     /// The projected runs and their words, or `None` when no run of `T_p`
     /// satisfies the conjunction.
@@ -46,32 +49,18 @@ pub(crate) fn centralized<C: Coupling>(
         .cloned()
         .reduce(Formula::and)
         .expect("at least two agents");
-    let expand = |t: &Tuple| {
-        let label: BTreeSet<String> = (0..n)
-            .flat_map(|i| {
-                abs.cells()
-                    .services(i, CellId(t[i] as usize))
-                    .iter()
-                    .cloned()
-            })
-            .collect();
-        let mut next = Vec::new();
-        product.successors(t, |s| next.push(Tuple::from(s)));
-        (label, next)
+    let dt = exact(abs.discretization().dt)?;
+    let automaton = Automaton::new(&conjunction, semantics, dt)?;
+    let mut system = Joint {
+        product,
+        start: initial.iter().map(|l| l.0 as u32).collect(),
+        dt,
     };
-    let start: Tuple = initial.iter().map(|l| l.0 as u32).collect();
-    let (found, explored) = accepting_lasso(
-        &conjunction,
-        semantics,
-        exact(abs.discretization().dt)?,
-        start,
-        expand,
-        max_states,
-        "product T_p ⊗ A_p",
-    )?;
-    let Some(found) = found else {
+    let plan = automaton.plan(&mut system, max_states, "product T_p ⊗ A_p")?;
+    let buchi_states = plan.product.states;
+    let Some(found) = plan.run else {
         return Ok(Centralized {
-            buchi_states: explored,
+            buchi_states,
             runs: None,
         });
     };
@@ -87,10 +76,42 @@ pub(crate) fn centralized<C: Coupling>(
     let words = runs
         .iter()
         .enumerate()
-        .map(|(i, r)| word_of(abs, i, r))
+        .map(|(i, r)| super::word_of(abs, i, r))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Centralized {
-        buchi_states: explored,
+        buchi_states,
         runs: Some((runs, words)),
     })
+}
+
+/// `T_p` (Def. 6.3) as a labelled system: tuples of cells, the letter
+/// `L_p(l) = ∪_i L_i(l_i)`, every transition of `δt`.
+struct Joint<'p, 'a, C: Coupling> {
+    product: &'p mut ProductWts<'a, C>,
+    start: Tuple,
+    dt: Time,
+}
+
+impl<C: Coupling> LabelledSystem for Joint<'_, '_, C> {
+    type State = Tuple;
+
+    fn initial(&mut self) -> Vec<Tuple> {
+        vec![self.start.clone()]
+    }
+
+    fn label(&mut self, t: &Tuple) -> BTreeSet<String> {
+        let cells = self.product.abstraction().cells();
+        t.iter()
+            .enumerate()
+            .flat_map(|(i, &l)| cells.services(i, CellId(l as usize)).iter().cloned())
+            .collect()
+    }
+
+    fn successors(&mut self, t: &Tuple, scale: i128) -> Vec<(Tuple, u64)> {
+        let dt = step_ticks(self.dt, scale).expect("the automaton's scale covers δt");
+        let mut next = Vec::new();
+        self.product
+            .successors(t, |s| next.push((Tuple::from(s), dt)));
+        next
+    }
 }

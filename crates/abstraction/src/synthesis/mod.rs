@@ -5,7 +5,9 @@
 //! * [`product`]: the product WTS `T_p` (Def. 6.3) on the fly, layer by
 //!   layer (the exploration of Table 6.1);
 //! * [`run`], [`consistency`]: lasso runs of cells and consistent runs (Def. 6.4);
-//! * [`selection`]: Steps 1-3, individually accepting runs picked to be
+//! * `buchi`: Steps 1-2, the TBA of a formula (`mitl::translate`) and the
+//!   local Büchi WTS of a system with it (Def. 5.4, `mitl::plan::optimal_run`);
+//! * [`selection`]: Step 3, individually accepting runs picked to be
 //!   mutually consistent in at most `R_selec` selections;
 //! * [`centralized`]: Step 4, the product of `T_p` with the TBA of the
 //!   conjunction of the formulas;
@@ -15,11 +17,11 @@
 //! [`synthesize`] runs Steps 1-4; `docs/coupled-synthesis.md` explains the
 //! choices.
 
+mod buchi;
 pub mod centralized;
 pub mod closed_loop;
 pub mod consistency;
 pub mod product;
-mod progression;
 pub mod run;
 pub mod selection;
 
@@ -52,6 +54,14 @@ pub enum SynthesisError {
         atom: String,
         /// Its services, comma-separated.
         known: String,
+    },
+    /// A formula could not be translated into a TBA (Step 1).
+    #[error("the formula `{formula}` cannot be translated: {reason}")]
+    Translate {
+        /// The formula.
+        formula: String,
+        /// Why.
+        reason: String,
     },
     /// The abstraction rejected a request.
     #[error(transparent)]
@@ -164,11 +174,19 @@ pub fn synthesize<C: Coupling>(
         }
     }
     let clock = Instant::now();
+    let dt = exact(problem.abstraction.discretization().dt)?;
+    let automata = match options.selections {
+        0 => Vec::new(),
+        _ => problem
+            .formulas
+            .iter()
+            .map(|f| buchi::Automaton::new(f, problem.semantics, dt))
+            .collect::<Result<Vec<_>, _>>()?,
+    };
     let selection = selection::Agents {
         abstraction: problem.abstraction,
         initial: &problem.initial,
-        formulas: &problem.formulas,
-        semantics: problem.semantics,
+        automata: &automata,
         max_states: options.max_states,
     };
     let (selected, selections) = selection.select(options.selections, options.seed)?;

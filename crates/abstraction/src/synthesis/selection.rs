@@ -9,7 +9,8 @@
 //! `(l_i, k) → (l'_i, k+1)` for `l'_i ∈ Post_i(l_i, (l_j(k)))`. Every such
 //! transition is one of `T_i` (Def. 6.2) under the action the neighbours
 //! would take; its optimal accepting run is found in the local Büchi WTS
-//! with the agent's automaton (Steps 1-2, `progression`).
+//! with the TBA of the agent's formula (Steps 1-2, [`super::buchi`]), each
+//! transition lasting `δt`.
 //!
 //! Selection procedure (deterministic for a seed):
 //! 1. selection 1: every agent plans assuming its neighbours stay in their
@@ -25,15 +26,18 @@
 //! A re-planned agent is consistent with its neighbours' runs *as they
 //! were*; a neighbour re-planned later may break that, hence the check.
 
+use std::collections::BTreeSet;
+
 use dynamics::SplitMix64;
-use mitl::{Formula, Semantics, TimedWord};
+use mitl::plan::LabelledSystem;
+use mitl::{Time, TimedWord};
 
 use crate::cells::CellId;
 use crate::coupling::Coupling;
+use crate::synthesis::buchi::{step_ticks, Automaton};
 use crate::synthesis::consistency::{self, Inconsistency};
-use crate::synthesis::progression::accepting_lasso;
 use crate::synthesis::run::{CellRun, Horizon};
-use crate::synthesis::{exact, word_of, SynthesisError};
+use crate::synthesis::{exact, SynthesisError};
 use crate::wts::Abstraction;
 
 /// What one selection found.
@@ -62,8 +66,8 @@ pub struct Selected {
 pub(crate) struct Agents<'a, C: Coupling> {
     pub abstraction: &'a Abstraction<C>,
     pub initial: &'a [CellId],
-    pub formulas: &'a [Formula],
-    pub semantics: Semantics,
+    /// The TBA of each agent's formula (Step 1).
+    pub automata: &'a [Automaton],
     pub max_states: usize,
 }
 
@@ -128,27 +132,17 @@ impl<C: Coupling> Agents<'_, C> {
     ) -> Result<Option<(CellRun, TimedWord)>, SynthesisError> {
         let abs = self.abstraction;
         let neighbours = abs.coupling().graph().neighbours(i);
-        let horizon = Horizon::of(neighbours.iter().map(|&j| &assumed[j]));
-        let expand = |&(l, k): &(CellId, usize)| {
-            let cells: Vec<CellId> = neighbours.iter().map(|&j| assumed[j].at(k)).collect();
-            let phase = horizon.next(k);
-            let next = abs
-                .successors(i, l, &cells)
-                .into_iter()
-                .map(|to| (to, phase))
-                .collect();
-            (abs.cells().services(i, l).clone(), next)
+        let mut system = Assumed {
+            abstraction: abs,
+            agent: i,
+            start: self.initial[i],
+            cells: neighbours.iter().map(|&j| &assumed[j]).collect(),
+            horizon: Horizon::of(neighbours.iter().map(|&j| &assumed[j])),
+            dt: exact(abs.discretization().dt)?,
         };
-        let (found, _) = accepting_lasso(
-            &self.formulas[i],
-            self.semantics,
-            exact(abs.discretization().dt)?,
-            (self.initial[i], 0),
-            expand,
-            self.max_states,
-            &format!("local Büchi WTS of agent {}", i + 1),
-        )?;
-        let Some(found) = found else {
+        let what = format!("local Büchi WTS of agent {}", i + 1);
+        let plan = self.automata[i].plan(&mut system, self.max_states, &what)?;
+        let Some(found) = plan.run else {
             return Ok(None);
         };
         let path: Vec<CellId> = found.states.iter().map(|s| s.0).collect();
@@ -156,8 +150,47 @@ impl<C: Coupling> Agents<'_, C> {
             prefix: path[..found.cycle_start].to_vec(),
             cycle: path[found.cycle_start..].to_vec(),
         };
-        let word = word_of(abs, i, &run)?;
-        Ok(Some((run, word)))
+        Ok(Some((run, found.word)))
+    }
+}
+
+/// Agent `agent`'s part of `T_i` spanned by its neighbours' assumed lasso
+/// runs: states `(l_i, phase)`, transitions `(l_i, k) → (l'_i, next(k))`
+/// of `δt` for `l'_i ∈ Post_i(l_i, (l_j(k)))` (Def. 6.2).
+struct Assumed<'a, C: Coupling> {
+    abstraction: &'a Abstraction<C>,
+    agent: usize,
+    start: CellId,
+    /// The neighbours' runs, in the order of the coupling graph.
+    cells: Vec<&'a CellRun>,
+    horizon: Horizon,
+    dt: Time,
+}
+
+impl<C: Coupling> LabelledSystem for Assumed<'_, C> {
+    type State = (CellId, usize);
+
+    fn initial(&mut self) -> Vec<(CellId, usize)> {
+        vec![(self.start, 0)]
+    }
+
+    fn label(&mut self, &(l, _): &(CellId, usize)) -> BTreeSet<String> {
+        self.abstraction.cells().services(self.agent, l).clone()
+    }
+
+    fn successors(
+        &mut self,
+        &(l, k): &(CellId, usize),
+        scale: i128,
+    ) -> Vec<((CellId, usize), u64)> {
+        let dt = step_ticks(self.dt, scale).expect("the automaton's scale covers δt");
+        let neighbours: Vec<CellId> = self.cells.iter().map(|r| r.at(k)).collect();
+        let phase = self.horizon.next(k);
+        self.abstraction
+            .successors(self.agent, l, &neighbours)
+            .into_iter()
+            .map(|to| ((to, phase), dt))
+            .collect()
     }
 }
 

@@ -12,26 +12,9 @@
 //! still reach an accepting cycle are kept.
 
 use super::global::GlobalProduct;
-use super::local::{Explored, LocalProduct};
+use super::local::LocalProduct;
 use crate::graph::bisimulation::{bisimulation, quotient};
-use crate::graph::{can_reach_accepting, Graph, StateMap};
-
-impl<S> Explored<S> {
-    /// The bisimulation quotient of the states that can reach an accepting
-    /// cycle meeting every set of `full`. A vertex is observed by its
-    /// system state, an arc by its duration, marks and target (a system's
-    /// successors are told apart by their states alone, unlike a WTS's
-    /// transitions). Returns the quotient graph, the system state index of
-    /// each of its vertices, and the number of states kept.
-    pub fn reduced(&self, full: u64) -> (Graph, Vec<u32>, usize) {
-        let keep = can_reach_accepting(&self.graph, full);
-        let label = |v: u32| self.system_state(v) as u64;
-        let (block, count) = bisimulation(&self.graph, &keep, label, |_, _| 0);
-        let (graph, reps, _) = quotient(&self.graph, &keep, (&block, count), |_, _| 0);
-        let states = reps.iter().map(|&r| self.origin[r as usize].0).collect();
-        (graph, states, keep.iter().filter(|&&k| k).count())
-    }
-}
+use crate::graph::{can_reach_accepting, StateMap};
 
 impl LocalProduct {
     /// The bisimulation quotient of the live part (see the module docs).

@@ -150,12 +150,26 @@ pub(crate) fn explore<Y: LabelledSystem>(
             .as_deref()
             .unwrap_or_default();
         let (mut arcs, mut origins) = (Vec::new(), Vec::new());
+        let mut target = Vec::with_capacity(start.len() + 2);
         for edge in &ticked.by_source[loc.index()] {
+            // The clocks after the edge depend on the duration only, not on
+            // the successor: computed once per run of equal durations.
+            let mut after: Option<(u64, Option<Vec<u64>>)> = None;
             for (k, &(to, delay)) in successors.iter().enumerate() {
-                let Some(v) = ticked.step(loc, edge, letter, &clocks, (delay, cap)) else {
+                if after.as_ref().is_none_or(|(d, _)| *d != delay) {
+                    let v = ticked.step(loc, edge, letter, &clocks, (delay, cap));
+                    after = Some((delay, v));
+                }
+                let Some((_, Some(v))) = &after else {
                     continue;
                 };
-                let to = intern(&mut ids, &mut keys, key(to, edge.target, &v));
+                target.clear();
+                target.extend([u64::from(to), u64::from(edge.target.0)]);
+                target.extend_from_slice(v);
+                let to = match ids.get(&target[..]) {
+                    Some(&id) => id,
+                    None => intern(&mut ids, &mut keys, target.as_slice().into()),
+                };
                 arcs.push(Arc {
                     to,
                     delay,

@@ -8,8 +8,7 @@
 //! is one. [`optimal_run`] explores `system ⊗ tba` exactly as
 //! [`super::solve`] explores a WTS (exact ticks, clocks capped above the
 //! largest constant, inactive clocks zeroed, acceptance marks on the TBA's
-//! edges), reduces its live part by bisimulation, searches the lasso that
-//! minimises prefix plus one cycle ([`Cost::MAKESPAN`]), and projects it
+//! edges), searches the lasso that minimises prefix plus one cycle ([`Cost::MAKESPAN`]), and projects it
 //! onto the system's states and the timed word they generate (Def. 2.13).
 
 use std::collections::BTreeSet;
@@ -20,7 +19,6 @@ use thiserror::Error;
 use super::local::{explore, ticks, Exhausted, Explored};
 use super::ProductStats;
 use crate::graph::lasso::{optimal_lasso, Cost, Lasso, Search};
-use crate::graph::Graph;
 use crate::tba::ticked::full_mask;
 use crate::tba::Tba;
 use crate::time::Time;
@@ -125,8 +123,8 @@ pub struct SystemPlan<S> {
     /// The optimal accepting run, or `None` when no run of the system is
     /// accepted by the TBA.
     pub run: Option<SystemRun<S>>,
-    /// The reachable local Büchi WTS, its live states and its bisimulation
-    /// quotient (which is searched).
+    /// The reachable local Büchi WTS (`live` and `reduced` are not
+    /// computed here: 0).
     pub product: ProductStats,
     /// Search states expanded by the lasso search.
     pub search_expanded: usize,
@@ -135,8 +133,7 @@ pub struct SystemPlan<S> {
 /// The optimal accepting run of `system` for `tba` (the TBA of a formula,
 /// [`crate::translate`]): the reachable part of `system ⊗ tba` (Def. 5.4)
 /// with times in ticks of `1/scale`, at most `max_states` states in it and
-/// in the lasso search, reduced by bisimulation as [`super::solve`] reduces
-/// it, and the accepting lasso of the quotient with the least prefix plus
+/// in the lasso search, and its accepting lasso with the least prefix plus
 /// cycle duration (Def. 5.5 acceptance, [`Cost::MAKESPAN`]), projected
 /// and normalised to its shortest lasso form (a rotation of the cycle
 /// over the prefix's last steps and its shortest period: the same run).
@@ -162,22 +159,15 @@ pub fn optimal_run<Y: LabelledSystem>(
             }
         })?;
     let full = full_mask(tba.acceptance().len());
-    let (graph, origin, live) = explored.reduced(full);
+    let graph = &explored.graph;
     let product = ProductStats {
-        states: explored.graph.num_vertices(),
-        transitions: explored.graph.num_arcs(),
-        live,
-        reduced: graph.num_vertices(),
+        states: graph.num_vertices(),
+        transitions: graph.num_arcs(),
+        live: 0,
+        reduced: 0,
     };
-    let (run, search_expanded) = match optimal_lasso(&graph, full, Cost::MAKESPAN, max_states) {
-        Search::Found(lasso, expanded) => {
-            let path = Path {
-                graph: &graph,
-                origin: &origin,
-                lasso: &lasso,
-            };
-            (Some(project(&explored, path, scale)?), expanded)
-        }
+    let (run, search_expanded) = match optimal_lasso(graph, full, Cost::MAKESPAN, max_states) {
+        Search::Found(lasso, expanded) => (Some(project(&explored, &lasso, scale)?), expanded),
         Search::Empty => (None, 0),
         Search::Exhausted(limit) => {
             return Err(SystemRunError::TooManyStates {
@@ -207,31 +197,21 @@ fn check(tba: &Tba, scale: i128) -> Result<(), SystemRunError> {
     }
 }
 
-/// A lasso of the reduced product, with the system state index of each of
-/// its vertices.
-struct Path<'a> {
-    graph: &'a Graph,
-    origin: &'a [u32],
-    lasso: &'a Lasso,
-}
-
 /// The lasso's system states, durations and timed word (Section 5.3.5),
 /// normalised as [`super::solve`] normalises its plans: the cycle is
 /// rotated back over prefix steps it repeats and cut to its shortest
 /// period, so that the run is reported in its shortest lasso form.
 fn project<S: Clone>(
     explored: &Explored<S>,
-    path: Path<'_>,
+    lasso: &Lasso,
     scale: i128,
 ) -> Result<SystemRun<S>, SystemRunError> {
-    let step = |&(v, arc): &(u32, usize)| -> (u32, u64) {
-        (
-            path.origin[v as usize],
-            path.graph.succ[v as usize][arc].delay,
-        )
+    let step = |&(v, arc): &(u32, usize)| -> (usize, u64) {
+        let delay = explored.graph.succ[v as usize][arc].delay;
+        (explored.system_state(v), delay)
     };
-    let mut prefix: Vec<(u32, u64)> = path.lasso.prefix.iter().map(step).collect();
-    let mut cycle: Vec<(u32, u64)> = path.lasso.cycle.iter().map(step).collect();
+    let mut prefix: Vec<(usize, u64)> = lasso.prefix.iter().map(step).collect();
+    let mut cycle: Vec<(usize, u64)> = lasso.cycle.iter().map(step).collect();
     while !prefix.is_empty() && prefix.last() == cycle.last() {
         prefix.pop();
         cycle.rotate_right(1);
@@ -247,9 +227,9 @@ fn project<S: Clone>(
     let mut letters = Vec::with_capacity(states.capacity());
     let mut now = 0u64;
     for &(s, delay) in prefix.iter().chain(&cycle) {
-        states.push(explored.states[s as usize].clone());
+        states.push(explored.states[s].clone());
         letters.push(Letter {
-            props: explored.labels[s as usize].clone(),
+            props: explored.labels[s].clone(),
             time: time(now)?,
         });
         now = now.checked_add(delay).ok_or(WordError::Overflow)?;
