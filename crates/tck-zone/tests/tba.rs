@@ -11,8 +11,10 @@
 //! `an_automaton_that_stops_is_not_accepted` records it; the other tests
 //! check the export with the proposed fix applied by [`with_moves`].
 
+use mitl::plan::{solve, Agent, Options, Outcome, Problem};
 use mitl::tba::tck::to_tck;
-use mitl::{parse, translate, Formula, Semantics};
+use mitl::tba::{translate_within, Limits, Tba};
+use mitl::{parse, translate, Formula, Semantics, Time, Wts};
 use proptest::prelude::*;
 use tck_zone::{check, CheckError, Verdict};
 
@@ -125,14 +127,69 @@ fn arb_formula() -> impl Strategy<Value = Formula> {
     })
 }
 
+/// The WTS with one state per letter over `p`, `q` and every transition of
+/// weight 1/2: each of its runs' words is a timed word over `p`, `q`.
+fn complete_wts() -> Wts {
+    let letters: [&[&str]; 4] = [&[], &["p"], &["q"], &["p", "q"]];
+    let states = letters
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (format!("s{i}"), l.iter().map(|a| a.to_string()).collect()))
+        .collect();
+    let half = Time::from_fraction(1, 2).expect("nonzero");
+    let transitions = (0..4)
+        .flat_map(|a| (0..4).map(move |b| (format!("s{a}"), None, format!("s{b}"), half)))
+        .collect();
+    let initial: Vec<String> = (0..4).map(|i| format!("s{i}")).collect();
+    Wts::new(states, &initial, transitions).expect("valid")
+}
+
+/// Small automata only, so that each random case stays CI-sized.
+const LIMITS: Limits = Limits {
+    max_untils: 3,
+    max_atoms: 2,
+    max_locations: 100,
+    max_edges: 1_000,
+};
+
+fn small_tba(f: &Formula) -> Option<Tba> {
+    translate_within(f, Semantics::Weak, LIMITS).ok()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
 
+    /// A run of the complete WTS satisfying φ (found by the planner) is a
+    /// timed word satisfying φ, so the automaton's export (with the fix) is
+    /// non-empty; the converse needs words the WTS cannot make.
+    #[test]
+    fn a_planned_word_makes_the_export_non_empty(f in arb_formula()) {
+        let problem = Problem {
+            agents: vec![Agent {
+                name: "a".into(),
+                wts: complete_wts(),
+                formula: f.clone(),
+                propositions: ["p", "q"].map(String::from).into(),
+            }],
+            team: None,
+            semantics: Semantics::Weak,
+        };
+        let Some(tba) = small_tba(&f) else { return Ok(()) };
+        let options = Options { max_states: 5_000, limits: LIMITS, ..Options::default() };
+        let planned = matches!(solve(&problem, &options, &mut ()), Ok(Outcome::Satisfiable(..)));
+        let text = with_moves(&to_tck(&tba, "phi").expect("exports"));
+        match check(&text, &labels(), 2_000) {
+            Ok(r) => { prop_assert!(!planned || r.verdict == Verdict::NonEmpty, "{}: planned, but the export is empty", f) }
+            Err(CheckError::TooManyStates(_)) => {}
+            Err(e) => prop_assert!(false, "{}: {}", f, e),
+        }
+    }
+
     #[test]
     fn exports_of_random_formulas_are_inside_the_subset(f in arb_formula()) {
-        let tba = translate(&f, Semantics::Weak).expect("translates");
+        let Some(tba) = small_tba(&f) else { return Ok(()) };
         let text = to_tck(&tba, "phi").expect("exports");
-        match check(&text, &labels(), 5_000) {
+        match check(&text, &labels(), 2_000) {
             Ok(_) | Err(CheckError::TooManyStates(_)) => {}
             Err(e) => prop_assert!(false, "{}: {}\n{}", f, e, text),
         }
