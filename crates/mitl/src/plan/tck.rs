@@ -29,7 +29,7 @@
 //! collective runs of Def. 5.2 with the team's letters read once per instant.
 //! The team's accepting locations carry the label `team_acc`.
 
-use std::collections::{BTreeSet, VecDeque};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::fmt::Write;
 
 use super::Agent;
@@ -121,6 +121,8 @@ fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: i128
     );
     let mut seen: BTreeSet<(usize, u32)> = BTreeSet::new();
     let mut queue: VecDeque<(usize, u32)> = VecDeque::new();
+    // Edges go after every location: TChecker wants both ends declared first.
+    let mut lines = String::new();
     for &pi in wts.initial() {
         for &l in tba.initial() {
             let mut act = vec![format!("{y}=0")];
@@ -128,7 +130,7 @@ fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: i128
                 act.extend([format!("pos{i}={}", pi.0), "arr=1".to_string()]);
             }
             let _ = writeln!(
-                s,
+                lines,
                 "edge:{p}:start:at{}_{}:go{{do:{}}}",
                 pi.0,
                 l.0,
@@ -140,7 +142,6 @@ fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: i128
         }
     }
     let mut transits: BTreeSet<(usize, u32, u64)> = BTreeSet::new();
-    let mut lines = String::new();
     while let Some((pi, l)) = queue.pop_front() {
         let _ = writeln!(s, "location:{p}:at{pi}_{l}{{invariant:{y}<=0}}");
         for (e_index, e) in tba
@@ -230,65 +231,82 @@ fn team_process(s: &mut String, agents: &[Agent], team: &Tba, scale: i128) {
         let _ = writeln!(s, "location:team:g{l}{label}");
     }
     for e in team.edges() {
-        let Some(letter) = letter_condition(agents, &e.letter) else {
-            continue;
-        };
         let Some(mut guard) = edge_guard(&team, e, &|k| format!("g_c{k}"), scale) else {
             continue;
         };
-        guard.extend([letter, "arr==1".to_string()]);
+        guard.push("arr==1".to_string());
         let mut act: Vec<String> = e.resets.iter().map(|c| format!("g_c{}=0", c.0)).collect();
         act.extend(["team_z=0".to_string(), "arr=0".to_string()]);
-        let mut delayed = guard.clone();
-        delayed.push("team_z>0".to_string());
-        let _ = writeln!(
-            s,
-            "edge:team:g{}:g{}:go{{{}}}",
-            e.source.0,
-            e.target.0,
-            attrs(&delayed, &act)
-        );
-        if team.initial().contains(&e.source) {
+        for letter in letter_conditions(agents, &e.letter) {
+            let mut read = guard.clone();
+            read.extend(letter);
+            let mut delayed = read.clone();
+            delayed.push("team_z>0".to_string());
             let _ = writeln!(
                 s,
-                "edge:team:team_init:g{}:go{{{}}}",
+                "edge:team:g{}:g{}:go{{{}}}",
+                e.source.0,
                 e.target.0,
-                attrs(&guard, &act)
+                attrs(&delayed, &act)
             );
+            if team.initial().contains(&e.source) {
+                let _ = writeln!(
+                    s,
+                    "edge:team:team_init:g{}:go{{{}}}",
+                    e.target.0,
+                    attrs(&read, &act)
+                );
+            }
         }
     }
 }
 
-/// The collective letter constraint as a condition on the agents' `pos<i>`;
-/// `None` when no state of any agent carries a required atom.
-fn letter_condition(agents: &[Agent], letter: &LetterConstraint) -> Option<String> {
-    let holders = |atom: &str| -> Vec<String> {
+/// The collective letter constraint as alternative conjunctions of
+/// conditions on the agents' `pos<i>` (TChecker's expressions have no `||`):
+/// one per consistent choice of a state holding each required atom (an agent
+/// is in one state at a time); none when no choice exists.
+fn letter_conditions(agents: &[Agent], letter: &LetterConstraint) -> Vec<Vec<String>> {
+    let holders = |atom: &str| -> Vec<(usize, usize)> {
         agents
             .iter()
             .enumerate()
             .flat_map(|(i, a)| {
                 (0..a.wts.num_states())
                     .filter(move |&k| a.wts.label(StateId(k)).contains(atom))
-                    .map(move |k| format!("pos{i}=={k}"))
+                    .map(move |k| (i, k))
             })
             .collect()
     };
-    let mut parts = Vec::new();
+    let mut choices: Vec<BTreeMap<usize, usize>> = vec![BTreeMap::new()];
     for atom in &letter.present {
         let h = holders(atom);
-        if h.is_empty() {
-            return None;
-        }
-        parts.push(format!("({})", h.join("||")));
+        choices = choices
+            .iter()
+            .flat_map(|c| {
+                h.iter().filter_map(move |&(i, k)| {
+                    let mut next = c.clone();
+                    (*next.entry(i).or_insert(k) == k).then_some(next)
+                })
+            })
+            .collect();
     }
-    for atom in &letter.absent {
-        parts.extend(holders(atom).into_iter().map(|c| c.replace("==", "!=")));
-    }
-    Some(if parts.is_empty() {
-        "1".to_string()
-    } else {
-        parts.join("&&")
-    })
+    let absent: BTreeSet<(usize, usize)> = letter
+        .absent
+        .iter()
+        .flat_map(|atom| holders(atom))
+        .collect();
+    let absent_conditions: Vec<String> =
+        absent.iter().map(|(i, k)| format!("pos{i}!={k}")).collect();
+    choices
+        .into_iter()
+        .filter(|c| c.iter().all(|(&i, &k)| !absent.contains(&(i, k))))
+        .map(|c| {
+            c.iter()
+                .map(|(i, k)| format!("pos{i}=={k}"))
+                .chain(absent_conditions.iter().cloned())
+                .collect()
+        })
+        .collect()
 }
 
 /// The guard of `e` with the source invariant and the target invariant after
