@@ -1,11 +1,13 @@
 //! The binary: `empty` exit 0, `non-empty` exit 1, located errors exit 2.
 
 use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Runs the binary on `text` written to a fresh file (tests run in parallel).
 fn run(text: &str, args: &[&str]) -> (i32, String, String) {
-    let dir = std::env::temp_dir().join(format!("tck-zone-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let file = dir.join(format!("f{}.tck", text.len()));
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, Ordering::Relaxed);
+    let file = std::env::temp_dir().join(format!("tck-zone-cli-{}-{n}.tck", std::process::id()));
     std::fs::write(&file, text).expect("write");
     let out = Command::new(env!("CARGO_BIN_EXE_tck-zone"))
         .arg(&file)
