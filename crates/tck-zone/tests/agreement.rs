@@ -9,13 +9,14 @@
 //! the agents after it are not compared. The problem generator is a copy of
 //! the one of `crates/mitl/tests/plan.rs` (test code of another crate).
 //!
-//! The exports break two of TChecker's rules, which the checker enforces
-//! (see `docs/tck-zone.md`): the `start` edges come before the locations
-//! they enter are declared, and the global export writes a team letter whose
-//! atom several WTS states carry as a disjunction `(pos0==1||pos1==2)`,
-//! which TChecker's grammar does not have. [`repaired`] applies the fixes
-//! proposed for the export before checking, and
-//! `exports_follow_tcheckers_rules` records the bugs.
+//! The exports broke two of TChecker's rules, which the checker enforces
+//! (see `docs/tck-zone.md`; fixed in `f99c5ed`): the `start` edges came
+//! before the locations they enter were declared, and the global export
+//! wrote a team letter whose atom several WTS states carry as a disjunction
+//! `(pos0==1||pos1==2)`, which TChecker's grammar does not have.
+//! [`repaired`] applies those fixes to an export that still needs them (none
+//! since `f99c5ed`; the tally counts them), and
+//! `exports_follow_tcheckers_rules` checks the exports as they are.
 
 use std::cell::RefCell;
 use std::collections::BTreeSet;
@@ -397,10 +398,9 @@ fn repaired_exports_agree_on_a_known_problem() {
     assert_eq!((tally.problems, tally.satisfiable), (1, 1), "{tally:?}");
 }
 
-/// The exports must parse by TChecker's rules: they do not yet (edges
-/// before their locations, `||`), see `docs/tck-zone.md`.
+/// The exports parse by TChecker's rules (before `f99c5ed` they did not:
+/// edges before their locations, `||`; see `docs/tck-zone.md`).
 #[test]
-#[ignore = "export bugs in mitl::plan::tck (edge before its location; `||`), see docs/tck-zone.md"]
 fn exports_follow_tcheckers_rules() {
     for e in tck_exports(&two_holders(), &Options::default()).expect("exports") {
         match check(&e.text, &e.labels, 100_000) {
