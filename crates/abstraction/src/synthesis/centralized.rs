@@ -4,7 +4,7 @@
 //!
 //! `T_p` (Def. 6.3, [`super::product`]) is explored on the fly together
 //! with the TBA of the conjunction (`mitl::translate`), over the letters
-//! `L_p(l) = ∪_i L_i(l_i)`, every transition lasting `δt` ([`super::buchi`]:
+//! `L_p(l) = ∪_i L_i(l_i)`, every transition lasting `δt` (`buchi`:
 //! the local Büchi WTS of Def. 5.4 with `T_p` as the system). Because the
 //! agents' services are disjoint (Section 6.4), each `φ_i` reads only agent
 //! `i`'s part of `L_p`, so the conjunction accepts exactly the runs whose

@@ -9,7 +9,7 @@
 //! `(l_i, k) → (l'_i, k+1)` for `l'_i ∈ Post_i(l_i, (l_j(k)))`. Every such
 //! transition is one of `T_i` (Def. 6.2) under the action the neighbours
 //! would take; its optimal accepting run is found in the local Büchi WTS
-//! with the TBA of the agent's formula (Steps 1-2, [`super::buchi`]), each
+//! with the TBA of the agent's formula (Steps 1-2, `buchi`), each
 //! transition lasting `δt`.
 //!
 //! Selection procedure (deterministic for a seed):

@@ -131,7 +131,7 @@ pub struct SystemPlan<S> {
 }
 
 /// The optimal accepting run of `system` for `tba` (the TBA of a formula,
-/// [`crate::translate`]): the reachable part of `system ⊗ tba` (Def. 5.4)
+/// [`crate::translate()`]): the reachable part of `system ⊗ tba` (Def. 5.4)
 /// with times in ticks of `1/scale`, at most `max_states` states in it and
 /// in the lasso search, and its accepting lasso with the least prefix plus
 /// cycle duration (Def. 5.5 acceptance, [`Cost::MAKESPAN`]), projected
