@@ -53,112 +53,32 @@ fn dot_is_a_digraph() {
     assert!(dot.contains("->"));
 }
 
-/// Every line of a `.tck` file is a comment or one of the declarations the
-/// TChecker file format defines (as documented in `mitl::tba::tck`), with
-/// identifiers, integer constants and the attribute syntax `{key:value : …}`.
-fn check_tck_syntax(text: &str) {
-    let ident = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    let mut declared = std::collections::HashSet::new();
-    let mut processes = std::collections::HashSet::new();
-    for line in text.lines() {
-        if line.starts_with('#') || line.is_empty() {
-            continue;
-        }
-        let (head, attrs) = match line.find('{') {
-            Some(i) => {
-                assert!(line.ends_with('}'), "unclosed attributes: {line}");
-                (&line[..i], &line[i + 1..line.len() - 1])
-            }
-            None => (line, ""),
-        };
-        for attr in attrs.split(" : ").filter(|a| !a.is_empty()) {
-            let (key, value) = attr
-                .split_once(':')
-                .unwrap_or_else(|| panic!("attribute without `:`: {line}"));
-            match key {
-                "initial" => assert_eq!(value, "", "{line}"),
-                "labels" => assert!(value.split(',').all(ident), "{line}"),
-                "provided" => {
-                    for c in value.split("&&") {
-                        let op = ["<=", ">=", "<", ">"]
-                            .into_iter()
-                            .find(|op| c.contains(op))
-                            .unwrap_or_else(|| panic!("no comparison: {line}"));
-                        let (clock, k) = c.split_once(op).expect("split");
-                        assert!(
-                            declared.contains(&format!("clock:{clock}")),
-                            "undeclared clock {clock}: {line}"
-                        );
-                        assert!(k.parse::<i64>().is_ok(), "constant not an integer: {line}");
-                    }
-                }
-                "do" => {
-                    for r in value.split(';') {
-                        let (clock, v) = r
-                            .split_once('=')
-                            .unwrap_or_else(|| panic!("bad reset: {line}"));
-                        assert!(
-                            declared.contains(&format!("clock:{clock}")) && v == "0",
-                            "{line}"
-                        );
-                    }
-                }
-                _ => panic!("unknown attribute `{key}`: {line}"),
-            }
-        }
-        let parts: Vec<&str> = head.split(':').collect();
-        match parts.as_slice() {
-            ["system", name] | ["event", name] => {
-                assert!(ident(name), "{line}");
-                declared.insert(format!("{}:{name}", parts[0]));
-            }
-            ["clock", "1", name] => {
-                assert!(ident(name), "{line}");
-                declared.insert(format!("clock:{name}"));
-            }
-            ["process", name] => {
-                assert!(ident(name), "{line}");
-                processes.insert(name.to_string());
-            }
-            ["location", p, name] => {
-                assert!(processes.contains(*p) && ident(name), "{line}");
-                declared.insert(format!("location:{p}:{name}"));
-            }
-            ["edge", p, from, to, event] => {
-                for l in [from, to] {
-                    assert!(
-                        declared.contains(&format!("location:{p}:{l}")),
-                        "undeclared location {l}: {line}"
-                    );
-                }
-                assert!(
-                    declared.contains(&format!("event:{event}")),
-                    "undeclared event: {line}"
-                );
-            }
-            _ => panic!("not a TChecker declaration: {line}"),
-        }
-    }
-    assert!(text.lines().any(|l| l.starts_with("system:")));
+/// The `.tck` file's verdict by the independent zone-graph checker
+/// `tck-zone`, which parses TChecker's format and rejects what it does not
+/// define (docs/tck-zone.md).
+fn tck_verdict(text: &str) -> tck_zone::Verdict {
+    let labels = ["accepting".to_string(), "div".to_string()];
+    tck_zone::check(text, &labels, 200_000)
+        .unwrap_or_else(|e| panic!("{e}\n{text}"))
+        .verdict
 }
 
 #[test]
-fn tck_is_well_formed_with_divergence_and_acceptance() {
+fn tck_export_is_checked_non_empty_or_empty_as_the_formula_is_satisfiable() {
     for f in ["G F[0,10] green", "F[1,inf) p", "G[0,120] !obs"] {
         let o = marmot(&["translate", "-f", f, "--to", "tck"]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         let tck = stdout(&o);
-        check_tck_syntax(&tck);
-        assert!(tck.contains("location:div:div1{labels:div}"), "{tck}");
-        assert!(
-            tck.contains("edge:div:div0:div1:div_tick{provided:div_z>="),
-            "{tck}"
-        );
+        assert_eq!(tck_verdict(&tck), tck_zone::Verdict::NonEmpty, "{f}");
         assert!(
             tck.contains("{labels:accepting}"),
             "{f}: no accepting location"
         );
-        assert!(tck.contains("location:tba:tba_init{initial:}"));
+    }
+    for f in ["F[0,1] p && G !p", "G F[0,10] green && F[3,inf) G !green"] {
+        let o = marmot(&["translate", "-f", f, "--to", "tck"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert_eq!(tck_verdict(&stdout(&o)), tck_zone::Verdict::Empty, "{f}");
     }
 }
 
@@ -181,7 +101,7 @@ fn out_dir_holds_summary_and_automaton() {
             .expect("JSON");
     assert_eq!(summary["stats"]["largest_constant"], "120");
     let tck = std::fs::read_to_string(out.join("automaton.tck")).expect("automaton");
-    check_tck_syntax(&tck);
+    assert_eq!(tck_verdict(&tck), tck_zone::Verdict::NonEmpty);
 }
 
 #[test]

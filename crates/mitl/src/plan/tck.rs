@@ -34,8 +34,8 @@ use std::fmt::Write;
 
 use super::Agent;
 use crate::tba::automaton::{ClockConstraint, Edge, LetterConstraint, Tba};
-use crate::tba::degeneralize;
 use crate::tba::ticked::edge_marks;
+use crate::tba::{degeneralize, tck};
 use crate::wts::StateId;
 
 /// The local Büchi WTS of `agent` with its automaton `tba` (Def. 5.5), times
@@ -309,31 +309,16 @@ fn letter_conditions(agents: &[Agent], letter: &LetterConstraint) -> Vec<Vec<Str
         .collect()
 }
 
-/// The guard of `e` with the source invariant and the target invariant after
-/// the resets (constraints on reset clocks decided on 0); `None` when the
-/// target invariant fails on a reset clock.
+/// The guard of `e` with the invariants folded in ([`tck::edge_guard`]), in
+/// the file's clock names; `None` when the target's invariant fails.
 fn edge_guard(
     tba: &Tba,
     e: &Edge,
     clock: &dyn Fn(u32) -> String,
     scale: i128,
 ) -> Option<Vec<String>> {
-    let mut guard: Vec<String> = e
-        .guard
-        .iter()
-        .chain(tba.invariant(e.source))
-        .map(|c| constraint(c, clock, scale))
-        .collect();
-    for c in tba.invariant(e.target) {
-        if e.resets.contains(&c.clock) {
-            if !c.cmp.holds(0, ticks(&c.bound, scale)) {
-                return None;
-            }
-        } else {
-            guard.push(constraint(c, clock, scale));
-        }
-    }
-    Some(guard)
+    let guard = tck::edge_guard(tba, e)?;
+    Some(guard.iter().map(|c| constraint(c, clock, scale)).collect())
 }
 
 fn constraint(c: &ClockConstraint, clock: &dyn Fn(u32) -> String, scale: i128) -> String {

@@ -7,13 +7,15 @@
 //! system:NAME
 //! event:NAME
 //! clock:1:NAME
+//! int:1:0:1:0:NAME
 //! process:NAME
-//! location:PROCESS:NAME{ATTR : ATTR …}      ATTR = initial: | labels:L1,L2
+//! location:PROCESS:NAME{ATTR : ATTR …}      ATTR = initial: | labels:L1,L2 | invariant:GUARD
 //! edge:PROCESS:SOURCE:TARGET:EVENT{provided:GUARD : do:RESETS}
 //! ```
 //!
 //! with `GUARD` a `&&`-conjunction of `clock OP integer` (`OP` one of
-//! `< <= >= >`) and `RESETS` a `;`-list of `clock=0`.
+//! `< <= >= >`) or `int==integer`, and `RESETS` a `;`-list of `clock=0` or
+//! `int=integer`.
 //!
 //! Translation of the [`Tba`]:
 //!
@@ -29,18 +31,26 @@
 //!   `tba_delay>0` on every edge enforce it. The first position may be at time
 //!   `0`: a fresh initial location `tba_init` carries copies of the edges
 //!   leaving the initial locations, without that guard.
-//! * **Divergence (non-Zeno).** A second process `div` with clock `div_z`
-//!   alternates `div0 → div1` (guard `div_z>=D`, reset `div_z`) and
-//!   `div1 → div0`; `div1` has the label `div`. A run visiting both
-//!   `accepting` and `div` infinitely often lets at least one time unit pass
-//!   infinitely often, so time diverges.
+//! * **Invariants** of the automaton are folded into the guards (the source's
+//!   on the edge, the target's after the resets), as the reading convention
+//!   of [`Tba`] evaluates them at the edges only.
+//! * **Divergence (non-Zeno) and progress.** A second process `div` with
+//!   clock `div_z` alternates `div0 → div1` (guard `div_z>=D`, reset `div_z`)
+//!   and `div1 → div0`; `div1` has the label `div` and the invariant
+//!   `div_z<=0`, so no time passes there. Every edge of the automaton sets the
+//!   integer `tba_moved` to 1, and `div1 → div0` needs it and clears it. A run
+//!   visiting `accepting` and `div` infinitely often therefore lets a time
+//!   unit pass and moves the automaton between any two visits of `div`: time
+//!   diverges, and the automaton can neither stop in an accepting location
+//!   nor loop without time passing (`tba_delay`), which a label on a location
+//!   alone would allow.
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use crate::tba::automaton::{AcceptanceSet, ClockConstraint, Edge, LetterConstraint, Tba};
 use crate::tba::degeneralize::degeneralize;
-use crate::time::common_denominator;
+use crate::time::{common_denominator, Time};
 
 /// Why a TBA cannot be printed for TChecker.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -72,7 +82,10 @@ pub fn to_tck(tba: &Tba, name: &str) -> Result<String, TckError> {
     for c in tba.clocks() {
         let _ = writeln!(s, "clock:1:{c}");
     }
-    s.push_str("clock:1:tba_delay\nclock:1:div_z\nprocess:tba\nlocation:tba:tba_init{initial:}\n");
+    s.push_str(
+        "clock:1:tba_delay\nclock:1:div_z\nint:1:0:1:0:tba_moved\n\
+         process:tba\nlocation:tba:tba_init{initial:}\n",
+    );
     let accepting = match tba.acceptance().first() {
         Some(AcceptanceSet::Locations(set)) => set.clone(),
         _ => Default::default(),
@@ -95,9 +108,9 @@ pub fn to_tck(tba: &Tba, name: &str) -> Result<String, TckError> {
     }
     let _ = write!(
         s,
-        "process:div\nlocation:div:div0{{initial:}}\nlocation:div:div1{{labels:div}}\n\
+        "process:div\nlocation:div:div0{{initial:}}\nlocation:div:div1{{labels:div : invariant:div_z<=0}}\n\
          edge:div:div0:div1:div_tick{{provided:div_z>={d} : do:div_z=0}}\n\
-         edge:div:div1:div0:div_tock{{}}\n"
+         edge:div:div1:div0:div_tock{{provided:tba_moved==1 : do:tba_moved=0}}\n"
     );
     Ok(s)
 }
@@ -111,8 +124,10 @@ fn edge_line(
     d: i128,
     delayed: bool,
 ) -> Result<(), TckError> {
-    let mut guard: Vec<String> = e
-        .guard
+    let Some(guard) = edge_guard(tba, e) else {
+        return Ok(());
+    };
+    let mut guard: Vec<String> = guard
         .iter()
         .map(|c| constraint(tba, c, d))
         .collect::<Result<_, _>>()?;
@@ -124,7 +139,7 @@ fn edge_line(
         .iter()
         .map(|c| format!("{}=0", tba.clocks()[c.index()]))
         .collect();
-    resets.push("tba_delay=0".to_string());
+    resets.extend(["tba_delay=0".to_string(), "tba_moved=1".to_string()]);
     let mut attrs = Vec::new();
     if !guard.is_empty() {
         attrs.push(format!("provided:{}", guard.join("&&")));
@@ -137,6 +152,21 @@ fn edge_line(
         attrs.join(" : ")
     );
     Ok(())
+}
+
+/// The guard of `e` with the source's invariant and the target's invariant
+/// after the resets (constraints on reset clocks decided on 0); `None` when
+/// the target's invariant fails on a reset clock.
+pub(crate) fn edge_guard<'a>(tba: &'a Tba, e: &'a Edge) -> Option<Vec<&'a ClockConstraint>> {
+    let mut guard: Vec<&ClockConstraint> = e.guard.iter().chain(tba.invariant(e.source)).collect();
+    for c in tba.invariant(e.target) {
+        if !e.resets.contains(&c.clock) {
+            guard.push(c);
+        } else if !c.cmp.holds(Time::ZERO, c.bound) {
+            return None;
+        }
+    }
+    Some(guard)
 }
 
 fn constraint(tba: &Tba, c: &ClockConstraint, d: i128) -> Result<String, TckError> {
