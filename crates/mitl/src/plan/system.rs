@@ -8,8 +8,11 @@
 //! is one. [`optimal_run`] explores `system ⊗ tba` exactly as
 //! [`super::solve`] explores a WTS (exact ticks, clocks capped above the
 //! largest constant, inactive clocks zeroed, acceptance marks on the TBA's
-//! edges), searches the lasso that minimises prefix plus one cycle ([`Cost::MAKESPAN`]), and projects it
-//! onto the system's states and the timed word they generate (Def. 2.13).
+//! edges), searches the lasso that minimises prefix plus one cycle
+//! ([`Cost::MAKESPAN`]), and projects it onto the system's states and the
+//! timed word they generate (Def. 2.13). Unlike `solve`, it does not reduce
+//! the product by bisimulation (on large products the quotient costs as
+//! much as the exploration).
 
 use std::collections::BTreeSet;
 use std::hash::Hash;
