@@ -4,12 +4,12 @@
 //! makes an accepting cycle also let time diverge), and the exports of random
 //! formulas stay inside the subset.
 //!
-//! The export has a bug (see `docs/tck-zone.md`): the labels sit on
-//! locations a process may stay in, so an automaton that stops in an
-//! accepting location while `div` cycles alone is accepted (and `div` may
-//! stay in `div1` while the automaton loops without time passing).
-//! `an_automaton_that_stops_is_not_accepted` records it; the other tests
-//! check the export with the proposed fix applied by [`with_moves`].
+//! The export had a bug, fixed in `4ff3aad` (see `docs/tck-zone.md`): the
+//! labels sit on locations a process may stay in, so an automaton that
+//! stopped in an accepting location while `div` cycled alone was accepted
+//! (and `div` could stay in `div1` while the automaton looped without time
+//! passing). `an_automaton_that_stops_is_not_accepted` checks it as
+//! exported; [`with_moves`] applies the fix to an export that still lacks it.
 
 use mitl::plan::{solve, Agent, Options, Outcome, Problem};
 use mitl::tba::tck::to_tck;
@@ -82,9 +82,9 @@ fn known_satisfiable_formulas_are_non_empty() {
 }
 
 /// `F[0,1] p && G !p` is unsatisfiable, but its automaton may stop in its
-/// accepting location `[pending | forbid]` while `div` cycles alone.
+/// accepting location `[pending | forbid]`: before `4ff3aad` the export was
+/// non-empty while `div` cycled alone.
 #[test]
-#[ignore = "export bug in mitl::tba::tck: the automaton need not move on the accepting cycle; see docs/tck-zone.md"]
 fn an_automaton_that_stops_is_not_accepted() {
     assert_eq!(verdict_of(&export("F[0,1] p && G !p")), Verdict::Empty);
 }
