@@ -1,5 +1,7 @@
 //! Speed of the MITL → TBA translation (`mitl::tba::translate`) on the
-//! thesis's formulas and on narrow intervals (`a > b − a`, many slots).
+//! thesis's formulas, on common planning shapes (root untils and `⟨0, b⟩`
+//! intervals, one clock each) and on narrow intervals (`a > b − a`, many
+//! slots) below a temporal operator, where the general tester is needed.
 //!
 //! `cargo bench -p mitl --bench translate`; the results, with the
 //! automaton sizes, are in `docs/benchmarks.md` ("Translation").
@@ -21,13 +23,22 @@ const THESIS: [&str; 5] = [
     "G (red -> G[0,2] !red)",
 ];
 
-/// Narrow windows far away: `⌈b/(b−a)⌉` = 21 and 31 slots (`F[100,101] p`,
-/// 101 slots, takes about 10-20 s per translation, too long to sample).
-const NARROW: [&str; 4] = [
+/// Team deadlines and two-sided root tasks of planning (docs/planning.md).
+const COMMON: [&str; 4] = [
+    "G F[0,20] (meet1 && meet2)",
+    "F[1.2,1.7] meet12 && G[0,2] !obs1",
+    "p U[0,5] q",
+    "G (p -> q U[0,5] r)",
+];
+
+/// Narrow windows far away: `⌈b/(b−a)⌉` = 21 and 31 slots, below `G` (at
+/// the root, `F[10,10.5] p` needs one clock and 3 locations).
+const NARROW: [&str; 5] = [
     "F[10,10.5] p",
-    "G[10,10.5] p",
     "G (p -> F[10,10.5] q)",
-    "F[30,31] p",
+    "G (p -> G[10,10.5] q)",
+    "G F[10,10.5] p",
+    "G (p -> F[30,31] q)",
 ];
 
 fn bench(c: &mut Criterion, group: &str, formulas: &[&str]) {
@@ -54,9 +65,13 @@ fn thesis(c: &mut Criterion) {
     bench(c, "translate/thesis", &THESIS);
 }
 
+fn common(c: &mut Criterion) {
+    bench(c, "translate/common", &COMMON);
+}
+
 fn narrow(c: &mut Criterion) {
     bench(c, "translate/narrow", &NARROW);
 }
 
-criterion_group!(benches, thesis, narrow);
+criterion_group!(benches, thesis, common, narrow);
 criterion_main!(benches);

@@ -147,7 +147,7 @@ fn property(cases: u32, depth: u32, words: usize, max_locations: usize) {
 fn narrow_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
     let lassos = prop_oneof![2 => arb_dense_lasso(), 1 => arb_lasso()];
     let strategy = (
-        formulas_with(depth, 8, arb_narrow_interval()),
+        nested_mostly(formulas_with(depth, 8, arb_narrow_interval())),
         prop::collection::vec(lassos, words),
     );
     agreement(cases, max_locations, strategy);
@@ -157,10 +157,23 @@ fn narrow_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
 /// many positions per window that the exact acceptance product explodes).
 fn far_property(cases: u32, depth: u32, words: usize, max_locations: usize) {
     let strategy = (
-        formulas_with(depth, 8, arb_far_interval()),
+        nested_mostly(formulas_with(depth, 8, arb_far_interval())),
         prop::collection::vec(arb_lasso(), words),
     );
     agreement(cases, max_locations, strategy);
+}
+
+/// `f` itself (a quarter of the draws) or below an outer `G`, `F` or `U`
+/// over `[0,∞)`: a root until gets the one-shot tester, so without the
+/// outer operator most narrow untils would not reach the general tester
+/// (chains and groups) these properties are about.
+fn nested_mostly(f: impl Strategy<Value = Formula>) -> impl Strategy<Value = Formula> {
+    (0u8..4, f).prop_map(|(k, f)| match k {
+        0 => f,
+        1 => Formula::always(Interval::UNBOUNDED, f),
+        2 => Formula::eventually(Interval::UNBOUNDED, f),
+        _ => Formula::until(Interval::UNBOUNDED, f.clone(), f),
+    })
 }
 
 /// Nested `⟨0, b⟩` untils on dense and ordinary lassos.
@@ -235,8 +248,9 @@ struct KindCounts {
 /// a temporal operator (the translation's notion, on the formula tree).
 fn count_kinds(f: &Formula, nested: bool, k: &mut KindCounts) {
     if let Some(i) = f.interval() {
-        let zero = i.lower().is_zero() && !i.is_unbounded();
-        match (nested, zero, i.is_unbounded()) {
+        let unbounded = i.upper() == Upper::Infinite;
+        let zero = i.lower().is_zero() && !unbounded;
+        match (nested, zero, unbounded) {
             (false, _, true) => k.root_unbounded += 1,
             (false, false, false) => k.root_two_sided += 1,
             (true, true, _) => k.nested_zero += 1,
@@ -282,9 +296,12 @@ fn generators_reach_every_tester_kind() {
     let zero = kind_distribution(arb_nested_zero_formula(), 1_000);
     println!("zero property: {zero:?} of 1000");
     assert!(zero.nested_zero >= 500, "{zero:?}");
-    let narrow = kind_distribution(formulas_with(2, 8, arb_narrow_interval()), 1_000);
+    let narrow = kind_distribution(
+        nested_mostly(formulas_with(2, 8, arb_narrow_interval())),
+        1_000,
+    );
     println!("narrow property: {narrow:?} of 1000");
-    assert!(narrow.nested_window >= 100, "{narrow:?}");
+    assert!(narrow.nested_window >= 400, "{narrow:?}");
 }
 
 #[test]
@@ -506,7 +523,7 @@ fn quarter_word(ps: &[u64]) -> TimedWord {
 }
 
 /// `⌈4.25/0.25⌉ = 17` slots: refused before (the limit was 12), now
-/// translated. (Dense words over such windows make the exact acceptance
+/// translated (below an until; at the root, one clock). (Dense words over such windows make the exact acceptance
 /// product large; the property tests cover the many-slot regime.) About 80 s
 /// in a debug build, so it runs with the long run.
 #[test]
@@ -525,6 +542,19 @@ fn narrow_far_window() {
         thesis("F[4,4.25] p", sem, &words(true));
         thesis("G[4,4.25] !p", sem, &words(false));
     }
+    // At the root these get the one-shot tester; weakly `φ U φ` is `φ` at
+    // position 0 and puts `φ` below an until, so its general tester (17
+    // groups, 17 chains) is checked on the same words.
+    thesis(
+        "(F[4,4.25] p) U (F[4,4.25] p)",
+        Semantics::Weak,
+        &words(true),
+    );
+    thesis(
+        "(G[4,4.25] !p) U (G[4,4.25] !p)",
+        Semantics::Weak,
+        &words(false),
+    );
     // Open ends: neither 4 nor 4.25 lies in (4, 4.25), and no position lies between.
     for sem in BOTH {
         thesis(

@@ -136,6 +136,13 @@ impl Spec {
             lower_closed = false;
         }
         let reach = if lower_closed { Cmp::Ge } else { Cmp::Gt };
+        let kind = if root {
+            Kind::Root
+        } else if lower.is_zero() && matches!(i.upper(), Upper::Finite { .. }) {
+            Kind::Zero
+        } else {
+            Kind::Window
+        };
         let mut spec = Spec {
             lower,
             reach,
@@ -146,15 +153,14 @@ impl Spec {
             verify_true: verify.truths,
             verify_false: verify.falsities,
             semantics,
-            kind: Kind::Window,
+            kind,
         };
         if let Upper::Finite { bound, closed } = i.upper() {
             let width = bound.checked_sub(&lower).ok_or(SpecError::Overflow)?;
             let both_open = !lower_closed && !closed;
             spec.upper = Some((bound, if closed { Cmp::Le } else { Cmp::Lt }));
             spec.gap = (width, if both_open { Cmp::Lt } else { Cmp::Le });
-            if root || lower.is_zero() {
-                spec.kind = if root { Kind::Root } else { Kind::Zero };
+            if kind != Kind::Window {
                 return Ok(spec);
             }
             let chains = if verify.falsities {
@@ -176,8 +182,6 @@ impl Spec {
             }
             spec.max_chains = usize::try_from(chains).map_err(|_| SpecError::Overflow)?;
             spec.max_groups = usize::try_from(groups).map_err(|_| SpecError::Overflow)?;
-        } else if root {
-            spec.kind = Kind::Root;
         }
         Ok(spec)
     }
