@@ -34,7 +34,14 @@ fn times_with(word: &serde_json::Value, service: &str) -> Vec<f64> {
 
 #[test]
 fn thesis_section_6_6_synthesises_and_verifies_the_closed_loop() {
-    let (s, out) = run_into("coupled-thesis", THESIS);
+    // The file explores two layers of T_p (428,415 tuples, about 25 s in a
+    // debug build); one layer keeps this test CI-sized.
+    let one_layer = variant(
+        "thesis-one-layer",
+        "max_product_states = 500000",
+        "max_product_states = 100000",
+    );
+    let (s, out) = run_into("coupled-thesis", &one_layer);
     assert_eq!(s["kind"], "coupled-abstraction");
     assert_eq!(
         s["edges"],
