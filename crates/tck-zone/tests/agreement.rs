@@ -9,14 +9,9 @@
 //! the agents after it are not compared. The problem generator is a copy of
 //! the one of `crates/mitl/tests/plan.rs` (test code of another crate).
 //!
-//! The exports broke two of TChecker's rules, which the checker enforces
-//! (see `docs/tck-zone.md`; fixed in `f99c5ed`): the `start` edges came
-//! before the locations they enter were declared, and the global export
-//! wrote a team letter whose atom several WTS states carry as a disjunction
-//! `(pos0==1||pos1==2)`, which TChecker's grammar does not have.
-//! [`repaired`] applies those fixes to an export that still needs them (none
-//! since `f99c5ed`; the tally counts them), and
-//! `exports_follow_tcheckers_rules` checks the exports as they are.
+//! The exports broke two of TChecker's rules until `f99c5ed` (edges before
+//! the locations they join; `||` in team letters; see `docs/tck-zone.md`);
+//! `exports_follow_tcheckers_rules` checks them as they are.
 
 use std::cell::RefCell;
 use std::collections::BTreeSet;
@@ -158,95 +153,6 @@ fn arb_problem() -> impl Strategy<Value = Problem> {
         })
 }
 
-/// What [`repaired`] had to change in an export.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-struct Repairs {
-    /// An edge came before the declaration of a location it joins.
-    reordered: bool,
-    /// A guard had a disjunction.
-    split: bool,
-}
-
-/// The export in TChecker's rules, by the two fixes proposed for
-/// `mitl::plan::tck` (see `docs/tck-zone.md`): every `edge` after every
-/// other declaration (TChecker wants locations declared before the edges
-/// that join them; the `start` edges come first), and every edge whose guard
-/// has `(a||b||…)` conjuncts split into one edge per choice of a disjunct in
-/// each (TChecker has no `||`). Neither changes the transitions.
-fn repaired(text: &str) -> (String, Repairs) {
-    let mut repairs = Repairs::default();
-    let mut declarations = String::new();
-    let mut edges = String::new();
-    let mut seen_locations: BTreeSet<&str> = BTreeSet::new();
-    for line in text.lines() {
-        if let Some(rest) = line.strip_prefix("location:") {
-            seen_locations.insert(rest.split('{').next().unwrap_or(rest));
-            declarations.push_str(line);
-            declarations.push('\n');
-            continue;
-        }
-        let Some(rest) = line.strip_prefix("edge:") else {
-            declarations.push_str(line);
-            declarations.push('\n');
-            continue;
-        };
-        let fields: Vec<&str> = rest.split('{').next().unwrap_or(rest).split(':').collect();
-        if fields.len() >= 3
-            && !fields[1..3]
-                .iter()
-                .all(|l| seen_locations.contains(format!("{}:{l}", fields[0]).as_str()))
-        {
-            repairs.reordered = true;
-        }
-        for edge in split_disjunctions(line) {
-            repairs.split |= edge != line;
-            edges.push_str(&edge);
-            edges.push('\n');
-        }
-    }
-    (declarations + &edges, repairs)
-}
-
-/// One edge line per choice of a disjunct in each `(a||b||…)` conjunct of its guard.
-fn split_disjunctions(line: &str) -> Vec<String> {
-    let Some(start) = line.find("provided:").filter(|_| line.contains("||")) else {
-        return vec![line.to_string()];
-    };
-    let value_start = start + "provided:".len();
-    let value_end = line[value_start..]
-        .find([' ', '}'])
-        .map_or(line.len(), |i| value_start + i);
-    let mut choices: Vec<Vec<&str>> = vec![Vec::new()];
-    for conjunct in line[value_start..value_end].split("&&") {
-        let options: Vec<&str> = match conjunct.strip_prefix('(').and_then(|c| c.strip_suffix(')'))
-        {
-            Some(inner) if inner.contains("||") => inner.split("||").collect(),
-            _ => vec![conjunct],
-        };
-        choices = choices
-            .into_iter()
-            .flat_map(|c| {
-                options.iter().map(move |o| {
-                    let mut c = c.clone();
-                    c.push(o);
-                    c
-                })
-            })
-            .collect();
-    }
-    choices
-        .into_iter()
-        .map(|c| {
-            format!(
-                "{}{}{}",
-                &line[..value_start],
-                c.join("&&"),
-                &line[value_end..]
-            )
-        })
-        .collect()
-}
-
 /// What one comparison found.
 #[derive(Default, Debug)]
 struct Tally {
@@ -256,8 +162,6 @@ struct Tally {
     team_empty: usize,
     local_files: usize,
     global_files: usize,
-    reordered: usize,
-    split: usize,
     skipped_planner: usize,
     skipped_checker: usize,
 }
@@ -297,11 +201,8 @@ fn compare(problem: &Problem, max_states: usize, tally: &mut Tally) -> Result<()
         Outcome::Unsatisfiable(Emptiness::Team, _) => (locals.len(), None, true),
     };
     let mut local_verdicts = Vec::new();
-    let mut repairs = Vec::new();
     for e in &locals[..decided] {
-        let (text, r) = repaired(&e.text);
-        repairs.push(r);
-        match verdict(&text, &e.labels, max_states) {
+        match verdict(&e.text, &e.labels, max_states) {
             Err(CheckError::TooManyStates(_)) => {
                 tally.skipped_checker += 1;
                 return Ok(());
@@ -309,9 +210,7 @@ fn compare(problem: &Problem, max_states: usize, tally: &mut Tally) -> Result<()
             other => local_verdicts.push(other.map_err(|err| format!("{}: {err}", e.name))?),
         }
     }
-    let (text, r) = repaired(&global.text);
-    repairs.push(r);
-    let global_verdict = match verdict(&text, &global.labels, max_states) {
+    let global_verdict = match verdict(&global.text, &global.labels, max_states) {
         Err(CheckError::TooManyStates(_)) => {
             tally.skipped_checker += 1;
             return Ok(());
@@ -321,8 +220,6 @@ fn compare(problem: &Problem, max_states: usize, tally: &mut Tally) -> Result<()
     tally.problems += 1;
     tally.local_files += decided;
     tally.global_files += 1;
-    tally.reordered += repairs.iter().filter(|r| r.reordered).count();
-    tally.split += repairs.iter().filter(|r| r.split).count();
     match &outcome {
         Outcome::Satisfiable(..) => tally.satisfiable += 1,
         Outcome::Unsatisfiable(Emptiness::Agent { .. }, _) => tally.agent_empty += 1,
@@ -339,7 +236,8 @@ fn compare(problem: &Problem, max_states: usize, tally: &mut Tally) -> Result<()
     }
     if (global_verdict == Verdict::Empty) != global_empty {
         return Err(format!(
-            "global product: planner says {outcome:?}, checker says {global_verdict:?}\n{text}"
+            "global product: planner says {outcome:?}, checker says {global_verdict:?}\n{}",
+            global.text
         ));
     }
     Ok(())
@@ -392,7 +290,7 @@ fn two_holders() -> Problem {
 }
 
 #[test]
-fn repaired_exports_agree_on_a_known_problem() {
+fn exports_agree_on_a_team_letter_with_two_holders() {
     let mut tally = Tally::default();
     compare(&two_holders(), 20_000, &mut tally).expect("agree");
     assert_eq!((tally.problems, tally.satisfiable), (1, 1), "{tally:?}");

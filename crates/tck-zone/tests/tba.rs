@@ -8,8 +8,7 @@
 //! labels sit on locations a process may stay in, so an automaton that
 //! stopped in an accepting location while `div` cycled alone was accepted
 //! (and `div` could stay in `div1` while the automaton looped without time
-//! passing). `an_automaton_that_stops_is_not_accepted` checks it as
-//! exported; [`with_moves`] applies the fix to an export that still lacks it.
+//! passing). `an_automaton_that_stops_is_not_accepted` checks the fix.
 
 use mitl::plan::{solve, Agent, Options, Outcome, Problem};
 use mitl::tba::tck::to_tck;
@@ -20,39 +19,6 @@ use tck_zone::{check, CheckError, Verdict};
 
 fn labels() -> Vec<String> {
     vec!["accepting".into(), "div".into()]
-}
-
-/// The proposed fix, applied to an export that still has the old `div`
-/// process (any other text is returned as it is): an integer `tba_moved`,
-/// set by every edge of the automaton, guards and clears `div`'s return
-/// edge, so that a cycle through `div` moves the automaton; and `div1` is
-/// left at once (`div_z<=0`, just reset), so that `div` cannot sit in it
-/// while the automaton loops in zero time. A cycle through both labels then
-/// moves the automaton infinitely often, with a time unit between two
-/// returns of `div`.
-fn with_moves(text: &str) -> String {
-    const DIV1: &str = "location:div:div1{labels:div}";
-    const TOCK: &str = "edge:div:div1:div0:div_tock{}";
-    if !(text.contains(DIV1) && text.contains(TOCK) && text.contains("\nprocess:tba\n")) {
-        return text.to_string();
-    }
-    let mut out = String::new();
-    for line in text.lines() {
-        if line == "process:tba" {
-            out.push_str("int:1:0:1:0:tba_moved\n");
-        }
-        if line == DIV1 {
-            out.push_str("location:div:div1{labels:div : invariant:div_z<=0}");
-        } else if line.starts_with("edge:tba:") {
-            out.push_str(&line.replace('}', ";tba_moved=1}"));
-        } else if line == TOCK {
-            out.push_str("edge:div:div1:div0:div_tock{provided:tba_moved==1 : do:tba_moved=0}");
-        } else {
-            out.push_str(line);
-        }
-        out.push('\n');
-    }
-    out
 }
 
 fn export(formula: &str) -> String {
@@ -68,7 +34,7 @@ fn verdict_of(text: &str) -> Verdict {
 }
 
 fn verdict(formula: &str) -> Verdict {
-    let text = with_moves(&export(formula));
+    let text = export(formula);
     check(&text, &labels(), 200_000)
         .unwrap_or_else(|e| panic!("{formula}: {e}\n{text}"))
         .verdict
@@ -177,7 +143,7 @@ proptest! {
         let Some(tba) = small_tba(&f) else { return Ok(()) };
         let options = Options { max_states: 5_000, limits: LIMITS, ..Options::default() };
         let planned = matches!(solve(&problem, &options, &mut ()), Ok(Outcome::Satisfiable(..)));
-        let text = with_moves(&to_tck(&tba, "phi").expect("exports"));
+        let text = to_tck(&tba, "phi").expect("exports");
         match check(&text, &labels(), 2_000) {
             Ok(r) => { prop_assert!(!planned || r.verdict == Verdict::NonEmpty, "{}: planned, but the export is empty", f) }
             Err(CheckError::TooManyStates(_)) => {}
