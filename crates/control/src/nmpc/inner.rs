@@ -58,11 +58,26 @@ impl<M: Model> Objective<'_, '_, '_, M> {
             .value_and_gradient(self.problem, u, self.penalty, grad)
     }
 
-    /// The Gauss–Newton step of the inputs not in `active`, at the point of
-    /// the last [`Self::value_and_gradient`] call, into `d`.
-    pub(crate) fn newton_direction(&mut self, u: &[f64], active: &[bool], d: &mut [f64]) {
-        self.riccati
-            .direction(self.evaluator, self.problem, u, self.penalty, active, d);
+    /// The Gauss–Newton step of the inputs not `held` at the point of the
+    /// last [`Self::value_and_gradient`] call (held inputs enter with their
+    /// values in `d`), with up to `passes` passes on the penalty terms'
+    /// active set ([`RiccatiStep::direction`]).
+    pub(crate) fn newton_direction(
+        &mut self,
+        u: &[f64],
+        held: &[bool],
+        d: &mut [f64],
+        passes: usize,
+    ) {
+        self.riccati.direction(
+            self.evaluator,
+            self.problem,
+            u,
+            self.penalty,
+            held,
+            d,
+            passes,
+        );
     }
 
     /// The diagonal of `2R` for input component `i` of the decision vector

@@ -2,11 +2,12 @@
 //! method, 1982) — the alternative inner solver to [`super::panoc`].
 //!
 //! At `u` with gradient `g`: the ε-active set `A` holds the components at a
-//! bound (within `ε = min(ε₀, ‖r‖_∞)`) whose gradient pushes outward; the
-//! free components take the Gauss–Newton step `d_F = −H_FF⁻¹ g_F` (by the
-//! Riccati recursion of [`super::riccati`]), the active ones the scaled
-//! gradient step `d_i = −g_i / (2R)_ii`; the step is
-//! `u(α) = Π(u + α d)` with Armijo backtracking on
+//! bound (within `ε = min(ε₀, ‖r‖_∞)`) whose gradient pushes outward; they
+//! take the scaled projected gradient step `d_i = Π(u_i − g_i/(2R)_ii) − u_i`,
+//! and the free components the Gauss–Newton step of the model with the
+//! active ones at those values (by the Riccati recursion of
+//! [`super::riccati`], with passes on the penalty terms' active set); the
+//! step is `u(α) = Π(u + α d)` with Armijo backtracking on
 //! `f(u) − f(u(α)) ≥ σ (α Σ_F −g_i d_i + Σ_A g_i (u_i − u_i(α)))`.
 //! Stops when the fixed-point residual `‖u − Π(u − ∇f(u))‖_∞ ≤ tolerance`.
 //! Near a solution with the active set identified, the iteration is
@@ -28,15 +29,18 @@ pub(crate) struct ProjectedNewton {
     d: Vec<f64>,
     trial: Vec<f64>,
     active: Vec<bool>,
+    passes: usize,
 }
 
 impl ProjectedNewton {
-    pub(crate) fn new(dim: usize) -> Self {
+    /// Work vectors for `dim` inputs; `passes` active-set passes per direction.
+    pub(crate) fn new(dim: usize, passes: usize) -> Self {
         Self {
             g: vec![0.0; dim],
             d: vec![0.0; dim],
             trial: vec![0.0; dim],
             active: vec![false; dim],
+            passes,
         }
     }
 
@@ -119,7 +123,13 @@ impl ProjectedNewton {
         })
     }
 
-    /// The projected Newton direction into `self.d`, the active set into `self.active`.
+    /// The projected Newton direction into `self.d`, the active set into
+    /// `self.active`. Active inputs take the scaled projected gradient step
+    /// `Π(u − g/(2R)) − u` and enter the Gauss–Newton model with it. If the
+    /// passes on the penalty terms end in a step that does not descend on
+    /// the free inputs (`Σ_F g_i d_i ≥ 0`, possible when the pass budget
+    /// runs out before the model's active set settles), the plain
+    /// Gauss–Newton step of pass 1 is taken instead: it always descends.
     fn direction<M: Model>(
         &mut self,
         bounds: StageBox<'_>,
@@ -132,9 +142,21 @@ impl ProjectedNewton {
             let at_upper = u[i] >= bounds.upper(i) - epsilon && self.g[i] < 0.0;
             self.active[i] = at_lower || at_upper;
             if self.active[i] {
-                self.d[i] = -self.g[i] / objective.input_curvature(i);
+                let scaled = u[i] - self.g[i] / objective.input_curvature(i);
+                self.d[i] = scaled.clamp(bounds.lower(i), bounds.upper(i)) - u[i];
             }
         }
-        objective.newton_direction(u, &self.active, &mut self.d);
+        objective.newton_direction(u, &self.active, &mut self.d, self.passes);
+        if self.passes > 1 && self.free_slope() >= 0.0 {
+            objective.newton_direction(u, &self.active, &mut self.d, 1);
+        }
+    }
+
+    /// `Σ_F g_i d_i` over the free inputs.
+    fn free_slope(&self) -> f64 {
+        (0..self.d.len())
+            .filter(|&i| !self.active[i])
+            .map(|i| self.g[i] * self.d[i])
+            .sum()
     }
 }

@@ -14,13 +14,23 @@
 //! and the positive semidefinite part of `ρ (g + y/ρ) ∇²g`. Its Hessian in
 //! `δu` is `2 blkdiag(R) + Σ S_kᵀ W_k S_k ≻ 0` with `S_k = ∂x_k/∂u`, and its
 //! gradient at `δu = 0` is `∇f`; so its minimiser is the Newton step
-//! `−H⁻¹∇f`. Inputs in the active set are held (`δu_i = 0`): the recursion
-//! then gives Bertsekas' reduced step `−H_FF⁻¹ g_F` on the free ones.
+//! `−H⁻¹∇f`. Held inputs (the active set of the box) enter with fixed
+//! values `c`: the recursion gives `−H_FF⁻¹ (g_F + H_FC c)` on the free ones,
+//! which is Bertsekas' reduced step for `c = 0`.
 //!
-//! Value function `½ δxᵀ P_k δx + p_kᵀ δx`: with
-//! `H_uu = 2R_FF + B_Fᵀ P B_F`, `H_ux = B_Fᵀ P A`, `h_u = r_F + B_Fᵀ p`,
-//! `K = −H_uu⁻¹ H_ux`, `κ = −H_uu⁻¹ h_u`,
-//! `P ← W + AᵀPA + H_uxᵀ K`, `p ← q + Aᵀp + H_uxᵀ κ`.
+//! The penalty `(ρ/2) max(0, g + y/ρ)²` has a kink in its curvature: a term
+//! inactive at `u` is invisible to the model above, however far the step
+//! pushes into it. Further passes ([`RiccatiStep::direction`]) switch the
+//! model's terms on and off along the predicted `δx`, a semismooth Newton
+//! iteration on the piecewise-quadratic model `Σ (ρ/2) max(0, g + y/ρ + ∇gᵀ δx)²`.
+//! A term on the model's quadratic branch but inactive at `u` adds
+//! `ρ (g + y/ρ) ∇g` to `q_k`; a term active at `u` but off the branch
+//! removes its share of `q_k`.
+//!
+//! Value function `½ δxᵀ P_k δx + p_kᵀ δx`: with `p̃ = p + P B_C c`,
+//! `H_uu = 2R_FF + B_Fᵀ P B_F`, `H_ux = B_Fᵀ P A`,
+//! `h_u = r_F + 2R_FC c + B_Fᵀ p̃`, `K = −H_uu⁻¹ H_ux`, `κ = −H_uu⁻¹ h_u`,
+//! `P ← W + AᵀPA + H_uxᵀ K`, `p ← q + Aᵀp̃ + H_uxᵀ κ`.
 
 use dynamics::Model;
 
@@ -43,15 +53,33 @@ pub(crate) struct RiccatiStep {
     hux: Vec<f64>,
     hu: Vec<f64>,
     w: Vec<f64>,
-    grad_g: Vec<f64>,
     next_p: Vec<f64>,
     next_p_vec: Vec<f64>,
     dx: Vec<f64>,
     dx_next: Vec<f64>,
+    q_model: Vec<f64>,
+    shifted_p_vec: Vec<f64>,
+    /// `P_k`, `p_k` of the last pass (`k = 1, …, N`; row 0 unused).
+    value_p: Vec<f64>,
+    value_p_vec: Vec<f64>,
+    /// Per input: held at its value in the step (not solved for).
+    held: Vec<bool>,
+    /// The predicted state deviations `δx_0, …, δx_N` of the last pass.
+    trajectory: Vec<f64>,
+    /// The penalty terms at `u`, instant after instant (`term_start[k]..term_start[k + 1]`):
+    /// shifted values `g + y/ρ`, gradients `∇g` (`n` each), and whether
+    /// the model has them on their quadratic branch.
+    term_start: Vec<usize>,
+    term_shifted: Vec<f64>,
+    term_grad: Vec<f64>,
+    term_on: Vec<bool>,
+    /// `W_k` without the `ρ ∇g ∇gᵀ` terms, `k = 1, …, N` (row 0 unused).
+    base_w: Vec<f64>,
 }
 
 impl RiccatiStep {
-    pub(crate) fn new(n: usize, m: usize, steps: usize) -> Self {
+    pub(crate) fn new(n: usize, m: usize, steps: usize, capacity: usize) -> Self {
+        let terms = steps * constraint::slots_per_stage(n, capacity);
         Self {
             gain: vec![0.0; steps * m * n],
             feedforward: vec![0.0; steps * m],
@@ -65,48 +93,200 @@ impl RiccatiStep {
             hux: vec![0.0; m * n],
             hu: vec![0.0; m],
             w: vec![0.0; n * n],
-            grad_g: vec![0.0; n],
             next_p: vec![0.0; n * n],
             next_p_vec: vec![0.0; n],
             dx: vec![0.0; n],
             dx_next: vec![0.0; n],
+            q_model: vec![0.0; n],
+            shifted_p_vec: vec![0.0; n],
+            value_p: vec![0.0; (steps + 1) * n * n],
+            value_p_vec: vec![0.0; (steps + 1) * n],
+            held: vec![false; steps * m],
+            trajectory: vec![0.0; (steps + 1) * n],
+            term_start: vec![0; steps + 2],
+            term_shifted: vec![0.0; terms],
+            term_grad: vec![0.0; terms * n],
+            term_on: vec![false; terms],
+            base_w: vec![0.0; (steps + 1) * n * n],
         }
     }
 
-    /// Writes the Gauss–Newton step of the free inputs (`active[i] == false`)
-    /// into `d`, at the point of the evaluator's last gradient evaluation;
-    /// active components of `d` are left untouched.
+    /// The Gauss–Newton step of the free inputs (`held[i] == false`) into
+    /// `d`, at the point of the evaluator's last gradient evaluation. Held
+    /// inputs enter the model with the values they have in `d`.
+    ///
+    /// Pass 1 is the plain Gauss–Newton step: the penalty terms active at
+    /// `u` (`g + y/ρ > 0`) are in the model. Each further pass, up to
+    /// `passes`, is a semismooth Newton step on the piecewise-quadratic
+    /// model in which every term keeps its `max(0, ·)²` form,
+    /// `(ρ/2) max(0, g + y/ρ + ∇gᵀ δx_k)²`: the terms that the predicted
+    /// `δx` of the last pass makes positive join the model, those it makes
+    /// negative leave it. The passes stop when the set repeats. The
+    /// recursion then restarts at the last instant whose set changed,
+    /// because the value functions after it are unchanged.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn direction<M: Model>(
         &mut self,
         ev: &Evaluator,
         problem: &Problem<'_, M>,
         u: &[f64],
         penalty: Penalty<'_>,
-        active: &[bool],
+        held: &[bool],
         d: &mut [f64],
+        passes: usize,
+    ) {
+        self.held.copy_from_slice(held);
+        let (n, steps) = (problem.ocp.n, problem.ocp.data.horizon.steps);
+        self.prepare(ev, problem, penalty);
+        let mut changed_up_to = steps;
+        for pass in 0..passes.max(1) {
+            self.pass(ev, problem, u, penalty.rho, d, changed_up_to);
+            if pass + 1 >= passes {
+                break;
+            }
+            match self.switch_model_terms(n, steps) {
+                Some(k) => changed_up_to = k,
+                None => break,
+            }
+        }
+    }
+
+    /// Evaluates, once per step, every penalty term at `u`: its shifted
+    /// value `g + y/ρ` and `∇g` per instant, the base weights `W_k` (`2Q`,
+    /// `2P` at `k = N`, plus the convex curvature of the terms active at `u`),
+    /// and the model's first active set (the terms active at `u`).
+    fn prepare<M: Model>(
+        &mut self,
+        ev: &Evaluator,
+        problem: &Problem<'_, M>,
+        penalty: Penalty<'_>,
+    ) {
+        let ocp = problem.ocp;
+        let d = &ocp.data;
+        let (n, steps) = (ocp.n, d.horizon.steps);
+        let per_stage = constraint::slots_per_stage(n, ev.capacity);
+        let mut count = 0;
+        for k in 1..=steps {
+            self.term_start[k] = count;
+            let weight = if k == steps { &d.p } else { &d.q };
+            let w = &mut self.base_w[k * n * n..(k + 1) * n * n];
+            for i in 0..n {
+                for j in 0..n {
+                    w[i * n + j] = 2.0 * weight[(i, j)];
+                }
+            }
+            if penalty.rho <= 0.0 {
+                continue;
+            }
+            let y = penalty.y.map(|y| &y[(k - 1) * per_stage..k * per_stage]);
+            let x = &ev.x[k * n..(k + 1) * n];
+            let (shifted_values, grads, on) = (
+                &mut self.term_shifted,
+                &mut self.term_grad,
+                &mut self.term_on,
+            );
+            constraint::for_each(
+                ocp,
+                problem.neighbours,
+                ev.capacity,
+                k,
+                x,
+                |slot, _, g, gradient| {
+                    let shifted = g + y.map_or(0.0, |y| y[slot]) / penalty.rho;
+                    shifted_values[count] = shifted;
+                    on[count] = shifted > 0.0;
+                    let grad = &mut grads[count * n..(count + 1) * n];
+                    grad.fill(0.0);
+                    add_gradient(ocp, gradient, 1.0, x, grad);
+                    if shifted > 0.0 {
+                        add_convex_curvature(ocp, gradient, penalty.rho * shifted, w);
+                    }
+                    count += 1;
+                },
+            );
+        }
+        self.term_start[steps + 1] = count;
+    }
+
+    /// Sets the model's active set from the shifted terms linearised along
+    /// the last pass's `δx`; the last instant where it changed, if any.
+    fn switch_model_terms(&mut self, n: usize, steps: usize) -> Option<usize> {
+        let mut changed = None;
+        for k in 1..=steps {
+            let dx = &self.trajectory[k * n..(k + 1) * n];
+            for t in self.term_start[k]..self.term_start[k + 1] {
+                let grad = &self.term_grad[t * n..(t + 1) * n];
+                let linear: f64 = grad.iter().zip(dx).map(|(a, b)| a * b).sum();
+                let on = self.term_shifted[t] + linear > 0.0;
+                if on != self.term_on[t] {
+                    changed = Some(k);
+                }
+                self.term_on[t] = on;
+            }
+        }
+        changed
+    }
+
+    /// One backward Riccati recursion and forward pass over the model with
+    /// the current sets: held inputs enter with their values in `d`, the
+    /// free ones' step is written into `d`, `δx` into `trajectory`, the
+    /// value functions `(P_k, p_k)` into `value_p`, `value_p_vec`.
+    fn pass<M: Model>(
+        &mut self,
+        ev: &Evaluator,
+        problem: &Problem<'_, M>,
+        u: &[f64],
+        rho: f64,
+        d: &mut [f64],
+        changed_up_to: usize,
     ) {
         let ocp = problem.ocp;
         let data = &ocp.data;
         let (n, m, steps) = (ocp.n, ocp.m, data.horizon.steps);
-        self.stage_weight(ev, problem, steps, penalty);
-        self.p.copy_from_slice(&self.w);
-        self.p_vec.copy_from_slice(&ev.stage_gradient[steps * n..]);
-        for k in (0..steps).rev() {
+        // The value functions after the last changed instant are unchanged:
+        // the backward recursion restarts from there.
+        let start = if changed_up_to >= steps {
+            self.stage_weight(n, steps, rho);
+            self.p.copy_from_slice(&self.w);
+            for i in 0..n {
+                self.p_vec[i] = ev.stage_gradient[steps * n + i] + self.q_model[i];
+            }
+            steps - 1
+        } else {
+            let k = changed_up_to;
+            self.p
+                .copy_from_slice(&self.value_p[(k + 1) * n * n..(k + 2) * n * n]);
+            self.p_vec
+                .copy_from_slice(&self.value_p_vec[(k + 1) * n..(k + 2) * n]);
+            k
+        };
+        for k in (0..=start).rev() {
+            self.value_p[(k + 1) * n * n..(k + 2) * n * n].copy_from_slice(&self.p);
+            self.value_p_vec[(k + 1) * n..(k + 2) * n].copy_from_slice(&self.p_vec);
             if k > 0 {
                 // W_k for the update of P below (P_{k+1} is already in `self.p`).
-                self.stage_weight(ev, problem, k, penalty);
+                self.stage_weight(n, k, rho);
             }
             let a = &ev.a[k * n * n..(k + 1) * n * n];
             let b = &ev.b[k * n * m..(k + 1) * n * m];
             let free = &mut self.free[k * m..(k + 1) * m];
             let mut mf = 0;
             for j in 0..m {
-                if !active[k * m + j] {
+                if !self.held[k * m + j] {
                     free[mf] = j;
                     mf += 1;
                 }
             }
             self.free_count[k] = mf;
+            // p̃ = p + P B_C c: the value gradient shifted by the held inputs.
+            for i in 0..n {
+                let mut v = self.p_vec[i];
+                for j in (0..m).filter(|&j| self.held[k * m + j]) {
+                    let pbj: f64 = (0..n).map(|l| self.p[i * n + l] * b[l * m + j]).sum();
+                    v += pbj * d[k * m + j];
+                }
+                self.shifted_p_vec[i] = v;
+            }
             // PA = P A, PB = P B_F.
             for i in 0..n {
                 for j in 0..n {
@@ -126,10 +306,21 @@ impl RiccatiStep {
                 for j in 0..n {
                     self.hux[r * n + j] = (0..n).map(|l| b[l * m + jr] * self.pa[l * n + j]).sum();
                 }
+                // r_F + 2 R_FC c: the input gradient, held inputs at their values.
                 let rk: f64 = (0..m)
-                    .map(|c| 2.0 * data.r[(jr, c)] * (u[k * m + c] - data.input_reference[c]))
+                    .map(|c| {
+                        let held = if self.held[k * m + c] {
+                            d[k * m + c]
+                        } else {
+                            0.0
+                        };
+                        2.0 * data.r[(jr, c)] * (u[k * m + c] + held - data.input_reference[c])
+                    })
                     .sum();
-                self.hu[r] = rk + (0..n).map(|l| b[l * m + jr] * self.p_vec[l]).sum::<f64>();
+                self.hu[r] = rk
+                    + (0..n)
+                        .map(|l| b[l * m + jr] * self.shifted_p_vec[l])
+                        .sum::<f64>();
             }
             // K = −H_uu⁻¹ H_ux, κ = −H_uu⁻¹ h_u (H_uu ≻ 0: 2R ≻ 0, P ⪰ 0).
             cholesky_in_place(&mut self.huu, mf, m);
@@ -148,7 +339,7 @@ impl RiccatiStep {
             if k == 0 {
                 break;
             }
-            // P ← W + AᵀPA + H_uxᵀ K, p ← q + Aᵀp + H_uxᵀ κ.
+            // P ← W + AᵀPA + H_uxᵀ K, p ← q + Aᵀp̃ + H_uxᵀ κ.
             let q = &ev.stage_gradient[k * n..(k + 1) * n];
             for i in 0..n {
                 for j in 0..n {
@@ -156,9 +347,9 @@ impl RiccatiStep {
                     let hk: f64 = (0..mf).map(|r| self.hux[r * n + i] * gain[r * n + j]).sum();
                     self.next_p[i * n + j] = self.w[i * n + j] + apa + hk;
                 }
-                let ap: f64 = (0..n).map(|l| a[l * n + i] * self.p_vec[l]).sum();
+                let ap: f64 = (0..n).map(|l| a[l * n + i] * self.shifted_p_vec[l]).sum();
                 let hf: f64 = (0..mf).map(|r| self.hux[r * n + i] * ff[r]).sum();
-                self.next_p_vec[i] = q[i] + ap + hf;
+                self.next_p_vec[i] = q[i] + self.q_model[i] + ap + hf;
             }
             for i in 0..n {
                 for j in 0..n {
@@ -168,6 +359,7 @@ impl RiccatiStep {
             self.p_vec.copy_from_slice(&self.next_p_vec);
         }
         self.dx.fill(0.0);
+        self.trajectory[..n].fill(0.0);
         for k in 0..steps {
             let a = &ev.a[k * n * n..(k + 1) * n * n];
             let b = &ev.b[k * n * m..(k + 1) * n * m];
@@ -179,61 +371,46 @@ impl RiccatiStep {
                     + (0..n).map(|l| gain[r * n + l] * self.dx[l]).sum::<f64>();
             }
             for i in 0..n {
-                let mut v: f64 = (0..n).map(|l| a[i * n + l] * self.dx[l]).sum();
-                for r in 0..mf {
-                    let j = self.free[k * m + r];
-                    v += b[i * m + j] * d[k * m + j];
-                }
+                let v: f64 = (0..n).map(|l| a[i * n + l] * self.dx[l]).sum::<f64>()
+                    + (0..m).map(|j| b[i * m + j] * d[k * m + j]).sum::<f64>();
                 self.dx_next[i] = v;
             }
             std::mem::swap(&mut self.dx, &mut self.dx_next);
+            self.trajectory[(k + 1) * n..(k + 2) * n].copy_from_slice(&self.dx);
         }
     }
 
-    /// `W_k` of the module docs into `self.w`.
-    fn stage_weight<M: Model>(
-        &mut self,
-        ev: &Evaluator,
-        problem: &Problem<'_, M>,
-        k: usize,
-        penalty: Penalty<'_>,
-    ) {
-        let ocp = problem.ocp;
-        let d = &ocp.data;
-        let n = ocp.n;
-        let weight = if k == d.horizon.steps { &d.p } else { &d.q };
-        for i in 0..n {
-            for j in 0..n {
-                self.w[i * n + j] = 2.0 * weight[(i, j)];
+    /// `W_k` of the module docs into `self.w`: the base weight plus
+    /// `ρ ∇g ∇gᵀ` for the terms on the model's quadratic branch; and into
+    /// `self.q_model` the correction of the linear term `q_k` for the terms
+    /// whose branch differs from the one at `u` (`± ρ (g + y/ρ) ∇g`).
+    fn stage_weight(&mut self, n: usize, k: usize, rho: f64) {
+        self.w
+            .copy_from_slice(&self.base_w[k * n * n..(k + 1) * n * n]);
+        self.q_model.fill(0.0);
+        for t in self.term_start[k]..self.term_start[k + 1] {
+            let grad = &self.term_grad[t * n..(t + 1) * n];
+            let shifted = self.term_shifted[t];
+            if self.term_on[t] {
+                for i in 0..n {
+                    for j in 0..n {
+                        self.w[i * n + j] += rho * grad[i] * grad[j];
+                    }
+                }
+            }
+            // The linear term at u holds ρ max(0, shifted) ∇g; the model
+            // wants ρ shifted ∇g on the quadratic branch, 0 off it.
+            let correction = match (self.term_on[t], shifted > 0.0) {
+                (true, false) => rho * shifted,
+                (false, true) => -rho * shifted,
+                _ => 0.0,
+            };
+            if correction != 0.0 {
+                for i in 0..n {
+                    self.q_model[i] += correction * grad[i];
+                }
             }
         }
-        if penalty.rho <= 0.0 {
-            return;
-        }
-        let per_stage = constraint::slots_per_stage(n, ev.capacity);
-        let y = penalty.y.map(|y| &y[(k - 1) * per_stage..k * per_stage]);
-        let x = &ev.x[k * n..(k + 1) * n];
-        let (w, grad_g) = (&mut self.w, &mut self.grad_g);
-        constraint::for_each(
-            ocp,
-            problem.neighbours,
-            ev.capacity,
-            k,
-            x,
-            |slot, _, g, gradient| {
-                let shifted = g + y.map_or(0.0, |y| y[slot]) / penalty.rho;
-                if shifted > 0.0 {
-                    grad_g.fill(0.0);
-                    add_gradient(ocp, gradient, 1.0, x, grad_g);
-                    for i in 0..n {
-                        for j in 0..n {
-                            w[i * n + j] += penalty.rho * grad_g[i] * grad_g[j];
-                        }
-                    }
-                    add_convex_curvature(ocp, gradient, penalty.rho * shifted, w);
-                }
-            },
-        );
     }
 }
 
@@ -290,7 +467,7 @@ fn solve_column(l: &[f64], size: usize, stride: usize, x: &mut [f64], j: usize, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nmpc::problem::{Bounds, Dfhocp, DfhocpData, Horizon};
+    use crate::nmpc::problem::{Bounds, Dfhocp, DfhocpData, Horizon, Neighbour};
     use dynamics::Scalar;
     use nalgebra::{DMatrix, DVector};
 
@@ -309,35 +486,73 @@ mod tests {
         }
     }
 
-    /// The reduced Newton step `−H_FF⁻¹ g_F` with the dense
-    /// `H = 2 blkdiag(R) + Σ S_kᵀ W_k S_k` built from products of the Jacobians.
-    #[test]
-    fn riccati_step_equals_the_dense_reduced_newton_step() {
-        let steps = 6;
-        let q = DMatrix::from_row_slice(2, 2, &[1.0, 0.2, 0.2, 0.5]);
-        let r = DMatrix::from_row_slice(2, 2, &[0.3, 0.05, 0.05, 0.2]);
-        let p = DMatrix::from_row_slice(2, 2, &[2.0, 0.1, 0.1, 1.0]);
-        let ocp = Dfhocp::new(
+    const STEPS: usize = 6;
+    const D_MIN: f64 = 0.3;
+    const DIM: usize = 2 * STEPS;
+
+    fn plant_ocp() -> Dfhocp {
+        Dfhocp::new(
             2,
             2,
             DfhocpData {
                 horizon: Horizon {
-                    steps,
+                    steps: STEPS,
                     step: 0.2,
                     substeps: 2,
                 },
                 target: vec![0.5, -0.3],
                 input_reference: vec![0.1, 0.0],
-                q: q.clone(),
-                r: r.clone(),
-                p: p.clone(),
+                q: DMatrix::from_row_slice(2, 2, &[1.0, 0.2, 0.2, 0.5]),
+                r: DMatrix::from_row_slice(2, 2, &[0.3, 0.05, 0.05, 0.2]),
+                p: DMatrix::from_row_slice(2, 2, &[2.0, 0.1, 0.1, 1.0]),
                 input_bounds: Bounds::symmetric(2, 5.0),
                 state_bounds: None,
                 terminal_level: None,
                 position: vec![0, 1],
             },
         )
-        .expect("valid");
+        .expect("valid")
+    }
+
+    fn inputs() -> Vec<f64> {
+        (0..DIM).map(|i| 0.4 * (i as f64 * 0.9).sin()).collect()
+    }
+
+    /// `S_k = ∂x_k/∂u` (`2 × N m`) from products of the Jacobians.
+    fn sensitivity(ev: &Evaluator, k: usize) -> DMatrix<f64> {
+        let a = |k: usize| DMatrix::from_row_slice(2, 2, &ev.a[4 * k..4 * k + 4]);
+        let b = |k: usize| DMatrix::from_row_slice(2, 2, &ev.b[4 * k..4 * k + 4]);
+        let mut s = DMatrix::<f64>::zeros(2, DIM);
+        for j in 0..k {
+            let mut block = b(j);
+            for i in j + 1..k {
+                block = a(i) * block;
+            }
+            s.view_mut((0, 2 * j), (2, 2)).copy_from(&block);
+        }
+        s
+    }
+
+    /// The dense `H = 2 blkdiag(R) + Σ S_kᵀ W_k S_k` of the cost alone.
+    fn dense_cost_hessian(ev: &Evaluator, ocp: &Dfhocp) -> DMatrix<f64> {
+        let d = &ocp.data;
+        let mut h = DMatrix::<f64>::zeros(DIM, DIM);
+        for k in 0..STEPS {
+            h.view_mut((2 * k, 2 * k), (2, 2)).copy_from(&(&d.r * 2.0));
+        }
+        for k in 1..=STEPS {
+            let s = sensitivity(ev, k);
+            let w = if k == STEPS { &d.p * 2.0 } else { &d.q * 2.0 };
+            h += s.transpose() * w * &s;
+        }
+        h
+    }
+
+    /// The reduced Newton step `−H_FF⁻¹ (g_F + H_FC c)` with held inputs at
+    /// values `c`, against the dense `H` built from products of the Jacobians.
+    #[test]
+    fn riccati_step_equals_the_dense_reduced_newton_step() {
+        let ocp = plant_ocp();
         let problem = Problem {
             model: &Plant,
             ocp: &ocp,
@@ -345,39 +560,28 @@ mod tests {
             x0: &[1.0, 0.4],
             neighbours: &[],
         };
-        let u: Vec<f64> = (0..steps * 2)
-            .map(|i| 0.4 * (i as f64 * 0.9).sin())
-            .collect();
-        let mut ev = Evaluator::new(2, 2, steps, 0);
+        let u = inputs();
+        let mut ev = Evaluator::new(2, 2, STEPS, 0);
         let penalty = Penalty { y: None, rho: 0.0 };
-        let mut g = vec![0.0; u.len()];
+        let mut g = vec![0.0; DIM];
         ev.value_and_gradient(&problem, &u, penalty, &mut g);
-        let active: Vec<bool> = (0..u.len()).map(|i| i % 5 == 1).collect();
-        let mut d = vec![f64::NAN; u.len()];
-        RiccatiStep::new(2, 2, steps).direction(&ev, &problem, &u, penalty, &active, &mut d);
+        let active: Vec<bool> = (0..DIM).map(|i| i % 5 == 1).collect();
+        let held_value = |i: usize| 0.1 * (i as f64).cos();
+        let mut d: Vec<f64> = (0..DIM)
+            .map(|i| if active[i] { held_value(i) } else { f64::NAN })
+            .collect();
+        RiccatiStep::new(2, 2, STEPS, 0).direction(&ev, &problem, &u, penalty, &active, &mut d, 1);
 
-        let dim = steps * 2;
-        let mut h = DMatrix::<f64>::zeros(dim, dim);
-        for k in 0..steps {
-            h.view_mut((2 * k, 2 * k), (2, 2)).copy_from(&(&r * 2.0));
-        }
-        let a = |k: usize| DMatrix::from_row_slice(2, 2, &ev.a[4 * k..4 * k + 4]);
-        let b = |k: usize| DMatrix::from_row_slice(2, 2, &ev.b[4 * k..4 * k + 4]);
-        for k in 1..=steps {
-            let mut s = DMatrix::<f64>::zeros(2, dim);
-            for j in 0..k {
-                let mut block = b(j);
-                for i in j + 1..k {
-                    block = a(i) * block;
-                }
-                s.view_mut((0, 2 * j), (2, 2)).copy_from(&block);
-            }
-            let w = if k == steps { &p * 2.0 } else { &q * 2.0 };
-            h += s.transpose() * w * &s;
-        }
-        let free: Vec<usize> = (0..dim).filter(|&i| !active[i]).collect();
+        let h = dense_cost_hessian(&ev, &ocp);
+        let free: Vec<usize> = (0..DIM).filter(|&i| !active[i]).collect();
         let hff = DMatrix::from_fn(free.len(), free.len(), |i, j| h[(free[i], free[j])]);
-        let gf = DVector::from_fn(free.len(), |i, _| -g[free[i]]);
+        let gf = DVector::from_fn(free.len(), |i, _| {
+            let coupling: f64 = (0..DIM)
+                .filter(|&j| active[j])
+                .map(|j| h[(free[i], j)] * held_value(j))
+                .sum();
+            -g[free[i]] - coupling
+        });
         let dense = hff.cholesky().expect("H ≻ 0").solve(&gf);
         for (c, &i) in free.iter().enumerate() {
             assert!(
@@ -388,8 +592,112 @@ mod tests {
             );
         }
         assert!(
-            active.iter().zip(&d).all(|(&act, v)| !act || v.is_nan()),
-            "active components must be left untouched"
+            (0..DIM).all(|i| !active[i] || d[i] == held_value(i)),
+            "held components keep their values"
         );
+    }
+
+    /// With passes on the penalty terms, the step is the minimiser of the
+    /// convex piecewise-quadratic model
+    /// `∇Jᵀδ + ½ δᵀ H δ + Σ_t (ρ/2) max(0, s_t + c_tᵀ δ)²`
+    /// (`s_t = g_t`, `c_t = S_kᵀ ∇g_t`, collisions with a neighbour that
+    /// sits on the predicted path). The minimiser is found independently by
+    /// trying every active set of the terms and keeping the consistent one.
+    #[test]
+    fn passes_minimise_the_piecewise_quadratic_model() {
+        let ocp = plant_ocp();
+        let u = inputs();
+        let x0 = [1.0, 0.4];
+        // The neighbour sits just off the path that the plain step predicts
+        // without it, so that step runs into it.
+        let mut ev = Evaluator::new(2, 2, STEPS, 1);
+        let mut riccati = RiccatiStep::new(2, 2, STEPS, 1);
+        let alone = Problem {
+            model: &Plant,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &x0,
+            neighbours: &[],
+        };
+        let mut g = vec![0.0; DIM];
+        let penalty = Penalty { y: None, rho: 30.0 };
+        ev.value_and_gradient(&alone, &u, penalty, &mut g);
+        let held = vec![false; DIM];
+        let mut unaware = vec![0.0; DIM];
+        riccati.direction(&ev, &alone, &u, penalty, &held, &mut unaware, 1);
+        let positions: Vec<f64> = (0..ev.x.len())
+            .map(|i| ev.x[i] + riccati.trajectory[i] + if i % 2 == 0 { 0.05 } else { -0.03 })
+            .collect();
+        let neighbours = [Neighbour {
+            positions: &positions,
+            min_distance: Some(D_MIN),
+            max_distance: None,
+        }];
+        let problem = Problem {
+            model: &Plant,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &x0,
+            neighbours: &neighbours,
+        };
+        let rho = penalty.rho;
+        ev.value_and_gradient(&problem, &u, penalty, &mut g);
+        let mut plain = vec![0.0; DIM];
+        riccati.direction(&ev, &problem, &u, penalty, &held, &mut plain, 1);
+        let mut d = vec![0.0; DIM];
+        riccati.direction(&ev, &problem, &u, penalty, &held, &mut d, 50);
+
+        // Terms: collision at k = 1..N, `s = d_min² − ‖p − q‖²`, `∇g = −2(p − q)`.
+        let h = dense_cost_hessian(&ev, &ocp);
+        let mut grad_cost = DVector::from_column_slice(&g);
+        let mut terms = Vec::new();
+        for k in 1..=STEPS {
+            let (p, q) = (&ev.x[2 * k..2 * k + 2], &positions[2 * k..2 * k + 2]);
+            let s = D_MIN.powi(2) - (p[0] - q[0]).powi(2) - (p[1] - q[1]).powi(2);
+            let grad_g = DVector::from_vec(vec![-2.0 * (p[0] - q[0]), -2.0 * (p[1] - q[1])]);
+            let c = sensitivity(&ev, k).transpose() * grad_g;
+            grad_cost -= &c * (rho * s.max(0.0));
+            terms.push((s, c));
+        }
+        let model = |delta: &DVector<f64>| {
+            grad_cost.dot(delta)
+                + 0.5 * delta.dot(&(&h * delta))
+                + terms
+                    .iter()
+                    .map(|(s, c)| 0.5 * rho * (s + c.dot(delta)).max(0.0).powi(2))
+                    .sum::<f64>()
+        };
+        let mut best: Option<DVector<f64>> = None;
+        for pattern in 0..1u32 << STEPS {
+            let on = |t: usize| pattern >> t & 1 == 1;
+            let mut ha = h.clone();
+            let mut rhs = -grad_cost.clone();
+            for (_, (s, c)) in terms.iter().enumerate().filter(|(t, _)| on(*t)) {
+                ha += c * c.transpose() * rho;
+                rhs -= c * (rho * s);
+            }
+            let delta = ha.cholesky().expect("H ≻ 0").solve(&rhs);
+            let consistent = terms
+                .iter()
+                .enumerate()
+                .all(|(t, (s, c))| (s + c.dot(&delta) > 0.0) == on(t));
+            if consistent && best.as_ref().is_none_or(|b| model(&delta) < model(b)) {
+                best = Some(delta);
+            }
+        }
+        let best = best.expect("the convex model has a minimiser");
+        let plain = DVector::from_vec(plain);
+        assert!(
+            model(&best) < model(&plain) - 1e-6,
+            "the fixture must make the plain step miss terms"
+        );
+        for i in 0..DIM {
+            assert!(
+                (d[i] - best[i]).abs() < 1e-9 * (1.0 + best[i].abs()),
+                "input {i}: {} vs {}",
+                d[i],
+                best[i]
+            );
+        }
     }
 }

@@ -53,6 +53,10 @@ pub struct SolverSettings {
     pub max_outer_iterations: usize,
     /// L-BFGS memory.
     pub lbfgs_memory: usize,
+    /// Passes of the Gauss–Newton solver's Riccati step on the penalty
+    /// terms' active set (1: the plain Gauss–Newton step; see
+    /// `nmpc/riccati.rs`). Gauss–Newton only.
+    pub model_passes: usize,
     /// Penalty `ρ` of the first outer iteration.
     pub initial_penalty: f64,
     /// Factor applied to `ρ` when the violation does not shrink enough.
@@ -68,11 +72,12 @@ impl Default for SolverSettings {
         Self {
             inner_solver: InnerSolver::ProjectedGaussNewton,
             tolerance: 1e-6,
-            initial_tolerance: 1e-6,
+            initial_tolerance: 1e-2,
             constraint_tolerance: 1e-6,
             max_inner_iterations: 500,
             max_outer_iterations: 30,
             lbfgs_memory: 10,
+            model_passes: 12,
             initial_penalty: 100.0,
             penalty_growth: 10.0,
             sufficient_decrease: 0.25,
@@ -174,9 +179,9 @@ impl Cache {
             multipliers: vec![0.0; slots],
             states: vec![0.0; (steps + 1) * n],
             evaluator: Evaluator::new(n, m, steps, max_neighbours),
-            riccati: RiccatiStep::new(n, m, steps),
+            riccati: RiccatiStep::new(n, m, steps, max_neighbours),
             panoc: Panoc::new(steps * m, settings.lbfgs_memory.max(1)),
-            newton: ProjectedNewton::new(steps * m),
+            newton: ProjectedNewton::new(steps * m, settings.model_passes),
             constraint_values: vec![0.0; slots],
         }
     }
