@@ -43,6 +43,10 @@ pub(crate) struct Evaluator {
     /// left by the last gradient evaluation: the linear term of the
     /// Gauss–Newton model in [`super::riccati`].
     pub(crate) stage_gradient: Vec<f64>,
+    /// The inputs of the last rollout (of `x`), if still valid for the
+    /// current problem, and whether `a`, `b` belong to them.
+    rolled: Vec<f64>,
+    jacobians_valid: bool,
 }
 
 impl Evaluator {
@@ -57,16 +61,41 @@ impl Evaluator {
             lambda: vec![0.0; n],
             next_lambda: vec![0.0; n],
             stage_gradient: vec![0.0; (steps + 1) * n],
+            rolled: vec![f64::NAN; steps * m],
+            jacobians_valid: false,
         }
     }
 
+    /// Forgets the last rollout: the next one simulates again. Called when
+    /// the problem (initial state, time) may have changed.
+    pub(crate) fn invalidate(&mut self) {
+        self.rolled.fill(f64::NAN);
+        self.jacobians_valid = false;
+    }
+
     /// Simulates the inputs `u` from `problem.x0`, with Jacobians if asked.
+    /// Skipped when `u` is bit for bit the input of the last rollout of the
+    /// same problem (and the Jacobians, if asked, were computed): the outer
+    /// loop re-evaluates the point where the inner solve stopped.
     pub(crate) fn rollout<M: Model>(
         &mut self,
         problem: &Problem<'_, M>,
         u: &[f64],
         jacobians: bool,
     ) {
+        let same = self
+            .rolled
+            .iter()
+            .zip(u)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        if !(same && (self.jacobians_valid || !jacobians)) {
+            self.simulate(problem, u, jacobians);
+            self.rolled.copy_from_slice(u);
+            self.jacobians_valid = jacobians;
+        }
+    }
+
+    fn simulate<M: Model>(&mut self, problem: &Problem<'_, M>, u: &[f64], jacobians: bool) {
         let ocp = problem.ocp;
         let (n, m) = (ocp.n, ocp.m);
         let hz = ocp.data.horizon;

@@ -247,6 +247,7 @@ impl Cache {
         grad: &mut [f64],
     ) -> f64 {
         self.assert_fits(problem);
+        self.evaluator.invalidate();
         self.evaluator.value_and_gradient(
             problem,
             inputs,
@@ -296,6 +297,7 @@ pub fn solve<M: Model>(
 ) -> SolveReport {
     let start = Instant::now();
     cache.assert_fits(problem);
+    cache.evaluator.invalidate();
     let s = cache.settings;
     match warm_start {
         WarmStart::Cold => {
