@@ -7,7 +7,8 @@
 //!
 //! Outer iteration `ν`: solve `min_u J(u) + (ρ/2) Σ max(0, g(u) + y/ρ)²` over
 //! the input box to tolerance `ε_ν` (from `initial_tolerance` down to
-//! `tolerance` by factors of 10), update `y ← max(0, y + ρ g)`, stop when
+//! `tolerance` by factors of 10, and at most the last violation, so that a
+//! nearly feasible point is not solved loosely), update `y ← max(0, y + ρ g)`, stop when
 //! `‖max(g, −y/ρ)‖_∞ ≤ constraint_tolerance` at `ε_ν = tolerance`,
 //! otherwise multiply `ρ` by `penalty_growth` if the violation did not shrink
 //! by `sufficient_decrease`. A penalty at `max_penalty` that still leaves a
@@ -381,7 +382,7 @@ pub fn solve<M: Model>(
             rho = (rho * s.penalty_growth).min(s.max_penalty);
         }
         previous_violation = violation;
-        tolerance = (tolerance * 0.1).max(s.tolerance);
+        tolerance = (tolerance * 0.1).min(violation).max(s.tolerance);
     }
     cache.solved = true;
     finish(cache, problem, outcome, residual, inner, outer, rho, start)
