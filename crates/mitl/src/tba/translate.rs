@@ -6,6 +6,10 @@
 //! true. One tester per until `φ U_I ψ` (with
 //! `◇_I φ = ⊤ U_I φ`, `□_I φ = ¬(⊤ U_I ¬φ)`, `φ R_I ψ = ¬(¬φ U_I ¬ψ)`) admits
 //! exactly the correct guesses, true and false ones, so negation is free.
+//! An until below no temporal operator (a *root until*) is read at position
+//! 0 only: its tester checks that guess alone, and all root testers share
+//! one clock, the time since the first position; a nested until with a
+//! bounded interval of lower bound `0` gets a one-clock-per-polarity tester.
 //! The automaton is the synchronous product of the testers, flattened over
 //! its reachable tuples. The construction, its proof and its bounds are in
 //! `docs/translation.md`.
