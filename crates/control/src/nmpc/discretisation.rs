@@ -1,13 +1,14 @@
 //! The discretisation of (4.17b): the input held over `[t_k, t_k + h]`,
 //! `substeps` classical RK4 steps per period, and the exact Jacobians
 //! `A_k = ∂x_{k+1}/∂x_k`, `B_k = ∂x_{k+1}/∂u_k` of that map from forward-mode
-//! dual numbers (one `Dual64` pass per column).
+//! dual numbers (vector duals, 8 columns per pass).
 //!
 //! The step is [`dynamics::rk4_step_in`] in buffers allocated once, so the
 //! solver's iteration loop never allocates.
 
 use dynamics::{rk4_step_in, Model, Scalar};
-use num_dual::Dual64;
+use nalgebra::{Const, U1};
+use num_dual::DualSVec64;
 
 /// Stage buffers of one RK4 step over the scalar `S`.
 #[derive(Debug, Clone)]
@@ -39,25 +40,34 @@ impl<S: Scalar> Rk4<S> {
     }
 }
 
+/// Directions per forward-mode pass: the Jacobian columns of `BLOCK`
+/// variables are carried together by a vector dual number, so the values are
+/// computed once per block instead of once per column.
+const BLOCK: usize = 8;
+
+/// A dual number carrying `BLOCK` directional derivatives.
+type BlockDual = DualSVec64<BLOCK>;
+
 /// The period map and its Jacobians by forward-mode duals.
 #[derive(Debug, Clone)]
 pub(crate) struct PeriodJacobian {
-    rk4: Rk4<Dual64>,
-    x: Vec<Dual64>,
-    u: Vec<Dual64>,
+    rk4: Rk4<BlockDual>,
+    x: Vec<BlockDual>,
+    u: Vec<BlockDual>,
 }
 
 impl PeriodJacobian {
     pub(crate) fn new(n: usize, m: usize) -> Self {
         Self {
             rk4: Rk4::new(n),
-            x: vec![Dual64::from(0.0); n],
-            u: vec![Dual64::from(0.0); m],
+            x: vec![BlockDual::from(0.0); n],
+            u: vec![BlockDual::from(0.0); m],
         }
     }
 
     /// Writes `x⁺ = F(x, u)` into `next`, `A = ∂F/∂x` into `a` and
-    /// `B = ∂F/∂u` into `b` (row-major, `n × n` and `n × m`).
+    /// `B = ∂F/∂u` into `b` (row-major, `n × n` and `n × m`), in
+    /// `⌈(n + m)/BLOCK⌉` passes of [`BlockDual`]s.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn eval<M: Model>(
         &mut self,
@@ -72,19 +82,30 @@ impl PeriodJacobian {
         b: &mut [f64],
     ) {
         let (n, m) = (x.len(), u.len());
-        for column in 0..n + m {
+        for first in (0..n + m).step_by(BLOCK) {
+            let seed = |variable: usize, value: f64| {
+                let dual = BlockDual::from_re(value);
+                if (first..first + BLOCK).contains(&variable) {
+                    dual.derivative(variable - first)
+                } else {
+                    dual
+                }
+            };
             for (j, (d, &v)) in self.x.iter_mut().zip(x).enumerate() {
-                *d = Dual64::new(v, if j == column { 1.0 } else { 0.0 });
+                *d = seed(j, v);
             }
             for (j, (d, &v)) in self.u.iter_mut().zip(u).enumerate() {
-                *d = Dual64::new(v, if n + j == column { 1.0 } else { 0.0 });
+                *d = seed(n + j, v);
             }
             self.rk4.period(model, t, h, substeps, &mut self.x, &self.u);
             for (i, d) in self.x.iter().enumerate() {
-                if column < n {
-                    a[i * n + column] = d.eps;
-                } else {
-                    b[i * m + column - n] = d.eps;
+                let eps = d.eps.unwrap_generic(Const::<BLOCK>, U1);
+                for (offset, column) in (first..(first + BLOCK).min(n + m)).enumerate() {
+                    if column < n {
+                        a[i * n + column] = eps[offset];
+                    } else {
+                        b[i * m + column - n] = eps[offset];
+                    }
                 }
             }
         }
