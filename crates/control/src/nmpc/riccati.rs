@@ -330,9 +330,7 @@ impl RiccatiStep {
                     gain[r * n + j] = -self.hux[r * n + j];
                 }
             }
-            for j in 0..n {
-                solve_column(&self.huu, mf, m, gain, j, n);
-            }
+            solve_rows(&self.huu, mf, m, &mut gain[..mf * n], n);
             let ff = &mut self.feedforward[k * m..(k + 1) * m];
             ff[..mf].iter_mut().zip(&self.hu).for_each(|(f, h)| *f = -h);
             solve_vector(&self.huu, mf, m, &mut ff[..mf]);
@@ -446,21 +444,28 @@ fn solve_vector(l: &[f64], size: usize, stride: usize, b: &mut [f64]) {
     }
 }
 
-/// Solves `L Lᵀ x = b` for column `j` of the row-major `size × n` matrix `x`.
-fn solve_column(l: &[f64], size: usize, stride: usize, x: &mut [f64], j: usize, n: usize) {
+/// Solves `L Lᵀ X = B` for the row-major `size × n` matrix `X` given as `B`
+/// in place, row operations over all `n` columns at once.
+fn solve_rows(l: &[f64], size: usize, stride: usize, x: &mut [f64], n: usize) {
     for i in 0..size {
-        let v = x[i * n + j]
-            - (0..i)
-                .map(|k| l[i * stride + k] * x[k * n + j])
-                .sum::<f64>();
-        x[i * n + j] = v / l[i * stride + i];
+        let (done, rest) = x.split_at_mut(i * n);
+        let row = &mut rest[..n];
+        for (k, solved) in done.chunks_exact(n).enumerate() {
+            let lik = l[i * stride + k];
+            row.iter_mut().zip(solved).for_each(|(r, &v)| *r -= lik * v);
+        }
+        let d = l[i * stride + i];
+        row.iter_mut().for_each(|r| *r /= d);
     }
     for i in (0..size).rev() {
-        let v = x[i * n + j]
-            - (i + 1..size)
-                .map(|k| l[k * stride + i] * x[k * n + j])
-                .sum::<f64>();
-        x[i * n + j] = v / l[i * stride + i];
+        let (head, tail) = x.split_at_mut((i + 1) * n);
+        let row = &mut head[i * n..];
+        for (k, solved) in tail.chunks_exact(n).take(size - i - 1).enumerate() {
+            let lki = l[(i + 1 + k) * stride + i];
+            row.iter_mut().zip(solved).for_each(|(r, &v)| *r -= lki * v);
+        }
+        let d = l[i * stride + i];
+        row.iter_mut().for_each(|r| *r /= d);
     }
 }
 
