@@ -59,6 +59,9 @@ pub(crate) struct RiccatiStep {
     dx_next: Vec<f64>,
     q_model: Vec<f64>,
     shifted_p_vec: Vec<f64>,
+    held_step: Vec<f64>,
+    held_drift: Vec<f64>,
+    input_offset: Vec<f64>,
     /// `P_k`, `p_k` of the last pass (`k = 1, …, N`; row 0 unused).
     value_p: Vec<f64>,
     value_p_vec: Vec<f64>,
@@ -99,6 +102,9 @@ impl RiccatiStep {
             dx_next: vec![0.0; n],
             q_model: vec![0.0; n],
             shifted_p_vec: vec![0.0; n],
+            held_step: vec![0.0; m],
+            held_drift: vec![0.0; n],
+            input_offset: vec![0.0; m],
             value_p: vec![0.0; (steps + 1) * n * n],
             value_p_vec: vec![0.0; (steps + 1) * n],
             held: vec![false; steps * m],
@@ -278,14 +284,28 @@ impl RiccatiStep {
                 }
             }
             self.free_count[k] = mf;
-            // p̃ = p + P B_C c: the value gradient shifted by the held inputs.
+            // δu_k with the free inputs at zero, and p̃ = p + P B_C c: the
+            // value gradient shifted by the held inputs.
+            for j in 0..m {
+                let held = if self.held[k * m + j] {
+                    d[k * m + j]
+                } else {
+                    0.0
+                };
+                self.held_step[j] = held;
+                self.input_offset[j] = u[k * m + j] + held - data.input_reference[j];
+            }
+            for (l, b_row) in b.chunks_exact(m).enumerate() {
+                self.held_drift[l] = b_row.iter().zip(&self.held_step).map(|(b, c)| b * c).sum();
+            }
             for i in 0..n {
-                let mut v = self.p_vec[i];
-                for j in (0..m).filter(|&j| self.held[k * m + j]) {
-                    let pbj: f64 = (0..n).map(|l| self.p[i * n + l] * b[l * m + j]).sum();
-                    v += pbj * d[k * m + j];
-                }
-                self.shifted_p_vec[i] = v;
+                let p_row = &self.p[i * n..(i + 1) * n];
+                self.shifted_p_vec[i] = self.p_vec[i]
+                    + p_row
+                        .iter()
+                        .zip(&self.held_drift)
+                        .map(|(p, c)| p * c)
+                        .sum::<f64>();
             }
             // PA = P A, PB = P B_F.
             for i in 0..n {
@@ -308,14 +328,7 @@ impl RiccatiStep {
                 }
                 // r_F + 2 R_FC c: the input gradient, held inputs at their values.
                 let rk: f64 = (0..m)
-                    .map(|c| {
-                        let held = if self.held[k * m + c] {
-                            d[k * m + c]
-                        } else {
-                            0.0
-                        };
-                        2.0 * data.r[(jr, c)] * (u[k * m + c] + held - data.input_reference[c])
-                    })
+                    .map(|c| 2.0 * data.r[(jr, c)] * self.input_offset[c])
                     .sum();
                 self.hu[r] = rk
                     + (0..n)
