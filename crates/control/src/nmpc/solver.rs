@@ -286,9 +286,10 @@ impl Cache {
 /// Solves the DFHOCP `problem` from `warm_start`, leaving the solution in
 /// `cache`. Allocates nothing in the iteration loop (the final check does,
 /// inside [`dynamics::rk4_step`]). Cost per inner iteration: one simulation
-/// with Jacobians (`n + m` dual passes) and one adjoint sweep, plus, for the
-/// Gauss–Newton solver, one Riccati recursion `O(N (n³ + n² m + m³))`, and
-/// one plain simulation per line-search trial.
+/// with Jacobians (vector duals, 8 columns per pass) and one adjoint sweep,
+/// plus, for the Gauss–Newton solver, one Riccati recursion
+/// `O(N (n³ + n² m + m³))` per pass on the penalty terms, and one plain
+/// simulation per line-search trial.
 ///
 /// Panics if the problem does not fit the cache (misuse).
 pub fn solve<M: Model>(
