@@ -181,4 +181,56 @@ mod tests {
             }
         }
     }
+
+    /// 5 states and 4 inputs, coupled: 9 Jacobian columns, two blocks.
+    struct Chain;
+    impl Model for Chain {
+        fn state_dim(&self) -> usize {
+            5
+        }
+        fn input_dim(&self) -> usize {
+            4
+        }
+        fn rhs<S: Scalar>(&self, _t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+            for i in 0..5 {
+                let next = x[(i + 1) % 5];
+                dx[i] = next.sin() * 0.5 - x[i] * x[i] * 0.2 + u[i % 4] * (x[i] * 0.3).cos();
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_blocks_cover_more_columns_than_one_pass() {
+        let x0 = [0.3, -0.2, 0.5, 0.1, -0.4];
+        let u = [0.7, -0.3, 0.2, 0.4];
+        let (mut next, mut a, mut b) = ([0.0; 5], [0.0; 25], [0.0; 20]);
+        PeriodJacobian::new(5, 4).eval(&Chain, 0.0, 0.1, 2, &x0, &u, &mut next, &mut a, &mut b);
+        let flow = |x: [f64; 5], u: [f64; 4]| {
+            let mut x = x;
+            Rk4::<f64>::new(5).period(&Chain, 0.0, 0.1, 2, &mut x, &u);
+            x
+        };
+        assert_eq!(next, flow(x0, u));
+        let e = 1e-6;
+        for j in 0..9 {
+            let (mut xp, mut xm, mut up, mut um) = (x0, x0, u, u);
+            if j < 5 {
+                xp[j] += e;
+                xm[j] -= e;
+            } else {
+                up[j - 5] += e;
+                um[j - 5] -= e;
+            }
+            let (fp, fm) = (flow(xp, up), flow(xm, um));
+            for i in 0..5 {
+                let fd = (fp[i] - fm[i]) / (2.0 * e);
+                let ad = if j < 5 {
+                    a[i * 5 + j]
+                } else {
+                    b[i * 4 + j - 5]
+                };
+                assert!((fd - ad).abs() < 1e-8, "({i},{j}): {fd} vs {ad}");
+            }
+        }
+    }
 }
