@@ -441,3 +441,43 @@ fn invalid_data_is_rejected_with_a_reason() {
         Err(NmpcError::BadValue { .. })
     ));
 }
+
+/// A cache reused for another instance (another initial state) starting from
+/// the inputs of its last solve gives the same result as a fresh cache: the
+/// solver's reuse of the last rollout never carries a trajectory from one
+/// instance to the next.
+#[test]
+fn a_reused_cache_solves_a_new_instance_like_a_fresh_one() {
+    let steps = 10;
+    let ocp = vehicle_ocp(steps);
+    let mut preds: [Vec<f64>; 3] = Default::default();
+    vehicle_predictions(1.0, steps, &mut preds);
+    let neighbours = vehicle_neighbours(&preds);
+    let first = Problem {
+        model: &VEHICLE,
+        ocp: &ocp,
+        t0: 1.0,
+        x0: &[-2.0, 0.1, 1.0, 0.0],
+        neighbours: &neighbours,
+    };
+    let second = Problem {
+        x0: &[-1.8, -0.2, 0.9, 0.2],
+        ..first
+    };
+    for inner in INNER {
+        let mut reused = Cache::new(&ocp, 3, settings(inner));
+        solve(&mut reused, &first, WarmStart::Cold);
+        let start = reused.inputs().to_vec();
+        let again = solve(&mut reused, &second, WarmStart::Inputs(&start));
+        let mut fresh = Cache::new(&ocp, 3, settings(inner));
+        let once = solve(&mut fresh, &second, WarmStart::Inputs(&start));
+        assert_eq!(again.status, SolveStatus::Converged, "{inner:?}");
+        assert_eq!(again.cost, once.cost, "{inner:?}");
+        assert_eq!(reused.inputs(), fresh.inputs(), "{inner:?}");
+        assert_eq!(
+            again.cost,
+            reference_cost(&second, reused.inputs()),
+            "{inner:?}"
+        );
+    }
+}
