@@ -142,15 +142,33 @@ impl RiccatiStep {
         passes: usize,
     ) {
         self.held.copy_from_slice(held);
-        let (n, steps) = (problem.ocp.n, problem.ocp.data.horizon.steps);
         self.prepare(ev, problem, penalty);
+        let (n, m) = (problem.ocp.n, problem.ocp.m);
+        let run = Passes {
+            ev,
+            problem,
+            u,
+            rho: penalty.rho,
+            passes,
+        };
+        match (n, m) {
+            (2, 2) => self.passes(Fixed::<2, 2>, run, d),
+            (4, 2) => self.passes(Fixed::<4, 2>, run, d),
+            _ => self.passes(Runtime { n, m }, run, d),
+        }
+    }
+
+    /// The passes of [`Self::direction`] after `prepare`, with the
+    /// dimensions `dims`.
+    fn passes<D: Dims, M: Model>(&mut self, dims: D, run: Passes<'_, '_, M>, d: &mut [f64]) {
+        let steps = run.problem.ocp.data.horizon.steps;
         let mut changed_up_to = steps;
-        for pass in 0..passes.max(1) {
-            self.pass(ev, problem, u, penalty.rho, d, changed_up_to);
-            if pass + 1 >= passes {
+        for pass in 0..run.passes.max(1) {
+            self.pass(dims, run.ev, run.problem, run.u, run.rho, d, changed_up_to);
+            if pass + 1 >= run.passes {
                 break;
             }
-            match self.switch_model_terms(n, steps) {
+            match self.switch_model_terms(dims.n(), steps) {
                 Some(k) => changed_up_to = k,
                 None => break,
             }
@@ -216,6 +234,7 @@ impl RiccatiStep {
 
     /// Sets the model's active set from the shifted terms linearised along
     /// the last pass's `δx`; the last instant where it changed, if any.
+    #[inline(always)]
     fn switch_model_terms(&mut self, n: usize, steps: usize) -> Option<usize> {
         let mut changed = None;
         for k in 1..=steps {
@@ -237,8 +256,10 @@ impl RiccatiStep {
     /// the current sets: held inputs enter with their values in `d`, the
     /// free ones' step is written into `d`, `δx` into `trajectory`, the
     /// value functions `(P_k, p_k)` into `value_p`, `value_p_vec`.
-    fn pass<M: Model>(
+    #[allow(clippy::too_many_arguments)]
+    fn pass<D: Dims, M: Model>(
         &mut self,
+        dims: D,
         ev: &Evaluator,
         problem: &Problem<'_, M>,
         u: &[f64],
@@ -248,7 +269,7 @@ impl RiccatiStep {
     ) {
         let ocp = problem.ocp;
         let data = &ocp.data;
-        let (n, m, steps) = (ocp.n, ocp.m, data.horizon.steps);
+        let (n, m, steps) = (dims.n(), dims.m(), data.horizon.steps);
         // The value functions after the last changed instant are unchanged:
         // the backward recursion restarts from there.
         let start = if changed_up_to >= steps {
@@ -395,6 +416,7 @@ impl RiccatiStep {
     /// `ρ ∇g ∇gᵀ` for the terms on the model's quadratic branch; and into
     /// `self.q_model` the correction of the linear term `q_k` for the terms
     /// whose branch differs from the one at `u` (`± ρ (g + y/ρ) ∇g`).
+    #[inline(always)]
     fn stage_weight(&mut self, n: usize, k: usize, rho: f64) {
         self.w
             .copy_from_slice(&self.base_w[k * n * n..(k + 1) * n * n]);
@@ -425,9 +447,59 @@ impl RiccatiStep {
     }
 }
 
+/// The arguments of [`RiccatiStep::passes`].
+#[derive(Clone, Copy)]
+struct Passes<'a, 'p, M: Model> {
+    ev: &'a Evaluator,
+    problem: &'a Problem<'p, M>,
+    u: &'a [f64],
+    rho: f64,
+    passes: usize,
+}
+
+/// The state and input dimensions `n`, `m` of a recursion. [`Fixed`] makes
+/// them compile-time constants for the common sizes, so that the compiler
+/// unrolls the small loops and drops most bounds checks; [`Runtime`] serves
+/// every other size. Both run the same code, in the same order of
+/// operations, so they give bit-identical results.
+trait Dims: Copy {
+    fn n(self) -> usize;
+    fn m(self) -> usize;
+}
+
+/// Dimensions known at compile time.
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize, const M: usize>;
+
+impl<const N: usize, const M: usize> Dims for Fixed<N, M> {
+    fn n(self) -> usize {
+        N
+    }
+    fn m(self) -> usize {
+        M
+    }
+}
+
+/// Dimensions known at run time only.
+#[derive(Clone, Copy)]
+struct Runtime {
+    n: usize,
+    m: usize,
+}
+
+impl Dims for Runtime {
+    fn n(self) -> usize {
+        self.n
+    }
+    fn m(self) -> usize {
+        self.m
+    }
+}
+
 /// In-place Cholesky `A = L Lᵀ` of the leading `size × size` block of a
 /// row-major matrix with row stride `stride`; pivots are floored at `1e-12`
 /// of the diagonal's scale (rounding only: the matrices here are `⪰ 2R`).
+#[inline(always)]
 fn cholesky_in_place(a: &mut [f64], size: usize, stride: usize) {
     let scale = (0..size)
         .fold(0.0, |s: f64, i| s.max(a[i * stride + i].abs()))
@@ -447,6 +519,7 @@ fn cholesky_in_place(a: &mut [f64], size: usize, stride: usize) {
 }
 
 /// Solves `L Lᵀ x = b` for `b` given in place.
+#[inline(always)]
 fn solve_vector(l: &[f64], size: usize, stride: usize, b: &mut [f64]) {
     for i in 0..size {
         b[i] = (b[i] - (0..i).map(|k| l[i * stride + k] * b[k]).sum::<f64>()) / l[i * stride + i];
@@ -459,6 +532,7 @@ fn solve_vector(l: &[f64], size: usize, stride: usize, b: &mut [f64]) {
 
 /// Solves `L Lᵀ X = B` for the row-major `size × n` matrix `X` given as `B`
 /// in place, row operations over all `n` columns at once.
+#[inline(always)]
 fn solve_rows(l: &[f64], size: usize, stride: usize, x: &mut [f64], n: usize) {
     for i in 0..size {
         let (done, rest) = x.split_at_mut(i * n);
@@ -613,6 +687,59 @@ mod tests {
             (0..DIM).all(|i| !active[i] || d[i] == held_value(i)),
             "held components keep their values"
         );
+    }
+
+    /// The compile-time dimensions (`Fixed`, which `direction` picks for
+    /// 2 states and 2 inputs) and the run-time ones give bit-identical
+    /// steps, trajectories and value functions, plain and with passes.
+    #[test]
+    fn fixed_and_runtime_dimensions_agree_bit_for_bit() {
+        let ocp = plant_ocp();
+        let u = inputs();
+        let positions: Vec<f64> = (0..2 * (STEPS + 1))
+            .map(|i| 1.0 + 0.1 * (i as f64 * 0.7).cos())
+            .collect();
+        let neighbours = [Neighbour {
+            positions: &positions,
+            min_distance: Some(0.8),
+            max_distance: None,
+        }];
+        let problem = Problem {
+            model: &Plant,
+            ocp: &ocp,
+            t0: 0.0,
+            x0: &[1.0, 0.4],
+            neighbours: &neighbours,
+        };
+        let mut ev = Evaluator::new(2, 2, STEPS, 1);
+        let penalty = Penalty { y: None, rho: 30.0 };
+        let mut g = vec![0.0; DIM];
+        ev.value_and_gradient(&problem, &u, penalty, &mut g);
+        let held: Vec<bool> = (0..DIM).map(|i| i % 5 == 1).collect();
+        for passes in [1, 12] {
+            let start: Vec<f64> = (0..DIM).map(|i| 0.1 * (i as f64).cos()).collect();
+            let mut fixed = RiccatiStep::new(2, 2, STEPS, 1);
+            let mut d_fixed = start.clone();
+            fixed.direction(&ev, &problem, &u, penalty, &held, &mut d_fixed, passes);
+            let mut runtime = RiccatiStep::new(2, 2, STEPS, 1);
+            let mut d_runtime = start;
+            runtime.held.copy_from_slice(&held);
+            runtime.prepare(&ev, &problem, penalty);
+            let run = Passes {
+                ev: &ev,
+                problem: &problem,
+                u: &u,
+                rho: penalty.rho,
+                passes,
+            };
+            runtime.passes(Runtime { n: 2, m: 2 }, run, &mut d_runtime);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&d_fixed), bits(&d_runtime), "steps, {passes} passes");
+            assert_eq!(bits(&fixed.trajectory), bits(&runtime.trajectory));
+            assert_eq!(bits(&fixed.value_p), bits(&runtime.value_p));
+            assert_eq!(bits(&fixed.value_p_vec), bits(&runtime.value_p_vec));
+            assert!(d_fixed.iter().all(|x| x.is_finite()));
+        }
     }
 
     /// With passes on the penalty terms, the step is the minimiser of the
