@@ -69,13 +69,19 @@ pub(crate) struct RiccatiStep {
     held: Vec<bool>,
     /// The predicted state deviations `δx_0, …, δx_N` of the last pass.
     trajectory: Vec<f64>,
-    /// The penalty terms at `u`, instant after instant (`term_start[k]..term_start[k + 1]`):
-    /// shifted values `g + y/ρ`, gradients `∇g` (`n` each), and whether
-    /// the model has them on their quadratic branch.
-    term_start: Vec<usize>,
-    term_shifted: Vec<f64>,
-    term_grad: Vec<f64>,
-    term_on: Vec<bool>,
+    /// The penalty terms at `u` and the model's active set.
+    terms: ModelTerms,
+}
+
+/// The penalty terms at `u`, instant after instant (`start[k]..start[k + 1]`):
+/// shifted values `g + y/ρ`, gradients `∇g` (`n` each), and whether the
+/// model has them on their quadratic branch.
+#[derive(Debug, Clone)]
+struct ModelTerms {
+    start: Vec<usize>,
+    shifted: Vec<f64>,
+    grad: Vec<f64>,
+    on: Vec<bool>,
     /// `W_k` without the `ρ ∇g ∇gᵀ` terms, `k = 1, …, N` (row 0 unused).
     base_w: Vec<f64>,
 }
@@ -109,11 +115,13 @@ impl RiccatiStep {
             value_p_vec: vec![0.0; (steps + 1) * n],
             held: vec![false; steps * m],
             trajectory: vec![0.0; (steps + 1) * n],
-            term_start: vec![0; steps + 2],
-            term_shifted: vec![0.0; terms],
-            term_grad: vec![0.0; terms * n],
-            term_on: vec![false; terms],
-            base_w: vec![0.0; (steps + 1) * n * n],
+            terms: ModelTerms {
+                start: vec![0; steps + 2],
+                shifted: vec![0.0; terms],
+                grad: vec![0.0; terms * n],
+                on: vec![false; terms],
+                base_w: vec![0.0; (steps + 1) * n * n],
+            },
         }
     }
 
@@ -168,7 +176,7 @@ impl RiccatiStep {
             if pass + 1 >= run.passes {
                 break;
             }
-            match self.switch_model_terms(dims.n(), steps) {
+            match self.terms.switch(dims.n(), steps, &self.trajectory) {
                 Some(k) => changed_up_to = k,
                 None => break,
             }
@@ -191,9 +199,9 @@ impl RiccatiStep {
         let per_stage = constraint::slots_per_stage(n, ev.capacity);
         let mut count = 0;
         for k in 1..=steps {
-            self.term_start[k] = count;
+            self.terms.start[k] = count;
             let weight = if k == steps { &d.p } else { &d.q };
-            let w = &mut self.base_w[k * n * n..(k + 1) * n * n];
+            let w = &mut self.terms.base_w[k * n * n..(k + 1) * n * n];
             for i in 0..n {
                 for j in 0..n {
                     w[i * n + j] = 2.0 * weight[(i, j)];
@@ -205,9 +213,9 @@ impl RiccatiStep {
             let y = penalty.y.map(|y| &y[(k - 1) * per_stage..k * per_stage]);
             let x = &ev.x[k * n..(k + 1) * n];
             let (shifted_values, grads, on) = (
-                &mut self.term_shifted,
-                &mut self.term_grad,
-                &mut self.term_on,
+                &mut self.terms.shifted,
+                &mut self.terms.grad,
+                &mut self.terms.on,
             );
             constraint::for_each(
                 ocp,
@@ -229,27 +237,7 @@ impl RiccatiStep {
                 },
             );
         }
-        self.term_start[steps + 1] = count;
-    }
-
-    /// Sets the model's active set from the shifted terms linearised along
-    /// the last pass's `δx`; the last instant where it changed, if any.
-    #[inline(always)]
-    fn switch_model_terms(&mut self, n: usize, steps: usize) -> Option<usize> {
-        let mut changed = None;
-        for k in 1..=steps {
-            let dx = &self.trajectory[k * n..(k + 1) * n];
-            for t in self.term_start[k]..self.term_start[k + 1] {
-                let grad = &self.term_grad[t * n..(t + 1) * n];
-                let linear: f64 = grad.iter().zip(dx).map(|(a, b)| a * b).sum();
-                let on = self.term_shifted[t] + linear > 0.0;
-                if on != self.term_on[t] {
-                    changed = Some(k);
-                }
-                self.term_on[t] = on;
-            }
-        }
-        changed
+        self.terms.start[steps + 1] = count;
     }
 
     /// One backward Riccati recursion and forward pass over the model with
@@ -270,177 +258,241 @@ impl RiccatiStep {
         let ocp = problem.ocp;
         let data = &ocp.data;
         let (n, m, steps) = (dims.n(), dims.m(), data.horizon.steps);
+        let (nn, nm) = (n * n, n * m);
+        // Local slices of their exact lengths: with `Fixed` dimensions the
+        // compiler sees every index in range.
+        let Self {
+            gain: gains,
+            feedforward: feedforwards,
+            free: frees,
+            free_count,
+            p,
+            p_vec,
+            pa,
+            pb,
+            huu,
+            hux,
+            hu,
+            w,
+            next_p,
+            next_p_vec,
+            dx,
+            dx_next,
+            q_model,
+            shifted_p_vec,
+            held_step,
+            held_drift,
+            input_offset,
+            value_p,
+            value_p_vec,
+            held,
+            trajectory,
+            terms,
+        } = self;
+        let (p, pa, w, next_p) = (&mut p[..nn], &mut pa[..nn], &mut w[..nn], &mut next_p[..nn]);
+        let (p_vec, next_p_vec) = (&mut p_vec[..n], &mut next_p_vec[..n]);
+        let (mut dx, mut dx_next) = (&mut dx[..n], &mut dx_next[..n]);
+        let (q_model, shifted_p_vec) = (&mut q_model[..n], &mut shifted_p_vec[..n]);
+        let held_drift = &mut held_drift[..n];
+        let (pb, hux, huu) = (&mut pb[..nm], &mut hux[..nm], &mut huu[..m * m]);
+        let (hu, held_step) = (&mut hu[..m], &mut held_step[..m]);
+        let input_offset = &mut input_offset[..m];
         // The value functions after the last changed instant are unchanged:
         // the backward recursion restarts from there.
         let start = if changed_up_to >= steps {
-            self.stage_weight(n, steps, rho);
-            self.p.copy_from_slice(&self.w);
+            terms.stage_weight(n, steps, rho, w, q_model);
+            p.copy_from_slice(w);
+            let q_n = &ev.stage_gradient[steps * n..][..n];
             for i in 0..n {
-                self.p_vec[i] = ev.stage_gradient[steps * n + i] + self.q_model[i];
+                p_vec[i] = q_n[i] + q_model[i];
             }
             steps - 1
         } else {
             let k = changed_up_to;
-            self.p
-                .copy_from_slice(&self.value_p[(k + 1) * n * n..(k + 2) * n * n]);
-            self.p_vec
-                .copy_from_slice(&self.value_p_vec[(k + 1) * n..(k + 2) * n]);
+            p.copy_from_slice(&value_p[(k + 1) * nn..][..nn]);
+            p_vec.copy_from_slice(&value_p_vec[(k + 1) * n..][..n]);
             k
         };
         for k in (0..=start).rev() {
-            self.value_p[(k + 1) * n * n..(k + 2) * n * n].copy_from_slice(&self.p);
-            self.value_p_vec[(k + 1) * n..(k + 2) * n].copy_from_slice(&self.p_vec);
+            value_p[(k + 1) * nn..][..nn].copy_from_slice(p);
+            value_p_vec[(k + 1) * n..][..n].copy_from_slice(p_vec);
             if k > 0 {
-                // W_k for the update of P below (P_{k+1} is already in `self.p`).
-                self.stage_weight(n, k, rho);
+                // W_k for the update of P below (P_{k+1} is already in `p`).
+                terms.stage_weight(n, k, rho, w, q_model);
             }
-            let a = &ev.a[k * n * n..(k + 1) * n * n];
-            let b = &ev.b[k * n * m..(k + 1) * n * m];
-            let free = &mut self.free[k * m..(k + 1) * m];
+            let a = &ev.a[k * nn..][..nn];
+            let b = &ev.b[k * nm..][..nm];
+            let held = &held[k * m..][..m];
+            let free = &mut frees[k * m..][..m];
             let mut mf = 0;
             for j in 0..m {
-                if !self.held[k * m + j] {
+                if !held[j] {
                     free[mf] = j;
                     mf += 1;
                 }
             }
-            self.free_count[k] = mf;
+            free_count[k] = mf;
+            let free = &free[..mf];
             // δu_k with the free inputs at zero, and p̃ = p + P B_C c: the
             // value gradient shifted by the held inputs.
+            let d_k = &d[k * m..][..m];
+            let u_k = &u[k * m..][..m];
             for j in 0..m {
-                let held = if self.held[k * m + j] {
-                    d[k * m + j]
-                } else {
-                    0.0
-                };
-                self.held_step[j] = held;
-                self.input_offset[j] = u[k * m + j] + held - data.input_reference[j];
+                let c = if held[j] { d_k[j] } else { 0.0 };
+                held_step[j] = c;
+                input_offset[j] = u_k[j] + c - data.input_reference[j];
             }
             for (l, b_row) in b.chunks_exact(m).enumerate() {
-                self.held_drift[l] = b_row.iter().zip(&self.held_step).map(|(b, c)| b * c).sum();
+                held_drift[l] = b_row.iter().zip(held_step.iter()).map(|(b, c)| b * c).sum();
             }
             for i in 0..n {
-                let p_row = &self.p[i * n..(i + 1) * n];
-                self.shifted_p_vec[i] = self.p_vec[i]
+                let p_row = &p[i * n..][..n];
+                shifted_p_vec[i] = p_vec[i]
                     + p_row
                         .iter()
-                        .zip(&self.held_drift)
+                        .zip(held_drift.iter())
                         .map(|(p, c)| p * c)
                         .sum::<f64>();
             }
             // PA = P A, PB = P B_F.
             for i in 0..n {
                 for j in 0..n {
-                    self.pa[i * n + j] = (0..n).map(|l| self.p[i * n + l] * a[l * n + j]).sum();
+                    pa[i * n + j] = (0..n).map(|l| p[i * n + l] * a[l * n + j]).sum();
                 }
-                for (c, &j) in free[..mf].iter().enumerate() {
-                    self.pb[i * m + c] = (0..n).map(|l| self.p[i * n + l] * b[l * m + j]).sum();
+                for (c, &j) in free.iter().enumerate() {
+                    pb[i * m + c] = (0..n).map(|l| p[i * n + l] * b[l * m + j]).sum();
                 }
             }
-            for (r, &jr) in free[..mf].iter().enumerate() {
-                for (c, &jc) in free[..mf].iter().enumerate() {
-                    self.huu[r * m + c] = 2.0 * data.r[(jr, jc)]
-                        + (0..n)
-                            .map(|l| b[l * m + jr] * self.pb[l * m + c])
-                            .sum::<f64>();
+            for (r, &jr) in free.iter().enumerate() {
+                for (c, &jc) in free.iter().enumerate() {
+                    huu[r * m + c] = 2.0 * data.r[(jr, jc)]
+                        + (0..n).map(|l| b[l * m + jr] * pb[l * m + c]).sum::<f64>();
                 }
                 for j in 0..n {
-                    self.hux[r * n + j] = (0..n).map(|l| b[l * m + jr] * self.pa[l * n + j]).sum();
+                    hux[r * n + j] = (0..n).map(|l| b[l * m + jr] * pa[l * n + j]).sum();
                 }
                 // r_F + 2 R_FC c: the input gradient, held inputs at their values.
                 let rk: f64 = (0..m)
-                    .map(|c| 2.0 * data.r[(jr, c)] * self.input_offset[c])
+                    .map(|c| 2.0 * data.r[(jr, c)] * input_offset[c])
                     .sum();
-                self.hu[r] = rk
+                hu[r] = rk
                     + (0..n)
-                        .map(|l| b[l * m + jr] * self.shifted_p_vec[l])
+                        .map(|l| b[l * m + jr] * shifted_p_vec[l])
                         .sum::<f64>();
             }
             // K = −H_uu⁻¹ H_ux, κ = −H_uu⁻¹ h_u (H_uu ≻ 0: 2R ≻ 0, P ⪰ 0).
-            cholesky_in_place(&mut self.huu, mf, m);
-            let gain = &mut self.gain[k * m * n..(k + 1) * m * n];
+            cholesky_in_place(huu, mf, m);
+            let gain = &mut gains[k * nm..][..nm];
             for r in 0..mf {
                 for j in 0..n {
-                    gain[r * n + j] = -self.hux[r * n + j];
+                    gain[r * n + j] = -hux[r * n + j];
                 }
             }
-            solve_rows(&self.huu, mf, m, &mut gain[..mf * n], n);
-            let ff = &mut self.feedforward[k * m..(k + 1) * m];
-            ff[..mf].iter_mut().zip(&self.hu).for_each(|(f, h)| *f = -h);
-            solve_vector(&self.huu, mf, m, &mut ff[..mf]);
+            solve_rows(huu, mf, m, &mut gain[..mf * n], n);
+            let ff = &mut feedforwards[k * m..][..m];
+            ff[..mf]
+                .iter_mut()
+                .zip(hu.iter())
+                .for_each(|(f, h)| *f = -h);
+            solve_vector(huu, mf, m, &mut ff[..mf]);
             if k == 0 {
                 break;
             }
             // P ← W + AᵀPA + H_uxᵀ K, p ← q + Aᵀp̃ + H_uxᵀ κ.
-            let q = &ev.stage_gradient[k * n..(k + 1) * n];
+            let q = &ev.stage_gradient[k * n..][..n];
             for i in 0..n {
                 for j in 0..n {
-                    let apa: f64 = (0..n).map(|l| a[l * n + i] * self.pa[l * n + j]).sum();
-                    let hk: f64 = (0..mf).map(|r| self.hux[r * n + i] * gain[r * n + j]).sum();
-                    self.next_p[i * n + j] = self.w[i * n + j] + apa + hk;
+                    let apa: f64 = (0..n).map(|l| a[l * n + i] * pa[l * n + j]).sum();
+                    let hk: f64 = (0..mf).map(|r| hux[r * n + i] * gain[r * n + j]).sum();
+                    next_p[i * n + j] = w[i * n + j] + apa + hk;
                 }
-                let ap: f64 = (0..n).map(|l| a[l * n + i] * self.shifted_p_vec[l]).sum();
-                let hf: f64 = (0..mf).map(|r| self.hux[r * n + i] * ff[r]).sum();
-                self.next_p_vec[i] = q[i] + self.q_model[i] + ap + hf;
+                let ap: f64 = (0..n).map(|l| a[l * n + i] * shifted_p_vec[l]).sum();
+                let hf: f64 = (0..mf).map(|r| hux[r * n + i] * ff[r]).sum();
+                next_p_vec[i] = q[i] + q_model[i] + ap + hf;
             }
             for i in 0..n {
                 for j in 0..n {
-                    self.p[i * n + j] = 0.5 * (self.next_p[i * n + j] + self.next_p[j * n + i]);
+                    p[i * n + j] = 0.5 * (next_p[i * n + j] + next_p[j * n + i]);
                 }
             }
-            self.p_vec.copy_from_slice(&self.next_p_vec);
+            p_vec.copy_from_slice(next_p_vec);
         }
-        self.dx.fill(0.0);
-        self.trajectory[..n].fill(0.0);
+        dx.fill(0.0);
+        trajectory[..n].fill(0.0);
         for k in 0..steps {
-            let a = &ev.a[k * n * n..(k + 1) * n * n];
-            let b = &ev.b[k * n * m..(k + 1) * n * m];
-            let mf = self.free_count[k];
-            let gain = &self.gain[k * m * n..(k + 1) * m * n];
+            let a = &ev.a[k * nn..][..nn];
+            let b = &ev.b[k * nm..][..nm];
+            let mf = free_count[k];
+            let gain = &gains[k * nm..][..nm];
+            let d_k = &mut d[k * m..][..m];
             for r in 0..mf {
-                let j = self.free[k * m + r];
-                d[k * m + j] = self.feedforward[k * m + r]
-                    + (0..n).map(|l| gain[r * n + l] * self.dx[l]).sum::<f64>();
+                let j = frees[k * m + r];
+                d_k[j] =
+                    feedforwards[k * m + r] + (0..n).map(|l| gain[r * n + l] * dx[l]).sum::<f64>();
             }
             for i in 0..n {
-                let v: f64 = (0..n).map(|l| a[i * n + l] * self.dx[l]).sum::<f64>()
-                    + (0..m).map(|j| b[i * m + j] * d[k * m + j]).sum::<f64>();
-                self.dx_next[i] = v;
+                let v: f64 = (0..n).map(|l| a[i * n + l] * dx[l]).sum::<f64>()
+                    + (0..m).map(|j| b[i * m + j] * d_k[j]).sum::<f64>();
+                dx_next[i] = v;
             }
-            std::mem::swap(&mut self.dx, &mut self.dx_next);
-            self.trajectory[(k + 1) * n..(k + 2) * n].copy_from_slice(&self.dx);
+            std::mem::swap(&mut dx, &mut dx_next);
+            trajectory[(k + 1) * n..][..n].copy_from_slice(&*dx);
         }
     }
+}
 
-    /// `W_k` of the module docs into `self.w`: the base weight plus
+impl ModelTerms {
+    /// Sets the model's active set from the shifted terms linearised along
+    /// the last pass's `δx` (`trajectory`); the last instant where it
+    /// changed, if any.
+    #[inline(always)]
+    fn switch(&mut self, n: usize, steps: usize, trajectory: &[f64]) -> Option<usize> {
+        let mut changed = None;
+        for k in 1..=steps {
+            let dx = &trajectory[k * n..][..n];
+            for t in self.start[k]..self.start[k + 1] {
+                let grad = &self.grad[t * n..][..n];
+                let linear: f64 = grad.iter().zip(dx).map(|(a, b)| a * b).sum();
+                let on = self.shifted[t] + linear > 0.0;
+                if on != self.on[t] {
+                    changed = Some(k);
+                }
+                self.on[t] = on;
+            }
+        }
+        changed
+    }
+
+    /// `W_k` of the module docs into `w`: the base weight plus
     /// `ρ ∇g ∇gᵀ` for the terms on the model's quadratic branch; and into
-    /// `self.q_model` the correction of the linear term `q_k` for the terms
+    /// `q_model` the correction of the linear term `q_k` for the terms
     /// whose branch differs from the one at `u` (`± ρ (g + y/ρ) ∇g`).
     #[inline(always)]
-    fn stage_weight(&mut self, n: usize, k: usize, rho: f64) {
-        self.w
-            .copy_from_slice(&self.base_w[k * n * n..(k + 1) * n * n]);
-        self.q_model.fill(0.0);
-        for t in self.term_start[k]..self.term_start[k + 1] {
-            let grad = &self.term_grad[t * n..(t + 1) * n];
-            let shifted = self.term_shifted[t];
-            if self.term_on[t] {
+    fn stage_weight(&self, n: usize, k: usize, rho: f64, w: &mut [f64], q_model: &mut [f64]) {
+        let w = &mut w[..n * n];
+        let q_model = &mut q_model[..n];
+        w.copy_from_slice(&self.base_w[k * n * n..][..n * n]);
+        q_model.fill(0.0);
+        for t in self.start[k]..self.start[k + 1] {
+            let grad = &self.grad[t * n..][..n];
+            let shifted = self.shifted[t];
+            if self.on[t] {
                 for i in 0..n {
                     for j in 0..n {
-                        self.w[i * n + j] += rho * grad[i] * grad[j];
+                        w[i * n + j] += rho * grad[i] * grad[j];
                     }
                 }
             }
             // The linear term at u holds ρ max(0, shifted) ∇g; the model
             // wants ρ shifted ∇g on the quadratic branch, 0 off it.
-            let correction = match (self.term_on[t], shifted > 0.0) {
+            let correction = match (self.on[t], shifted > 0.0) {
                 (true, false) => rho * shifted,
                 (false, true) => -rho * shifted,
                 _ => 0.0,
             };
             if correction != 0.0 {
                 for i in 0..n {
-                    self.q_model[i] += correction * grad[i];
+                    q_model[i] += correction * grad[i];
                 }
             }
         }
