@@ -31,7 +31,7 @@ pub enum Command {
     /// Run a scenario file: read it, dispatch on its `kind`, write results (the main job).
     #[command(after_help = "\
 A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are errors; relative
-paths inside it are resolved against the file's directory. Known kinds: monitor, formation,\ntimed-plan.
+paths inside it are resolved against the file's directory. Known kinds: monitor, formation,\ntimed-plan, tube-nmpc, coupled-abstraction.
 
 Examples:
   marmot run                                       # embedded default: thesis Example 5.1
@@ -112,7 +112,8 @@ pub struct RunArgs {
     /// Evaluate every formula under this semantics, whatever the file says.
     #[arg(long, value_parser = parse_semantics)]
     pub semantics: Option<Semantics>,
-    /// Stop a planning search beyond this many states of any product (timed-plan).
+    /// Stop beyond this many states: of any product (timed-plan), or of the abstraction and
+    /// its product (coupled-abstraction); overrides the scenario's own limits.
     #[arg(long, value_name = "N")]
     pub max_states: Option<usize>,
     #[command(flatten)]

@@ -205,3 +205,28 @@ fn collective_composes_the_thesis_words() {
     let err = bad(&["collective", "--words", &bad_words]);
     assert!(err.contains("word of `a`"), "{err}");
 }
+
+#[test]
+fn run_help_lists_every_kind_and_the_scope_of_max_states() {
+    let o = marmot(&["run", "--help"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let help = common::stdout(&o).replace('\n', " ");
+    let kinds = [
+        "monitor",
+        "formation",
+        "timed-plan",
+        "tube-nmpc",
+        "coupled-abstraction",
+    ];
+    for kind in kinds {
+        assert!(help.contains(kind), "`{kind}` missing from: {help}");
+    }
+    let max = help
+        .split("--max-states")
+        .nth(1)
+        .expect("--max-states is documented");
+    assert!(
+        max.contains("timed-plan") && max.contains("coupled-abstraction"),
+        "{max}"
+    );
+}
