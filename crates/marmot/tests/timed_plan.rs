@@ -159,7 +159,34 @@ fn bad_scenarios_are_located_errors() {
             &base("G p", "").replace("to = \"s0\"", "to = \"s9\""),
         ),
     ]);
-    assert!(err.contains("`s9` is not a state"), "{err}");
+    assert!(
+        err.contains("e.toml:7:16") && err.contains("`s9` is not a state"),
+        "{err}"
+    );
+    let err = bad(&[
+        "run",
+        &write(
+            &dir,
+            "g.toml",
+            &base("G p", "").replace("weight = 1", "weight = 0"),
+        ),
+    ]);
+    assert!(
+        err.contains("g.toml:7:16") && err.contains("weight 0"),
+        "{err}"
+    );
+    let err = bad(&[
+        "run",
+        &write(
+            &dir,
+            "h.toml",
+            &base("G p", "").replace("initial = [\"s0\"]", "initial = [\"s0\", \"s7\"]"),
+        ),
+    ]);
+    assert!(
+        err.contains("h.toml:5:18") && err.contains("`s7` is not a state"),
+        "{err}"
+    );
     let err = bad(&[
         "run",
         &write(&dir, "f.toml", &base("G F p", "")),

@@ -26,10 +26,11 @@ use std::collections::BTreeSet;
 use std::time::Instant;
 
 use mitl::plan::{solve, tck_exports, Agent, Options, Outcome, PlanError, Problem, Progress};
-use mitl::{Formula, Time, Wts};
+use mitl::{Formula, Time, Wts, WtsError};
 
 use super::RunOptions;
 use crate::input::formula_text::parse_formula_in;
+use crate::input::wts_file::RawTransition;
 use crate::input::{Located, Source};
 use crate::report::{OutputFile, Report};
 use raw::{RawAgent, RawScenario};
@@ -157,10 +158,14 @@ fn agent(source: &Source, a: &RawAgent, span: std::ops::Range<usize>) -> Result<
     let transitions = a
         .transitions
         .iter()
+        .map(|t| t.get_ref())
         .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight.0))
         .collect();
-    let wts = Wts::new(states, &a.initial, transitions)
-        .map_err(|e| source.error_at(span.clone(), format!("agent `{}`: {e}", a.name)))?;
+    let initial: Vec<String> = a.initial.iter().map(|s| s.get_ref().clone()).collect();
+    let wts = Wts::new(states, &initial, transitions).map_err(|e| {
+        let at = wts_error_span(a, &e).unwrap_or(span);
+        source.error_at(at, format!("agent `{}`: {e}", a.name))
+    })?;
     let mut propositions: BTreeSet<String> = a.propositions.iter().cloned().collect();
     for s in &a.states {
         propositions.extend(s.labels.iter().cloned());
@@ -171,6 +176,31 @@ fn agent(source: &Source, a: &RawAgent, span: std::ops::Range<usize>) -> Result<
         formula,
         propositions,
     })
+}
+
+/// The entry a WTS error is about: the transition with the zero weight or
+/// the unknown state, else the `initial` entry naming the unknown state.
+fn wts_error_span(a: &RawAgent, e: &WtsError) -> Option<std::ops::Range<usize>> {
+    let transition = |hit: &dyn Fn(&RawTransition) -> bool| {
+        a.transitions
+            .iter()
+            .find(|t| hit(t.get_ref()))
+            .map(|t| t.span())
+    };
+    match e {
+        WtsError::ZeroWeight { from, to } => {
+            transition(&|t| t.weight.0.is_zero() && &t.from == from && &t.to == to)
+        }
+        WtsError::UnknownState(name) => {
+            transition(&|t| &t.from == name || &t.to == name).or_else(|| {
+                a.initial
+                    .iter()
+                    .find(|s| s.get_ref() == name)
+                    .map(|s| s.span())
+            })
+        }
+        _ => None,
+    }
 }
 
 /// A planning error, located at the entry it concerns where there is one.

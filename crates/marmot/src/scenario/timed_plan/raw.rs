@@ -42,9 +42,11 @@ pub struct RawAgent {
     /// Atoms the agent knows besides its labels.
     #[serde(default)]
     pub propositions: Vec<String>,
-    pub initial: Vec<String>,
+    /// Spanned to locate an unknown initial state at its entry.
+    pub initial: Vec<Spanned<String>>,
     pub states: Vec<RawState>,
-    pub transitions: Vec<RawTransition>,
+    /// Spanned to locate a bad weight or target at its entry.
+    pub transitions: Vec<Spanned<RawTransition>>,
 }
 
 /// A state with its labels.
