@@ -9,6 +9,7 @@
 use std::collections::HashMap;
 
 use crate::zone_graph::{State, ZoneGraph};
+use crate::{Budget, CheckError};
 
 /// The explicit abstract zone graph: states, successor lists, label masks.
 pub struct Explored {
@@ -20,9 +21,30 @@ pub struct Explored {
     pub labels: Vec<u64>,
 }
 
-/// Builds the reachable abstract zone graph; `Err(limit)` when it has more
-/// than `max_states` states.
-pub fn explore(graph: &ZoneGraph, wanted: &[String], max_states: usize) -> Result<Explored, usize> {
+/// The bytes one state costs [`explore`]: the state twice (in the list and
+/// as the key of the index, each with its DBM, locations and integers), its
+/// index entry, its label mask and its successor list without the
+/// successors (8 bytes each, counted as [`explore`] finds them, before
+/// duplicates are removed, as they are allocated). The hash table's
+/// spare capacity is not counted.
+pub fn stored_bytes(s: &State) -> usize {
+    use std::mem::size_of;
+    let dim = s.zone.clocks() + 1;
+    let heap = dim * dim * size_of::<crate::dbm::Bound>()
+        + (s.locations.len() + s.ints.len()) * size_of::<usize>();
+    2 * (size_of::<State>() + heap)
+        + size_of::<usize>()
+        + size_of::<u64>()
+        + size_of::<Vec<usize>>()
+}
+
+/// Builds the reachable abstract zone graph, within `budget`
+/// ([`CheckError::TooManyStates`] or [`CheckError::OverBudget`] beyond it).
+pub fn explore(
+    graph: &ZoneGraph,
+    wanted: &[String],
+    budget: Budget,
+) -> Result<Explored, CheckError> {
     let masks = graph.label_masks(wanted);
     let mut index: HashMap<State, usize> = HashMap::new();
     let mut out = Explored {
@@ -30,12 +52,24 @@ pub fn explore(graph: &ZoneGraph, wanted: &[String], max_states: usize) -> Resul
         succ: Vec::new(),
         labels: Vec::new(),
     };
-    let mut intern = |s: State, out: &mut Explored| -> Result<usize, usize> {
+    let mut bytes = 0usize;
+    let mut intern = |s: State, out: &mut Explored| -> Result<usize, CheckError> {
+        bytes += std::mem::size_of::<usize>();
         if let Some(&i) = index.get(&s) {
             return Ok(i);
         }
-        if out.states.len() >= max_states {
-            return Err(max_states);
+        if out.states.len() >= budget.states {
+            return Err(CheckError::TooManyStates(budget.states));
+        }
+        let per_state = stored_bytes(&s);
+        bytes += per_state;
+        if bytes > budget.bytes {
+            return Err(CheckError::OverBudget {
+                budget: budget.bytes,
+                states: out.states.len(),
+                clocks: s.zone.clocks(),
+                per_state,
+            });
         }
         let i = out.states.len();
         let mask = s

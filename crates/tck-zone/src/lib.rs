@@ -56,22 +56,75 @@ pub enum CheckError {
     /// More than 64 labels.
     #[error("at most 64 labels are supported, {0} given")]
     TooManyLabels(usize),
-    /// The zone graph outgrew the limit.
-    #[error("the zone graph exceeds {0} states")]
+    /// The zone graph outgrew the state limit.
+    #[error("the zone graph exceeds {0} states (raise --max-states)")]
     TooManyStates(usize),
+    /// The zone graph outgrew the memory budget.
+    #[error("the zone graph exceeds the memory budget of {} MiB after {states} states of {clocks} clocks (each stores a {dim}x{dim} DBM, about {per_state} bytes in all); raise --max-memory or simplify the file", .budget >> 20, dim = .clocks + 1)]
+    OverBudget {
+        /// The budget, in bytes.
+        budget: usize,
+        /// The states stored when it was reached.
+        states: usize,
+        /// The clocks of the system.
+        clocks: usize,
+        /// The bytes stored per state (both copies of the state, its successor list).
+        per_state: usize,
+    },
+}
+
+/// How far [`check`] may explore: at most `states` abstract states, and at
+/// most `bytes` bytes of stored states and edges (see
+/// [`buchi::stored_bytes`]). A state count alone is no memory bound: a state
+/// holds a DBM of `(n + 1)²` bounds for `n` clocks, 18 KiB for 47 clocks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// The most abstract states.
+    pub states: usize,
+    /// The most bytes stored.
+    pub bytes: usize,
+}
+
+impl Budget {
+    /// The default memory budget, 2 GiB.
+    pub const DEFAULT_BYTES: usize = 2 << 30;
+}
+
+impl Default for Budget {
+    /// No state limit, [`Budget::DEFAULT_BYTES`].
+    fn default() -> Budget {
+        Budget {
+            states: usize::MAX,
+            bytes: Budget::DEFAULT_BYTES,
+        }
+    }
+}
+
+impl From<usize> for Budget {
+    /// At most `states` states, within the default memory budget.
+    fn from(states: usize) -> Budget {
+        Budget {
+            states,
+            ..Budget::default()
+        }
+    }
 }
 
 /// Parses `text` and decides generalized Büchi emptiness for `labels` (a
 /// label no location carries is never visited, so the answer is then
-/// [`Verdict::Empty`], as in TChecker), exploring at most `max_states`
-/// abstract states.
+/// [`Verdict::Empty`], as in TChecker), within `budget` (a number of
+/// states, or a [`Budget`]).
 ///
 /// # Errors
 /// [`CheckError`] for ill-formed input, more than 64 labels, or a zone graph
-/// beyond `max_states`.
-pub fn check(text: &str, labels: &[String], max_states: usize) -> Result<Report, CheckError> {
+/// beyond the budget.
+pub fn check(
+    text: &str,
+    labels: &[String],
+    budget: impl Into<Budget>,
+) -> Result<Report, CheckError> {
     let system = parse(text)?;
-    check_system(&system, labels, max_states)
+    check_system(&system, labels, budget)
 }
 
 /// [`check`] on a parsed system.
@@ -81,13 +134,13 @@ pub fn check(text: &str, labels: &[String], max_states: usize) -> Result<Report,
 pub fn check_system(
     system: &System,
     labels: &[String],
-    max_states: usize,
+    budget: impl Into<Budget>,
 ) -> Result<Report, CheckError> {
     if labels.len() > 64 {
         return Err(CheckError::TooManyLabels(labels.len()));
     }
     let graph = zone_graph::ZoneGraph::new(system);
-    let explored = buchi::explore(&graph, labels, max_states).map_err(CheckError::TooManyStates)?;
+    let explored = buchi::explore(&graph, labels, budget.into())?;
     let full = if labels.len() == 64 {
         u64::MAX
     } else {

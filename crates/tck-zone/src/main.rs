@@ -1,10 +1,12 @@
-//! `tck-zone FILE --labels a,b [--max-states N]`: prints `empty` (exit 0)
-//! or `non-empty` (exit 1), with the zone graph's size on stderr; bad input
-//! is reported with its location, exit 2.
+//! `tck-zone FILE --labels a,b [--max-states N] [--max-memory MIB]`: prints
+//! `empty` (exit 0) or `non-empty` (exit 1), with the zone graph's size on
+//! stderr; bad input, or a zone graph beyond the limits (by default 2 GiB of
+//! stored states, no state limit), is reported with its location, exit 2.
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: tck-zone FILE [--labels L1,L2,...] [--max-states N]";
+const USAGE: &str =
+    "usage: tck-zone FILE [--labels L1,L2,...] [--max-states N] [--max-memory MIB (default 2048)]";
 
 fn main() -> ExitCode {
     match run(std::env::args().skip(1).collect()) {
@@ -26,7 +28,7 @@ fn main() -> ExitCode {
 fn run(args: Vec<String>) -> Result<tck_zone::Verdict, String> {
     let mut file = None;
     let mut labels = Vec::new();
-    let mut max_states = 5_000_000;
+    let mut budget = tck_zone::Budget::default();
     let mut it = args.into_iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -39,10 +41,13 @@ fn run(args: Vec<String>) -> Result<tck_zone::Verdict, String> {
                     .collect();
             }
             "--max-states" => {
-                let v = it.next().ok_or(USAGE)?;
-                max_states = v
-                    .parse()
-                    .map_err(|_| format!("--max-states: `{v}` is not a number"))?;
+                budget.states = number(it.next(), "--max-states")?;
+            }
+            "--max-memory" => {
+                let mib = number(it.next(), "--max-memory")?;
+                budget.bytes = mib
+                    .checked_mul(1 << 20)
+                    .ok_or(format!("--max-memory: {mib} MiB is too large"))?;
             }
             "-h" | "--help" => return Err(USAGE.to_string()),
             _ if file.is_none() && !a.starts_with('-') => file = Some(a),
@@ -51,10 +56,17 @@ fn run(args: Vec<String>) -> Result<tck_zone::Verdict, String> {
     }
     let file = file.ok_or(USAGE)?;
     let text = std::fs::read_to_string(&file).map_err(|e| format!("{file}: {e}"))?;
-    let report = tck_zone::check(&text, &labels, max_states).map_err(|e| format!("{file}: {e}"))?;
+    let report = tck_zone::check(&text, &labels, budget).map_err(|e| format!("{file}: {e}"))?;
     eprintln!(
         "{} abstract states, {} transitions",
         report.states, report.transitions
     );
     Ok(report.verdict)
+}
+
+/// The value of `option`, a non-negative integer.
+fn number(value: Option<String>, option: &str) -> Result<usize, String> {
+    let v = value.ok_or(USAGE)?;
+    v.parse()
+        .map_err(|_| format!("{option}: `{v}` is not a number"))
 }

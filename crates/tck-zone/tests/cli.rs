@@ -42,3 +42,43 @@ fn bad_input_is_located() {
     assert_eq!(code, 2);
     assert!(err.contains("usage"), "{err}");
 }
+
+/// `n` clocks, each reset once it reaches 1 by its own edge of one location:
+/// the orders of the clocks' fractional parts make many zones.
+fn clocks(n: usize) -> String {
+    let mut text = String::from("system:s\nevent:a\n");
+    for i in 0..n {
+        text += &format!("clock:1:x{i}\n");
+    }
+    text += "process:P\nlocation:P:l0{initial: : labels:acc}\n";
+    for i in 0..n {
+        text += &format!("edge:P:l0:l0:a{{provided:x{i}>=1 : do:x{i}=0}}\n");
+    }
+    text
+}
+
+/// `marmot translate --formula 'G (p -> F[10,10.5] q)' --to tck` has 49
+/// clocks, a DBM of 50² bounds per state: the old default of 5,000,000
+/// states meant about 200 GB, and the binary was killed for want of memory.
+/// The memory budget stops such a file with a report, and within it.
+#[test]
+fn the_memory_budget_bounds_large_zone_graphs() {
+    let n = 40;
+    let (code, _, err) = run(&clocks(n), &["--labels", "acc", "--max-memory", "4"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("memory budget of 4 MiB"), "{err}");
+    assert!(err.contains("of 40 clocks"), "{err}");
+    let states: usize = err
+        .split(" after ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("the states stored");
+    let dbm = (n + 1) * (n + 1) * 8;
+    assert!(
+        states > 0 && 2 * states * dbm <= 4 << 20,
+        "{states} states: {err}"
+    );
+    let (code, out, err) = run(&clocks(2), &["--labels", "acc", "--max-memory", "4"]);
+    assert_eq!((code, out.trim()), (1, "non-empty"), "{err}");
+}
