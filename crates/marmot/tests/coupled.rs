@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, marmot, run_into, scratch, stderr, write};
+use common::{json, marmot, run_into, scratch, stderr, stdout, write};
 
 const THESIS: &str = "scenarios/thesis/ch6-five-agents.toml";
 
@@ -27,8 +27,22 @@ fn times_with(word: &serde_json::Value, service: &str) -> Vec<f64> {
     letters.extend(word["cycle"].as_array().expect("cycle"));
     letters
         .iter()
-        .filter(|l| l[0].as_array().expect("props").iter().any(|p| p == service))
-        .map(|l| l[1].as_str().expect("time").parse().expect("decimal"))
+        .filter(|l| {
+            l["props"]
+                .as_array()
+                .expect("props")
+                .iter()
+                .any(|p| p == service)
+        })
+        .map(|l| {
+            let t: Vec<f64> = l["time"]
+                .as_str()
+                .expect("time")
+                .split('/')
+                .map(|x| x.parse().expect("number"))
+                .collect();
+            t.iter().skip(1).fold(t[0], |a, b| a / b)
+        })
         .collect()
 }
 
@@ -227,4 +241,46 @@ fn two_agent_variant(text: &str) -> String {
          [[agents]]\nposition = [5.6, 3]\nformula = \"F[0,0.001] goal\"\n\n\
          [[agents]]\nposition = [6, 3]\nformula = \"F[0,0.0003] grey2\"\n"
     )
+}
+
+/// Two agents of the thesis scenario with reachable goals: agent 1 the
+/// goal next to it, agent 2 grey 2 (1.2 away, 7 steps of 1e-4); two
+/// layers of `T_p` only, to keep the tests CI-sized.
+fn two_agent_satisfiable() -> String {
+    two_agent_variant(&thesis_text()).replacen("F[0,0.0003] grey2", "F[0,0.001] grey2", 1)
+}
+
+#[test]
+fn the_semantics_option_overrides_the_file() {
+    let dir = scratch("coupled-semantics");
+    let path = write(&dir, "scenario.toml", &two_agent_satisfiable());
+    let o = marmot(&["run", &path, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(json(&o)["semantics"], "weak");
+    let o = marmot(&["run", &path, "--format", "json", "--semantics", "strict"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(json(&o)["semantics"], "strict");
+}
+
+/// The words of summary.json are in the word format of `marmot check
+/// --word`, and the monitor (not the synthesis) finds each satisfies its task.
+#[test]
+fn the_written_words_satisfy_their_formulas_by_marmot_check() {
+    let dir = scratch("coupled-words");
+    let path = write(&dir, "scenario.toml", &two_agent_satisfiable());
+    let o = marmot(&["run", &path, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    let runs = s["synthesis"]["runs"].as_array().expect("runs");
+    let words = s["verification"]["service_words"]
+        .as_array()
+        .expect("words");
+    for (i, formula) in ["F[0,0.001] goal", "F[0,0.001] grey2"].iter().enumerate() {
+        for (kind, word) in [("run", &runs[i]["word"]), ("loop", &words[i])] {
+            let file = write(&dir, &format!("{kind}{i}.json"), &word.to_string());
+            let c = marmot(&["check", "--formula", formula, "--word", &file]);
+            assert_eq!(c.status.code(), Some(0), "{kind} {i}: {}", stderr(&c));
+            assert!(stdout(&c).starts_with("satisfied"), "{}", stdout(&c));
+        }
+    }
 }

@@ -57,6 +57,7 @@ struct Outcome<'a> {
     synthesis: Synthesis,
     closed_loop: Option<ClosedLoop>,
     samples: usize,
+    semantics: mitl::Semantics,
     wall: f64,
 }
 
@@ -84,7 +85,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         abstraction: &built.abstraction,
         initial: built.initial.clone(),
         formulas: built.formulas.clone(),
-        semantics: raw.semantics.into(),
+        semantics: options.semantics.unwrap_or_else(|| raw.semantics.into()),
     };
     let search = Options {
         selections: settings.selections,
@@ -112,6 +113,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         synthesis: result,
         closed_loop,
         samples,
+        semantics: problem.semantics,
         wall: started.elapsed().as_secs_f64(),
     };
     let mut report = summary::report(&raw, &outcome);

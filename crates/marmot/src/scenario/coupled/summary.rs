@@ -7,6 +7,7 @@ use serde_json::{json, Value};
 
 use super::raw::RawScenario;
 use super::Outcome;
+use crate::input::word_file::word_to_json;
 use crate::report::{Answer, Report};
 
 /// Table 6.1 of the thesis: reachable states of `T_p` at steps 1..=15.
@@ -89,7 +90,7 @@ pub(super) fn report(raw: &RawScenario, o: &Outcome<'_>) -> Report {
             "max_input": lp.max_input,
             "v_max": disc.v_max,
             "max_landing_miss": lp.max_miss,
-            "service_words": lp.service_words.iter().map(word_json).collect::<Vec<_>>(),
+            "service_words": lp.service_words.iter().map(word_to_json).collect::<Vec<_>>(),
             "monitor": vec!["satisfied"; agents],
         })
     });
@@ -97,6 +98,7 @@ pub(super) fn report(raw: &RawScenario, o: &Outcome<'_>) -> Report {
         "kind": "coupled-abstraction",
         "name": raw.name,
         "description": raw.description,
+        "semantics": o.semantics.name(),
         "agents": agents,
         "edges": graph_edges(o),
         "data_notes": raw.notes,
@@ -171,21 +173,7 @@ fn run_json(i: usize, r: &CellRun, w: &TimedWord) -> Value {
         "agent": i + 1,
         "prefix": r.prefix.iter().map(|l| l.0).collect::<Vec<_>>(),
         "cycle": r.cycle.iter().map(|l| l.0).collect::<Vec<_>>(),
-        "word": word_json(w),
-    })
-}
-
-/// A lasso word as `{prefix: [[props, time]...], cycle: [...], period}`, times as decimals.
-fn word_json(w: &TimedWord) -> Value {
-    let letters = |ls: &[mitl::Letter]| -> Vec<Value> {
-        ls.iter()
-            .map(|l| json!([l.props.iter().collect::<Vec<_>>(), l.time.to_string()]))
-            .collect()
-    };
-    json!({
-        "prefix": letters(w.prefix()),
-        "cycle": w.cycle().map(|c| letters(c.letters())),
-        "period": w.cycle().map(|c| c.period().to_string()),
+        "word": word_to_json(w),
     })
 }
 
