@@ -257,3 +257,47 @@ fn run_help_lists_every_kind_and_the_scope_of_max_states() {
         "{max}"
     );
 }
+
+/// Times without a common tick of at most 2^32 - 1 per time are located at
+/// the time at fault, with the tick they need and the limit.
+#[test]
+fn times_without_a_common_tick_are_explained() {
+    let dir = scratch("timed-plan-ticks");
+    let scenario = |formula: &str, w1: &str, w2: &str| {
+        format!(
+            "kind = \"timed-plan\"\n[[agents]]\nname = \"a\"\nformula = \"{formula}\"\ninitial = [\"s0\"]\nstates = [{{ name = \"s0\", labels = [\"p\"] }}, {{ name = \"s1\" }}]\ntransitions = [\n  {{ from = \"s0\", to = \"s1\", weight = {w1} }},\n  {{ from = \"s1\", to = \"s0\", weight = {w2} }},\n]\n"
+        )
+    };
+    // 1000003 and 999983 are primes: the tick is 1/999985999949, and the
+    // bound 10 is 9999859999490 ticks, above 2^32 - 1.
+    let text = scenario("G F[0,10] p", "\"1/1000003\"", "\"1/999983\"");
+    let err = bad(&["run", &write(&dir, "primes.toml", &text)]);
+    for part in [
+        "primes.toml:4:11",
+        "1/999985999949",
+        "9999859999490 ticks",
+        "4294967295",
+        "the weight of s0 -> s1 of agent `a` `1/1000003` (",
+        "primes.toml:8:3",
+    ] {
+        assert!(err.contains(part), "`{part}` missing: {err}");
+    }
+    let text = scenario("G F[0,10] p", "\"0.1234567890123456789\"", "1");
+    let err = bad(&["run", &write(&dir, "decimal.toml", &text)]);
+    for part in [
+        "decimal.toml:4:11",
+        "1/10000000000000000000",
+        "100000000000000000000 ticks",
+        "decimal.toml:8:3",
+    ] {
+        assert!(err.contains(part), "`{part}` missing: {err}");
+    }
+    // A common tick of 1/1000003 is fine.
+    let text = scenario("G F[0,10] p", "\"1/1000003\"", "1");
+    let o = marmot(&["run", &write(&dir, "fine.toml", &text), "--max-states", "1"]);
+    let err = stderr(&o);
+    assert!(
+        err.contains("exceeds 1 states") && !err.contains("need a tick"),
+        "{err}"
+    );
+}

@@ -21,6 +21,7 @@
 
 mod raw;
 mod summary;
+mod ticks;
 
 use std::collections::BTreeSet;
 use std::time::Instant;
@@ -61,7 +62,10 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     };
     let started = Instant::now();
     let mut bar = ProgressBar::new();
-    let outcome = solve(&problem, &settings, &mut bar).map_err(|e| located(source, &spans, e))?;
+    let outcome = solve(&problem, &settings, &mut bar).map_err(|e| match e {
+        PlanError::Overflow => ticks::explain(source, &raw, &problem),
+        e => located(source, &spans, e),
+    })?;
     bar.finish();
     let mut report = summary::report(source, &raw, &problem, &outcome, started.elapsed());
     if let (true, Outcome::Satisfiable(plan, _)) = (options.write_files, &outcome) {
