@@ -5,6 +5,10 @@
 //! with a message; everything a user can get wrong in a description (a
 //! graph, a region, a discretization that is not well-posed) is returned as
 //! an [`AbstractionError`] that explains itself with the numbers involved.
+//!
+//! Agents are 0-based indices in the fields (as everywhere in the API) but
+//! 1-based in the messages, as users number them in their files (agent 1 is
+//! index 0); thus `SelfLoop(4)` reads "edge {5, 5} is a self-loop".
 
 use thiserror::Error;
 
@@ -15,7 +19,7 @@ pub enum AbstractionError {
     #[error("the communication graph needs at least 2 agents, got {0}")]
     TooFewAgents(usize),
     /// An edge naming an agent that does not exist.
-    #[error("edge {{{a}, {b}}} names an agent outside 0..{agents}")]
+    #[error("edge {{{}, {}}} names an agent outside 1..={agents}", a + 1, b + 1)]
     EdgeOutOfRange {
         /// One end.
         a: usize,
@@ -25,18 +29,18 @@ pub enum AbstractionError {
         agents: usize,
     },
     /// An edge from an agent to itself.
-    #[error("edge {{{0}, {0}}} is a self-loop")]
+    #[error("edge {{{}, {}}} is a self-loop", .0 + 1, .0 + 1)]
     SelfLoop(usize),
     /// The same edge twice.
-    #[error("edge {{{a}, {b}}} is given twice")]
+    #[error("edge {{{}, {}}} is given twice", a + 1, b + 1)]
     DuplicateEdge {
         /// One end.
         a: usize,
         /// The other end.
         b: usize,
     },
-    /// Assumption 6.1 fails: some agent cannot be reached from agent 0.
-    #[error("the communication graph is not connected (Assumption 6.1): agent {0} cannot be reached from agent 0")]
+    /// Assumption 6.1 fails: some agent cannot be reached from the first (index 0).
+    #[error("the communication graph is not connected (Assumption 6.1): agent {} cannot be reached from agent 1", .0 + 1)]
     Disconnected(usize),
     /// A parameter that must be a positive finite number is not.
     #[error("{name} must be a positive finite number, got {value}")]
@@ -132,7 +136,7 @@ pub enum AbstractionError {
         b: String,
     },
     /// A service offered to two agents (Section 6.4 asks Σ_i ∩ Σ_j = ∅).
-    #[error("service `{service}` is offered to agents {a} and {b}: the agents' service sets must be disjoint (Section 6.4)")]
+    #[error("service `{service}` is offered to agents {} and {}: the agents' service sets must be disjoint (Section 6.4)", a + 1, b + 1)]
     SharedService {
         /// The service.
         service: String,
@@ -142,7 +146,7 @@ pub enum AbstractionError {
         b: usize,
     },
     /// A region labels services for an agent that does not exist.
-    #[error("region `{region}` labels services for agent {agent}, but there are {agents} agents")]
+    #[error("region `{region}` labels services for agent {}, but there are {agents} agents", agent + 1)]
     UnknownAgent {
         /// The region.
         region: String,
@@ -182,7 +186,7 @@ pub enum AbstractionError {
         cell: usize,
     },
     /// A target cell that is not a successor for this configuration.
-    #[error("cell {target} is not a successor of cell {own} for agent {agent} in this configuration (its distance {distance} to the reference endpoint is not below the ball radius {radius})")]
+    #[error("cell {target} is not a successor of cell {own} for agent {} in this configuration (its distance {distance} to the reference endpoint is not below the ball radius {radius})", agent + 1)]
     NotASuccessor {
         /// The agent.
         agent: usize,
@@ -211,4 +215,31 @@ pub enum AbstractionError {
     /// The WTS handed to `mitl` is not one (for example, no initial state).
     #[error(transparent)]
     Wts(#[from] mitl::WtsError),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::AbstractionError;
+
+    #[test]
+    fn messages_number_agents_from_one() {
+        assert_eq!(
+            AbstractionError::SelfLoop(4).to_string(),
+            "edge {5, 5} is a self-loop"
+        );
+        let e = AbstractionError::Disconnected(2).to_string();
+        assert!(e.ends_with("agent 3 cannot be reached from agent 1"), "{e}");
+        let e = AbstractionError::SharedService {
+            service: "s".into(),
+            a: 0,
+            b: 1,
+        };
+        assert!(e.to_string().contains("offered to agents 1 and 2"), "{e}");
+        let e = AbstractionError::EdgeOutOfRange {
+            a: 0,
+            b: 8,
+            agents: 5,
+        };
+        assert_eq!(e.to_string(), "edge {1, 9} names an agent outside 1..=5");
+    }
 }

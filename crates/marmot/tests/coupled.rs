@@ -185,6 +185,56 @@ fn invalid_scenarios_exit_2_with_their_location() {
             "formula = \"F[0.0018,0.0015] meet35\"",
             vec![":105:", "agent 3"],
         ),
+        (
+            "self-loop",
+            "edges = [[1, 2], [2, 3], [3, 4], [4, 5]]",
+            "edges = [[1, 2], [2, 3], [3, 4], [4, 5], [5, 5]]",
+            vec!["edge {5, 5} is a self-loop"],
+        ),
+        (
+            "disconnected",
+            "edges = [[1, 2], [2, 3], [3, 4], [4, 5]]",
+            "edges = [[1, 2], [3, 4], [4, 5]]",
+            vec!["agent 3 cannot be reached from agent 1"],
+        ),
+        (
+            "shared-service",
+            "services = { 4 = [\"grey2\"] }",
+            "services = { 4 = [\"grey2\"], 5 = [\"grey1\"] }",
+            vec![":74:1:", "`grey1` is offered to agents 4 and 5"],
+        ),
+        (
+            "overlap",
+            "hi = [7.2, 1.8]",
+            "hi = [7.2, 2.8]",
+            vec![":74:1:", "regions `grey 1` and `grey 2` overlap"],
+        ),
+        (
+            "3-d position",
+            "position = [4, -5]",
+            "position = [4, -5, 1]",
+            vec![
+                ":113:1:",
+                "agent 5",
+                "position has 3 coordinates, expected 2",
+            ],
+        ),
+        (
+            "3-d region",
+            "lo = [6.2, 1.2]",
+            "lo = [6.2, 1.2, 0]",
+            vec![
+                ":74:1:",
+                "region `grey 2`",
+                "lo has 3 coordinates, expected 2",
+            ],
+        ),
+        (
+            "3-d roi",
+            "hi = [8, 7]",
+            "hi = [8, 7, 1]",
+            vec![":39:1:", "got 2 and 3"],
+        ),
     ];
     for (name, from, to, wanted) in cases {
         let path = variant(name, from, to);

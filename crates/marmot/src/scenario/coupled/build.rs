@@ -43,6 +43,16 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     let span = raw.abstraction.span();
     let fail = |e: abstraction::AbstractionError| at(span.clone(), format!("abstraction: {e}"));
     let dim = a.lo.len();
+    if dim == 0 || a.hi.len() != dim {
+        return Err(at(
+            span.clone(),
+            format!(
+                "abstraction: lo and hi need the same number (at least 1) of coordinates, got {} and {}",
+                dim,
+                a.hi.len()
+            ),
+        ));
+    }
     let roi = Cuboid::new(a.lo.clone(), a.hi.clone()).ok_or_else(|| {
         at(
             span.clone(),
@@ -60,10 +70,9 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     let regions = raw
         .regions
         .iter()
-        .map(|r| region(source, r, n))
+        .map(|r| region(source, r, n, dim))
         .collect::<Result<Vec<_>, _>>()?;
-    let s = Decomposition::new(n, dim, regions)
-        .map_err(|e| at(span.clone(), format!("regions: {e}")))?;
+    let s = decomposition(source, raw, n, dim, regions)?;
     let cells = Cells::compliant(roi, a.d_max, &s).map_err(fail)?;
     let abstraction = Abstraction::new(Consensus::new(graph, dim), cells, disc).map_err(fail)?;
     let mut positions = Vec::with_capacity(n);
@@ -71,6 +80,8 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     let mut formulas = Vec::with_capacity(n);
     for (i, agent) in raw.agents.iter().enumerate() {
         let g = agent.get_ref();
+        coordinates("position", &g.position, dim)
+            .map_err(|e| at(agent.span(), format!("agent {}: {e}", i + 1)))?;
         let cell = abstraction.cell_of(&g.position).map_err(|_| {
             at(
                 agent.span(),
@@ -113,9 +124,50 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     })
 }
 
+/// Checks that a vector of the file has `dim` coordinates, the dimension of
+/// the region of interest, so that a wrong length is named as such rather
+/// than as a point outside the region of interest.
+fn coordinates(what: &str, v: &[f64], dim: usize) -> Result<(), String> {
+    if v.len() == dim {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} has {} coordinates, expected {dim} (the dimension of the region of interest)",
+            v.len()
+        ))
+    }
+}
+
+/// The decomposition of the regions, an error located at the first
+/// `[[regions]]` entry that makes it invalid: the decomposition of the
+/// regions before it is valid, with it it is not (overlap, shared service).
+fn decomposition(
+    source: &Source,
+    raw: &RawScenario,
+    agents: usize,
+    dim: usize,
+    regions: Vec<Region>,
+) -> Result<Decomposition, Located> {
+    Decomposition::new(agents, dim, regions.clone()).map_err(|e| {
+        let span = (1..=regions.len())
+            .find(|&k| Decomposition::new(agents, dim, regions[..k].to_vec()).is_err())
+            .map_or_else(|| raw.abstraction.span(), |k| raw.regions[k - 1].span());
+        source.error_at(span, format!("regions: {e}"))
+    })
+}
+
 /// One region, with its services keyed by 0-based agent.
-fn region(source: &Source, r: &toml::Spanned<RawRegion>, agents: usize) -> Result<Region, Located> {
+fn region(
+    source: &Source,
+    r: &toml::Spanned<RawRegion>,
+    agents: usize,
+    dim: usize,
+) -> Result<Region, Located> {
     let g = r.get_ref();
+    for (what, v) in [("lo", &g.lo), ("hi", &g.hi)] {
+        coordinates(what, v, dim)
+            .map_err(|e| source.error_at(r.span(), format!("region `{}`: {e}", g.name)))?;
+    }
     let mut services: BTreeMap<usize, BTreeSet<String>> = BTreeMap::new();
     for (key, list) in &g.services {
         let agent = key
