@@ -253,15 +253,7 @@ fn invalid_scenarios_exit_2_with_their_location() {
 /// the centralised product says so: exit 1.
 #[test]
 fn an_unreachable_deadline_is_unsatisfiable() {
-    let text = thesis_text()
-        .replacen(
-            "F[0.0001,0.0005] grey1 && F[0.0007,0.0012] grey2",
-            "F[0,0.0003] grey2",
-            1,
-        )
-        .replacen("selections = 10", "selections = 1", 1);
-    // Two agents only, so that the centralised product stays small.
-    let two = two_agent_variant(&text);
+    let two = unreachable_deadline();
     let dir = scratch("coupled-unsat");
     let path = write(&dir, "scenario.toml", &two);
     let o = marmot(&["run", &path, "--format", "json"]);
@@ -269,6 +261,40 @@ fn an_unreachable_deadline_is_unsatisfiable() {
     let s = json(&o);
     assert_eq!(s["synthesis"]["method"], "none");
     assert!(s["synthesis"]["centralized_states"].as_u64().expect("ran") > 0);
+}
+
+/// The same task with a state limit too small for the centralised product:
+/// exit 2, and the message says that satisfiability is undecided and which
+/// limit to raise.
+#[test]
+fn an_unexplored_centralised_product_leaves_satisfiability_undecided() {
+    let dir = scratch("coupled-undecided");
+    let path = write(&dir, "scenario.toml", &unreachable_deadline());
+    let o = marmot(&["run", &path, "--max-states", "3000"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for w in [
+        "satisfiability undecided",
+        "centralised product",
+        "3000 states",
+        "`max_states`",
+        "`--max-states`",
+    ] {
+        assert!(err.contains(w), "missing `{w}` in\n{err}");
+    }
+}
+
+/// The scenario of [`an_unreachable_deadline_is_unsatisfiable`], with two
+/// agents only, so that the centralised product stays small.
+fn unreachable_deadline() -> String {
+    let text = thesis_text()
+        .replacen(
+            "F[0.0001,0.0005] grey1 && F[0.0007,0.0012] grey2",
+            "F[0,0.0003] grey2",
+            1,
+        )
+        .replacen("selections = 10", "selections = 1", 1);
+    two_agent_variant(&text)
 }
 
 /// Agents 3 and 4 of the thesis scenario alone (agent 4 renumbered 2).

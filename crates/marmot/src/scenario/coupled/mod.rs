@@ -30,7 +30,8 @@
 //!
 //! Exit 0 when runs are found and the closed loop verifies, 1 when the
 //! centralised product proves the tasks unsatisfiable on the abstraction,
-//! 2 for invalid files (located) and for internal errors.
+//! 2 for invalid files (located), for a state limit that stops the search
+//! (satisfiability then undecided) and for internal errors.
 
 mod build;
 mod figures;
@@ -95,7 +96,8 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             .or(settings.max_states)
             .unwrap_or(Options::default().max_states),
     };
-    let result = synthesis::synthesize(&problem, &search).map_err(bug)?;
+    let result = synthesis::synthesize(&problem, &search)
+        .map_err(|e| source.error(state_limit(e, settings.selections)))?;
     let samples = settings.samples_per_step.max(1);
     let closed_loop = match &result.runs {
         Some((runs, _)) => {
@@ -121,4 +123,22 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         report.files = figures::files(&outcome).map_err(|e| source.error(e.to_string()))?;
     }
     Ok(report)
+}
+
+/// The message of a synthesis error, saying for a state limit which limit
+/// it was and how to raise it; when the centralised product `T_p ⊗ A_p`
+/// (Step 4, run after every selection failed) outgrows it, the tasks are
+/// neither shown satisfiable nor unsatisfiable, and the message says so.
+fn state_limit(e: synthesis::SynthesisError, selections: usize) -> String {
+    let synthesis::SynthesisError::TooManyStates { what, limit } = &e else {
+        return e.to_string();
+    };
+    let raise = "raise `max_states` in [synthesis] or pass `--max-states`";
+    if what.contains("T_p ⊗ A_p") {
+        format!(
+            "satisfiability undecided: none of the {selections} selection(s) gave consistent runs, and the centralised product {what} could not be explored within the state limit of {limit} states; {raise}"
+        )
+    } else {
+        format!("the {what} exceeds the state limit of {limit} states; {raise}")
+    }
 }
