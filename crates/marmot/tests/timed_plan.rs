@@ -301,3 +301,51 @@ fn times_without_a_common_tick_are_explained() {
         "{err}"
     );
 }
+
+/// The summary reports β and the optimal cost `prefix + β · cycle`, exactly.
+#[test]
+fn the_summary_reports_beta_and_the_cost() {
+    let dir = scratch("timed-plan-cost");
+    let text =
+        std::fs::read_to_string(common::root().join("scenarios/thesis/ex5.1-timed-plan.toml"))
+            .expect("scenario");
+    let text = text.replacen(
+        "kind = \"timed-plan\"",
+        "kind = \"timed-plan\"\nbeta = \"1/3\"",
+        1,
+    );
+    let o = marmot(&["run", &write(&dir, "beta.toml", &text), "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = json(&o);
+    assert_eq!(s["beta"], "1/3");
+    let time = |k: &str| -> mitl::Time {
+        s[k].as_str()
+            .unwrap_or_else(|| panic!("{k}: {}", s[k]))
+            .parse()
+            .expect("exact time")
+    };
+    let (prefix, cycle, cost) = (
+        time("prefix_duration"),
+        time("cycle_duration"),
+        time("cost"),
+    );
+    // 3 · cost = 3 · prefix + cycle.
+    assert_eq!(
+        cost.checked_mul_int(3),
+        prefix
+            .checked_mul_int(3)
+            .and_then(|p| p.checked_add(&cycle)),
+        "cost {cost}, prefix {prefix}, cycle {cycle}"
+    );
+    let o = marmot(&[
+        "run",
+        "scenarios/thesis/ex5.1-timed-plan.toml",
+        "--format",
+        "json",
+    ]);
+    let s = json(&o);
+    assert_eq!(
+        (s["beta"].as_str(), s["cost"].as_str()),
+        (Some("1"), Some("7"))
+    );
+}

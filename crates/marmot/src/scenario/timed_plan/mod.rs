@@ -67,7 +67,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         e => located(source, &spans, e),
     })?;
     bar.finish();
-    let mut report = summary::report(source, &raw, &problem, &outcome, started.elapsed());
+    let mut report = summary::report(source, &raw, &problem, &outcome, beta, started.elapsed());
     if let (true, Outcome::Satisfiable(plan, _)) = (options.write_files, &outcome) {
         report.files =
             summary::timelines(&problem, plan).map_err(|e| source.error(e.to_string()))?;

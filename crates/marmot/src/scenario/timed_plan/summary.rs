@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use mitl::plan::{AutomatonStats, Emptiness, Outcome, Plan, Problem, ProductStats, Stats};
-use mitl::{Formula, TimedRun, Wts};
+use mitl::{Formula, Time, TimedRun, Wts};
 use serde_json::{json, Value};
 
 use super::raw::RawScenario;
@@ -20,6 +20,7 @@ pub fn report(
     raw: &RawScenario,
     problem: &Problem,
     outcome: &Outcome,
+    beta: Time,
     elapsed: Duration,
 ) -> Report {
     let title = raw.name.clone().unwrap_or_else(|| source.name.clone());
@@ -32,10 +33,12 @@ pub fn report(
         "semantics": problem.semantics.name(),
         "agents": problem.agents.iter().map(|a| json!({"name": a.name, "formula": a.formula.to_string()})).collect::<Vec<_>>(),
         "team": problem.team.as_ref().map(ToString::to_string),
+        "beta": beta.to_string(),
     });
     let (answer, text, stats) = match outcome {
         Outcome::Satisfiable(plan, stats) => {
             plan_summary(&mut summary, problem, plan);
+            summary["cost"] = json!(cost(plan, beta).map(|c| c.to_string()));
             (Answer::Positive, plan_text(&title, problem, plan), stats)
         }
         Outcome::Unsatisfiable(why, stats) => {
@@ -75,6 +78,15 @@ fn plan_summary(summary: &mut Value, problem: &Problem, plan: &Plan) {
     summary["recheck"] = json!(
         "passed: every run is a run of its WTS, every agent's word satisfies its formula and the collective word (Defs. 5.2-5.3) the team formula, by the monitor"
     );
+}
+
+/// The cost `prefix + β · cycle` of `plan` (Problem 5.1), exactly; `None`
+/// beyond `i128` (or a numerator beyond `u64`).
+fn cost(plan: &Plan, beta: Time) -> Option<Time> {
+    let numer = beta.numer().checked_mul(plan.cycle.numer())?;
+    let denom = beta.denom().checked_mul(plan.cycle.denom())?;
+    let weighted = Time::from_ticks(u64::try_from(numer).ok()?, denom)?;
+    plan.prefix.checked_add(&weighted)
 }
 
 /// A run as `{"prefix": [{"state", "time"}], "cycle": [...], "period"}`.
