@@ -39,6 +39,8 @@ Examples:
   marmot run scenarios/thesis/ch3-formation.toml --out out/ch3  # figures, CSV traces
   marmot run scenarios/thesis/ex5.1-collective-words.toml --semantics strict --format json
   marmot run scenarios/thesis/ex5.1-timed-plan.toml  # plan runs for individual and team tasks
+  marmot run scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4  # tube-based NMPC (Chapter 4)
+  marmot run scenarios/thesis/ch6-five-agents.toml  # coupled abstraction and synthesis (Chapter 6)
   marmot run my.toml --out results/               # results/summary.json")]
     Run(RunArgs),
     /// Check an MITL formula against a timed word or a run of a WTS.
@@ -112,8 +114,8 @@ pub struct RunArgs {
     /// Evaluate every formula under this semantics, whatever the file says.
     #[arg(long, value_parser = parse_semantics)]
     pub semantics: Option<Semantics>,
-    /// Stop beyond this many states: of any product (timed-plan), or of the abstraction and
-    /// its product (coupled-abstraction); overrides the scenario's own limits.
+    /// Stop beyond this many states: of any product or the search (timed-plan), of the
+    /// explored product or the synthesis search (coupled-abstraction); overrides the file.
     #[arg(long, value_name = "N")]
     pub max_states: Option<usize>,
     #[command(flatten)]

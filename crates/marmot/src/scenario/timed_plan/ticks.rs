@@ -60,7 +60,7 @@ pub fn explain(source: &Source, raw: &RawScenario, problem: &Problem) -> Located
     };
     let message = |largest: &str, n: String| {
         format!(
-            "the times need a tick of 1/{denominator} (the least common denominator of every weight and formula bound; the finest: {}); {largest} is then {n} ticks, above the planner's limit of {LIMIT} (2^32 - 1) ticks per weight or constant; write the times with smaller denominators",
+            "the times need a tick of 1/{denominator} (the least common denominator of every weight and formula bound; the finest: {}); {largest} is then {n} ticks, not below the planner's limit of {LIMIT} (2^32 - 1) ticks per weight or constant; write the times with smaller denominators",
             finest.join(", ")
         )
     };
