@@ -297,7 +297,8 @@ fn unreachable_deadline() -> String {
     two_agent_variant(&text)
 }
 
-/// Agents 3 and 4 of the thesis scenario alone (agent 4 renumbered 2).
+/// Agents 3 and 4 of the thesis scenario alone (agent 4 renumbered 2),
+/// two layers of `T_p` explored, to keep the tests CI-sized.
 fn two_agent_variant(text: &str) -> String {
     let start = text.find("[[regions]]").expect("regions");
     let header = text[..start]
@@ -310,7 +311,8 @@ fn two_agent_variant(text: &str) -> String {
             "lo = [-4, -7]\nhi = [8, 7]",
             "lo = [5, 0]\nhi = [7.5, 3.5]",
             1,
-        );
+        )
+        .replacen("product_steps = 15", "product_steps = 2", 1);
     format!(
         "{header}[[regions]]\nname = \"grey 2\"\nlo = [6.2, 1.2]\nhi = [7.2, 1.8]\nservices = {{ 2 = [\"grey2\"] }}\n\n\
          [[regions]]\nname = \"goal\"\nlo = [5, 3]\nhi = [5.5, 3.5]\nservices = {{ 1 = [\"goal\"] }}\n\n\
@@ -320,8 +322,7 @@ fn two_agent_variant(text: &str) -> String {
 }
 
 /// Two agents of the thesis scenario with reachable goals: agent 1 the
-/// goal next to it, agent 2 grey 2 (1.2 away, 7 steps of 1e-4); two
-/// layers of `T_p` only, to keep the tests CI-sized.
+/// goal next to it, agent 2 grey 2 (1.2 away, 7 steps of 1e-4).
 fn two_agent_satisfiable() -> String {
     two_agent_variant(&thesis_text()).replacen("F[0,0.0003] grey2", "F[0,0.001] grey2", 1)
 }
@@ -358,5 +359,23 @@ fn the_written_words_satisfy_their_formulas_by_marmot_check() {
             assert_eq!(c.status.code(), Some(0), "{kind} {i}: {}", stderr(&c));
             assert!(stdout(&c).starts_with("satisfied"), "{}", stdout(&c));
         }
+    }
+}
+
+/// `dt` is a time value: an exact string reads as the number it names.
+#[test]
+fn the_time_step_may_be_written_as_a_string() {
+    let text = two_agent_satisfiable();
+    assert!(text.contains("\ndt = 1e-4\n"));
+    for dt in ["\"1/10000\"", "\"0.0001\""] {
+        let dir = scratch("coupled-dt-string");
+        let path = write(
+            &dir,
+            "scenario.toml",
+            &text.replacen("\ndt = 1e-4\n", &format!("\ndt = {dt}\n"), 1),
+        );
+        let o = marmot(&["run", &path, "--format", "json"]);
+        assert_eq!(o.status.code(), Some(0), "{dt}: {}", stderr(&o));
+        assert_eq!(json(&o)["constants"]["dt"], 1e-4);
     }
 }

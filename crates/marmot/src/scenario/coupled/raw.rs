@@ -6,6 +6,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::input::semantics_value::SemanticsValue;
+use crate::input::time_value::TimeValue;
 
 /// The whole file.
 #[derive(Deserialize)]
@@ -50,8 +51,9 @@ pub(super) struct RawAbstraction {
     pub(super) lambda: f64,
     /// The cell diameter of (6.8).
     pub(super) d_max: f64,
-    /// The time step of (6.9); default τ+.
-    pub(super) dt: Option<f64>,
+    /// The time step of (6.9); default τ+. A time value: a number or an
+    /// exact string such as `"1/10000"`.
+    pub(super) dt: Option<TimeValue>,
     /// The region of interest, a box.
     pub(super) lo: Vec<f64>,
     pub(super) hi: Vec<f64>,
