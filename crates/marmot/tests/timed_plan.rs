@@ -292,6 +292,16 @@ fn times_without_a_common_tick_are_explained() {
     ] {
         assert!(err.contains(part), "`{part}` missing: {err}");
     }
+    // 2^64 and 3^40 are coprime: their product exceeds i128.
+    let text = scenario(
+        "G F[0,10] p",
+        "\"1/18446744073709551616\"",
+        "\"1/12157665459056928801\"",
+    );
+    let err = bad(&["run", &write(&dir, "huge.toml", &text)]);
+    for part in ["huge.toml:9:3", "exceeds 2^127", "`1/12157665459056928801`"] {
+        assert!(err.contains(part), "`{part}` missing: {err}");
+    }
     // A common tick of 1/1000003 is fine.
     let text = scenario("G F[0,10] p", "\"1/1000003\"", "1");
     let o = marmot(&["run", &write(&dir, "fine.toml", &text), "--max-states", "1"]);

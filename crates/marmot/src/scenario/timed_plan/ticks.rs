@@ -53,14 +53,15 @@ pub fn explain(source: &Source, raw: &RawScenario, problem: &Problem) -> Located
     let ticks = |w: &Written| w.time.numer().checked_mul(denominator / w.time.denom());
     let largest = times.iter().max_by_key(|w| ticks(w).unwrap_or(i128::MAX));
     let finest: Vec<String> = {
-        let mut by_denominator: Vec<&Written> = times.iter().collect();
+        let mut by_denominator: Vec<&Written> =
+            times.iter().filter(|w| w.time.denom() > 1).collect();
         by_denominator.sort_by_key(|w| std::cmp::Reverse(w.time.denom()));
         by_denominator.dedup_by_key(|w| w.time.denom());
         by_denominator.iter().take(3).map(|w| at(w)).collect()
     };
     let message = |largest: &str, n: String| {
         format!(
-            "the times need a tick of 1/{denominator} (the least common denominator of every weight and formula bound; the finest: {}); {largest} is then {n} ticks, not below the planner's limit of {LIMIT} (2^32 - 1) ticks per weight or constant; write the times with smaller denominators",
+            "the times need a tick of 1/{denominator} (the least common denominator of every weight and formula bound; the finest: {}); {largest} is then {n} ticks, not below the planner's limit of {LIMIT} (2^32 - 1) ticks per weight or constant; write the times with smaller denominators or values",
             finest.join(", ")
         )
     };
