@@ -524,7 +524,7 @@ fn quarter_word(ps: &[u64]) -> TimedWord {
 
 /// `⌈4.25/0.25⌉ = 17` slots: refused before (the limit was 12), now
 /// translated (below an until; at the root, one clock). (Dense words over such windows make the exact acceptance
-/// product large; the property tests cover the many-slot regime.) About 80 s
+/// product large; the property tests cover the many-slot regime.) Over a minute
 /// in a debug build, so it runs with the long run.
 #[test]
 #[ignore = "long run: cargo test -p mitl --release --test translation -- --ignored"]
