@@ -66,16 +66,7 @@ pub(crate) fn project(
     };
     let mut prefix: Vec<Config> = lasso.prefix.iter().map(config).collect();
     let mut cycle: Vec<Config> = lasso.cycle.iter().map(config).collect();
-    while !prefix.is_empty() && prefix.last() == cycle.last() {
-        prefix.pop();
-        cycle.rotate_right(1);
-    }
-    let period = (1..=cycle.len())
-        .find(|&p| {
-            cycle.len().is_multiple_of(p) && (p..cycle.len()).all(|i| cycle[i] == cycle[i - p])
-        })
-        .unwrap_or(cycle.len());
-    cycle.truncate(period);
+    normalise_lasso(&mut prefix, &mut cycle);
     let prefix_ticks = prefix.iter().map(|c| c.1).sum();
     let cycle_ticks = cycle.iter().map(|c| c.1).sum();
     let configs: Vec<Config> = prefix.into_iter().chain(cycle).collect();
@@ -139,4 +130,19 @@ pub(crate) fn project(
         prefix_ticks,
         cycle_ticks,
     })
+}
+
+/// Rotates the cycle back over the prefix steps it repeats and cuts it to its
+/// shortest period, so that a lasso is reported in its shortest form.
+pub(crate) fn normalise_lasso<T: PartialEq>(prefix: &mut Vec<T>, cycle: &mut Vec<T>) {
+    while !prefix.is_empty() && prefix.last() == cycle.last() {
+        prefix.pop();
+        cycle.rotate_right(1);
+    }
+    let period = (1..=cycle.len())
+        .find(|&p| {
+            cycle.len().is_multiple_of(p) && (p..cycle.len()).all(|i| cycle[i] == cycle[i - p])
+        })
+        .unwrap_or(cycle.len());
+    cycle.truncate(period);
 }

@@ -20,6 +20,7 @@ use std::hash::Hash;
 use thiserror::Error;
 
 use super::local::{explore, ticks, Exhausted, Explored};
+use super::projection::normalise_lasso;
 use super::ProductStats;
 use crate::graph::lasso::{optimal_lasso, Cost, Lasso, Search};
 use crate::tba::ticked::full_mask;
@@ -215,16 +216,7 @@ fn project<S: Clone>(
     };
     let mut prefix: Vec<(usize, u64)> = lasso.prefix.iter().map(step).collect();
     let mut cycle: Vec<(usize, u64)> = lasso.cycle.iter().map(step).collect();
-    while !prefix.is_empty() && prefix.last() == cycle.last() {
-        prefix.pop();
-        cycle.rotate_right(1);
-    }
-    let period = (1..=cycle.len())
-        .find(|&p| {
-            cycle.len().is_multiple_of(p) && (p..cycle.len()).all(|i| cycle[i] == cycle[i - p])
-        })
-        .unwrap_or(cycle.len());
-    cycle.truncate(period);
+    normalise_lasso(&mut prefix, &mut cycle);
     let time = |t: u64| Time::from_ticks(t, scale).ok_or(WordError::Overflow);
     let mut states = Vec::with_capacity(prefix.len() + cycle.len());
     let mut letters = Vec::with_capacity(states.capacity());
