@@ -4,15 +4,11 @@
 
 mod common;
 
-use std::collections::BTreeSet;
-
-use common::formulas::formulas_with;
+use common::problems::arb_problem;
 use mitl::collective::compose;
 use mitl::plan::{solve, Agent, Emptiness, Options, Outcome, PlanError, Problem};
 use mitl::tba::Limits;
-use mitl::{
-    check, parse, Formula, Interval, Semantics, Step, Time, TimedWord, Upper, Verdict, Wts,
-};
+use mitl::{check, parse, Formula, Semantics, Step, Time, TimedWord, Verdict, Wts};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
@@ -201,86 +197,6 @@ fn ill_formed_problems_are_errors() {
 
 // ---- random problems against brute force ----
 
-fn half(n: u64) -> Time {
-    Time::from_fraction(n, 2).expect("nonzero")
-}
-
-/// Small intervals in halves, bounded ones with `a ≤ b − a`.
-fn arb_interval() -> impl Strategy<Value = Interval> {
-    let bounded = (0u64..3, 0u64..3).prop_map(|(lo, extra)| {
-        let width = lo.max(1) + extra;
-        Interval::new(
-            half(lo),
-            true,
-            Upper::Finite {
-                bound: half(lo + width),
-                closed: true,
-            },
-        )
-        .expect("lo < hi")
-    });
-    prop_oneof![2 => Just(Interval::UNBOUNDED), 3 => bounded]
-}
-
-/// A WTS over `atoms` with 2-3 states, every state with a successor.
-fn arb_wts(atoms: [&'static str; 2]) -> impl Strategy<Value = Wts> {
-    let state = prop::collection::vec(any::<bool>(), 2);
-    (
-        prop::collection::vec(state, 2..=3),
-        prop::collection::vec((0usize..3, 0usize..3, 1u64..4), 1..4),
-    )
-        .prop_map(move |(labels, extra)| {
-            let n = labels.len();
-            let states = labels
-                .iter()
-                .enumerate()
-                .map(|(i, l)| {
-                    let props: BTreeSet<String> = atoms
-                        .iter()
-                        .zip(l)
-                        .filter(|(_, &on)| on)
-                        .map(|(a, _)| a.to_string())
-                        .collect();
-                    (format!("s{i}"), props)
-                })
-                .collect();
-            let mut transitions: Vec<(String, Option<String>, String, Time)> = (0..n)
-                .map(|i| (format!("s{i}"), None, format!("s{}", (i + 1) % n), half(2)))
-                .collect();
-            for (a, b, w) in extra {
-                let (a, b) = (a % n, b % n);
-                if !transitions
-                    .iter()
-                    .any(|x| x.0 == format!("s{a}") && x.2 == format!("s{b}"))
-                {
-                    transitions.push((format!("s{a}"), None, format!("s{b}"), half(w)));
-                }
-            }
-            Wts::new(states, &["s0".to_string()], transitions).expect("valid")
-        })
-}
-
-/// `f` over `p`, `q`, `r` with its atoms renamed to `names`.
-fn rename(f: &Formula, names: [&str; 3]) -> Formula {
-    let text = f.to_string();
-    let mut out = String::new();
-    let mut chars = text.chars().peekable();
-    while let Some(c) = chars.next() {
-        let boundary = |c: Option<&char>| c.is_none_or(|c| !c.is_alphanumeric() && *c != '_');
-        let prev_ok = out
-            .chars()
-            .last()
-            .is_none_or(|c| !c.is_alphanumeric() && c != '_');
-        match c {
-            'p' | 'q' | 'r' if prev_ok && boundary(chars.peek()) => {
-                out.push_str(names[(c as u8 - b'p') as usize]);
-            }
-            _ => out.push(c),
-        }
-    }
-    parse(&out).unwrap_or_else(|e| panic!("renamed `{out}`: {e}"))
-}
-
 /// Every lasso run with a prefix of at most 2 and a cycle of 1 to 3 steps.
 fn lasso_runs(w: &Wts) -> Vec<TimedWord> {
     let names: Vec<String> = (0..w.num_states()).map(|i| format!("s{i}")).collect();
@@ -341,23 +257,7 @@ fn random_problems(cases: u32, max_states: usize) {
         max_global_rejects: 10 * cases,
         ..Config::default()
     };
-    let formulas = || formulas_with(2, 8, arb_interval().boxed());
-    let strategy = (
-        arb_wts(["p1", "q1"]),
-        arb_wts(["p2", "q2"]),
-        formulas(),
-        formulas(),
-        formulas(),
-    );
-    proptest!(config, |((w1, w2, f1, f2, fg) in strategy)| {
-        let problem = Problem {
-            agents: vec![
-                Agent { name: "a1".into(), wts: w1, formula: rename(&f1, ["p1", "q1", "p1"]), propositions: ["p1", "q1"].map(String::from).into() },
-                Agent { name: "a2".into(), wts: w2, formula: rename(&f2, ["p2", "q2", "q2"]), propositions: ["p2", "q2"].map(String::from).into() },
-            ],
-            team: Some(rename(&fg, ["p1", "p2", "q1"])),
-            semantics: Semantics::Weak,
-        };
+    proptest!(config, |(problem in arb_problem())| {
         let limits = Limits { max_untils: 4, max_atoms: 4, max_locations: 400, max_edges: 8_000 };
         let options = Options { max_states, limits, ..Options::default() };
         let outcome = solve(&problem, &options, &mut ());

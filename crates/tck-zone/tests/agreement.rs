@@ -6,152 +6,24 @@
 //! * the problem is unsatisfiable ⇔ `global.tck` (Defs. 5.7, 5.9) is empty.
 //!
 //! The planner stops at the first agent whose local product is empty, so
-//! the agents after it are not compared. The problem generator is a copy of
-//! the one of `crates/mitl/tests/plan.rs` (test code of another crate).
+//! the agents after it are not compared. The problems come from the
+//! generator of `mitl`'s own planner tests (`crates/mitl/tests/common`).
 //!
 //! The exports broke two of TChecker's rules until `f99c5ed` (edges before
 //! the locations they join; `||` in team letters; see `docs/tck-zone.md`);
 //! `exports_follow_tcheckers_rules` checks them as they are.
 
-use std::cell::RefCell;
-use std::collections::BTreeSet;
+#[path = "../../mitl/tests/common/mod.rs"]
+mod common;
 
+use std::cell::RefCell;
+
+use common::problems::{arb_problem, half};
 use mitl::plan::{solve, tck_exports, Agent, Emptiness, Options, Outcome, PlanError, Problem};
 use mitl::tba::Limits;
-use mitl::{parse, Formula, Interval, Semantics, Time, Upper, Wts};
-use proptest::prelude::*;
+use mitl::{parse, Semantics, Wts};
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use tck_zone::{check, CheckError, Verdict};
-
-fn half(n: u64) -> Time {
-    Time::from_fraction(n, 2).expect("nonzero")
-}
-
-/// Small intervals in halves, bounded ones with `a ≤ b − a`.
-fn arb_interval() -> impl Strategy<Value = Interval> {
-    let bounded = (0u64..3, 0u64..3).prop_map(|(lo, extra)| {
-        let width = lo.max(1) + extra;
-        Interval::new(
-            half(lo),
-            true,
-            Upper::Finite {
-                bound: half(lo + width),
-                closed: true,
-            },
-        )
-        .expect("lo < hi")
-    });
-    prop_oneof![2 => Just(Interval::UNBOUNDED), 3 => bounded]
-}
-
-/// Formulas over `p`, `q`, `r` with every connective and temporal operator.
-fn arb_formula() -> impl Strategy<Value = Formula> {
-    let leaf = prop_oneof![
-        1 => Just(Formula::True),
-        1 => Just(Formula::False),
-        6 => prop_oneof![Just("p"), Just("q"), Just("r")].prop_map(Formula::atom),
-    ];
-    leaf.prop_recursive(2, 8, 2, move |inner| {
-        let i = arb_interval;
-        prop_oneof![
-            inner.clone().prop_map(Formula::not),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::and(a, b)),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::or(a, b)),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Formula::implies(a, b)),
-            (i(), inner.clone()).prop_map(|(i, a)| Formula::eventually(i, a)),
-            (i(), inner.clone()).prop_map(|(i, a)| Formula::always(i, a)),
-            (i(), inner.clone(), inner.clone()).prop_map(|(i, a, b)| Formula::until(i, a, b)),
-            (i(), inner.clone(), inner).prop_map(|(i, a, b)| Formula::release(i, a, b)),
-        ]
-    })
-}
-
-/// A WTS over `atoms` with 2-3 states, every state with a successor.
-fn arb_wts(atoms: [&'static str; 2]) -> impl Strategy<Value = Wts> {
-    let state = prop::collection::vec(any::<bool>(), 2);
-    (
-        prop::collection::vec(state, 2..=3),
-        prop::collection::vec((0usize..3, 0usize..3, 1u64..4), 1..4),
-    )
-        .prop_map(move |(labels, extra)| {
-            let n = labels.len();
-            let states = labels
-                .iter()
-                .enumerate()
-                .map(|(i, l)| {
-                    let props: BTreeSet<String> = atoms
-                        .iter()
-                        .zip(l)
-                        .filter(|(_, &on)| on)
-                        .map(|(a, _)| a.to_string())
-                        .collect();
-                    (format!("s{i}"), props)
-                })
-                .collect();
-            let mut transitions: Vec<(String, Option<String>, String, Time)> = (0..n)
-                .map(|i| (format!("s{i}"), None, format!("s{}", (i + 1) % n), half(2)))
-                .collect();
-            for (a, b, w) in extra {
-                let (a, b) = (a % n, b % n);
-                if !transitions
-                    .iter()
-                    .any(|x| x.0 == format!("s{a}") && x.2 == format!("s{b}"))
-                {
-                    transitions.push((format!("s{a}"), None, format!("s{b}"), half(w)));
-                }
-            }
-            Wts::new(states, &["s0".to_string()], transitions).expect("valid")
-        })
-}
-
-/// `f` over `p`, `q`, `r` with its atoms renamed to `names`.
-fn rename(f: &Formula, names: [&str; 3]) -> Formula {
-    let text = f.to_string();
-    let mut out = String::new();
-    let mut chars = text.chars().peekable();
-    while let Some(c) = chars.next() {
-        let boundary = |c: Option<&char>| c.is_none_or(|c| !c.is_alphanumeric() && *c != '_');
-        let prev_ok = out
-            .chars()
-            .last()
-            .is_none_or(|c| !c.is_alphanumeric() && c != '_');
-        match c {
-            'p' | 'q' | 'r' if prev_ok && boundary(chars.peek()) => {
-                out.push_str(names[(c as u8 - b'p') as usize]);
-            }
-            _ => out.push(c),
-        }
-    }
-    parse(&out).unwrap_or_else(|e| panic!("renamed `{out}`: {e}"))
-}
-
-fn arb_problem() -> impl Strategy<Value = Problem> {
-    (
-        arb_wts(["p1", "q1"]),
-        arb_wts(["p2", "q2"]),
-        arb_formula(),
-        arb_formula(),
-        arb_formula(),
-    )
-        .prop_map(|(w1, w2, f1, f2, fg)| Problem {
-            agents: vec![
-                Agent {
-                    name: "a1".into(),
-                    wts: w1,
-                    formula: rename(&f1, ["p1", "q1", "p1"]),
-                    propositions: ["p1", "q1"].map(String::from).into(),
-                },
-                Agent {
-                    name: "a2".into(),
-                    wts: w2,
-                    formula: rename(&f2, ["p2", "q2", "q2"]),
-                    propositions: ["p2", "q2"].map(String::from).into(),
-                },
-            ],
-            team: Some(rename(&fg, ["p1", "p2", "q1"])),
-            semantics: Semantics::Weak,
-        })
-}
 
 /// What one comparison found.
 #[derive(Default, Debug)]

@@ -4,4 +4,5 @@
 
 pub mod formulas;
 pub mod naive;
+pub mod problems;
 pub mod words;
