@@ -379,3 +379,81 @@ fn the_time_step_may_be_written_as_a_string() {
         assert_eq!(json(&o)["constants"]["dt"], 1e-4);
     }
 }
+
+/// The `(attribute, value)` pairs of every `<tag ...>` element of `svg`, in order.
+fn elements<'a>(svg: &'a str, tag: &str) -> Vec<(usize, Vec<(&'a str, &'a str)>)> {
+    let open = format!("<{tag} ");
+    svg.match_indices(&open)
+        .map(|(at, _)| {
+            let body = &svg[at + open.len()..];
+            let body = &body[..body.find('>').expect("element ends")];
+            let attrs = body
+                .split('"')
+                .collect::<Vec<_>>()
+                .chunks(2)
+                .filter(|c| c.len() == 2)
+                .map(|c| (c[0].trim().trim_end_matches('='), c[1]))
+                .collect();
+            (at, attrs)
+        })
+        .collect()
+}
+
+fn attr<'a>(e: &[(&'a str, &'a str)], name: &str) -> &'a str {
+    e.iter().find(|a| a.0 == name).map_or("", |a| a.1)
+}
+
+/// The maps draw every cell, use one scale on both axes, fill the regions
+/// in a colour no agent has, and draw the runs' markers over the trajectories.
+#[test]
+fn the_maps_show_the_cells_at_equal_scales_with_the_runs_on_top() {
+    let dir = scratch("coupled-maps-scenario");
+    let path = write(&dir, "scenario.toml", &two_agent_satisfiable());
+    let (s, out) = run_into("coupled-maps", &path);
+    let read = |f: &str| std::fs::read_to_string(out.join(f)).expect("figure");
+    let cells = read("figures/cells.svg");
+    let outlines: Vec<_> = elements(&cells, "rect")
+        .into_iter()
+        .filter(|(_, e)| attr(e, "fill") == "none")
+        .collect();
+    let count = s["cells"]["count"].as_u64().expect("count") as usize;
+    assert!(outlines.len() >= count, "{} < {count}", outlines.len());
+    let runs = read("figures/runs.svg");
+    let rects = elements(&runs, "rect");
+    let size = |e: &[(&str, &str)]| {
+        let n = |k| attr(e, k).parse::<f64>().expect("pixels");
+        (n("width"), n("height"))
+    };
+    // The largest outline is the region of interest, [5, 7.5] × [0, 3.5].
+    let (w, h) = rects
+        .iter()
+        .filter(|(_, e)| attr(e, "fill") == "none")
+        .map(|(_, e)| size(e))
+        .fold((0.0, 0.0), |a, b| if b.0 * b.1 > a.0 * a.1 { b } else { a });
+    assert!(((w / h) / (2.5 / 3.5) - 1.0).abs() < 0.01, "{w} × {h}");
+    let fills: Vec<&str> = rects
+        .iter()
+        .map(|(_, e)| attr(e, "fill"))
+        .filter(|f| *f != "none" && *f != "#FFFFFF")
+        .collect();
+    assert!(!fills.is_empty(), "the regions are filled");
+    let lines = elements(&runs, "polyline");
+    let trajectories: Vec<_> = lines
+        .iter()
+        .filter(|(_, e)| attr(e, "stroke-width") == "2")
+        .collect();
+    assert!(!trajectories.is_empty());
+    for (_, t) in &trajectories {
+        assert!(
+            !fills.contains(&attr(t, "stroke")),
+            "{:?}",
+            attr(t, "stroke")
+        );
+    }
+    let markers = elements(&runs, "circle");
+    assert!(!markers.is_empty(), "the runs are marked");
+    assert!(
+        markers[0].0 > trajectories[0].0,
+        "markers over the trajectories"
+    );
+}

@@ -4,6 +4,7 @@
 
 pub mod csv;
 pub mod figure;
+pub mod plane;
 pub mod word_timeline;
 
 use std::path::{Path, PathBuf};

@@ -1,12 +1,13 @@
 //! Files of `--out DIR`: traces of the closed loop and of the runs, and in
 //! the plane the figures of Section 6.6 (Fig. 6.7): the cells' regions with
 //! their labels, the agents' reachable cells over time, the synthesised runs
-//! and the continuous trajectories.
+//! and the continuous trajectories, as maps with equal scales on both axes.
 
 use abstraction::{CellId, Coupling, Cuboid};
 
 use super::Outcome;
-use crate::report::figure::{Figure, FigureError, Panel, Series};
+use crate::report::figure::FigureError;
+use crate::report::plane::{Mark, Plane, PlaneRegion, Track};
 use crate::report::OutputFile;
 
 /// The traces, and the figures when positions are planar.
@@ -39,10 +40,16 @@ pub(super) fn files(o: &Outcome<'_>) -> Result<Vec<OutputFile>, FigureError> {
         files.push(OutputFile::csv("traces/runs.csv", &header, rows));
     }
     if dim == 2 {
-        files.push(OutputFile::svg("figures/cells.svg", &cells(o))?);
-        files.push(OutputFile::svg("figures/reachable.svg", &reachable(o))?);
+        let svg = |name: &str, plane: Plane| -> Result<OutputFile, FigureError> {
+            Ok(OutputFile {
+                name: name.into(),
+                contents: plane.to_svg()?,
+            })
+        };
+        files.push(svg("figures/cells.svg", cells(o))?);
+        files.push(svg("figures/reachable.svg", reachable(o))?);
         if o.synthesis.runs.is_some() {
-            files.push(OutputFile::svg("figures/runs.svg", &runs(o))?);
+            files.push(svg("figures/runs.svg", runs(o))?);
         }
     }
     Ok(files)
@@ -59,96 +66,127 @@ fn outline(b: &Cuboid) -> Vec<(f64, f64)> {
     ]
 }
 
-/// The region of interest and the labelled regions, named with their services.
-fn regions(o: &Outcome<'_>) -> Vec<Series> {
+fn corners(b: &Cuboid) -> ((f64, f64), (f64, f64)) {
+    ((b.lo()[0], b.lo()[1]), (b.hi()[0], b.hi()[1]))
+}
+
+/// The map of the region of interest with its labelled regions (named,
+/// their services per agent in the legend) and, when `grid`, every cell.
+fn map(o: &Outcome<'_>, title: String, grid: bool) -> Plane {
     let cells = o.built.abstraction.cells();
-    let mut series = vec![Series {
-        label: "region of interest".into(),
-        points: outline(cells.roi()),
-    }];
-    for r in cells.decomposition().regions() {
-        let services: Vec<String> = r
-            .services
-            .iter()
-            .map(|(a, s)| {
-                format!(
-                    "{}: {}",
-                    a + 1,
-                    s.iter().cloned().collect::<Vec<_>>().join(" ")
-                )
-            })
-            .collect();
-        series.push(Series {
-            label: format!("{} ({})", r.name, services.join("; ")),
-            points: outline(&r.bounds),
-        });
+    let roi = cells.roi();
+    let regions = cells
+        .decomposition()
+        .regions()
+        .iter()
+        .map(|r| {
+            let services: Vec<String> = r
+                .services
+                .iter()
+                .map(|(a, s)| {
+                    let s: Vec<&str> = s.iter().map(String::as_str).collect();
+                    format!("agent {} {}", a + 1, s.join(" "))
+                })
+                .collect();
+            let (lo, hi) = corners(&r.bounds);
+            PlaneRegion {
+                name: r.name.clone(),
+                legend: services.join(", "),
+                lo,
+                hi,
+            }
+        })
+        .collect();
+    let grid = if grid {
+        (0..cells.len())
+            .map(|l| corners(&cells.cell(CellId(l)).bounds))
+            .collect()
+    } else {
+        vec![corners(roi)]
+    };
+    Plane {
+        title,
+        view: ((roi.lo()[0], roi.hi()[0]), (roi.lo()[1], roi.hi()[1])),
+        grid,
+        regions,
+        tracks: Vec::new(),
     }
-    series
 }
 
-fn plane(title: &str, series: Vec<Series>) -> Figure {
-    Figure {
-        title: title.into(),
-        x_label: "x".into(),
-        panels: vec![Panel {
-            title: String::new(),
-            y_label: "y".into(),
-            series,
-            ..Panel::default()
-        }],
-    }
-}
-
-fn cells(o: &Outcome<'_>) -> Figure {
-    let mut series = regions(o);
-    for (i, p) in o.built.positions.iter().enumerate() {
-        let d = 0.1;
-        series.push(Series {
-            label: format!("agent {} start", i + 1),
-            points: vec![
-                (p[0] - d, p[1] - d),
-                (p[0] + d, p[1] + d),
-                (p[0], p[1]),
-                (p[0] - d, p[1] + d),
-                (p[0] + d, p[1] - d),
-            ],
-        });
-    }
+/// Every cell, the regions and the agents' initial positions.
+fn cells(o: &Outcome<'_>) -> Plane {
     let abs = &o.built.abstraction;
-    plane(
-        &format!(
+    let mut plane = map(
+        o,
+        format!(
             "Cells: {} compliant cells of diameter <= {} (grid {:?})",
             abs.cells().len(),
             abs.discretization().d_max,
             abs.cells().grid_counts()
         ),
-        series,
-    )
+        true,
+    );
+    for (i, p) in o.built.positions.iter().enumerate() {
+        plane.tracks.push(Track {
+            label: format!("agent {} start", i + 1),
+            colour: i,
+            mark: Mark::Cross,
+            points: vec![(p[0], p[1])],
+        });
+    }
+    plane
 }
 
 /// Fig. 6.7: the hull of each agent's reachable cells at each explored step.
-fn reachable(o: &Outcome<'_>) -> Figure {
+fn reachable(o: &Outcome<'_>) -> Plane {
     let abs = &o.built.abstraction;
-    let mut series = regions(o);
+    let last = o.layers.layers.last().map_or(0, |l| l.step);
+    let mut plane = map(
+        o,
+        format!("Reachable cells of each agent in T_p up to step {last} (outlines)"),
+        false,
+    );
     for layer in o.layers.layers.iter().skip(1) {
         for (i, cells) in layer.cells.iter().enumerate() {
-            series.push(Series {
-                label: format!("agent {} at step {}", i + 1, layer.step),
+            let label = if layer.step == 1 {
+                format!("agent {}, steps 1 to {last}", i + 1)
+            } else {
+                String::new()
+            };
+            plane.tracks.push(Track {
+                label,
+                colour: i,
+                mark: Mark::Line,
                 points: hull(cells, abs),
             });
         }
     }
-    let last = o.layers.layers.last().map_or(0, |l| l.step);
-    plane(
-        &format!("Reachable cells of each agent in T_p up to step {last} (outlines)"),
-        series,
-    )
+    plane
 }
 
-fn runs(o: &Outcome<'_>) -> Figure {
+/// The closed-loop trajectories, with the runs' cell centres on top.
+fn runs(o: &Outcome<'_>) -> Plane {
     let abs = &o.built.abstraction;
     let dim = 2;
-    let mut series = regions(o);
+    let mut plane = map(
+        o,
+        "Synthesised runs (cell centres) and the closed loop (6.2)".into(),
+        false,
+    );
+    if let Some(lp) = &o.closed_loop {
+        for i in 0..o.built.positions.len() {
+            plane.tracks.push(Track {
+                label: format!("x{}(t)", i + 1),
+                colour: i,
+                mark: Mark::Line,
+                points: lp
+                    .states
+                    .iter()
+                    .map(|x| (x[i * dim], x[i * dim + 1]))
+                    .collect(),
+            });
+        }
+    }
     if let Some((runs, _)) = &o.synthesis.runs {
         let steps = abstraction::synthesis::Horizon::of(runs).steps();
         for (i, r) in runs.iter().enumerate() {
@@ -158,28 +196,15 @@ fn runs(o: &Outcome<'_>) -> Figure {
                     (c[0], c[1])
                 })
                 .collect();
-            series.push(Series {
+            plane.tracks.push(Track {
                 label: format!("run of agent {} (cell centres)", i + 1),
+                colour: i,
+                mark: Mark::Dots,
                 points,
             });
         }
     }
-    if let Some(lp) = &o.closed_loop {
-        for i in 0..o.built.positions.len() {
-            series.push(Series {
-                label: format!("x_{}(t)", i + 1),
-                points: lp
-                    .states
-                    .iter()
-                    .map(|x| (x[i * dim], x[i * dim + 1]))
-                    .collect(),
-            });
-        }
-    }
-    plane(
-        "Synthesised runs and the continuous closed loop (6.2)",
-        series,
-    )
+    plane
 }
 
 /// The convex hull (closed polygon) of the corners of `cells`.
