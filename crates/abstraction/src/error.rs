@@ -8,7 +8,8 @@
 //!
 //! Agents are 0-based indices in the fields (as everywhere in the API) but
 //! 1-based in the messages, as users number them in their files (agent 1 is
-//! index 0); thus `SelfLoop(4)` reads "edge {5, 5} is a self-loop".
+//! index 0); thus `SelfLoop(4)` reads "edge {5, 5} is a self-loop". Axes
+//! likewise: axis 0 is "coordinate 1" of a `lo`/`hi` list.
 
 use thiserror::Error;
 
@@ -106,7 +107,7 @@ pub enum AbstractionError {
         ml: f64,
     },
     /// A box whose lower corner is not below its upper corner on some axis.
-    #[error("box `{name}`: on axis {axis} the lower bound {lo} is not below the upper bound {hi}")]
+    #[error("box `{name}`: on coordinate {} the lower bound {lo} is not below the upper bound {hi}", axis + 1)]
     EmptyBox {
         /// The box's name.
         name: String,
@@ -241,5 +242,12 @@ mod tests {
             agents: 5,
         };
         assert_eq!(e.to_string(), "edge {1, 9} names an agent outside 1..=5");
+        let e = AbstractionError::EmptyBox {
+            name: "b".into(),
+            axis: 1,
+            lo: 2.0,
+            hi: 1.0,
+        };
+        assert!(e.to_string().contains("on coordinate 2 "), "{e}");
     }
 }

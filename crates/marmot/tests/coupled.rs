@@ -230,6 +230,12 @@ fn invalid_scenarios_exit_2_with_their_location() {
             ],
         ),
         (
+            "flat region",
+            "hi = [7.2, 1.8]",
+            "hi = [7.2, 1.1]",
+            vec![":74:1:", "`grey 2`: on coordinate 2", "1.2", "1.1"],
+        ),
+        (
             "3-d roi",
             "hi = [8, 7]",
             "hi = [8, 7, 1]",
