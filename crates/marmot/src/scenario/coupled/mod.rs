@@ -136,7 +136,7 @@ fn state_limit(e: synthesis::SynthesisError, selections: usize) -> String {
     let raise = "raise `max_states` in [synthesis] or pass `--max-states`";
     if what.contains("T_p ⊗ A_p") {
         format!(
-            "satisfiability undecided: none of the {selections} selection(s) gave consistent runs, and the centralised product {what} could not be explored within the state limit of {limit} states; {raise}"
+            "satisfiability undecided: {selections} selection(s) found no consistent runs, and the centralised product T_p ⊗ A_p (Step 4) could not be explored within the state limit of {limit} states, so whether the tasks are satisfiable on the abstraction is not known; {raise}"
         )
     } else {
         format!("the {what} exceeds the state limit of {limit} states; {raise}")
