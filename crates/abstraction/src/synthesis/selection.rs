@@ -140,7 +140,7 @@ impl<C: Coupling> Agents<'_, C> {
             horizon: Horizon::of(neighbours.iter().map(|&j| &assumed[j])),
             dt: exact(abs.discretization().dt)?,
         };
-        let what = format!("local Büchi WTS of agent {}", i + 1);
+        let what = format!("product of agent {} with its automaton", i + 1);
         let plan = self.automata[i].plan(&mut system, self.max_states, &what)?;
         let Some(found) = plan.run else {
             return Ok(None);
