@@ -112,8 +112,10 @@ const ROW_HEIGHT: u32 = 30;
 /// Enough to follow any line across a 900 px wide plot.
 const MAX_POINTS: usize = 2000;
 const FONT: &str = "sans-serif";
+/// Tableau's grey, the eighth of its colours.
+pub(super) const GREY: RGBColor = RGBColor(127, 127, 127);
 /// Tableau's ten colours: distinct, and readable on white.
-const PALETTE: [RGBColor; 10] = [
+pub(super) const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -121,7 +123,7 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
+    GREY,
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];

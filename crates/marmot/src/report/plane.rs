@@ -9,7 +9,7 @@ use std::ops::Range;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::FigureError;
+use super::figure::{FigureError, GREY, PALETTE};
 
 /// A map of the rectangle `x × y`.
 #[derive(Clone, Debug, Default)]
@@ -63,18 +63,13 @@ pub enum Mark {
     Cross,
 }
 
-/// Tableau's colours without their grey, which the regions use.
-const PALETTE: [RGBColor; 9] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-];
+/// The `k`-th colour of the shared palette without its grey, which the
+/// regions use.
+fn agent_colour(k: usize) -> RGBColor {
+    let colours: Vec<RGBColor> = PALETTE.into_iter().filter(|&c| c != GREY).collect();
+    colours[k % colours.len()]
+}
+
 const FONT: &str = "sans-serif";
 /// The longer side of the map, in pixels.
 const MAP: f64 = 720.0;
@@ -166,7 +161,7 @@ impl Plane {
             )))?;
         }
         for t in &self.tracks {
-            let colour = PALETTE[t.colour % PALETTE.len()];
+            let colour = agent_colour(t.colour);
             let points = t
                 .points
                 .iter()
@@ -193,13 +188,11 @@ impl Plane {
     /// `(colour, mark, text)`: the tracks with a label, then the regions
     /// (colour `None`: the regions' grey).
     fn legend(&self) -> Vec<(Option<RGBColor>, Mark, String)> {
-        let tracks = self.tracks.iter().filter(|t| !t.label.is_empty()).map(|t| {
-            (
-                Some(PALETTE[t.colour % PALETTE.len()]),
-                t.mark,
-                t.label.clone(),
-            )
-        });
+        let tracks = self
+            .tracks
+            .iter()
+            .filter(|t| !t.label.is_empty())
+            .map(|t| (Some(agent_colour(t.colour)), t.mark, t.label.clone()));
         let regions = self.regions.iter().map(|r| {
             let text = if r.legend.is_empty() {
                 r.name.clone()
