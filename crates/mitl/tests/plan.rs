@@ -4,65 +4,16 @@
 
 mod common;
 
-use common::problems::arb_problem;
+use common::problems::{agent, arb_problem, example_5_1, wts};
 use mitl::collective::compose;
-use mitl::plan::{solve, Agent, Emptiness, Options, Outcome, PlanError, Problem};
+use mitl::plan::{solve, Emptiness, Options, Outcome, PlanError, Problem};
 use mitl::tba::Limits;
-use mitl::{check, parse, Formula, Semantics, Step, Time, TimedWord, Verdict, Wts};
+use mitl::{check, Formula, Semantics, Step, Time, TimedWord, Verdict, Wts};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
 fn t(s: &str) -> Time {
     s.parse().expect("time")
-}
-
-fn wts(states: &[(&str, &[&str])], transitions: &[(&str, &str, &str)]) -> Wts {
-    Wts::new(
-        states
-            .iter()
-            .map(|(n, l)| (n.to_string(), l.iter().map(|s| s.to_string()).collect()))
-            .collect(),
-        &[states[0].0.to_string()],
-        transitions
-            .iter()
-            .map(|(a, b, w)| (a.to_string(), None, b.to_string(), t(w)))
-            .collect(),
-    )
-    .expect("valid WTS")
-}
-
-fn agent(name: &str, wts: Wts, formula: &str, props: &[&str]) -> Agent {
-    Agent {
-        name: name.into(),
-        wts,
-        formula: parse(formula).expect("formula"),
-        propositions: props.iter().map(|s| s.to_string()).collect(),
-    }
-}
-
-/// The two WTSs of Fig. 5.1 as far as the runs of Example 5.1 show them.
-fn example_5_1(phi2: &str, team: Option<&str>, semantics: Semantics) -> Problem {
-    let t1 = wts(
-        &[("p1", &["green"]), ("p2", &[]), ("p3", &[])],
-        &[
-            ("p1", "p2", "1"),
-            ("p2", "p3", "1.5"),
-            ("p3", "p2", "0.5"),
-            ("p2", "p1", "2"),
-        ],
-    );
-    let t2 = wts(
-        &[("p1", &[]), ("p2", &[]), ("p3", &["red"])],
-        &[("p1", "p2", "2"), ("p2", "p3", "0.5"), ("p3", "p2", "2")],
-    );
-    Problem {
-        agents: vec![
-            agent("a1", t1, "G F[0,10] green", &["green"]),
-            agent("a2", t2, phi2, &["red"]),
-        ],
-        team: team.map(|f| parse(f).expect("team formula")),
-        semantics,
-    }
 }
 
 fn satisfied(f: &Formula, w: &TimedWord) -> bool {

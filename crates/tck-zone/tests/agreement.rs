@@ -18,7 +18,7 @@ mod common;
 
 use std::cell::RefCell;
 
-use common::problems::{arb_problem, half};
+use common::problems::{arb_problem, example_5_1, half};
 use mitl::plan::{solve, tck_exports, Agent, Emptiness, Options, Outcome, PlanError, Problem};
 use mitl::tba::Limits;
 use mitl::{parse, Semantics, Wts};
@@ -198,47 +198,11 @@ fn the_checker_agrees_with_the_planner_on_random_problems_long() {
 /// example's runs), and every export non-empty.
 #[test]
 fn example_5_1_timed_team_task() {
-    let wts = |states: &[(&str, &[&str])], transitions: &[(&str, &str, &str)]| {
-        Wts::new(
-            states
-                .iter()
-                .map(|(n, l)| (n.to_string(), l.iter().map(|s| s.to_string()).collect()))
-                .collect(),
-            &[states[0].0.to_string()],
-            transitions
-                .iter()
-                .map(|(a, b, w)| (a.to_string(), None, b.to_string(), w.parse().expect("time")))
-                .collect(),
-        )
-        .expect("valid WTS")
-    };
-    let t1 = wts(
-        &[("p1", &["green"]), ("p2", &[]), ("p3", &[])],
-        &[
-            ("p1", "p2", "1"),
-            ("p2", "p3", "1.5"),
-            ("p3", "p2", "0.5"),
-            ("p2", "p1", "2"),
-        ],
+    let problem = example_5_1(
+        "G (red -> G[0,2] !red)",
+        Some("G F[0,5] (green && red)"),
+        Semantics::Strict,
     );
-    let t2 = wts(
-        &[("p1", &[]), ("p2", &[]), ("p3", &["red"])],
-        &[("p1", "p2", "2"), ("p2", "p3", "0.5"), ("p3", "p2", "2")],
-    );
-    let agent = |name: &str, wts: Wts, formula: &str, prop: &str| Agent {
-        name: name.into(),
-        wts,
-        formula: parse(formula).expect("formula"),
-        propositions: [prop.to_string()].into(),
-    };
-    let problem = Problem {
-        agents: vec![
-            agent("a1", t1, "G F[0,10] green", "green"),
-            agent("a2", t2, "G (red -> G[0,2] !red)", "red"),
-        ],
-        team: Some(parse("G F[0,5] (green && red)").expect("team")),
-        semantics: Semantics::Strict,
-    };
     let mut tally = Tally::default();
     compare(&problem, 5_000_000, &mut tally).expect("agree");
     eprintln!("{tally:?}");

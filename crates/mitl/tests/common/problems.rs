@@ -121,3 +121,54 @@ pub fn arb_problem() -> impl Strategy<Value = Problem> {
             semantics: Semantics::Weak,
         })
 }
+
+/// A WTS with its first state initial; weights written as exact times.
+pub fn wts(states: &[(&str, &[&str])], transitions: &[(&str, &str, &str)]) -> Wts {
+    Wts::new(
+        states
+            .iter()
+            .map(|(n, l)| (n.to_string(), l.iter().map(|s| s.to_string()).collect()))
+            .collect(),
+        &[states[0].0.to_string()],
+        transitions
+            .iter()
+            .map(|(a, b, w)| (a.to_string(), None, b.to_string(), w.parse().expect("time")))
+            .collect(),
+    )
+    .expect("valid WTS")
+}
+
+/// An agent with its formula parsed.
+pub fn agent(name: &str, wts: Wts, formula: &str, props: &[&str]) -> Agent {
+    Agent {
+        name: name.into(),
+        wts,
+        formula: parse(formula).expect("formula"),
+        propositions: props.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+/// The two WTSs of Fig. 5.1 as far as the runs of Example 5.1 show them.
+pub fn example_5_1(phi2: &str, team: Option<&str>, semantics: Semantics) -> Problem {
+    let t1 = wts(
+        &[("p1", &["green"]), ("p2", &[]), ("p3", &[])],
+        &[
+            ("p1", "p2", "1"),
+            ("p2", "p3", "1.5"),
+            ("p3", "p2", "0.5"),
+            ("p2", "p1", "2"),
+        ],
+    );
+    let t2 = wts(
+        &[("p1", &[]), ("p2", &[]), ("p3", &["red"])],
+        &[("p1", "p2", "2"), ("p2", "p3", "0.5"), ("p3", "p2", "2")],
+    );
+    Problem {
+        agents: vec![
+            agent("a1", t1, "G F[0,10] green", &["green"]),
+            agent("a2", t2, phi2, &["red"]),
+        ],
+        team: team.map(|f| parse(f).expect("team formula")),
+        semantics,
+    }
+}
