@@ -4,15 +4,18 @@
 //! for consistency by recomputing every successor set, their words by the
 //! monitor, and their laws by simulating the coupled closed loop.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
 
 use abstraction::synthesis::{
     self, consistency, explore_layers, CellRun, Horizon, Options, Problem, ProductWts,
 };
 use abstraction::{
-    Abstraction, Boundedness, CellId, Cells, Consensus, Constants, Coupling, Cuboid, Decomposition,
+    Abstraction, Boundedness, CellId, Cells, Consensus, Constants, Cuboid, Decomposition,
     Discretization, Graph, Region,
 };
+use common::consistency::assert_consistent;
 use mitl::{parse, Monitor, Semantics, Verdict};
 
 /// Two agents of (6.2) (path graph) with v_max = 10, λ = 0.1, d_max = 0.2,
@@ -67,49 +70,6 @@ fn problem<'a>(abs: &'a Abstraction<Consensus>, formulas: [&str; 2]) -> Problem<
             .collect(),
         semantics: Semantics::Weak,
     }
-}
-
-/// Def. 6.4 recomputed here: at every step of the joint lasso, each agent's
-/// next cell is among `Abstraction::successors` for the cells its
-/// neighbour actually occupies.
-fn assert_consistent(abs: &Abstraction<Consensus>, runs: &[CellRun]) {
-    let p = runs.iter().map(|r| r.prefix.len()).max().expect("runs");
-    let c = runs.iter().fold(1, |c, r| num_lcm(c, r.cycle.len()));
-    let at = |r: &CellRun, k: usize| {
-        if k < r.prefix.len() {
-            r.prefix[k]
-        } else {
-            r.cycle[(k - r.prefix.len()) % r.cycle.len()]
-        }
-    };
-    for k in 0..p + c {
-        for (i, run) in runs.iter().enumerate() {
-            let nb: Vec<CellId> = abs
-                .coupling()
-                .graph()
-                .neighbours(i)
-                .iter()
-                .map(|&j| at(&runs[j], k))
-                .collect();
-            let succ = abs.successors(i, at(run, k), &nb);
-            assert!(
-                succ.contains(&at(run, k + 1)),
-                "agent {i} step {k}: {:?} -> {:?} with neighbours {nb:?}",
-                at(run, k),
-                at(run, k + 1)
-            );
-        }
-    }
-}
-
-fn num_lcm(a: usize, b: usize) -> usize {
-    let gcd = |mut a: usize, mut b: usize| {
-        while b != 0 {
-            (a, b) = (b, a % b);
-        }
-        a
-    };
-    a / gcd(a, b) * b
 }
 
 /// The word of agent `i`'s run satisfies its formula, checked by the monitor.

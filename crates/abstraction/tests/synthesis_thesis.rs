@@ -4,13 +4,16 @@
 //! successor set here, their words by the monitor, and the coupled closed
 //! loop (6.2) under the laws lands every agent in its planned cell.
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
 
 use abstraction::synthesis::{self, CellRun, Horizon, Options, Problem};
 use abstraction::{
-    Abstraction, Boundedness, CellId, Cells, Consensus, Constants, Coupling, Cuboid, Decomposition,
-    Discretization, Graph, Region,
+    Abstraction, Boundedness, Cells, Consensus, Constants, Cuboid, Decomposition, Discretization,
+    Graph, Region,
 };
+use common::consistency::assert_consistent;
 use mitl::{parse, Monitor, Semantics, Verdict};
 
 const START: [[f64; 2]; 5] = [[-2.0, 4.0], [0.0, 5.0], [4.7, 5.0], [6.0, 3.0], [4.0, -5.0]];
@@ -73,8 +76,7 @@ fn section_6_6_runs_are_consistent_satisfy_their_tasks_and_are_realised() {
     };
     let result = synthesis::synthesize(&problem, &Options::default()).expect("synthesis");
     let (runs, words) = result.runs.expect("satisfiable");
-    // Def. 6.4, recomputed: over the joint lasso, each agent's next cell is
-    // a successor given the cells its neighbours actually occupy.
+    assert_consistent(&abs, &runs);
     let h = Horizon::of(&runs);
     let at = |r: &CellRun, k: usize| {
         if k < r.prefix.len() {
@@ -83,18 +85,6 @@ fn section_6_6_runs_are_consistent_satisfy_their_tasks_and_are_realised() {
             r.cycle[(k - r.prefix.len()) % r.cycle.len()]
         }
     };
-    for k in 0..h.prefix + h.period {
-        for (i, run) in runs.iter().enumerate() {
-            let nb: Vec<CellId> = abs
-                .coupling()
-                .graph()
-                .neighbours(i)
-                .iter()
-                .map(|&j| at(&runs[j], k))
-                .collect();
-            assert!(abs.successors(i, at(run, k), &nb).contains(&at(run, k + 1)));
-        }
-    }
     for (w, f) in words.iter().zip(&problem.formulas) {
         assert_eq!(
             Monitor::new(f, Semantics::Weak).check(w),

@@ -3,6 +3,8 @@
 //! general form (6.6), and the set-up of Section 6.6.
 #![allow(dead_code)]
 
+pub mod consistency;
+
 use std::collections::{BTreeMap, BTreeSet};
 
 use abstraction::{
