@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, marmot, run_into, scratch, stderr, stdout, write};
+use common::{bad, json, marmot, run_into, scratch, stderr, stdout, write};
 
 const THESIS: &str = "scenarios/thesis/ch6-five-agents.toml";
 
@@ -243,11 +243,7 @@ fn invalid_scenarios_exit_2_with_their_location() {
         ),
     ];
     for (name, from, to, wanted) in cases {
-        let path = variant(name, from, to);
-        let o = marmot(&["run", &path]);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
+        let err = bad(&["run", &variant(name, from, to)]);
         for w in wanted {
             assert!(err.contains(w), "{name}: missing `{w}` in\n{err}");
         }
@@ -276,9 +272,7 @@ fn an_unreachable_deadline_is_unsatisfiable() {
 fn an_unexplored_centralised_product_leaves_satisfiability_undecided() {
     let dir = scratch("coupled-undecided");
     let path = write(&dir, "scenario.toml", &unreachable_deadline());
-    let o = marmot(&["run", &path, "--max-states", "3000"]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = bad(&["run", &path, "--max-states", "3000"]);
     for w in [
         "satisfiability undecided",
         "centralised product",

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{json, marmot, run_into, scratch, stderr, stdout, write};
+use common::{bad, json, marmot, run_into, scratch, stderr, stdout, write};
 
 const THESIS: &str = "scenarios/thesis/ch3-formation.toml";
 
@@ -88,11 +88,7 @@ fn the_text_report_warns_about_the_sensing_edges() {
 
 /// Exit 2 with every message fragment in `wanted`.
 fn invalid(name: &str, from: &str, to: &str, wanted: &[&str]) {
-    let path = variant(name, from, to);
-    let o = marmot(&["run", &path]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{name}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
+    let err = bad(&["run", &variant(name, from, to)]);
     for w in wanted {
         assert!(err.contains(w), "{name}: missing `{w}` in\n{err}");
     }
