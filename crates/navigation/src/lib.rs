@@ -1,0 +1,33 @@
+//! Scalable time-constrained planning of multi-robot teams (thesis
+//! Chapter 7): robots in a workspace with regions of interest (RoI), each
+//! with its own MITL task, planned one robot at a time on a weighted
+//! transition system whose transitions are realised by each robot's
+//! decentralized NMPC, executed together with collisions avoided online,
+//! and checked against the tasks.
+//!
+//! | module | thesis |
+//! |---|---|
+//! | [`workspace`] | `W`, the RoI `B(y_z, p_z)` and the ball predicates (Section 7.2.1) |
+//! | [`robot`] | robots (7.1), classes, the team with (7.2), (7.7) checked |
+//! | [`table`] | the transition table `t_i(R_s, R_d)` (7.5) |
+//! | [`route`] | a planned timed run as the execution follows it |
+//! | [`trace`] | what an execution records |
+//! | [`error`] | [`NavError`] |
+//!
+//! Choices where the thesis is silent are in `docs/navigation.md`.
+
+pub mod error;
+pub mod ids;
+pub mod robot;
+pub mod route;
+pub mod table;
+pub mod trace;
+pub mod workspace;
+
+pub use error::NavError;
+pub use ids::{ClassId, RobotId, RoiId};
+pub use robot::{Robot, RobotClass, Team};
+pub use route::Route;
+pub use table::{Entry, Failure, TransitionTable};
+pub use trace::{Execution, Leg, RobotTrace, SolveStat};
+pub use workspace::{distance, Roi, Workspace};

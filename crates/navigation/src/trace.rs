@@ -1,0 +1,91 @@
+//! What an execution of the plans records (Sections 7.3.1 and 7.3.3): the
+//! sampled states and inputs of every robot, its solves, and the legs it
+//! drove (one DFHOCP-driven transition each). The timed runs of Def. 7.1,
+//! the checks and Algorithm 3 read only this.
+
+use std::collections::BTreeSet;
+use std::time::Duration;
+
+use control::nmpc::SolveStatus;
+use mitl::Time;
+
+use crate::ids::{RobotId, RoiId};
+
+/// One solve of a robot's DFHOCP at a sampling instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolveStat {
+    /// The sampling period `k`.
+    pub period: usize,
+    /// How the solve ended.
+    pub status: SolveStatus,
+    /// Inner iterations.
+    pub iterations: usize,
+    /// Wall-clock time of the solve.
+    pub time: Duration,
+    /// Neighbours `N_i(t_k)` (7.3) whose trajectories constrained it.
+    pub neighbours: usize,
+    /// The previous solution, shifted, was applied instead (the solve did
+    /// not converge).
+    pub fallback: bool,
+}
+
+/// One transition as driven online: from `from` to `to`, started at
+/// period `start` (the arrival period of the previous leg, 0 for the
+/// first), ended when the whole ball was inside `to`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leg {
+    /// The source RoI `R_{i,s}`.
+    pub from: RoiId,
+    /// The target RoI `R_{i,d}`.
+    pub to: RoiId,
+    /// The sampling period the leg started at.
+    pub start: usize,
+    /// The sampling period at which the whole ball was first inside `to`
+    /// (`None`: the execution ended first).
+    pub arrival: Option<usize>,
+    /// The robots whose collision constraint was active (within its
+    /// tolerance) in some solve of the leg: the cluster it manoeuvred
+    /// around (Algorithm 3, `collisionClusterMonitoring`).
+    pub yielded_to: BTreeSet<RobotId>,
+}
+
+/// Everything one robot did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotTrace {
+    /// The full state at every output sample ([`Execution::times`]).
+    pub states: Vec<Vec<f64>>,
+    /// The input applied over each sampling period.
+    pub inputs: Vec<Vec<f64>>,
+    /// One record per solve.
+    pub solves: Vec<SolveStat>,
+    /// The legs driven, in order.
+    pub legs: Vec<Leg>,
+}
+
+/// The execution of all plans together.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Execution {
+    /// The exact sampling period `h`.
+    pub h: Time,
+    /// Sampling periods executed.
+    pub periods: usize,
+    /// Output samples per sampling period (sample `k · samples_per_period`
+    /// is the sampling instant `t_k = k h`).
+    pub samples_per_period: usize,
+    /// The output times (seconds), from 0 to `periods · h`.
+    pub times: Vec<f64>,
+    /// One trace per robot, in priority order.
+    pub robots: Vec<RobotTrace>,
+}
+
+impl Execution {
+    /// The exact time of sampling instant `k`, `k h` (`None` on overflow).
+    pub fn instant(&self, k: usize) -> Option<Time> {
+        self.h.checked_mul_int(u64::try_from(k).ok()?)
+    }
+
+    /// The state of `robot` at sampling instant `k`.
+    pub fn state_at(&self, robot: RobotId, k: usize) -> &[f64] {
+        &self.robots[robot.0].states[k * self.samples_per_period]
+    }
+}
