@@ -52,4 +52,28 @@ pub enum NavError {
         /// The library setting that raises it (the binary names its key).
         setting: &'static str,
     },
+    /// A robot's task could not be planned (translation refused, a product
+    /// beyond its limit, times beyond exact arithmetic). An unsatisfiable
+    /// task is not an error: it is a [`crate::synthesis::PlanStatus`].
+    #[error("robot {robot}: {what}")]
+    Plan {
+        /// The robot's name.
+        robot: String,
+        /// Why.
+        what: String,
+    },
+    /// An execution handed to the checks is malformed (too few samples, a
+    /// robot missing).
+    #[error("execution: {what}")]
+    Execution {
+        /// What is wrong.
+        what: String,
+    },
+    /// A result failed its independent re-check: a bug in Marmot, never a
+    /// user error.
+    #[error("internal error: {what}; please report this")]
+    Internal {
+        /// What failed.
+        what: String,
+    },
 }

@@ -12,17 +12,33 @@
 //! | [`table`] | the transition table `t_i(R_s, R_d)` (7.5) |
 //! | [`route`] | a planned timed run as the execution follows it |
 //! | [`trace`] | what an execution records |
+//! | [`wts`] | the WTS `T_i` of one robot (Def. 7.3) |
+//! | [`synthesis`] | `T_i ⊗ A_i` and its optimal run, per robot (Section 7.3.3) |
+//! | [`timed_run`] | the timed run and word of an executed trajectory (Def. 7.1) |
+//! | [`relax`] | `relaxBounds` of Algorithm 3 |
+//! | [`algorithm3`] | offline collision detection, re-planning, relaxation (Algorithm 3) |
+//! | [`verify`] | the independent checks of an execution (Problem 7.1) |
+//! | [`pipeline`] | the whole Chapter 7 flow as one call |
 //! | [`error`] | [`NavError`] |
 //!
 //! Choices where the thesis is silent are in `docs/navigation.md`.
 
+pub mod algorithm3;
 pub mod error;
+#[cfg(test)]
+mod fixture;
 pub mod ids;
+pub mod pipeline;
+pub mod relax;
 pub mod robot;
 pub mod route;
+pub mod synthesis;
 pub mod table;
+pub mod timed_run;
 pub mod trace;
+pub mod verify;
 pub mod workspace;
+pub mod wts;
 
 pub use error::NavError;
 pub use ids::{ClassId, RobotId, RoiId};
