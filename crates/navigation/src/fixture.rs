@@ -180,3 +180,74 @@ pub fn drive(a: usize, b: usize, start: usize, periods: usize, total: usize) -> 
         })
         .collect()
 }
+
+/// A mock closed loop (`h = 1`, one sample per period): each robot follows
+/// its route, driving each leg in a straight line for the table's duration
+/// plus `delay(robot, from, to, start).0` periods (yielding to the robots
+/// of `.1`), waiting at equal consecutive visits until the next visit's
+/// planned time, up to `horizon` periods. The ball enters the target
+/// exactly at the leg's last period.
+pub fn simulate(
+    table: &TransitionTable,
+    routes: &[crate::Route],
+    horizon: usize,
+    delay: fn(crate::RobotId, RoiId, RoiId, usize) -> (usize, Vec<usize>),
+) -> Execution {
+    let mut paths = Vec::new();
+    let mut all_legs = Vec::new();
+    for (i, route) in routes.iter().enumerate() {
+        let (mut at, _) = route.visit(0).expect("start");
+        let mut now = 0usize;
+        let mut path = vec![CENTRES[at.0]];
+        let mut legs = Vec::new();
+        let mut l = 1;
+        while now < horizon {
+            let (z, planned) = route.visit(l).expect("visit");
+            l += 1;
+            if z == at {
+                let until = (planned.to_f64().round() as usize)
+                    .max(now + 1)
+                    .min(horizon);
+                path.extend(std::iter::repeat_n(CENTRES[at.0], until - now));
+                now = until;
+                continue;
+            }
+            let (extra, yielded) = delay(crate::RobotId(i), at, z, now);
+            let d = table.periods(at, z).expect("a transition") as usize + extra;
+            let (p, q) = (CENTRES[at.0], CENTRES[z.0]);
+            let length = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+            let near = 1.0 - 0.25 / length;
+            // The segment passes the origin closer than 1.0.
+            let diagonal = (p[0] * q[1] - p[1] * q[0]).abs() / length < 1.0
+                && p[0] * (p[0] - q[0]) + p[1] * (p[1] - q[1]) > 0.0;
+            for j in 1..=d {
+                let s = if j == d {
+                    1.0
+                } else {
+                    near * j as f64 / (d - 1) as f64
+                };
+                let mut x = [p[0] + s * (q[0] - p[0]), p[1] + s * (q[1] - p[1])];
+                if diagonal {
+                    // Bend around the unsafe R5 at the origin.
+                    let bend = 1.2 * (std::f64::consts::PI * s).sin();
+                    x[0] += bend * (q[1] - p[1]) / length;
+                    x[1] -= bend * (q[0] - p[0]) / length;
+                }
+                path.push(x);
+            }
+            legs.push(Leg {
+                from: at,
+                to: z,
+                start: now,
+                arrival: (now + d <= horizon).then_some(now + d),
+                yielded_to: yielded.into_iter().map(crate::RobotId).collect(),
+            });
+            now += d;
+            at = z;
+        }
+        path.truncate(horizon + 1);
+        paths.push(path);
+        all_legs.push(legs);
+    }
+    execution(&paths, all_legs)
+}
