@@ -96,6 +96,20 @@ pub enum Failure {
     },
 }
 
+impl Failure {
+    /// When it happened (s); `None` for a formula (a property of the
+    /// whole run).
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            Failure::Collision { time, .. }
+            | Failure::RoiIntrusion { time, .. }
+            | Failure::Input { time, .. }
+            | Failure::OutsideWorkspace { time, .. } => Some(*time),
+            Failure::Formula { .. } => None,
+        }
+    }
+}
+
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -199,7 +213,7 @@ pub struct Verification {
     /// Task verdicts per robot.
     pub tasks: Vec<TaskVerdict>,
     /// Every failure (one per intrusion episode, collision episode and
-    /// input component; formulas as judged below).
+    /// input component), in time order, then the formulas.
     pub failures: Vec<Failure>,
 }
 
@@ -395,6 +409,12 @@ pub fn verify<M: Model>(
             relaxed,
         });
     }
+    failures.sort_by(|a, b| match (a.time(), b.time()) {
+        (Some(x), Some(y)) => x.total_cmp(&y),
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => std::cmp::Ordering::Equal,
+    });
     Ok(Verification {
         pairs,
         closest,
