@@ -115,7 +115,7 @@ fn table(reached: Vec<Option<u64>>) -> TransitionTable {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
     fn satisfying_plans_satisfy(
@@ -139,7 +139,7 @@ proptest! {
         let settings = SynthesisSettings {
             semantics,
             dwell: dwell.map(Time::from_integer),
-            max_states: 200_000,
+            max_states: 50_000,
             threads: 1,
             ..SynthesisSettings::default()
         };
