@@ -166,7 +166,7 @@ pub struct RobotReport {
     /// The robot was early somewhere (relaxing upper bounds cannot repair a
     /// lower bound).
     pub early: bool,
-    /// The measured durations it was last planned with.
+    /// The measured durations its final plan used (empty: the table's).
     pub measured: MeasuredTimes,
     /// Its executed run in the last execution.
     pub run: ObservedRun,
@@ -260,7 +260,9 @@ where
         .iter()
         .map(|r| Monitor::new(&r.formula, synthesis.semantics))
         .collect();
+    // The latest measurements per robot, and those its current plan used.
     let mut measured = vec![MeasuredTimes::new(); n];
+    let mut used = vec![MeasuredTimes::new(); n];
     let mut replans = vec![0usize; n];
     let mut rounds = Vec::new();
     let mut maneuvers = Vec::new();
@@ -292,7 +294,7 @@ where
                 let (Some(arrival), true) = (l.arrival, l.from != l.to) else {
                     continue;
                 };
-                let Some(planned) = transition_periods(table, &measured[id.0], l.from, l.to) else {
+                let Some(planned) = transition_periods(table, &used[id.0], l.from, l.to) else {
                     continue;
                 };
                 let took = (arrival - l.start) as u64;
@@ -356,6 +358,7 @@ where
                         round.replanned.push(*id);
                         replans[id.0] += 1;
                     }
+                    used[id.0] = measured[id.0].clone();
                     plans[id.0] = plan;
                 }
                 PlanStatus::Unsatisfiable(_) => round.replan_unsatisfiable.push(*id),
@@ -428,7 +431,7 @@ where
             treatment,
             maneuver_time: lateness[id.0].0,
             early: lateness[id.0].1,
-            measured: measured[id.0].clone(),
+            measured: used[id.0].clone(),
             run,
         });
     }
@@ -608,6 +611,14 @@ mod tests {
             Treatment::Replanned { rounds: 1 }
         );
         assert_eq!(report.routes[1].visit(1), Some((RoiId(3), t(20))));
+        assert_eq!(
+            report.robots[1].measured,
+            MeasuredTimes::from([((RoiId(1), RoiId(2)), 30)])
+        );
+        assert!(
+            report.robots[0].measured.is_empty(),
+            "robot 1's re-plan was refused"
+        );
         // Robot 1 has only R1 <-> R3: relaxed by its 8 periods.
         let Treatment::Relaxed { relaxed, max, .. } = &report.robots[0].treatment else {
             panic!("{:?}", report.robots[0].treatment)
