@@ -12,6 +12,7 @@
 //! | [`table`] | the transition table `t_i(R_s, R_d)` (7.5) |
 //! | [`route`] | a planned timed run as the execution follows it |
 //! | [`trace`] | what an execution records |
+//! | [`duration`] | how long an execution must run to decide the tasks |
 //! | [`wts`] | the WTS `T_i` of one robot (Def. 7.3) |
 //! | [`synthesis`] | `T_i ⊗ A_i` and its optimal run, per robot (Section 7.3.3) |
 //! | [`timed_run`] | the timed run and word of an executed trajectory (Def. 7.1) |
@@ -24,6 +25,7 @@
 //! Choices where the thesis is silent are in `docs/navigation.md`.
 
 pub mod algorithm3;
+pub mod duration;
 pub mod error;
 #[cfg(test)]
 mod fixture;

@@ -26,7 +26,8 @@ pub struct Plane {
     pub tracks: Vec<Track>,
 }
 
-/// A named box; `legend` (e.g. its services) is listed beside the map.
+/// A named box, or the disc inscribed in it; `legend` (e.g. its services)
+/// is listed beside the map.
 #[derive(Clone, Debug, Default)]
 pub struct PlaneRegion {
     /// Written at its centre.
@@ -37,6 +38,10 @@ pub struct PlaneRegion {
     pub lo: (f64, f64),
     /// The upper corner.
     pub hi: (f64, f64),
+    /// Drawn as the disc inscribed in the box (a ball-shaped region).
+    pub round: bool,
+    /// Filled light red instead of grey: a region to avoid.
+    pub unsafe_region: bool,
 }
 
 /// Points of one colour drawn as a line, a closed outline or markers.
@@ -148,11 +153,21 @@ impl Plane {
         let edge = RGBColor(110, 110, 110).stroke_width(1);
         let name =
             TextStyle::from((FONT, 12).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+        let danger = RGBColor(244, 190, 190).mix(0.9).filled();
         for r in &self.regions {
-            chart.draw_series([
-                Rectangle::new([r.lo, r.hi], fill),
-                Rectangle::new([r.lo, r.hi], edge),
-            ])?;
+            let inside = if r.unsafe_region { danger } else { fill };
+            if r.round {
+                let centre = ((r.lo.0 + r.hi.0) / 2.0, (r.lo.1 + r.hi.1) / 2.0);
+                let radius = (r.hi.0 - r.lo.0) / 2.0;
+                let rim = circle(centre, radius);
+                chart.draw_series([Polygon::new(rim.clone(), inside)])?;
+                chart.draw_series([PathElement::new(rim, edge)])?;
+            } else {
+                chart.draw_series([
+                    Rectangle::new([r.lo, r.hi], inside),
+                    Rectangle::new([r.lo, r.hi], edge),
+                ])?;
+            }
             let centre = ((r.lo.0 + r.hi.0) / 2.0, (r.lo.1 + r.hi.1) / 2.0);
             chart.draw_series(std::iter::once(Text::new(
                 r.name.clone(),
@@ -203,6 +218,17 @@ impl Plane {
         });
         tracks.chain(regions).collect()
     }
+}
+
+/// A closed circle of `radius` in data units, as points (plotters sizes its
+/// circles in pixels).
+fn circle(centre: (f64, f64), radius: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|k| {
+            let a = f64::from(k) * std::f64::consts::TAU / 72.0;
+            (centre.0 + radius * a.cos(), centre.1 + radius * a.sin())
+        })
+        .collect()
 }
 
 fn legend_width(entries: &[(Option<RGBColor>, Mark, String)]) -> u32 {

@@ -7,6 +7,7 @@
 pub mod coupled;
 pub mod formation;
 pub mod monitor;
+pub mod navigation;
 pub mod timed_plan;
 pub mod tube_nmpc;
 

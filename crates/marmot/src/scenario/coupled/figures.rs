@@ -94,6 +94,7 @@ fn map(o: &Outcome<'_>, title: String, grid: bool) -> Plane {
                 legend: services.join(", "),
                 lo,
                 hi,
+                ..PlaneRegion::default()
             }
         })
         .collect();

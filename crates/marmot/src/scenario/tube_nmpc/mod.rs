@@ -22,9 +22,9 @@
 mod build;
 mod design;
 mod figures;
-mod model;
+pub(crate) mod model;
 mod outcome;
-mod raw;
+pub(crate) mod raw;
 mod roster;
 
 use std::time::Instant;

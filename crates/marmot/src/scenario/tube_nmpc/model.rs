@@ -21,21 +21,21 @@ pub(super) const BUILTINS: &str = "section44, damped, auv-error, unicycle, omnid
 
 /// First order `ẋ = f(x, u)` (Ch. 4, App. E) or second order `[x; v]` (App. D).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Order {
+pub(crate) enum Order {
     First,
     /// With `n` positions (state `2n`).
     Second(usize),
 }
 
 /// The plant, its order and the disturbance built from `[model]`.
-pub(super) struct BuiltModel {
-    pub(super) plant: Plant,
-    pub(super) order: Order,
-    pub(super) disturbance: Option<ExprDisturbance>,
+pub(crate) struct BuiltModel {
+    pub(crate) plant: Plant,
+    pub(crate) order: Order,
+    pub(crate) disturbance: Option<ExprDisturbance>,
 }
 
 /// Reads `[model]`.
-pub(super) fn read_model(source: &Source, raw: &Spanned<RawModel>) -> Result<BuiltModel, Located> {
+pub(crate) fn read_model(source: &Source, raw: &Spanned<RawModel>) -> Result<BuiltModel, Located> {
     let m = raw.get_ref();
     let params: Vec<(String, f64)> = m.params.iter().map(|(k, v)| (k.clone(), *v)).collect();
     let at = |span: Range<usize>, msg: String| source.error_at(span, msg);

@@ -74,29 +74,29 @@ pub(super) enum RawFeedback {
 /// A model: `builtin = "..."` with its parameters, or expressions.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct RawModel {
-    pub(super) builtin: Option<Spanned<String>>,
+pub(crate) struct RawModel {
+    pub(crate) builtin: Option<Spanned<String>>,
     /// First order: `ẋ = f(x, u)`, one expression per state.
-    pub(super) f: Option<Spanned<Vec<Spanned<String>>>>,
+    pub(crate) f: Option<Spanned<Vec<Spanned<String>>>>,
     /// First order: the number of inputs (default: the number of states).
-    pub(super) inputs: Option<usize>,
+    pub(crate) inputs: Option<usize>,
     /// Second order (App. D): `f(x, v)` of (D.1b), one expression per position.
-    pub(super) field: Option<Spanned<Vec<Spanned<String>>>>,
+    pub(crate) field: Option<Spanned<Vec<Spanned<String>>>>,
     /// Second order: `G` by rows.
-    pub(super) g: Option<Spanned<Vec<Vec<f64>>>>,
+    pub(crate) g: Option<Spanned<Vec<Vec<f64>>>>,
     /// `damped`: spring, damper and drag coefficients.
-    pub(super) k: Option<Vec<f64>>,
-    pub(super) d: Option<Vec<f64>>,
-    pub(super) c: Option<Vec<f64>>,
+    pub(crate) k: Option<Vec<f64>>,
+    pub(crate) d: Option<Vec<f64>>,
+    pub(crate) c: Option<Vec<f64>>,
     /// `auv-error`: `"thesis"` or `"flipped"`.
-    pub(super) sign: Option<Spanned<String>>,
+    pub(crate) sign: Option<Spanned<String>>,
     /// `omnidirectional`: commands in the body frame (default) or the world frame.
-    pub(super) body_frame: Option<bool>,
+    pub(crate) body_frame: Option<bool>,
     /// The disturbance `δ(t, x)`: one expression per state (first order) or
     /// per velocity (second order).
-    pub(super) w: Option<Spanned<Vec<Spanned<String>>>>,
+    pub(crate) w: Option<Spanned<Vec<Spanned<String>>>>,
     #[serde(default)]
-    pub(super) params: BTreeMap<String, f64>,
+    pub(crate) params: BTreeMap<String, f64>,
 }
 
 /// A box `{ lower = [...], upper = [...] }` or a ball `{ radius = R }`.

@@ -1,0 +1,205 @@
+//! The navigation scenario as written: serde types for each table, with
+//! their positions kept for error messages.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::input::semantics_value::SemanticsValue;
+use crate::input::time_value::TimeValue;
+use crate::scenario::tube_nmpc::raw::RawModel;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawScenario {
+    #[allow(dead_code)]
+    kind: String,
+    pub(super) name: Option<String>,
+    pub(super) description: Option<String>,
+    #[serde(default)]
+    pub(super) semantics: SemanticsValue,
+    pub(super) workspace: Spanned<RawWorkspace>,
+    #[serde(default)]
+    pub(super) rois: Vec<Spanned<RawRoi>>,
+    pub(super) classes: Vec<Spanned<RawClass>>,
+    #[serde(default)]
+    pub(super) robots: Vec<Spanned<RawRobot>>,
+    /// Draws RoI and robots instead of listing them.
+    pub(super) random: Option<Spanned<RawRandom>>,
+    pub(super) transitions: Option<Spanned<RawTransitions>>,
+    pub(super) planning: Option<Spanned<RawPlanning>>,
+    pub(super) execution: Option<Spanned<RawExecution>>,
+    pub(super) thesis: Option<Spanned<RawThesis>>,
+}
+
+/// `W`, a box.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawWorkspace {
+    pub(super) lower: Vec<f64>,
+    pub(super) upper: Vec<f64>,
+}
+
+/// A RoI `B(y_z, p_z)`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRoi {
+    pub(super) name: Spanned<String>,
+    pub(super) centre: Vec<f64>,
+    pub(super) radius: f64,
+    /// Propositions that hold here for every robot (e.g. `obs`).
+    #[serde(default)]
+    pub(super) labels: Vec<String>,
+    /// An unsafe region: no transition ends here, no ball may meet it.
+    #[serde(default, rename = "unsafe")]
+    pub(super) unsafe_region: bool,
+}
+
+/// A set: a box `{ lower, upper }`, a symmetric box `{ bound }` or a
+/// Euclidean ball `{ radius }` (entered as its inscribed box).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSet {
+    pub(super) lower: Option<Vec<f64>>,
+    pub(super) upper: Option<Vec<f64>>,
+    pub(super) bound: Option<f64>,
+    pub(super) radius: Option<f64>,
+}
+
+/// A weight: `0.5` (times the identity) or a diagonal `[...]`.
+#[derive(Clone, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawWeight {
+    Scalar(f64),
+    Diagonal(Vec<f64>),
+}
+
+/// Robots that share a transition table.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawClass {
+    pub(super) name: Spanned<String>,
+    pub(super) model: Spanned<RawModel>,
+    /// The state components (from 1) that form the position.
+    pub(super) position: Option<Vec<usize>>,
+    pub(super) radius: f64,
+    /// The desired state with the position still to be set (default zeros).
+    pub(super) rest: Option<Vec<f64>>,
+    /// `U_i`.
+    pub(super) input: Spanned<RawSet>,
+    /// `V_i` (second-order models).
+    pub(super) velocity: Option<Spanned<RawSet>>,
+    /// `h`, exact.
+    pub(super) sampling: Spanned<TimeValue>,
+    /// `N` (`T = N h`).
+    pub(super) horizon: Spanned<usize>,
+    #[serde(default = "one")]
+    pub(super) substeps: usize,
+    pub(super) q: RawWeight,
+    pub(super) r: RawWeight,
+    pub(super) p: Option<RawWeight>,
+    /// Multiply `Q` and `R` by `h` (the rectangle rule for (7.8a)).
+    #[serde(default)]
+    pub(super) integral: bool,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// One robot.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRobot {
+    pub(super) name: Spanned<String>,
+    pub(super) class: Option<Spanned<String>>,
+    /// Start at the centre of this RoI, in the class's rest state.
+    pub(super) start: Option<Spanned<String>>,
+    /// Or at this position, in the class's rest state.
+    pub(super) position: Option<Vec<f64>>,
+    /// Or in this initial state.
+    pub(super) initial: Option<Vec<f64>>,
+    pub(super) sensing: f64,
+    /// `L_i` beyond the RoI's own labels: RoI name → propositions.
+    pub(super) labels: Option<Spanned<BTreeMap<String, Vec<String>>>>,
+    pub(super) formula: Spanned<String>,
+}
+
+/// Random RoI and robots (the scale study).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRandom {
+    pub(super) seed: u64,
+    pub(super) robots: usize,
+    pub(super) rois: usize,
+    /// RoI radii are drawn uniformly in this range.
+    pub(super) roi_radius: [f64; 2],
+    /// The least gap between two RoI.
+    #[serde(default = "default_gap")]
+    pub(super) gap: f64,
+    /// Every robot's sensing radius.
+    pub(super) sensing: f64,
+    /// Visits per robot task: `F[a, b] visit_k` conjunctions.
+    #[serde(default = "two")]
+    pub(super) visits: usize,
+    /// Deadlines are drawn up to this time.
+    pub(super) horizon: f64,
+    /// RoI that are unsafe for every robot.
+    #[serde(default)]
+    pub(super) unsafe_rois: usize,
+}
+
+fn default_gap() -> f64 {
+    0.2
+}
+fn two() -> usize {
+    2
+}
+
+/// Algorithm 2's limits.
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawTransitions {
+    /// Seconds a transition may take before the pair is refused.
+    pub(super) time_limit: Option<f64>,
+}
+
+/// Synthesis and Algorithm 3.
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPlanning {
+    /// Allow waiting in a RoI for this long (a self-loop; beyond Def. 7.3).
+    pub(super) dwell: Option<TimeValue>,
+    /// Re-planning rounds of Algorithm 3 before relaxing.
+    pub(super) replan_rounds: Option<usize>,
+}
+
+/// The online execution.
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawExecution {
+    /// Seconds to execute (default: long enough to decide the formulas).
+    pub(super) duration: Option<f64>,
+    pub(super) samples_per_period: Option<usize>,
+    /// Added to `𝔯_i + 𝔯_j` in the collision constraints.
+    pub(super) margin: Option<f64>,
+}
+
+/// Numbers the thesis prints.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawThesis {
+    #[serde(default)]
+    pub(super) transition_times: Vec<RawThesisTime>,
+}
+
+/// `t_i(R_s, R_d)` as printed in Section 7.4.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawThesisTime {
+    pub(super) robot: String,
+    pub(super) from: String,
+    pub(super) to: String,
+    pub(super) time: f64,
+}
