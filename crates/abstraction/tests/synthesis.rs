@@ -131,6 +131,7 @@ fn selection_finds_consistent_accepting_runs_realised_by_the_laws() {
         selections: 10,
         seed: 7,
         max_states: 1_000_000,
+        ..Options::default()
     };
     let result = synthesis::synthesize(&problem, &options).expect("synthesis");
     assert!(result.centralized.is_none(), "{:?}", result.selections);
@@ -161,6 +162,7 @@ fn recurrence_tasks_are_synthesised_with_cycles_through_the_goals() {
             selections,
             seed: 7,
             max_states: 1_000_000,
+            ..Options::default()
         };
         let result = synthesis::synthesize(&problem, &options).expect("synthesis");
         assert_eq!(result.centralized.is_some(), selections == 0);
@@ -186,6 +188,7 @@ fn strongly_coupled_goals_are_synthesised_consistently() {
         selections: 4,
         seed: 7,
         max_states: 1_000_000,
+        ..Options::default()
     };
     let result = synthesis::synthesize(&problem, &options).expect("synthesis");
     let (runs, words) = result.runs.expect("satisfiable");
@@ -206,6 +209,7 @@ fn centralized_product_finds_runs_when_no_selection_is_allowed() {
         selections: 0,
         seed: 7,
         max_states: 1_000_000,
+        ..Options::default()
     };
     let result = synthesis::synthesize(&problem, &options).expect("synthesis");
     let central = result.centralized.expect("Step 4 ran");
@@ -238,6 +242,7 @@ fn coupling_makes_simultaneous_far_goals_unsatisfiable() {
         selections: 3,
         seed: 1,
         max_states: 1_000_000,
+        ..Options::default()
     };
     let result = synthesis::synthesize(&problem, &options).expect("synthesis");
     assert!(result.runs.is_none());

@@ -118,6 +118,11 @@ pub struct RunArgs {
     /// explored product or the synthesis search (coupled-abstraction); overrides the file.
     #[arg(long, value_name = "N")]
     pub max_states: Option<usize>,
+    /// Stop before this many MiB are stored: by any product or the search (timed-plan), by the
+    /// products with automata and their searches (coupled-abstraction); default 4096;
+    /// overrides the file.
+    #[arg(long, value_name = "MIB")]
+    pub max_memory: Option<usize>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

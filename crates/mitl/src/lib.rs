@@ -7,6 +7,9 @@
 //! Everything here is exact: times are rationals ([`Time`]), and the monitor
 //! decides satisfaction of infinite lasso words without unrolling guesses.
 //! No floating point enters the semantics.
+//!
+//! The cooperative planning of Chapter 5 built on these (products, the
+//! optimal lasso search, `solve`) is the `planning` crate.
 #![deny(missing_docs)]
 
 pub mod collective;
@@ -16,7 +19,6 @@ pub mod interval;
 pub mod monitor;
 mod nnf;
 pub mod parse;
-pub mod plan;
 pub mod print;
 pub mod semantics;
 pub mod tba;

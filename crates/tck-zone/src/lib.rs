@@ -1,5 +1,5 @@
 //! An independent emptiness checker for the TChecker files Marmot exports
-//! (`mitl::plan::tck`, `mitl::tba::tck`), so that their verdicts can be
+//! (`planning::tck`, `mitl::tba::tck`), so that their verdicts can be
 //! confirmed without TChecker itself and by another algorithm than the
 //! planner's: zones (difference-bound matrices) instead of integer clock
 //! ticks on explicit products.

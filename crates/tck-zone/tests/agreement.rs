@@ -1,7 +1,7 @@
 //! The point of the crate: Marmot's planner (integer clock ticks on explicit
-//! products, `mitl::plan::solve`) and this zone-graph checker, run on the
+//! products, `planning::solve`) and this zone-graph checker, run on the
 //! TChecker exports of the same random two-agent problems
-//! (`mitl::plan::tck_exports`), give the same emptiness verdicts:
+//! (`planning::tck_exports`), give the same emptiness verdicts:
 //! * the local Büchi WTS of agent `i` (Def. 5.5) is empty ⇔ `local-i.tck` is;
 //! * the problem is unsatisfiable ⇔ `global.tck` (Defs. 5.7, 5.9) is empty.
 //!
@@ -13,15 +13,15 @@
 //! the locations they join; `||` in team letters; see `docs/tck-zone.md`);
 //! `exports_follow_tcheckers_rules` checks them as they are.
 
-#[path = "../../mitl/tests/common/mod.rs"]
+#[path = "../../planning/tests/common/mod.rs"]
 mod common;
 
 use std::cell::RefCell;
 
 use common::problems::{arb_problem, example_5_1, half};
-use mitl::plan::{solve, tck_exports, Agent, Emptiness, Options, Outcome, PlanError, Problem};
 use mitl::tba::Limits;
 use mitl::{parse, Semantics, Wts};
+use planning::{solve, tck_exports, Agent, Emptiness, Options, Outcome, PlanError, Problem};
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use tck_zone::{check, CheckError, Verdict};
 

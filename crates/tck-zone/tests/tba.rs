@@ -10,10 +10,10 @@
 //! (and `div` could stay in `div1` while the automaton looped without time
 //! passing). `an_automaton_that_stops_is_not_accepted` checks the fix.
 
-use mitl::plan::{solve, Agent, Options, Outcome, Problem};
 use mitl::tba::tck::to_tck;
 use mitl::tba::{translate_within, Limits, Tba};
 use mitl::{parse, translate, Formula, Semantics, Time, Wts};
+use planning::{solve, Agent, Options, Outcome, Problem};
 use proptest::prelude::*;
 use tck_zone::{check, CheckError, Verdict};
 

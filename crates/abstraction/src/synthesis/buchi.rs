@@ -1,6 +1,6 @@
 //! Steps 1-2 of Section 6.5.4: the TBA of a formula (`mitl::translate`,
 //! Step 1) and the local Büchi WTS of a system with it (Defs. 5.4-5.5,
-//! `mitl::plan::optimal_run`, Step 2), searched for its optimal accepting
+//! `planning::optimal_run`, Step 2), searched for its optimal accepting
 //! lasso.
 //!
 //! Every transition of the abstraction lasts exactly `δt` (Def. 6.2), so
@@ -11,9 +11,8 @@
 
 use std::hash::Hash;
 
-use mitl::plan::{optimal_run, LabelledSystem, SystemPlan, SystemRunError};
-use mitl::time::common_denominator;
 use mitl::{translate, Formula, Semantics, Tba, Time};
+use planning::{optimal_run, Budget, LabelledSystem, SystemPlan, SystemRunError, TickScale};
 
 use crate::synthesis::SynthesisError;
 
@@ -21,7 +20,7 @@ use crate::synthesis::SynthesisError;
 /// product with a system of `δt`-transitions.
 pub(crate) struct Automaton {
     tba: Tba,
-    scale: i128,
+    scale: TickScale,
     formula: String,
 }
 
@@ -42,7 +41,7 @@ impl Automaton {
             reason: e.to_string(),
         })?;
         let times: Vec<Time> = tba.constants().chain([dt]).collect();
-        let scale = common_denominator(&times).ok_or(SynthesisError::Overflow)?;
+        let scale = TickScale::of(&times).ok_or(SynthesisError::Overflow)?;
         if step_ticks(dt, scale).is_none() {
             return Err(SynthesisError::Overflow);
         }
@@ -58,20 +57,29 @@ impl Automaton {
     /// automaton; `what` names the product in errors.
     ///
     /// # Errors
-    /// More than `max_states` product or search states.
+    /// More product or search states, or bytes, than `budget` allows.
     pub fn plan<Y: LabelledSystem>(
         &self,
         system: &mut Y,
-        max_states: usize,
+        budget: Budget,
         what: &str,
     ) -> Result<SystemPlan<Y::State>, SynthesisError>
     where
         Y::State: Clone + Eq + Hash,
     {
-        optimal_run(system, &self.tba, self.scale, max_states).map_err(|e| match e {
+        optimal_run(system, &self.tba, self.scale, budget).map_err(|e| match e {
             SystemRunError::TooManyStates { what: part, limit } => SynthesisError::TooManyStates {
                 what: format!("{what} ({part})"),
                 limit,
+            },
+            SystemRunError::TooManyBytes {
+                what: part,
+                limit,
+                states,
+            } => SynthesisError::TooManyBytes {
+                what: format!("{what} ({part})"),
+                limit,
+                states,
             },
             SystemRunError::Word(_) => SynthesisError::Overflow,
             SystemRunError::TooLarge { .. } => SynthesisError::Translate {
@@ -84,6 +92,6 @@ impl Automaton {
 }
 
 /// `dt` in ticks of `1/scale`, if whole and within `u64`.
-pub(crate) fn step_ticks(dt: Time, scale: i128) -> Option<u64> {
-    dt.to_ticks(scale).and_then(|t| u64::try_from(t).ok())
+pub(crate) fn step_ticks(dt: Time, scale: TickScale) -> Option<u64> {
+    scale.whole_ticks(&dt)
 }

@@ -13,8 +13,8 @@
 
 use std::collections::BTreeSet;
 
-use mitl::plan::LabelledSystem;
 use mitl::{Formula, Semantics, Time, TimedWord};
+use planning::{Budget, LabelledSystem, TickScale};
 
 use crate::cells::CellId;
 use crate::coupling::Coupling;
@@ -40,7 +40,7 @@ pub(crate) fn centralized<C: Coupling>(
     initial: &[CellId],
     formulas: &[Formula],
     semantics: Semantics,
-    max_states: usize,
+    budget: Budget,
 ) -> Result<Centralized, SynthesisError> {
     let abs = product.abstraction();
     let n = initial.len();
@@ -56,7 +56,7 @@ pub(crate) fn centralized<C: Coupling>(
         start: initial.iter().map(|l| l.0 as u32).collect(),
         dt,
     };
-    let plan = automaton.plan(&mut system, max_states, "product T_p ⊗ A_p")?;
+    let plan = automaton.plan(&mut system, budget, "product T_p ⊗ A_p")?;
     let buchi_states = plan.product.states;
     let Some(found) = plan.run else {
         return Ok(Centralized {
@@ -107,7 +107,7 @@ impl<C: Coupling> LabelledSystem for Joint<'_, '_, C> {
             .collect()
     }
 
-    fn successors(&mut self, t: &Tuple, scale: i128) -> Vec<(Tuple, u64)> {
+    fn successors(&mut self, t: &Tuple, scale: TickScale) -> Vec<(Tuple, u64)> {
         let dt = step_ticks(self.dt, scale).expect("the automaton's scale covers δt");
         let mut next = Vec::new();
         self.product

@@ -6,7 +6,7 @@
 //!   layer (the exploration of Table 6.1);
 //! * [`run`], [`consistency`]: lasso runs of cells and consistent runs (Def. 6.4);
 //! * `buchi`: Steps 1-2, the TBA of a formula (`mitl::translate`) and the
-//!   local Büchi WTS of a system with it (Def. 5.4, `mitl::plan::optimal_run`);
+//!   local Büchi WTS of a system with it (Def. 5.4, `planning::optimal_run`);
 //! * [`selection`]: Step 3, individually accepting runs picked to be
 //!   mutually consistent in at most `R_selec` selections;
 //! * [`centralized`]: Step 4, the product of `T_p` with the TBA of the
@@ -29,6 +29,7 @@ use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 
 use mitl::{Formula, Letter, Monitor, Semantics, Time, TimedWord, Verdict};
+use planning::Budget;
 use thiserror::Error;
 
 use crate::cells::CellId;
@@ -67,12 +68,23 @@ pub enum SynthesisError {
     #[error(transparent)]
     Abstraction(#[from] AbstractionError),
     /// An explicit model outgrew its limit.
-    #[error("the {what} exceeds {limit} states (raise the state limit, or simplify the problem)")]
+    #[error("the {what} exceeds {limit} states")]
     TooManyStates {
         /// Which model.
         what: String,
         /// The limit.
         limit: usize,
+    },
+    /// A product or search would outgrow the memory budget
+    /// ([`Options::max_bytes`]).
+    #[error("the {what} would exceed the memory budget of {limit} bytes ({} MiB) after {states} states", .limit >> 20)]
+    TooManyBytes {
+        /// Which model.
+        what: String,
+        /// The budget, in bytes.
+        limit: usize,
+        /// The states stored when the exploration stopped.
+        states: usize,
     },
     /// `δt` has no exact decimal form.
     #[error("δt = {0} cannot be written as an exact transition weight")]
@@ -110,6 +122,19 @@ pub struct Options {
     pub seed: u64,
     /// The most states of any explicit model or search.
     pub max_states: usize,
+    /// The most bytes the product of a system with an automaton, or its
+    /// search, may store (see `planning::budget`; default 4 GiB).
+    pub max_bytes: usize,
+}
+
+impl Options {
+    /// The state and byte limits of the products with automata.
+    fn budget(&self) -> Budget {
+        Budget {
+            max_states: self.max_states,
+            max_bytes: self.max_bytes,
+        }
+    }
 }
 
 impl Default for Options {
@@ -118,6 +143,7 @@ impl Default for Options {
             selections: 10,
             seed: 2019,
             max_states: 2_000_000,
+            max_bytes: Budget::DEFAULT_BYTES,
         }
     }
 }
@@ -150,7 +176,7 @@ pub struct Synthesis {
 ///
 /// # Errors
 /// [`SynthesisError`] for ill-formed formulas, models beyond
-/// `options.max_states`, or (a bug) a result that fails its re-check.
+/// `options.max_states` or `options.max_bytes`, or (a bug) a result that fails its re-check.
 ///
 /// # Panics
 /// When the numbers of initial cells, formulas and agents differ.
@@ -187,7 +213,7 @@ pub fn synthesize<C: Coupling>(
         abstraction: problem.abstraction,
         initial: &problem.initial,
         automata: &automata,
-        max_states: options.max_states,
+        budget: options.budget(),
     };
     let (selected, selections) = selection.select(options.selections, options.seed)?;
     let step3 = clock.elapsed();
@@ -201,7 +227,7 @@ pub fn synthesize<C: Coupling>(
                 &problem.initial,
                 &problem.formulas,
                 problem.semantics,
-                options.max_states,
+                options.budget(),
             )?;
             (c.runs.clone(), Some(c))
         }

@@ -29,8 +29,8 @@
 use std::collections::BTreeSet;
 
 use dynamics::SplitMix64;
-use mitl::plan::LabelledSystem;
 use mitl::{Time, TimedWord};
+use planning::{Budget, LabelledSystem, TickScale};
 
 use crate::cells::CellId;
 use crate::coupling::Coupling;
@@ -68,7 +68,8 @@ pub(crate) struct Agents<'a, C: Coupling> {
     pub initial: &'a [CellId],
     /// The TBA of each agent's formula (Step 1).
     pub automata: &'a [Automaton],
-    pub max_states: usize,
+    /// The state and byte limits of each agent's product and search.
+    pub budget: Budget,
 }
 
 impl<C: Coupling> Agents<'_, C> {
@@ -141,7 +142,7 @@ impl<C: Coupling> Agents<'_, C> {
             dt: exact(abs.discretization().dt)?,
         };
         let what = format!("product of agent {} with its automaton", i + 1);
-        let plan = self.automata[i].plan(&mut system, self.max_states, &what)?;
+        let plan = self.automata[i].plan(&mut system, self.budget, &what)?;
         let Some(found) = plan.run else {
             return Ok(None);
         };
@@ -181,7 +182,7 @@ impl<C: Coupling> LabelledSystem for Assumed<'_, C> {
     fn successors(
         &mut self,
         &(l, k): &(CellId, usize),
-        scale: i128,
+        scale: TickScale,
     ) -> Vec<((CellId, usize), u64)> {
         let dt = step_ticks(self.dt, scale).expect("the automaton's scale covers δt");
         let neighbours: Vec<CellId> = self.cells.iter().map(|r| r.at(k)).collect();

@@ -15,6 +15,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<Report> {
         semantics: args.semantics,
         write_files: args.output.out.is_some(),
         max_states: args.max_states,
+        max_memory: args.max_memory,
     };
     Ok(scenario::run(&source, options)?)
 }

@@ -41,6 +41,8 @@ pub struct RunOptions {
     pub write_files: bool,
     /// Overrides the state limit of planning searches.
     pub max_states: Option<usize>,
+    /// Overrides the memory budget of planning searches, in MiB.
+    pub max_memory: Option<usize>,
 }
 
 #[derive(Deserialize)]

@@ -1,18 +1,18 @@
-//! Explicit graphs with timed, marked arcs, and the algorithms the planner
-//! and the acceptance check run on them: strongly connected components
-//! ([`scc`]) and the optimal accepting lasso ([`lasso`]).
+//! Explicit graphs with timed, marked arcs, and the generalized Büchi
+//! emptiness test on them: strongly connected components ([`scc`]), with a
+//! fast hash map for state tables ([`hash`]).
 //!
 //! Products are explored into a [`Graph`] (reachable part only) and then
 //! searched; the graph does not know what its vertices mean, the products
-//! keep that ("products remember their origins").
+//! keep that ("products remember their origins"). Lasso acceptance
+//! ([`crate::tba::accepts()`]) explores one here; the `planning` crate
+//! explores its products into the same type and searches them (the optimal
+//! lasso search and bisimulation reduction live there).
 
-pub mod bisimulation;
 pub mod hash;
-pub mod lasso;
 pub mod scc;
 
 pub use hash::StateMap;
-pub use lasso::{optimal_lasso, Cost, Lasso, Search};
 pub use scc::{accepting_components, can_reach_accepting, tarjan};
 
 /// An arc `from → to` taking `delay` ticks and meeting the acceptance sets in `marks`.

@@ -5,7 +5,10 @@
 //! * [`translate()`]: MITL → TBA, exact for the whole language in both semantics;
 //! * [`accepts()`]: exact acceptance of lasso words (finite product + SCCs);
 //! * [`degeneralize()`]: one acceptance set of locations, by a counter;
-//! * [`dot`] and [`tck`]: Graphviz and TChecker printers.
+//! * [`dot`] and [`tck`]: Graphviz and TChecker printers;
+//! * [`ticked`]: an automaton compiled to integer ticks, for explicit-state
+//!   exploration (lasso acceptance here, the planning products of the
+//!   `planning` crate).
 //!
 //! `docs/translation.md` states the construction, its proof and its bounds.
 
@@ -15,7 +18,7 @@ pub mod degeneralize;
 pub mod dot;
 pub mod tck;
 mod tester;
-pub(crate) mod ticked;
+pub mod ticked;
 pub mod translate;
 
 pub use accept::{accepts, accepts_within, AcceptError};

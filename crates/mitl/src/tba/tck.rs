@@ -157,7 +157,7 @@ fn edge_line(
 /// The guard of `e` with the source's invariant and the target's invariant
 /// after the resets (constraints on reset clocks decided on 0); `None` when
 /// the target's invariant fails on a reset clock.
-pub(crate) fn edge_guard<'a>(tba: &'a Tba, e: &'a Edge) -> Option<Vec<&'a ClockConstraint>> {
+pub fn edge_guard<'a>(tba: &'a Tba, e: &'a Edge) -> Option<Vec<&'a ClockConstraint>> {
     let mut guard: Vec<&ClockConstraint> = e.guard.iter().chain(tba.invariant(e.source)).collect();
     for c in tba.invariant(e.target) {
         if !e.resets.contains(&c.clock) {

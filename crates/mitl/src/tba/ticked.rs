@@ -1,17 +1,18 @@
 //! A [`Tba`] compiled for explicit-state exploration: guards and invariants
 //! in integer ticks of a common time scale, letter constraints and
-//! acceptance marks as bit masks. Shared by lasso acceptance and by the
-//! planning products, so that both read the automaton the same way.
+//! acceptance marks as bit masks. Shared by lasso acceptance ([`super::accepts()`])
+//! and by the planning products of the `planning` crate, so that both read
+//! the automaton the same way.
 
 use std::collections::BTreeSet;
 
 use crate::tba::automaton::{ClockConstraint, Cmp, LocId, Tba};
 
 /// A clock constraint in ticks: `(clock, comparison, bound)`.
-pub(crate) type Tick = (usize, Cmp, i128);
+pub type Tick = (usize, Cmp, i128);
 
 /// An edge with its letter as bit masks and its guard in ticks.
-pub(crate) struct TickedEdge {
+pub struct TickedEdge {
     /// The index of the edge in the automaton.
     pub index: usize,
     /// Atoms that must hold.
@@ -30,7 +31,7 @@ pub(crate) struct TickedEdge {
 
 /// The automaton in ticks, edges by source (at most 64 atoms and sets; the
 /// callers check).
-pub(crate) struct Ticked {
+pub struct Ticked {
     /// Edges leaving each location.
     pub by_source: Vec<Vec<TickedEdge>>,
     /// The invariant of each location.
@@ -179,7 +180,7 @@ pub(crate) fn holds(cs: &[Tick], v: &[u64]) -> bool {
 }
 
 /// The atoms of `tba` in `props`, as a bit mask (at most 64 atoms).
-pub(crate) fn atom_mask(tba: &Tba, props: &BTreeSet<String>) -> u64 {
+pub fn atom_mask(tba: &Tba, props: &BTreeSet<String>) -> u64 {
     tba.atoms()
         .iter()
         .enumerate()
@@ -188,7 +189,7 @@ pub(crate) fn atom_mask(tba: &Tba, props: &BTreeSet<String>) -> u64 {
 }
 
 /// The bitmask of acceptance sets met by taking edge `e`.
-pub(crate) fn edge_marks(tba: &Tba, e: usize) -> u64 {
+pub fn edge_marks(tba: &Tba, e: usize) -> u64 {
     let edge = &tba.edges()[e];
     tba.acceptance()
         .iter()
@@ -198,7 +199,7 @@ pub(crate) fn edge_marks(tba: &Tba, e: usize) -> u64 {
 }
 
 /// The full mask of `n` acceptance sets (`n ≤ 64`).
-pub(crate) fn full_mask(n: usize) -> u64 {
+pub fn full_mask(n: usize) -> u64 {
     if n >= 64 {
         u64::MAX
     } else {

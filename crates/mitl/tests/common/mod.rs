@@ -4,5 +4,4 @@
 
 pub mod formulas;
 pub mod naive;
-pub mod problems;
 pub mod words;

@@ -16,7 +16,7 @@
 //! dt = 1e-4                                # time step (6.9); default τ+
 //! lo = [-4, -7]                            # region of interest
 //! hi = [8, 7]
-//! [synthesis]                              # selections (R_selec), seed, max_states,
+//! [synthesis]                              # selections (R_selec), seed, max_states, max_memory,
 //! selections = 10                          # product_steps, max_product_states, samples_per_step
 //! [[regions]]
 //! name = "goal"
@@ -95,6 +95,12 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             .max_states
             .or(settings.max_states)
             .unwrap_or(Options::default().max_states),
+        max_bytes: options
+            .max_memory
+            .or(settings.max_memory)
+            .map_or(Options::default().max_bytes, |mib| {
+                mib.saturating_mul(1 << 20)
+            }),
     };
     let result = synthesis::synthesize(&problem, &search)
         .map_err(|e| source.error(state_limit(e, settings.selections)))?;
@@ -130,6 +136,15 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
 /// (Step 4, run after every selection failed) outgrows it, the tasks are
 /// neither shown satisfiable nor unsatisfiable, and the message says so.
 fn state_limit(e: synthesis::SynthesisError, selections: usize) -> String {
+    if let synthesis::SynthesisError::TooManyBytes { what, .. } = &e {
+        let raise = "raise `max_memory` (MiB) in [synthesis] or pass `--max-memory`";
+        let undecided = if what.contains("T_p ⊗ A_p") {
+            format!("satisfiability undecided: {selections} selection(s) found no consistent runs, and ")
+        } else {
+            String::new()
+        };
+        return format!("{undecided}{e}; {raise}");
+    }
     let synthesis::SynthesisError::TooManyStates { what, limit } = &e else {
         return e.to_string();
     };

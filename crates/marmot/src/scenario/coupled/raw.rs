@@ -74,6 +74,9 @@ pub(super) struct RawSynthesis {
     pub(super) seed: u64,
     /// The most states of any synthesis model (`--max-states` overrides).
     pub(super) max_states: Option<usize>,
+    /// The most MiB of a product with an automaton or its search
+    /// (`--max-memory` overrides).
+    pub(super) max_memory: Option<usize>,
     /// Steps of the layered exploration of `T_p` (Table 6.1).
     #[serde(default = "default_steps")]
     pub(super) product_steps: usize,
@@ -90,6 +93,7 @@ impl Default for RawSynthesis {
             selections: default_selections(),
             seed: default_seed(),
             max_states: None,
+            max_memory: None,
             product_steps: default_steps(),
             max_product_states: None,
             samples_per_step: default_samples(),

@@ -1,6 +1,6 @@
 //! `kind = "timed-plan"`: cooperative timed planning with individual and
 //! team MITL tasks over weighted transition systems (thesis Chapter 5,
-//! Problem 5.1), solved exactly by [`mitl::plan::solve`].
+//! Problem 5.1), solved exactly by [`planning::solve`].
 //!
 //! ```toml
 //! kind = "timed-plan"
@@ -26,8 +26,8 @@ mod ticks;
 use std::collections::BTreeSet;
 use std::time::Instant;
 
-use mitl::plan::{solve, tck_exports, Agent, Options, Outcome, PlanError, Problem, Progress};
 use mitl::{Formula, Time, Wts, WtsError};
+use planning::{solve, tck_exports, Agent, Options, Outcome, PlanError, Problem, Progress};
 
 use super::RunOptions;
 use crate::input::formula_text::parse_formula_in;
@@ -55,9 +55,16 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         .max_states
         .or(raw.max_states)
         .unwrap_or(Options::default().max_states);
+    let max_bytes = options
+        .max_memory
+        .or(raw.max_memory)
+        .map_or(Options::default().max_bytes, |mib| {
+            mib.saturating_mul(1 << 20)
+        });
     let settings = Options {
         beta,
         max_states,
+        max_bytes,
         ..Options::default()
     };
     let started = Instant::now();
@@ -220,9 +227,18 @@ fn located(source: &Source, spans: &Spans, e: PlanError) -> Located {
             .map(|i| spans.agents[i].clone()),
         _ => None,
     };
+    let message = match &e {
+        PlanError::TooManyStates { .. } => {
+            format!("{e} (raise --max-states or `max_states` in the file, or simplify the problem)")
+        }
+        PlanError::TooManyBytes { .. } => format!(
+            "{e} (raise --max-memory MIB or `max_memory` in the file, or simplify the problem)"
+        ),
+        _ => e.to_string(),
+    };
     match span {
-        Some(span) => source.error_at(span, e.to_string()),
-        None => source.error(e.to_string()),
+        Some(span) => source.error_at(span, message),
+        None => source.error(message),
     }
 }
 

@@ -24,6 +24,9 @@ pub struct RawScenario {
     pub beta: Option<Spanned<TimeValue>>,
     /// The most states of any product (default 5,000,000; `--max-states` overrides).
     pub max_states: Option<usize>,
+    /// The most MiB any product or the search may store (default 4096;
+    /// `--max-memory` overrides).
+    pub max_memory: Option<usize>,
     /// Write TChecker exports of the products into `--out DIR/products/`.
     #[serde(default)]
     pub tck: bool,

@@ -3,8 +3,8 @@
 
 use std::time::Duration;
 
-use mitl::plan::{AutomatonStats, Emptiness, Outcome, Plan, Problem, ProductStats, Stats};
 use mitl::{Formula, Time, TimedRun, Wts};
+use planning::{AutomatonStats, Emptiness, Outcome, Plan, Problem, ProductStats, Stats};
 use serde_json::{json, Value};
 
 use super::raw::RawScenario;

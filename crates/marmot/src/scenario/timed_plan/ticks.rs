@@ -1,22 +1,22 @@
 //! Why the times of a timed-plan scenario have no common integer tick.
 //!
-//! `mitl::plan` moves every weight and clock constant onto integer ticks of
+//! `planning` moves every weight and clock constant onto integer ticks of
 //! `1/D`, `D` the least common denominator of them all, and accepts each
 //! time only below `2³² − 1` ticks (so that sums along a lasso stay in
-//! `u64`); beyond it, [`mitl::plan::PlanError::Overflow`] says no more. This
+//! `u64`); beyond it, [`planning::PlanError::Overflow`] says no more. This
 //! module says which written time is at fault, `D`, and the limit
 //! (docs/planning.md, "Ticks").
 
 use std::ops::Range;
 
-use mitl::plan::Problem;
 use mitl::time::common_denominator;
 use mitl::{Formula, Time, Upper};
+use planning::Problem;
 
 use super::raw::RawScenario;
 use crate::input::{Located, Source};
 
-/// The most ticks of one weight or constant that `mitl::plan` accepts.
+/// The most ticks of one weight or constant that `planning` accepts.
 const LIMIT: i128 = u32::MAX as i128;
 
 /// A time of the scenario, what it is and where it is written.

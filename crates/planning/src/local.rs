@@ -19,11 +19,16 @@
 
 use std::collections::BTreeSet;
 
-use super::system::LabelledSystem;
-use crate::graph::{can_reach_accepting, Arc, Graph, StateMap};
-use crate::tba::automaton::{LocId, Tba};
-use crate::tba::ticked::{atom_mask, full_mask, Ticked};
-use crate::wts::{StateId, Wts};
+use mitl::graph::{can_reach_accepting, Arc, Graph, StateMap};
+use mitl::tba::automaton::{LocId, Tba};
+use mitl::tba::ticked::{atom_mask, full_mask, Ticked};
+use mitl::wts::{StateId, Wts};
+
+use crate::budget::{
+    alloc_bytes, label_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
+};
+use crate::scale::{ticks, TickScale};
+use crate::system::LabelledSystem;
 
 /// The reachable product of a labelled system with a TBA (Def. 5.4), with
 /// the origin of every state and transition.
@@ -57,6 +62,8 @@ struct Systems<S> {
     labels: Vec<BTreeSet<String>>,
     letters: Vec<u64>,
     successors: Vec<Option<Vec<(u32, u64)>>>,
+    /// The bytes of the allocations the labels and successor lists own.
+    heap: usize,
 }
 
 impl<S: Clone + Eq + std::hash::Hash> Systems<S> {
@@ -67,7 +74,19 @@ impl<S: Clone + Eq + std::hash::Hash> Systems<S> {
             labels: Vec::new(),
             letters: Vec::new(),
             successors: Vec::new(),
+            heap: 0,
         }
+    }
+
+    /// The bytes stored, with the growth of the table when `more` states are added.
+    fn bytes(&self, more: usize) -> usize {
+        table_bytes::<S, u32>(self.ids.capacity())
+            + table_growth::<S, u32>(self.ids.len(), self.ids.capacity(), more)
+            + vec_bytes::<S>(self.states.capacity())
+            + vec_bytes::<BTreeSet<String>>(self.labels.capacity())
+            + vec_bytes::<u64>(self.letters.capacity())
+            + vec_bytes::<Option<Vec<(u32, u64)>>>(self.successors.capacity())
+            + self.heap
     }
 
     /// The index of `state`, labelling it when it is new.
@@ -77,6 +96,7 @@ impl<S: Clone + Eq + std::hash::Hash> Systems<S> {
         }
         let id = self.states.len() as u32;
         let label = system.label(&state);
+        self.heap += label_bytes(&label);
         self.letters.push(atom_mask(tba, &label));
         self.labels.push(label);
         self.successors.push(None);
@@ -94,13 +114,13 @@ impl<S: Clone + Eq + std::hash::Hash> Systems<S> {
         system: &mut Y,
         tba: &Tba,
         id: u32,
-        scale: i128,
+        scale: TickScale,
     ) {
         if self.successors[id as usize].is_some() {
             return;
         }
         let state = self.states[id as usize].clone();
-        let next = system
+        let next: Vec<(u32, u64)> = system
             .successors(&state, scale)
             .into_iter()
             .map(|(to, delay)| {
@@ -108,29 +128,35 @@ impl<S: Clone + Eq + std::hash::Hash> Systems<S> {
                 (self.intern(system, tba, to), delay)
             })
             .collect();
+        self.heap += alloc_bytes(vec_bytes::<(u32, u64)>(next.capacity()));
         self.successors[id as usize] = Some(next);
     }
 }
 
 /// Explores `system ⊗ tba` (see the module docs) with times in ticks of
-/// `1/scale`, storing at most `max_states` states; `tick` is called with
-/// the count every 65,536 states.
+/// `1/scale`, storing at most `budget.max_states` states and
+/// `budget.max_bytes` bytes (checked before each expansion, see
+/// [`crate::budget`]); `tick` is called with the count every 65,536 states.
 ///
 /// # Errors
-/// [`Exhausted`] when the limit is reached.
+/// [`Exceeded`] when a limit is reached.
 pub(crate) fn explore<Y: LabelledSystem>(
     system: &mut Y,
     tba: &Tba,
-    scale: i128,
-    max_states: usize,
+    scale: TickScale,
+    budget: Budget,
     tick: &mut dyn FnMut(usize),
-) -> Result<Explored<Y::State>, Exhausted> {
-    let ticked = Ticked::new(tba, scale);
+) -> Result<Explored<Y::State>, Exceeded> {
+    let ticked = Ticked::new(tba, scale.get());
     let cap = ticks(&tba.largest_constant(), scale) + 1;
     let mut systems = Systems::new();
     let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
     let mut keys: Vec<Box<[u64]>> = Vec::new();
     let mut graph = Graph::default();
+    // The bytes owned by the stored keys (two copies each) and arc lists.
+    let mut heap = 0usize;
+    let key_bytes = 2 * alloc_bytes(vec_bytes::<u64>(2 + tba.clocks().len()));
+    let mut fanout = 1;
     let start = vec![0u64; tba.clocks().len()];
     for pi in system.initial() {
         let pi = systems.intern(system, tba, pi);
@@ -178,12 +204,35 @@ pub(crate) fn explore<Y: LabelledSystem>(
                 origins.push((k as u32, edge.index as u32));
             }
         }
-        if keys.len() > max_states {
-            return Err(Exhausted(max_states));
+        if keys.len() > budget.max_states {
+            return Err(Exceeded::States(budget.max_states));
         }
+        fanout = fanout.max(arcs.len());
+        heap += alloc_bytes(vec_bytes::<Arc>(arcs.capacity()))
+            + alloc_bytes(vec_bytes::<(u32, u32)>(origins.capacity()));
         graph.succ.push(arcs);
         moves.push(origins);
         next += 1;
+        // What is stored, the origins to come, and the growth of the next
+        // expansion (at most `fanout` new states, one arc list).
+        let held = table_bytes::<Box<[u64]>, u32>(ids.capacity())
+            + vec_bytes::<Box<[u64]>>(keys.capacity())
+            + keys.len() * key_bytes
+            + vec_bytes::<Vec<Arc>>(graph.succ.capacity())
+            + vec_bytes::<Vec<(u32, u32)>>(moves.capacity())
+            + vec_bytes::<(u32, LocId)>(keys.len())
+            + heap
+            + systems.bytes(fanout);
+        let growth = table_growth::<Box<[u64]>, u32>(ids.len(), ids.capacity(), fanout)
+            + vec_growth::<Box<[u64]>>(keys.len(), keys.capacity(), fanout)
+            + vec_growth::<Vec<Arc>>(graph.succ.len(), graph.succ.capacity(), 1)
+            + vec_growth::<Vec<(u32, u32)>>(moves.len(), moves.capacity(), 1);
+        if held + growth > budget.max_bytes {
+            return Err(Exceeded::Bytes {
+                limit: budget.max_bytes,
+                states: keys.len(),
+            });
+        }
         if next % 65_536 == 0 {
             tick(next);
         }
@@ -226,24 +275,20 @@ pub struct LocalProduct {
     sets: usize,
 }
 
-/// The exploration stopped at the state limit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Exhausted(pub usize);
-
 impl LocalProduct {
-    /// Explores `wts ⊗ tba`, with times in ticks of `1/scale`, storing at
-    /// most `max_states` states; `tick` is called with the count every 65,536 states.
+    /// Explores `wts ⊗ tba`, with times in ticks of `1/scale`, within
+    /// `budget`; `tick` is called with the count every 65,536 states.
     ///
     /// # Errors
-    /// [`Exhausted`] when the limit is reached.
+    /// [`Exceeded`] when a limit is reached.
     pub(crate) fn build(
         wts: &Wts,
         tba: &Tba,
-        scale: i128,
-        max_states: usize,
+        scale: TickScale,
+        budget: Budget,
         tick: &mut dyn FnMut(usize),
-    ) -> Result<LocalProduct, Exhausted> {
-        let explored = explore(&mut &*wts, tba, scale, max_states, tick)?;
+    ) -> Result<LocalProduct, Exceeded> {
+        let explored = explore(&mut &*wts, tba, scale, budget, tick)?;
         let origin = explored
             .origin
             .iter()
@@ -347,11 +392,4 @@ pub(crate) fn intern(
     ids.insert(k.clone(), id);
     keys.push(k);
     id
-}
-
-/// `t` in ticks of `1/scale` (the scale is a common multiple of every denominator).
-pub(crate) fn ticks(t: &crate::time::Time, scale: i128) -> u64 {
-    t.to_ticks(scale)
-        .and_then(|v| u64::try_from(v).ok())
-        .expect("the scale is checked to cover every time of the problem")
 }

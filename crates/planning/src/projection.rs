@@ -8,16 +8,17 @@
 //! `T0` (the prefix duration) and again at `T0 + C`: an agent's arrivals in
 //! `[T0, T0 + C)` form its cycle, with period `C`, and the arrivals at
 //! `T0 + C` are the first ones of the next repetition. Every agent arrives in
-//! every cycle (see [`super::global`]), so no cycle is empty.
+//! every cycle (see [`crate::global`]), so no cycle is empty.
 
 use std::collections::BTreeSet;
 
-use super::global::GlobalProduct;
-use super::local::LocalProduct;
-use crate::graph::Lasso;
-use crate::time::Time;
-use crate::word::{Letter, TimedWord, WordError};
-use crate::wts::{StateId, TimedRun, Wts};
+use mitl::word::{Letter, TimedWord, WordError};
+use mitl::wts::{StateId, TimedRun, Wts};
+
+use crate::global::GlobalProduct;
+use crate::lasso::{normalise_lasso, Lasso};
+use crate::local::LocalProduct;
+use crate::scale::TickScale;
 
 /// The projected plan: one timed run per agent and the collective word.
 pub(crate) struct Projection {
@@ -48,7 +49,7 @@ pub(crate) fn project(
     locals: &[&LocalProduct],
     systems: &[&Wts],
     lasso: &Lasso,
-    scale: i128,
+    scale: TickScale,
 ) -> Result<Projection, WordError> {
     let config = |&(v, a): &(u32, usize)| -> Config {
         let agents = (0..global.agents())
@@ -70,12 +71,9 @@ pub(crate) fn project(
     let prefix_ticks = prefix.iter().map(|c| c.1).sum();
     let cycle_ticks = cycle.iter().map(|c| c.1).sum();
     let configs: Vec<Config> = prefix.into_iter().chain(cycle).collect();
-    let time = |t: u64| Time::from_ticks(t, scale).ok_or(WordError::Overflow);
     let weight = |i: usize, t: usize| {
         let w = systems[i].transitions()[t].weight;
-        w.to_ticks(scale)
-            .and_then(|w| u64::try_from(w).ok())
-            .ok_or(WordError::Overflow)
+        scale.whole_ticks(&w).ok_or(WordError::Overflow)
     };
     let n = global.agents();
     let mut visits: Vec<Vec<(StateId, u64)>> =
@@ -98,51 +96,29 @@ pub(crate) fn project(
         .into_iter()
         .map(|v| {
             let cycle_start = v.partition_point(|&(_, t)| t < prefix_ticks);
-            let timed = v
-                .into_iter()
-                .map(|(s, t)| Ok((s, time(t)?)))
-                .collect::<Result<Vec<_>, WordError>>()?;
-            Ok(TimedRun::from_visits(
-                timed,
-                cycle_start,
-                Some(time(cycle_ticks)?),
-            ))
+            let timed = v.into_iter().map(|(s, t)| (s, scale.time(t))).collect();
+            TimedRun::from_visits(timed, cycle_start, Some(scale.time(cycle_ticks)))
         })
-        .collect::<Result<Vec<_>, WordError>>()?;
-    let mut letters = positions
+        .collect();
+    let mut letters: Vec<Letter> = positions
         .iter()
         .map(|&(k, t)| {
             let props: BTreeSet<String> = (0..n)
                 .flat_map(|i| systems[i].label(configs[k].0[i].0).iter().cloned())
                 .collect();
-            Ok(Letter {
+            Letter {
                 props,
-                time: time(t)?,
-            })
+                time: scale.time(t),
+            }
         })
-        .collect::<Result<Vec<_>, WordError>>()?;
+        .collect();
     let split = positions.partition_point(|&(_, t)| t < prefix_ticks);
     let cycle_letters = letters.split_off(split);
-    let team_word = TimedWord::lasso(letters, cycle_letters, time(cycle_ticks)?)?;
+    let team_word = TimedWord::lasso(letters, cycle_letters, scale.time(cycle_ticks))?;
     Ok(Projection {
         runs,
         team_word,
         prefix_ticks,
         cycle_ticks,
     })
-}
-
-/// Rotates the cycle back over the prefix steps it repeats and cuts it to its
-/// shortest period, so that a lasso is reported in its shortest form.
-pub(crate) fn normalise_lasso<T: PartialEq>(prefix: &mut Vec<T>, cycle: &mut Vec<T>) {
-    while !prefix.is_empty() && prefix.last() == cycle.last() {
-        prefix.pop();
-        cycle.rotate_right(1);
-    }
-    let period = (1..=cycle.len())
-        .find(|&p| {
-            cycle.len().is_multiple_of(p) && (p..cycle.len()).all(|i| cycle[i] == cycle[i - p])
-        })
-        .unwrap_or(cycle.len());
-    cycle.truncate(period);
 }

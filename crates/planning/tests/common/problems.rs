@@ -4,8 +4,8 @@
 
 use std::collections::BTreeSet;
 
-use mitl::plan::{Agent, Problem};
 use mitl::{parse, Formula, Interval, Semantics, Time, Upper, Wts};
+use planning::{Agent, Problem};
 use proptest::prelude::*;
 
 use super::formulas::formulas_with;

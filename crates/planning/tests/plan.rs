@@ -6,9 +6,9 @@ mod common;
 
 use common::problems::{agent, arb_problem, example_5_1, wts};
 use mitl::collective::compose;
-use mitl::plan::{solve, Emptiness, Options, Outcome, PlanError, Problem};
 use mitl::tba::Limits;
 use mitl::{check, Formula, Semantics, Step, Time, TimedWord, Verdict, Wts};
+use planning::{solve, Emptiness, Options, Outcome, PlanError, Problem};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
@@ -253,7 +253,7 @@ fn tck_exports_are_well_formed() {
         Some("G F[0,5] (green && red)"),
         Semantics::Strict,
     );
-    let exports = mitl::plan::tck_exports(&problem, &Options::default()).expect("exports");
+    let exports = planning::tck_exports(&problem, &Options::default()).expect("exports");
     assert_eq!(
         exports.iter().map(|e| e.name.as_str()).collect::<Vec<_>>(),
         ["local-a1.tck", "local-a2.tck", "global.tck"]

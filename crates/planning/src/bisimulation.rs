@@ -5,8 +5,7 @@
 //! timed, marked paths, so searches on the quotient find the same lassos
 //! with the same costs and the same labels.
 
-use super::hash::StateMap;
-use super::{Arc, Graph};
+use mitl::graph::{Arc, Graph, StateMap};
 
 /// An arc as the refinement sees it: `(arc label, delay, marks, target block)`.
 type ArcKey = (u64, u64, u64, u32);

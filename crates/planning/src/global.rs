@@ -21,11 +21,16 @@
 //! value, so on every cycle each agent completes a transition and time
 //! diverges: accepting lassos are non-Zeno.
 
-use super::local::{intern, ticks, Exhausted, LocalProduct};
-use crate::graph::{Arc, Graph, StateMap};
-use crate::tba::automaton::{LocId, Tba};
-use crate::tba::ticked::{atom_mask, Ticked};
-use crate::wts::Wts;
+use mitl::graph::{Arc, Graph, StateMap};
+use mitl::tba::automaton::{LocId, Tba};
+use mitl::tba::ticked::{atom_mask, Ticked};
+use mitl::wts::Wts;
+
+use crate::budget::{
+    alloc_bytes, graph_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
+};
+use crate::local::{intern, LocalProduct};
+use crate::scale::{ticks, TickScale};
 
 /// The team's automaton, compiled to the problem's ticks.
 pub(crate) struct TeamAutomaton<'a> {
@@ -41,7 +46,11 @@ pub(crate) struct TeamAutomaton<'a> {
 
 impl<'a> TeamAutomaton<'a> {
     /// Compiles `tba` for the agents' local products.
-    pub fn new(tba: &'a Tba, scale: i128, agents: &[(&Wts, &LocalProduct)]) -> TeamAutomaton<'a> {
+    pub fn new(
+        tba: &'a Tba,
+        scale: TickScale,
+        agents: &[(&Wts, &LocalProduct)],
+    ) -> TeamAutomaton<'a> {
         let letters = agents
             .iter()
             .map(|(wts, local)| {
@@ -52,7 +61,7 @@ impl<'a> TeamAutomaton<'a> {
             .collect();
         TeamAutomaton {
             tba,
-            ticked: Ticked::new(tba, scale),
+            ticked: Ticked::new(tba, scale.get()),
             cap: ticks(&tba.largest_constant(), scale) + 1,
             letters,
         }
@@ -81,20 +90,22 @@ pub struct AgentPart {
 
 impl GlobalProduct {
     /// Explores the product of `locals` (restricted to live local states),
-    /// with the team automaton if any, storing at most `max_states` states.
-    /// `offsets[i]` is the first acceptance set of agent `i`; the team's sets
-    /// follow at `team_offset`.
+    /// with the team automaton if any, storing at most `budget.max_states`
+    /// states and `budget.max_bytes` bytes with the local products (checked
+    /// before each expansion, see [`crate::budget`]). `offsets[i]` is the
+    /// first acceptance set of agent `i`; the team's sets follow at
+    /// `team_offset`.
     ///
     /// # Errors
-    /// [`Exhausted`] when the limit is reached.
+    /// [`Exceeded`] when a limit is reached.
     pub(crate) fn build(
         locals: &[&LocalProduct],
         team: Option<&TeamAutomaton<'_>>,
         offsets: &[u32],
         team_offset: u32,
-        max_states: usize,
+        budget: Budget,
         tick: &mut dyn FnMut(usize),
-    ) -> Result<GlobalProduct, Exhausted> {
+    ) -> Result<GlobalProduct, Exceeded> {
         let explorer = Explorer {
             locals,
             team,
@@ -104,6 +115,11 @@ impl GlobalProduct {
         let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
         let mut keys: Vec<Box<[u64]>> = Vec::new();
         let mut graph = Graph::default();
+        // The local products read throughout, and the bytes owned by the
+        // stored keys (two copies each) and arc lists.
+        let fixed: usize = locals.iter().map(|l| graph_bytes(&l.graph)).sum();
+        let mut heap = 0usize;
+        let mut fanout = 1;
         for k in explorer.initial() {
             let id = intern(&mut ids, &mut keys, k);
             if !graph.initial.contains(&id) {
@@ -114,14 +130,37 @@ impl GlobalProduct {
         while next < keys.len() {
             let mut arcs = Vec::new();
             for (k, delay, marks) in explorer.successors(&keys[next]) {
+                let before = keys.len();
+                let key = alloc_bytes(vec_bytes::<u64>(k.len()));
                 let to = intern(&mut ids, &mut keys, k);
+                if keys.len() > before {
+                    heap += 2 * key;
+                }
                 arcs.push(Arc { to, delay, marks });
             }
-            if keys.len() > max_states {
-                return Err(Exhausted(max_states));
+            if keys.len() > budget.max_states {
+                return Err(Exceeded::States(budget.max_states));
             }
+            fanout = fanout.max(arcs.len());
+            heap += alloc_bytes(vec_bytes::<Arc>(arcs.capacity()));
             graph.succ.push(arcs);
             next += 1;
+            // What is stored, and the growth of the next expansion (at most
+            // `fanout` new states, one arc list).
+            let held = fixed
+                + table_bytes::<Box<[u64]>, u32>(ids.capacity())
+                + vec_bytes::<Box<[u64]>>(keys.capacity())
+                + vec_bytes::<Vec<Arc>>(graph.succ.capacity())
+                + heap;
+            let growth = table_growth::<Box<[u64]>, u32>(ids.len(), ids.capacity(), fanout)
+                + vec_growth::<Box<[u64]>>(keys.len(), keys.capacity(), fanout)
+                + vec_growth::<Vec<Arc>>(graph.succ.len(), graph.succ.capacity(), 1);
+            if held + growth > budget.max_bytes {
+                return Err(Exceeded::Bytes {
+                    limit: budget.max_bytes,
+                    states: keys.len(),
+                });
+            }
             if next % 65_536 == 0 {
                 tick(next);
             }

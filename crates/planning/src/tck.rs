@@ -32,15 +32,60 @@
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::fmt::Write;
 
-use super::Agent;
-use crate::tba::automaton::{ClockConstraint, Edge, LetterConstraint, Tba};
-use crate::tba::ticked::edge_marks;
-use crate::tba::{degeneralize, tck};
-use crate::wts::StateId;
+use mitl::tba::automaton::{ClockConstraint, Edge, LetterConstraint, Tba};
+use mitl::tba::ticked::edge_marks;
+use mitl::tba::{degeneralize, tck, AcceptanceSet};
+use mitl::time::Time;
+use mitl::wts::StateId;
+
+use crate::problem::{Agent, Options, PlanError, Problem};
+use crate::scale::TickScale;
+use crate::solve::{automata, check_propositions, tick_scale};
+
+/// A TChecker file of the symbolic products (see [`tck`]): its name, its
+/// text and the labels of its acceptance condition.
+pub struct TckExport {
+    /// `local-<agent>.tck` or `global.tck`.
+    pub name: String,
+    /// The TChecker system.
+    pub text: String,
+    /// The labels to pass to `tck-liveness -l`.
+    pub labels: Vec<String>,
+}
+
+/// The TChecker exports of every local Büchi WTS and of the global one.
+///
+/// # Errors
+/// As [`crate::solve()`] for ill-formed problems and formulas beyond the limits.
+pub fn tck_exports(problem: &Problem, options: &Options) -> Result<Vec<TckExport>, PlanError> {
+    check_propositions(problem)?;
+    let (automata, team) = automata(problem, options)?;
+    let scale = tick_scale(problem, automata.iter().chain(&team))?;
+    let mut out: Vec<TckExport> = problem
+        .agents
+        .iter()
+        .zip(&automata)
+        .map(|(a, tba)| {
+            let (text, labels) = local_tck(a, tba, scale);
+            TckExport {
+                name: format!("local-{}.tck", a.name),
+                text,
+                labels,
+            }
+        })
+        .collect();
+    let (text, labels) = global_tck(&problem.agents, &automata, team.as_ref(), scale);
+    out.push(TckExport {
+        name: "global.tck".to_string(),
+        text,
+        labels,
+    });
+    Ok(out)
+}
 
 /// The local Büchi WTS of `agent` with its automaton `tba` (Def. 5.5), times
 /// in ticks of `1/scale`; returns the file and the labels to check.
-pub fn local_tck(agent: &Agent, tba: &Tba, scale: i128) -> (String, Vec<String>) {
+pub fn local_tck(agent: &Agent, tba: &Tba, scale: TickScale) -> (String, Vec<String>) {
     let mut s = String::new();
     let labels = acceptance_labels(0, tba);
     header(
@@ -60,7 +105,7 @@ pub fn global_tck(
     agents: &[Agent],
     automata: &[Tba],
     team: Option<&Tba>,
-    scale: i128,
+    scale: TickScale,
 ) -> (String, Vec<String>) {
     let mut labels: Vec<String> = automata
         .iter()
@@ -89,7 +134,7 @@ pub fn global_tck(
     (s, labels)
 }
 
-fn header(s: &mut String, what: &str, scale: i128, labels: &[String]) {
+fn header(s: &mut String, what: &str, scale: TickScale, labels: &[String]) {
     let _ = writeln!(
         s,
         "# Marmot: {what}; one time unit = {scale} here\n# check: tck-liveness -a couvscc -l {} FILE",
@@ -106,7 +151,14 @@ fn acceptance_labels(i: usize, tba: &Tba) -> Vec<String> {
 }
 
 /// One agent's process (see the module docs); `global` adds the team's variables.
-fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: i128, global: bool) {
+fn agent_process(
+    s: &mut String,
+    i: usize,
+    agent: &Agent,
+    tba: &Tba,
+    scale: TickScale,
+    global: bool,
+) {
     let wts = &agent.wts;
     let y = format!("y{i}");
     let _ = writeln!(s, "clock:1:{y}");
@@ -212,14 +264,14 @@ fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: i128
 }
 
 /// The team process over the degeneralized team automaton (see the module docs).
-fn team_process(s: &mut String, agents: &[Agent], team: &Tba, scale: i128) {
+fn team_process(s: &mut String, agents: &[Agent], team: &Tba, scale: TickScale) {
     let team = degeneralize(team);
     for k in 0..team.clocks().len() {
         let _ = writeln!(s, "clock:1:g_c{k}");
     }
     s.push_str("clock:1:team_z\nprocess:team\nlocation:team:team_init{initial:}\n");
     let accepting: BTreeSet<u32> = match team.acceptance().first() {
-        Some(crate::tba::AcceptanceSet::Locations(set)) => set.iter().map(|l| l.0).collect(),
+        Some(AcceptanceSet::Locations(set)) => set.iter().map(|l| l.0).collect(),
         _ => (0..team.locations().len() as u32).collect(),
     };
     for l in 0..team.locations().len() as u32 {
@@ -315,13 +367,13 @@ fn edge_guard(
     tba: &Tba,
     e: &Edge,
     clock: &dyn Fn(u32) -> String,
-    scale: i128,
+    scale: TickScale,
 ) -> Option<Vec<String>> {
     let guard = tck::edge_guard(tba, e)?;
     Some(guard.iter().map(|c| constraint(c, clock, scale)).collect())
 }
 
-fn constraint(c: &ClockConstraint, clock: &dyn Fn(u32) -> String, scale: i128) -> String {
+fn constraint(c: &ClockConstraint, clock: &dyn Fn(u32) -> String, scale: TickScale) -> String {
     format!(
         "{}{}{}",
         clock(c.clock.0),
@@ -341,8 +393,9 @@ fn attrs(guard: &[String], act: &[String]) -> String {
     out.join(" : ")
 }
 
-fn ticks(t: &crate::time::Time, scale: i128) -> i128 {
-    t.to_ticks(scale)
+fn ticks(t: &Time, scale: TickScale) -> i128 {
+    scale
+        .ticks(t)
         .expect("the scale covers every time of the problem")
 }
 

@@ -4,10 +4,11 @@
 
 use std::collections::BTreeSet;
 
-use mitl::plan::{
-    optimal_run, solve, Agent, LabelledSystem, Options, Outcome, Problem, SystemRunError,
-};
 use mitl::{check, parse, translate, Formula, Letter, Semantics, Time, TimedWord, Verdict, Wts};
+use planning::{
+    optimal_run, solve, Agent, Budget, LabelledSystem, Options, Outcome, Problem, SystemRunError,
+    TickScale,
+};
 
 fn t(s: &str) -> Time {
     s.parse().expect("time")
@@ -46,11 +47,24 @@ impl LabelledSystem for Walker {
         Walker::label(*state)
     }
 
-    fn successors(&mut self, state: &i64, scale: i128) -> Vec<(i64, u64)> {
+    fn successors(&mut self, state: &i64, scale: TickScale) -> Vec<(i64, u64)> {
         Walker::moves(*state)
             .into_iter()
-            .map(|(p, d)| (p, d.to_ticks(scale).expect("whole") as u64))
+            .map(|(p, d)| (p, scale.ticks(&d).expect("whole") as u64))
             .collect()
+    }
+}
+
+/// Half-unit ticks, the walker's scale.
+fn halves() -> TickScale {
+    TickScale::new(2).expect("positive")
+}
+
+/// A budget of `max_states` states (and the default bytes).
+fn limit(max_states: usize) -> Budget {
+    Budget {
+        max_states,
+        ..Budget::default()
     }
 }
 
@@ -170,7 +184,7 @@ fn optimal_runs_of_an_on_the_fly_system_agree_with_solve_and_the_monitor() {
     for (text, semantics) in cases {
         let formula = parse(text).expect("formula");
         let tba = translate(&formula, semantics).expect("translates");
-        let plan = optimal_run(&mut Walker, &tba, 2, 100_000).expect("small");
+        let plan = optimal_run(&mut Walker, &tba, halves(), limit(100_000)).expect("small");
         let reference = brute_force(text, semantics, bound);
         let Some(run) = plan.run else {
             assert_eq!(reference, None, "{text}: the enumeration found a run");
@@ -243,10 +257,10 @@ fn a_wts_is_planned_as_by_solve() {
         };
         let solved = solve(&problem, &Options::default(), &mut ()).expect("plans");
         let tba = translate(&f, Semantics::Weak).expect("translates");
-        let plan = optimal_run(&mut &wts, &tba, 2, 100_000).expect("small");
+        let plan = optimal_run(&mut &wts, &tba, halves(), limit(100_000)).expect("small");
         match (solved, plan.run) {
             (Outcome::Satisfiable(p, _), Some(run)) => {
-                let cost = Time::from_ticks(run.prefix_ticks + run.cycle_ticks, 2).expect("time");
+                let cost = halves().time(run.prefix_ticks + run.cycle_ticks);
                 assert_eq!(Some(cost), p.prefix.checked_add(&p.cycle), "{formula}");
                 assert_eq!(
                     check(&f, &run.word, Semantics::Weak),
@@ -265,12 +279,12 @@ fn a_wts_is_planned_as_by_solve() {
 fn a_coarse_scale_and_the_state_limit_are_errors() {
     let tba = translate(&parse("G F[0,0.25] goal").expect("f"), Semantics::Weak).expect("tba");
     assert!(matches!(
-        optimal_run(&mut Walker, &tba, 2, 100_000),
-        Err(SystemRunError::Scale { scale: 2, .. })
+        optimal_run(&mut Walker, &tba, halves(), limit(100_000)),
+        Err(SystemRunError::Scale { scale, .. }) if scale == halves()
     ));
     let tba = translate(&parse("G F goal && G F far").expect("f"), Semantics::Weak).expect("tba");
     assert_eq!(
-        optimal_run(&mut Walker, &tba, 2, 3),
+        optimal_run(&mut Walker, &tba, halves(), limit(3)),
         Err(SystemRunError::TooManyStates {
             what: "local Büchi WTS",
             limit: 3

@@ -26,9 +26,11 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::hash::StateMap;
-use super::scc::{accepting_components, tarjan};
-use super::Graph;
+use mitl::graph::{accepting_components, tarjan, Graph, StateMap};
+
+use crate::budget::{
+    graph_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
+};
 
 /// The weight β of the cycle, as a ratio `num/den` with `num, den > 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,8 +73,9 @@ pub enum Search {
     Found(Lasso, usize),
     /// No accepting lasso exists.
     Empty,
-    /// More than the allowed number of search states were stored.
-    Exhausted(usize),
+    /// The search would have stored more search states, or more bytes,
+    /// than its budget allows.
+    Exhausted(Exceeded),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -82,13 +85,14 @@ enum Node {
 }
 
 /// The optimal accepting lasso of `graph` whose cycle meets every set of
-/// `full`, for the cycle weight `beta`, storing at most `max_states` search
-/// states.
+/// `full`, for the cycle weight `beta`, storing at most `budget.max_states`
+/// search states and at most `budget.max_bytes` bytes with the graph it
+/// searches (checked before each expansion, see [`crate::budget`]).
 ///
 /// # Complexity
 /// `O(S log S)` for the `S` search states cheaper than the optimum; at most
 /// `|V| + |V|² · 2^k` for `k` acceptance sets, far fewer in practice.
-pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) -> Search {
+pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Search {
     let comp = tarjan(graph);
     let accepting = accepting_components(graph, &comp, full);
     if !accepting.iter().any(|&a| a) {
@@ -96,6 +100,10 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
     }
     let order = distances(graph);
     let to_sets = set_distances(graph, full);
+    // The graph and the tables above, held throughout the search.
+    let fixed = graph_bytes(graph)
+        + vec_bytes::<u64>(graph.num_vertices()) * (2 + to_sets.len())
+        + vec_bytes::<bool>(accepting.len());
     let estimate = |node: Node| -> Option<u128> {
         match node {
             Node::Prefix(_) => Some(0),
@@ -142,11 +150,49 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, max_states: usize) ->
                 }
             },
         );
-        if best.len() > max_states {
-            return Search::Exhausted(max_states);
+        if best.len() > budget.max_states {
+            return Search::Exhausted(Exceeded::States(budget.max_states));
+        }
+        // The next expansion adds at most one entry per arc.
+        let more = graph.succ[node_vertex(node) as usize].len().max(1) * 2;
+        let held = fixed
+            + table_bytes::<Node, u128>(best.capacity())
+            + table_bytes::<Node, (Node, usize)>(parent.capacity())
+            + vec_bytes::<Reverse<(u128, u128, Node)>>(heap.capacity());
+        let growth = table_growth::<Node, u128>(best.len(), best.capacity(), more)
+            + table_growth::<Node, (Node, usize)>(parent.len(), parent.capacity(), more)
+            + vec_growth::<Reverse<(u128, u128, Node)>>(heap.len(), heap.capacity(), more);
+        if held + growth > budget.max_bytes {
+            return Search::Exhausted(Exceeded::Bytes {
+                limit: budget.max_bytes,
+                states: best.len(),
+            });
         }
     }
     Search::Empty
+}
+
+/// The graph vertex of a search state.
+fn node_vertex(node: Node) -> u32 {
+    match node {
+        Node::Prefix(u) => u,
+        Node::Cycle { at, .. } => at,
+    }
+}
+
+/// Rotates the cycle back over the prefix steps it repeats and cuts it to its
+/// shortest period, so that a lasso is reported in its shortest form.
+pub(crate) fn normalise_lasso<T: PartialEq>(prefix: &mut Vec<T>, cycle: &mut Vec<T>) {
+    while !prefix.is_empty() && prefix.last() == cycle.last() {
+        prefix.pop();
+        cycle.rotate_right(1);
+    }
+    let period = (1..=cycle.len())
+        .find(|&p| {
+            cycle.len().is_multiple_of(p) && (p..cycle.len()).all(|i| cycle[i] == cycle[i - p])
+        })
+        .unwrap_or(cycle.len());
+    cycle.truncate(period);
 }
 
 /// Calls `visit(next node, arc index, added cost)` for each search move from `node`.
@@ -157,10 +203,7 @@ fn moves(
     beta: Cost,
     mut visit: impl FnMut(Node, usize, u128),
 ) {
-    let from = match node {
-        Node::Prefix(u) => u,
-        Node::Cycle { at, .. } => at,
-    };
+    let from = node_vertex(node);
     let here = comp[from as usize];
     let after = |w: u32, anchor: u32| (order[w as usize], w) >= (order[anchor as usize], anchor);
     for (i, arc) in graph.succ[from as usize].iter().enumerate() {
@@ -298,7 +341,15 @@ fn rebuild(graph: &Graph, parent: &StateMap<Node, (Node, usize)>, goal: Node) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::graph::Arc;
+    use mitl::graph::Arc;
+
+    /// A budget of `max_states` search states (and the default bytes).
+    fn states(max_states: usize) -> Budget {
+        Budget {
+            max_states,
+            ..Budget::default()
+        }
+    }
 
     fn graph(n: usize, arcs: &[(u32, u32, u64, u64)]) -> Graph {
         let mut g = Graph {
@@ -359,9 +410,9 @@ mod tests {
             3,
             &[(0, 1, 1, 0), (1, 1, 10, 1), (0, 2, 5, 0), (2, 2, 1, 1)],
         );
-        let l = found(optimal_lasso(&g, 1, Cost::MAKESPAN, 1000));
+        let l = found(optimal_lasso(&g, 1, Cost::MAKESPAN, states(1000)));
         assert_eq!((l.prefix_ticks, l.cycle_ticks, l.anchor), (5, 1, 2));
-        let l = found(optimal_lasso(&g, 1, Cost { num: 1, den: 10 }, 1000));
+        let l = found(optimal_lasso(&g, 1, Cost { num: 1, den: 10 }, states(1000)));
         assert_eq!((l.prefix_ticks, l.cycle_ticks, l.anchor), (1, 10, 1));
     }
 
@@ -379,11 +430,11 @@ mod tests {
                 (3, 3, 1, 0),
             ],
         );
-        let l = found(optimal_lasso(&g, 0b11, Cost::MAKESPAN, 1000));
+        let l = found(optimal_lasso(&g, 0b11, Cost::MAKESPAN, states(1000)));
         assert_eq!((l.prefix_ticks, l.cycle_ticks), (1, 5));
         assert_eq!(l.cycle.first().map(|c| c.0), Some(1));
         assert_eq!(
-            optimal_lasso(&g, 0b100, Cost::MAKESPAN, 1000),
+            optimal_lasso(&g, 0b100, Cost::MAKESPAN, states(1000)),
             Search::Empty
         );
     }
@@ -415,7 +466,7 @@ mod tests {
                 den: 1 + next(3),
             };
             let reference = brute_force(&g, 0b11, beta, 5);
-            match optimal_lasso(&g, 0b11, beta, 100_000) {
+            match optimal_lasso(&g, 0b11, beta, states(100_000)) {
                 Search::Found(l, _) => {
                     let cost = beta.of(l.prefix_ticks, l.cycle_ticks);
                     if let Some(r) = reference {

@@ -1,4 +1,4 @@
-//! The products reduced by strong bisimulation ([`crate::graph::bisimulation`])
+//! The products reduced by strong bisimulation ([`crate::bisimulation`])
 //! before they are searched.
 //!
 //! The search and the projection observe of a local state only its WTS
@@ -11,10 +11,11 @@
 //! clock values) that no longer matters disappears. Only states that can
 //! still reach an accepting cycle are kept.
 
-use super::global::GlobalProduct;
-use super::local::LocalProduct;
-use crate::graph::bisimulation::{bisimulation, quotient};
-use crate::graph::{can_reach_accepting, StateMap};
+use mitl::graph::{can_reach_accepting, StateMap};
+
+use crate::bisimulation::{bisimulation, quotient};
+use crate::global::GlobalProduct;
+use crate::local::LocalProduct;
 
 impl LocalProduct {
     /// The bisimulation quotient of the live part (see the module docs).

@@ -1,12 +1,12 @@
 //! Cost of cooperative planning (Chapter 5) on grid worlds: translation of
 //! the task formulas, the local Büchi WTS of one agent (Def. 5.4), and the
 //! global Büchi WTS of 2 to 6 agents (Defs. 5.6, 5.8) with the optimal lasso
-//! search, through [`mitl::plan::solve`].
+//! search, through [`planning::solve`].
 //!
-//! `cargo bench -p mitl --bench plan` runs the criterion groups (whole
+//! `cargo bench -p planning --bench plan` runs the criterion groups (whole
 //! `solve` calls, and `translate` alone). With `PLAN_TABLE=1` the binary
 //! instead solves every case of the tables (larger ones included) and prints
-//! the sizes and per-phase times of [`mitl::plan::Stats`], the best of
+//! the sizes and per-phase times of [`planning::Stats`], the best of
 //! `PLAN_REPS` runs (default 3); `PLAN_GROUP=translate|local|global` to one
 //! table and `PLAN_CASE=<name>` to one case,
 //! for measuring its peak RSS with `/usr/bin/time -f %M`. The results are in
@@ -20,9 +20,9 @@ use std::time::{Duration, Instant};
 
 use criterion::{black_box, BenchmarkId, Criterion, Throughput};
 use fixtures::{agent_task, all_meet, formula_of, meet_window, recharge, safe, single, Grid};
-use mitl::plan::{solve, Options, Outcome, Problem, Progress, Stats};
 use mitl::tba::translate;
 use mitl::Semantics;
+use planning::{solve, Options, Outcome, Problem, Progress, Stats};
 
 /// One planning problem of the tables.
 struct Case {
@@ -358,7 +358,7 @@ fn print_cases(cases: Vec<Case>, only: Option<&str>, reps: usize) {
             Err(e) => println!("| {} | {e} |", case.name),
             Ok(m) => {
                 let s = &m.stats;
-                let sum = |f: fn(&mitl::plan::ProductStats) -> usize| {
+                let sum = |f: fn(&planning::ProductStats) -> usize| {
                     s.local_products.iter().map(f).sum::<usize>()
                 };
                 let (ls, lt) = (sum(|p| p.states), sum(|p| p.transitions));
