@@ -194,6 +194,15 @@ fn bad_scenarios_are_located_errors() {
         "0",
     ]);
     assert!(err.contains("exceeds 0 states"), "{err}");
+    let err = bad(&[
+        "run",
+        &write(&dir, "f.toml", &base("G F p", "")),
+        "--max-memory",
+        "0",
+    ]);
+    for part in ["memory budget of 0 bytes", "--max-memory", "`max_memory`"] {
+        assert!(err.contains(part), "`{part}` missing: {err}");
+    }
 }
 
 #[test]

@@ -237,7 +237,7 @@ fn random_problems_agree_with_brute_force() {
 }
 
 #[test]
-#[ignore = "long run: cargo test -p mitl --release --test plan -- --ignored"]
+#[ignore = "long run: cargo test -p planning --release --test plan -- --ignored"]
 fn random_problems_agree_with_brute_force_long() {
     random_problems(1_000, 200_000);
 }
