@@ -35,6 +35,8 @@ pub struct PipelineSettings {
     pub limits: Limits,
     /// The most states of a product or search.
     pub max_states: usize,
+    /// The most bytes of one robot's product and search.
+    pub max_bytes: usize,
     /// Planning threads.
     pub threads: usize,
     /// Slack of the geometric checks.
@@ -52,6 +54,7 @@ impl Default for PipelineSettings {
             relax_scope: a.scope,
             limits: s.limits,
             max_states: s.max_states,
+            max_bytes: s.max_bytes,
             threads: s.threads,
             tolerance: 0.0,
         }
@@ -65,6 +68,7 @@ impl PipelineSettings {
             semantics: self.semantics,
             limits: self.limits,
             max_states: self.max_states,
+            max_bytes: self.max_bytes,
             dwell: self.dwell,
             threads: self.threads,
         }

@@ -1,7 +1,7 @@
 //! Control synthesis (Section 7.3.3, Fig. 7.1), one robot at a time: the
 //! TBA `A_i` of `φ_i`, the product of the WTS `T_i` (Def. 7.3) with it,
 //! and its optimal accepting lasso (Chapter 5's planner,
-//! `mitl::plan::optimal_run`), turned into the [`Route`] the execution
+//! `planning::optimal_run`), turned into the [`Route`] the execution
 //! follows. No product across robots is built: the robots' couplings
 //! (collisions) are left to the online DFHOCP (7.8), which is the
 //! chapter's claim of scalability; robots are planned in parallel.
@@ -12,7 +12,7 @@
 //! result. A task with no accepting run on `T_i` is a status,
 //! [`PlanStatus::Unsatisfiable`], with what the WTS lacked.
 //!
-//! This is the one module that imports `mitl::plan`.
+//! This is the one module that imports the `planning` crate.
 
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -20,9 +20,8 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use dynamics::Model;
-use mitl::plan::{optimal_run, SystemRunError};
+use planning::{optimal_run, Budget, SystemRunError, TickScale};
 use mitl::tba::{translate_within, Limits};
-use mitl::time::common_denominator;
 use mitl::{Formula, Monitor, Semantics, StateId, Time, TimedRun, TimedWord, Verdict, Wts};
 
 use crate::error::NavError;
@@ -42,6 +41,9 @@ pub struct SynthesisSettings {
     pub limits: Limits,
     /// The most states of a product `T_i ⊗ A_i` and of its lasso search.
     pub max_states: usize,
+    /// The most bytes of one robot's product and search (robots planned
+    /// at once each have their own).
+    pub max_bytes: usize,
     /// The dwell time of the WTS's waiting self-loops (`None`: Def. 7.3
     /// exactly, no waiting). Should be a multiple of `h`, so that a wait
     /// ends on a sampling instant.
@@ -56,6 +58,7 @@ impl Default for SynthesisSettings {
             semantics: Semantics::Weak,
             limits: Limits::default(),
             max_states: 2_000_000,
+            max_bytes: 1 << 30,
             dwell: None,
             threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
         }
@@ -290,14 +293,23 @@ fn plan_job(
         .map(|t| t.weight)
         .chain(tba.constants())
         .collect();
-    let scale = common_denominator(&times)
+    let scale = TickScale::of(&times)
         .ok_or_else(|| err("the durations and the task's bounds share no exact tick".into()))?;
     let mut system = &wts;
-    let plan = optimal_run(&mut system, &tba, scale, settings.max_states).map_err(|e| match e {
+    let budget = Budget {
+        max_states: settings.max_states,
+        max_bytes: settings.max_bytes,
+    };
+    let plan = optimal_run(&mut system, &tba, scale, budget).map_err(|e| match e {
         SystemRunError::TooManyStates { what, limit } => NavError::Limit {
             what: format!("robot {}: the {what}", robot.name),
             limit: limit as u64,
             setting: "SynthesisSettings::max_states",
+        },
+        SystemRunError::TooManyBytes { what, limit, .. } => NavError::Limit {
+            what: format!("robot {}: the {what} (bytes)", robot.name),
+            limit: limit as u64,
+            setting: "SynthesisSettings::max_bytes",
         },
         other => err(other.to_string()),
     })?;
