@@ -52,4 +52,15 @@ pub enum NavError {
         /// The library setting that raises it (the binary names its key).
         setting: &'static str,
     },
+    /// A robot's first DFHOCP of the execution has no solution: there is
+    /// no previous solution to fall back on.
+    #[error("robot {robot}: the DFHOCP at period {period} did not converge ({status}) and there is no previous solution to fall back on")]
+    Infeasible {
+        /// The robot's name.
+        robot: String,
+        /// The sampling period.
+        period: usize,
+        /// The solver's status.
+        status: String,
+    },
 }

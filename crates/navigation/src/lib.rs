@@ -12,22 +12,39 @@
 //! | [`table`] | the transition table `t_i(R_s, R_d)` (7.5) |
 //! | [`route`] | a planned timed run as the execution follows it |
 //! | [`trace`] | what an execution records |
+//! | [`transition`] | Algorithm 2 for one ordered pair of RoI |
+//! | [`tables`] | Algorithm 2 for every pair of every class, in parallel |
+//! | [`execution`] | the online execution (7.8) under the sequential procedure (Section 7.3.1) |
+//! | [`nexus`] | the Section 7.4 set-up |
 //! | [`error`] | [`NavError`] |
 //!
 //! Choices where the thesis is silent are in `docs/navigation.md`.
 
+mod avoidance;
 pub mod error;
+pub mod execution;
+#[cfg(test)]
+mod fixtures;
 pub mod ids;
+pub mod nexus;
+mod nominal;
 pub mod robot;
 pub mod route;
 pub mod table;
+pub mod tables;
 pub mod trace;
+pub mod transition;
 pub mod workspace;
 
 pub use error::NavError;
+pub use execution::{execute, ExecutionSettings};
 pub use ids::{ClassId, RobotId, RoiId};
 pub use robot::{Robot, RobotClass, Team};
 pub use route::Route;
 pub use table::{Entry, Failure, TransitionTable};
+pub use tables::{transition_table, transition_tables};
 pub use trace::{Execution, Leg, RobotTrace, SolveStat};
+pub use transition::{
+    exact_period, simulate_transition, transition_time, TransitionRun, TransitionSettings,
+};
 pub use workspace::{distance, Roi, Workspace};

@@ -25,4 +25,4 @@ pub use closed_loop::{run, FeedbackUpdate, LoopSettings};
 pub use error::LoopError;
 pub use neighbours::{distance, neighbour_sets};
 pub use trace::{AgentTrace, SolveRecord, Trace};
-pub use transport::{InProcess, Message, Transport};
+pub use transport::{shifted_into, InProcess, Message, Transport};

@@ -78,7 +78,13 @@ impl Transport for InProcess {
 /// by `now − period` steps, the last position held beyond its horizon (the
 /// shifted previous solution of Section 4.3.2 for agents that have not yet
 /// solved in this period).
-pub(crate) fn shifted_into(message: Message<'_>, now: usize, dim: usize, out: &mut [f64]) {
+///
+/// Public so that other sequential-procedure loops (the online execution of
+/// Chapter 7 in `navigation`) read neighbours exactly as Algorithm 1 does.
+///
+/// Panics if `message` holds no position or `out` is not a whole number of
+/// `dim`-rows.
+pub fn shifted_into(message: Message<'_>, now: usize, dim: usize, out: &mut [f64]) {
     let rows = out.len() / dim.max(1);
     let have = message.positions.len() / dim.max(1);
     let shift = now.saturating_sub(message.period);

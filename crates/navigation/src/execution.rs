@@ -1,0 +1,628 @@
+//! The online execution of the plans (Sections 7.3.1 and 7.3.3): every
+//! robot follows its [`Route`] as a sequence of legs, each driven by its
+//! DFHOCP (7.8) under the sequential priority procedure.
+//!
+//! * Legs: from visit `l` to visit `l + 1` of the unrolled route; the DFHOCP
+//!   has `x_d` at the centre of the leg's target. Two consecutive equal
+//!   visits are a wait: the target is that RoI's centre and the leg ends at
+//!   the first sampling instant at or after the planned time of the next
+//!   visit at which the ball is inside. A moving leg ends at the first
+//!   sampling instant at which the whole ball is inside the target
+//!   (Def. 7.1, item 3); the next leg starts at once from where the robot
+//!   is (its planned time is not waited for unless the route says so).
+//! * Every period `k`, in priority order (robot index): robot `i` builds
+//!   `N_i(t_k)` (7.3) from the current positions, reads each neighbour's
+//!   latest trajectory from the transport — the one published this period
+//!   by a higher-priority robot, the previous one shifted by a period for
+//!   the others ([`control::decentralized::shifted_into`], as Algorithm 1
+//!   does) — and solves with the collision constraints
+//!   `‖p − q_j‖ ≥ 𝔯_i + 𝔯_j + margin` (Problem 7.1, (7.8c)) and the
+//!   RoI-avoidance constraints for every RoI other than the leg's source
+//!   and target ((7.8c), [`crate::avoidance`]), warm-started from its
+//!   previous solution; it applies `u_0` and publishes its predicted
+//!   positions.
+//! * Fallback (as Chapter 4): a solve that does not converge at `k > 0` is
+//!   replaced by the previous solution shifted, re-simulated from the
+//!   current state for publication, and counted; at `k = 0` there is
+//!   nothing to fall back on and the execution stops with
+//!   [`NavError::Infeasible`].
+//! * Then every robot's nominal model is integrated over `[t_k, t_{k+1}]`
+//!   (RK4 with at least the DFHOCP's substeps), recorded at
+//!   `samples_per_period` outputs.
+//! * [`Leg::yielded_to`]: the robots whose collision constraint was within
+//!   `activity_tolerance` of its bound at some prediction instant of some
+//!   solve of the leg.
+//!
+//! Slots: the solver's neighbour list has one fixed slot per robot and per
+//! RoI, unconstrained when not a neighbour or not avoided, so the
+//! warm-started multipliers stay with their constraint from period to
+//! period.
+
+use std::collections::BTreeSet;
+
+use control::decentralized::{shifted_into, Transport};
+use control::nmpc::{solve, Cache, Dfhocp, Neighbour, Problem, SolveStatus, WarmStart};
+use dynamics::Model;
+use mitl::Time;
+
+use crate::avoidance::RoiObstacles;
+use crate::error::NavError;
+use crate::ids::RobotId;
+use crate::nominal::{advance, predict, shift_inputs};
+use crate::robot::Team;
+use crate::route::Route;
+use crate::trace::{Execution, Leg, RobotTrace, SolveStat};
+use crate::transition::exact_period;
+use crate::workspace::distance;
+
+/// Settings of an execution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExecutionSettings {
+    /// Sampling periods to run (duration `periods · h`).
+    pub periods: usize,
+    /// Output samples per period (at least 1; default 5).
+    pub samples_per_period: usize,
+    /// Added to `𝔯_i + 𝔯_j` in the collision constraints (default 0.01).
+    pub margin: f64,
+    /// Added to `𝔯_i + p_z` in the RoI-avoidance constraints (default 0.005).
+    pub roi_margin: f64,
+    /// As [`crate::TransitionSettings::roi_reach`] (default `None`: every
+    /// RoI other than the leg's source and target is passed).
+    pub roi_reach: Option<f64>,
+    /// A collision constraint within this much of its bound at some
+    /// prediction instant is active (default 0.02).
+    pub activity_tolerance: f64,
+    /// The largest trace, in bytes, allocated (default 256 MiB).
+    pub max_bytes: u64,
+}
+
+impl ExecutionSettings {
+    /// `periods` periods with the defaults above.
+    pub fn new(periods: usize) -> ExecutionSettings {
+        ExecutionSettings {
+            periods,
+            samples_per_period: 5,
+            margin: 0.01,
+            roi_margin: 0.005,
+            roi_reach: None,
+            activity_tolerance: 0.02,
+            max_bytes: 256 << 20,
+        }
+    }
+}
+
+/// One robot's controller: its solver cache, DFHOCP of the current leg,
+/// plan and buffers.
+struct Driver {
+    cache: Cache,
+    ocp: Dfhocp,
+    /// The unrolled visit the current leg starts from.
+    visit: usize,
+    leg: Option<Leg>,
+    /// The planned time of the leg's target visit, for waits.
+    wait_until: Option<Time>,
+    plan: Vec<f64>,
+    predicted: Vec<f64>,
+    /// The latest trajectory of every robot (own slot unused).
+    received: Vec<Vec<f64>>,
+    state: Vec<f64>,
+    restart_from_plan: bool,
+}
+
+/// Runs the routes of `team` together for `settings.periods` sampling
+/// periods, exchanging predicted trajectories over `transport` (one slot
+/// per robot, indexed by [`RobotId`]).
+///
+/// Cost per period: one DFHOCP solve per robot with up to
+/// `|V| − 1 + Z` distance constraints per prediction instant.
+///
+/// # Errors
+/// [`NavError::Robot`] when a route does not start at its robot's start
+/// RoI or is malformed; [`NavError::Limit`] when the trace would exceed
+/// `max_bytes`; [`NavError::Infeasible`] when a first solve fails;
+/// [`NavError::Class`] when a leg's DFHOCP cannot be built.
+pub fn execute<M: Model, T: Transport>(
+    team: &Team<M>,
+    routes: &[Route],
+    transport: &mut T,
+    settings: &ExecutionSettings,
+) -> Result<Execution, NavError> {
+    let ws = team.workspace();
+    let robots = team.robots();
+    check_routes(team, routes)?;
+    let samples = settings.samples_per_period.max(1);
+    check_bytes(team, settings, samples)?;
+    let first = team.class_of(RobotId(0));
+    let h = first.horizon.step;
+    if let Some(r) = team
+        .robot_ids()
+        .find(|&r| team.class_of(r).horizon.step != h)
+    {
+        return Err(NavError::Robot {
+            robot: team.robot(r).name.clone(),
+            what: format!("its sampling period differs from robot 1's {h} s; the sequential procedure needs one"),
+        });
+    }
+    let exact_h = exact_period(h)?;
+    let obstacles: Vec<RoiObstacles> = team
+        .robot_ids()
+        .map(|r| {
+            let c = team.class_of(r);
+            RoiObstacles::new(
+                ws,
+                c.radius,
+                c.horizon.steps,
+                settings.roi_margin,
+                settings.roi_reach,
+            )
+        })
+        .collect();
+    let mut drivers = Vec::with_capacity(robots.len());
+    for (i, robot) in robots.iter().enumerate() {
+        let class = team.class_of(RobotId(i));
+        let steps = class.horizon.steps;
+        let dim = class.position.len();
+        let held = |j: usize| -> Vec<f64> {
+            let c = team.class_of(RobotId(j));
+            c.position_of(&robots[j].initial).repeat(steps + 1)
+        };
+        let ocp = class.ocp(ws, team.start(RobotId(i)))?;
+        drivers.push(Driver {
+            cache: Cache::new(&ocp, robots.len() + ws.rois().len(), class.solver),
+            ocp,
+            visit: 0,
+            leg: None,
+            wait_until: None,
+            plan: vec![0.0; steps * class.model.input_dim()],
+            predicted: held(i),
+            received: (0..robots.len()).map(held).collect(),
+            state: robot.initial.clone(),
+            restart_from_plan: false,
+        });
+        debug_assert_eq!(drivers[i].predicted.len(), (steps + 1) * dim);
+    }
+    let mut traces: Vec<RobotTrace> = drivers
+        .iter()
+        .map(|d| RobotTrace {
+            states: {
+                let mut v = Vec::with_capacity(settings.periods * samples + 1);
+                v.push(d.state.clone());
+                v
+            },
+            inputs: Vec::with_capacity(settings.periods),
+            solves: Vec::with_capacity(settings.periods),
+            legs: Vec::new(),
+        })
+        .collect();
+    for (i, d) in drivers.iter_mut().enumerate() {
+        transport.publish(i, 0, &d.predicted);
+        start_leg(team, routes, RobotId(i), d, 0, exact_h, &mut traces[i])?;
+    }
+    for k in 0..settings.periods {
+        let t_k = k as f64 * h;
+        let positions: Vec<Vec<f64>> = drivers
+            .iter()
+            .enumerate()
+            .map(|(j, d)| team.class_of(RobotId(j)).position_of(&d.state))
+            .collect();
+        for i in 0..drivers.len() {
+            let stat = step(
+                team,
+                &obstacles[i],
+                RobotId(i),
+                &mut drivers[i],
+                k,
+                t_k,
+                &positions,
+                transport,
+                settings,
+            )?;
+            transport.publish(i, k, &drivers[i].predicted);
+            traces[i].solves.push(stat);
+        }
+        for (i, d) in drivers.iter_mut().enumerate() {
+            let class = team.class_of(RobotId(i));
+            let m = class.model.input_dim();
+            let u = d.plan[..m].to_vec();
+            let trace = &mut traces[i];
+            advance(&class.model, &d.ocp, t_k, &mut d.state, &u, samples, |x| {
+                trace.states.push(x.to_vec())
+            });
+            trace.inputs.push(u);
+            shift_inputs(&mut d.plan, m);
+            if arrived(team, RobotId(i), d, k + 1, exact_h) {
+                if let Some(mut leg) = d.leg.take() {
+                    leg.arrival = Some(k + 1);
+                    trace.legs.push(leg);
+                }
+                d.visit += 1;
+                start_leg(team, routes, RobotId(i), d, k + 1, exact_h, trace)?;
+            }
+        }
+    }
+    for (d, trace) in drivers.iter_mut().zip(&mut traces) {
+        if let Some(leg) = d.leg.take() {
+            trace.legs.push(leg);
+        }
+    }
+    let times = (0..=settings.periods * samples)
+        .map(|s| s as f64 * h / samples as f64)
+        .collect();
+    Ok(Execution {
+        h: exact_h,
+        periods: settings.periods,
+        samples_per_period: samples,
+        times,
+        robots: traces,
+    })
+}
+
+/// Whether robot `id`'s current leg ends at sampling instant `k`.
+fn arrived<M: Model>(team: &Team<M>, id: RobotId, d: &Driver, k: usize, h: Time) -> bool {
+    let Some(leg) = &d.leg else { return false };
+    let class = team.class_of(id);
+    let inside = team
+        .workspace()
+        .ball_inside(leg.to, &class.position_of(&d.state), class.radius);
+    let due = match d.wait_until {
+        None => true,
+        Some(until) => h.checked_mul_int(k as u64).is_none_or(|now| now >= until),
+    };
+    inside && due
+}
+
+/// Starts the leg from visit `d.visit` at period `k`, ending at once the
+/// legs that are already over (a wait whose time has come while inside).
+fn start_leg<M: Model>(
+    team: &Team<M>,
+    routes: &[Route],
+    id: RobotId,
+    d: &mut Driver,
+    k: usize,
+    h: Time,
+    trace: &mut RobotTrace,
+) -> Result<(), NavError> {
+    let route = &routes[id.0];
+    loop {
+        let (Some((from, _)), Some((to, planned))) =
+            (route.visit(d.visit), route.visit(d.visit + 1))
+        else {
+            // Beyond exact arithmetic: the robot holds its last target.
+            d.leg = None;
+            return Ok(());
+        };
+        d.ocp = team.class_of(id).ocp(team.workspace(), to)?;
+        d.wait_until = (from == to).then_some(planned);
+        d.leg = Some(Leg {
+            from,
+            to,
+            start: k,
+            arrival: None,
+            yielded_to: BTreeSet::new(),
+        });
+        if from == to && arrived(team, id, d, k, h) {
+            let mut leg = d.leg.take().expect("just set");
+            leg.arrival = Some(k);
+            trace.legs.push(leg);
+            d.visit += 1;
+            continue;
+        }
+        return Ok(());
+    }
+}
+
+/// One robot's turn in period `k`: neighbours, solve or fall back, the
+/// active collision constraints.
+#[allow(clippy::too_many_arguments)]
+fn step<M: Model, T: Transport>(
+    team: &Team<M>,
+    obstacles: &RoiObstacles,
+    id: RobotId,
+    d: &mut Driver,
+    k: usize,
+    t_k: f64,
+    positions: &[Vec<f64>],
+    transport: &T,
+    settings: &ExecutionSettings,
+) -> Result<SolveStat, NavError> {
+    let class = team.class_of(id);
+    let robot = team.robot(id);
+    let dim = class.position.len();
+    let me = &positions[id.0];
+    // N_i(t_k) (7.3).
+    let near: Vec<bool> = positions
+        .iter()
+        .enumerate()
+        .map(|(j, p)| j != id.0 && distance(me, p) < robot.sensing)
+        .collect();
+    for (j, buffer) in d.received.iter_mut().enumerate() {
+        if near[j] {
+            if let Some(message) = transport.latest(j) {
+                shifted_into(message, k, dim, buffer);
+            }
+        }
+    }
+    let (from, to) = d
+        .leg
+        .as_ref()
+        .map_or((None, None), |l| (Some(l.from), Some(l.to)));
+    let ws = team.workspace();
+    let min_distance = |j: usize| class.radius + team.class_of(RobotId(j)).radius + settings.margin;
+    let neighbours: Vec<Neighbour<'_>> = d
+        .received
+        .iter()
+        .enumerate()
+        .map(|(j, positions)| Neighbour {
+            positions,
+            min_distance: near[j].then(|| min_distance(j)),
+            max_distance: None,
+        })
+        .chain(ws.roi_ids().map(|z| {
+            let avoided = Some(z) != from && Some(z) != to && obstacles.matters(z, me);
+            obstacles.neighbour(z, avoided)
+        }))
+        .collect();
+    let problem = Problem {
+        model: &class.model,
+        ocp: &d.ocp,
+        t0: t_k,
+        x0: &d.state,
+        neighbours: &neighbours,
+    };
+    let warm = if k == 0 {
+        WarmStart::Cold
+    } else if d.restart_from_plan {
+        WarmStart::Inputs(&d.plan)
+    } else {
+        WarmStart::Previous
+    };
+    let report = solve(&mut d.cache, &problem, warm);
+    let converged = report.status == SolveStatus::Converged;
+    if converged {
+        d.plan.copy_from_slice(d.cache.inputs());
+        d.cache.predicted_positions(&d.ocp, &mut d.predicted);
+        d.cache.shift();
+    } else if k == 0 {
+        return Err(NavError::Infeasible {
+            robot: robot.name.clone(),
+            period: k,
+            status: format!("{:?}", report.status),
+        });
+    } else {
+        predict(
+            &class.model,
+            &d.ocp,
+            &d.state,
+            &d.plan,
+            t_k,
+            &mut d.predicted,
+        );
+    }
+    d.restart_from_plan = !converged;
+    if let Some(leg) = &mut d.leg {
+        let steps = class.horizon.steps;
+        for j in (0..near.len()).filter(|&j| near[j]) {
+            let bound = min_distance(j);
+            let active = (1..=steps).any(|s| {
+                let p = &d.predicted[s * dim..(s + 1) * dim];
+                let q = &d.received[j][s * dim..(s + 1) * dim];
+                distance(p, q) - bound <= settings.activity_tolerance
+            });
+            if active {
+                leg.yielded_to.insert(RobotId(j));
+            }
+        }
+    }
+    Ok(SolveStat {
+        period: k,
+        status: report.status,
+        iterations: report.inner_iterations,
+        time: report.time,
+        neighbours: near.iter().filter(|&&b| b).count(),
+        fallback: !converged,
+    })
+}
+
+/// One route per robot, starting at its start RoI, with one time per visit.
+fn check_routes<M: Model>(team: &Team<M>, routes: &[Route]) -> Result<(), NavError> {
+    if routes.len() != team.robots().len() {
+        return Err(NavError::Assumption {
+            what: format!("{} routes for {} robots", routes.len(), team.robots().len()),
+        });
+    }
+    for (id, route) in team.robot_ids().zip(routes) {
+        let bad = |what: String| {
+            Err(NavError::Robot {
+                robot: team.robot(id).name.clone(),
+                what,
+            })
+        };
+        if route.visits.is_empty()
+            || route.visits.len() != route.times.len()
+            || route.cycle_start >= route.visits.len()
+        {
+            return bad(format!(
+                "its route has {} visits, {} times and cycle start {}",
+                route.visits.len(),
+                route.times.len(),
+                route.cycle_start
+            ));
+        }
+        if route.visits[0] != team.start(id) {
+            return bad(format!(
+                "its route starts at {} but the robot starts in {}",
+                route.visits[0],
+                team.start(id)
+            ));
+        }
+        if let Some(&z) = route
+            .visits
+            .iter()
+            .find(|z| z.0 >= team.workspace().rois().len())
+        {
+            return bad(format!("its route visits {z}, which does not exist"));
+        }
+    }
+    Ok(())
+}
+
+/// The trace's size, checked against `max_bytes` before allocating.
+fn check_bytes<M: Model>(
+    team: &Team<M>,
+    settings: &ExecutionSettings,
+    samples: usize,
+) -> Result<(), NavError> {
+    let outputs = (settings.periods as u64)
+        .saturating_mul(samples as u64)
+        .saturating_add(1);
+    let per_robot: u64 = team
+        .robot_ids()
+        .map(|r| {
+            let c = team.class_of(r);
+            let n = c.model.state_dim() as u64;
+            let m = c.model.input_dim() as u64;
+            let states = outputs.saturating_mul(8 * n + 24);
+            let inputs = (settings.periods as u64).saturating_mul(8 * m + 24);
+            let solves =
+                (settings.periods as u64).saturating_mul(std::mem::size_of::<SolveStat>() as u64);
+            states.saturating_add(inputs).saturating_add(solves)
+        })
+        .fold(0u64, u64::saturating_add);
+    let bytes = per_robot.saturating_add(outputs.saturating_mul(8));
+    if bytes > settings.max_bytes {
+        return Err(NavError::Limit {
+            what: format!(
+                "the execution trace ({} periods × {samples} samples, {} robots: {bytes} bytes)",
+                settings.periods,
+                team.robots().len()
+            ),
+            limit: settings.max_bytes,
+            setting: "ExecutionSettings::max_bytes",
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{go, pair, row};
+    use crate::ids::RoiId;
+    use control::decentralized::InProcess;
+
+    /// The two robots at `A` and `B` swap, nearly head-on (the RoI are
+    /// offset so that the straight lines are 0.1 apart).
+    fn swap(periods: usize) -> (Team<dynamics::models::Omnidirectional>, Execution) {
+        let team = pair(row(vec![]), [[-1.2, 0.05, 0.0], [1.2, -0.05, 0.0]]);
+        let routes = [go(0, 1, 20), go(1, 0, 20)];
+        let mut transport = InProcess::new(2);
+        let exec = execute(
+            &team,
+            &routes,
+            &mut transport,
+            &ExecutionSettings::new(periods),
+        )
+        .expect("runs");
+        (team, exec)
+    }
+
+    #[test]
+    fn a_head_on_swap_keeps_the_robots_apart() {
+        let (team, exec) = swap(300);
+        let r = team.class_of(RobotId(0)).radius + team.class_of(RobotId(1)).radius;
+        let (a, b) = (&exec.robots[0], &exec.robots[1]);
+        assert_eq!(a.states.len(), exec.times.len());
+        let closest = a
+            .states
+            .iter()
+            .zip(&b.states)
+            .map(|(x, y)| distance(&x[..2], &y[..2]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(closest >= r, "closest approach {closest} < {r}");
+        assert!(closest < r + 0.1, "they met ({closest})");
+        // N_i(t_k) changes with time: apart (2.4 > 𝔡 = 2), near, apart.
+        let counts: Vec<usize> = a.solves.iter().map(|s| s.neighbours).collect();
+        assert_eq!(counts[0], 0);
+        assert!(counts.contains(&1));
+        // Both arrive, and the lower-priority robot yielded to the other.
+        for (i, robot) in exec.robots.iter().enumerate() {
+            let leg = &robot.legs[0];
+            assert!(
+                leg.arrival.is_some(),
+                "robot {i} did not arrive: {:?}",
+                robot.legs
+            );
+            let k = leg.arrival.expect("arrived");
+            let x = exec.state_at(RobotId(i), k);
+            assert!(team.workspace().ball_inside(leg.to, &x[..2], 0.4));
+            assert_eq!(robot.legs[1].start, k, "the wait starts at arrival");
+        }
+        assert!(exec.robots[1].legs[0].yielded_to.contains(&RobotId(0)));
+        assert!(exec
+            .robots
+            .iter()
+            .all(|r| r.solves.iter().all(|s| !s.fallback)));
+    }
+
+    #[test]
+    fn routes_and_limits_are_checked() {
+        let team = pair(row(vec![]), [[-1.2, 0.0, 0.0], [1.2, 0.0, 0.0]]);
+        let mut transport = InProcess::new(2);
+        let wrong = [go(1, 0, 20), go(1, 0, 20)];
+        assert!(matches!(
+            execute(&team, &wrong, &mut transport, &ExecutionSettings::new(5)),
+            Err(NavError::Robot { .. })
+        ));
+        let routes = [go(0, 1, 20), go(1, 0, 20)];
+        let s = ExecutionSettings {
+            max_bytes: 1000,
+            ..ExecutionSettings::new(5)
+        };
+        assert!(matches!(
+            execute(&team, &routes, &mut transport, &s),
+            Err(NavError::Limit {
+                setting: "ExecutionSettings::max_bytes",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn a_wait_lasts_until_the_planned_time() {
+        // Robot 1 waits in A until t = 1 s, then goes to B; robot 2 stays.
+        let team = pair(row(vec![]), [[-1.2, 0.0, 0.0], [1.2, 0.0, 0.0]]);
+        let wait = Route {
+            visits: vec![RoiId(0), RoiId(0), RoiId(1)],
+            times: vec![Time::ZERO, Time::from_integer(1), Time::from_integer(30)],
+            cycle_start: 2,
+            period: Time::from_integer(1000),
+        };
+        let stay = Route {
+            visits: vec![RoiId(1)],
+            times: vec![Time::ZERO],
+            cycle_start: 0,
+            period: Time::from_integer(1000),
+        };
+        let mut transport = InProcess::new(2);
+        let exec = execute(
+            &team,
+            &[wait, stay],
+            &mut transport,
+            &ExecutionSettings::new(15),
+        )
+        .expect("runs");
+        let legs = &exec.robots[0].legs;
+        assert_eq!(
+            (legs[0].from, legs[0].to, legs[0].arrival),
+            (RoiId(0), RoiId(0), Some(10))
+        );
+        assert_eq!(
+            (legs[1].from, legs[1].to, legs[1].start),
+            (RoiId(0), RoiId(1), 10)
+        );
+        let x = exec.state_at(RobotId(0), 10);
+        assert!((x[0] + 1.2).abs() < 1e-9, "waited at the centre");
+        let x = exec.state_at(RobotId(0), 15);
+        assert!(x[0] > -1.2 + 0.05, "left at t = 1 s");
+    }
+}
