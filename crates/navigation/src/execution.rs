@@ -21,8 +21,10 @@
 //!   and target ((7.8c), [`crate::avoidance`]), warm-started from its
 //!   previous solution; it applies `u_0` and publishes its predicted
 //!   positions.
-//! * Fallback (as Chapter 4): a solve that does not converge at `k > 0` is
-//!   replaced by the previous solution shifted, re-simulated from the
+//! * Fallback (as Chapter 4): a solve that does not converge at `k > 0`
+//!   (infeasible, non-finite, or out of iterations with a constraint
+//!   violated by more than `accept_violation`: a feasible suboptimal
+//!   solution is applied, as real-time NMPC does) is replaced by the previous solution shifted, re-simulated from the
 //!   current state for publication, and counted; at `k = 0` there is
 //!   nothing to fall back on and the execution stops with
 //!   [`NavError::Infeasible`].
@@ -41,7 +43,9 @@
 use std::collections::BTreeSet;
 
 use control::decentralized::{shifted_into, Transport};
-use control::nmpc::{solve, Cache, Dfhocp, Neighbour, Problem, SolveStatus, WarmStart};
+use control::nmpc::{
+    solve, Cache, Dfhocp, Neighbour, Problem, SolveStatus, SolverSettings, WarmStart,
+};
 use dynamics::Model;
 use mitl::Time;
 
@@ -74,6 +78,14 @@ pub struct ExecutionSettings {
     pub activity_tolerance: f64,
     /// The largest trace, in bytes, allocated (default 256 MiB).
     pub max_bytes: u64,
+    /// A solve that ran out of iterations is still applied when its
+    /// independent constraint check finds no violation above this
+    /// (workspace units; default 10⁻³, a tenth of the default margin): a
+    /// feasible suboptimal solution, as real-time NMPC uses.
+    pub accept_violation: f64,
+    /// The online solver's settings, if not the class's (a real-time
+    /// iteration budget: a solve that exhausts it falls back).
+    pub solver: Option<SolverSettings>,
 }
 
 impl ExecutionSettings {
@@ -87,6 +99,8 @@ impl ExecutionSettings {
             roi_reach: None,
             activity_tolerance: 0.02,
             max_bytes: 256 << 20,
+            accept_violation: 1e-3,
+            solver: None,
         }
     }
 }
@@ -168,7 +182,11 @@ pub fn execute<M: Model, T: Transport>(
         };
         let ocp = class.ocp(ws, team.start(RobotId(i)))?;
         drivers.push(Driver {
-            cache: Cache::new(&ocp, robots.len() + ws.rois().len(), class.solver),
+            cache: Cache::new(
+                &ocp,
+                robots.len() + ws.rois().len(),
+                settings.solver.unwrap_or(class.solver),
+            ),
             ocp,
             visit: 0,
             leg: None,
@@ -377,7 +395,9 @@ fn step<M: Model, T: Transport>(
         WarmStart::Previous
     };
     let report = solve(&mut d.cache, &problem, warm);
-    let converged = report.status == SolveStatus::Converged;
+    let converged = report.status == SolveStatus::Converged
+        || (report.status == SolveStatus::MaxIterations
+            && report.violation.max <= settings.accept_violation);
     if converged {
         d.plan.copy_from_slice(d.cache.inputs());
         d.cache.predicted_positions(&d.ocp, &mut d.predicted);

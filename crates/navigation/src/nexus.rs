@@ -37,11 +37,11 @@ pub const SENSING: f64 = 2.0;
 
 /// The RoI `(name, centre, radius, unsafe)`.
 pub const ROIS: [(&str, [f64; 2], f64, bool); 5] = [
-    ("R1", [-1.6, 1.6], 0.6, false),
-    ("R2", [-1.6, -1.6], 0.6, false),
-    ("R3", [1.2, 1.4], 0.6, false),
-    ("R4", [1.6, -1.6], 0.6, false),
-    ("R5", [0.0, 0.0], 0.5, true),
+    ("R1", [1.75, 0.4], 0.6, false),
+    ("R2", [1.35, -1.6], 0.6, false),
+    ("R3", [-1.55, -0.45], 0.6, false),
+    ("R4", [-1.9, 1.25], 0.6, false),
+    ("R5", [0.95, 1.45], 0.5, true),
 ];
 
 /// The Nexus robot class.
@@ -64,6 +64,23 @@ pub fn class() -> RobotClass<Omnidirectional> {
         input_bounds: Bounds::symmetric(3, U_MAX),
         state_bounds: None,
         solver: SolverSettings::default(),
+    }
+}
+
+/// The farthest a robot travels over one horizon: `T ‖(0.15, 0.15)‖`
+/// (the body-frame box, rotated, bounds the planar speed by `0.15 √2`).
+pub const REACH: f64 = T * U_MAX * std::f64::consts::SQRT_2;
+
+/// The online solver: the class's settings with a real-time iteration
+/// budget of 10 inner iterations per outer iteration and 4 outer
+/// iterations (measured in `docs/navigation.md`: every solve of the
+/// three-robot execution under `h / 10`; a solve out of budget is applied
+/// when feasible, see [`crate::ExecutionSettings::accept_violation`]).
+pub fn online_solver() -> SolverSettings {
+    SolverSettings {
+        max_inner_iterations: 10,
+        max_outer_iterations: 4,
+        ..SolverSettings::default()
     }
 }
 
