@@ -9,6 +9,8 @@
 
 mod common;
 
+use std::sync::Mutex;
+
 use common::{dist, inside, meets, quantiles, THESIS, TOLERANCE};
 use control::decentralized::InProcess;
 use mitl::{Formula, Time};
@@ -16,6 +18,14 @@ use navigation::{
     execute, nexus, simulate_transition, transition_tables, Entry, ExecutionSettings, RoiId, Route,
     TransitionSettings,
 };
+
+/// The tests of this file run one at a time, so that the solve times
+/// measured are not those of a machine busy with the table's workers.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 fn team() -> navigation::Team<dynamics::models::Omnidirectional> {
     nexus::team(vec![Formula::True; 3])
@@ -49,6 +59,7 @@ fn check_run(from: usize, to: usize, settings: &TransitionSettings) -> u64 {
 
 #[test]
 fn thesis_transition_times() {
+    let _serial = serial();
     let s = TransitionSettings::default();
     for (from, to, seconds) in THESIS {
         let t = check_run(from, to, &s) as f64 * nexus::H;
@@ -64,6 +75,7 @@ fn thesis_transition_times() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy in debug: run with --release")]
 fn the_table_and_every_reached_pair() {
+    let _serial = serial();
     let s = TransitionSettings::default();
     let tables = transition_tables(&team(), &s).expect("tables");
     assert_eq!(tables.len(), 1);
@@ -128,6 +140,7 @@ fn routes(table: &navigation::TransitionTable) -> Vec<Route> {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy in debug: run with --release")]
 fn three_robots_execute_their_routes() {
+    let _serial = serial();
     let team = team();
     let table = &transition_tables(&team, &TransitionSettings::default()).expect("tables")[0];
     let routes = routes(table);
