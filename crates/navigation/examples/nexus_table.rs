@@ -5,7 +5,9 @@
 
 use std::time::Instant;
 
-use navigation::{nexus, transition_tables, Entry, RoiId, TransitionSettings};
+use navigation::{
+    nexus, simulate_transition, transition_tables, Entry, RoiId, TransitionSettings,
+};
 
 fn main() {
     let team = nexus::team(vec![mitl::Formula::True; 3]);
@@ -28,4 +30,24 @@ fn main() {
         "thesis: t(R1,R3) = t(R3,R1) = 18, t(R2,R4) = t(R4,R2) = 20, t(R2,R3) = t(R3,R2) = 16"
     );
     println!("computed in {elapsed:.2?}");
+    // How close each thesis transition's simulated ball comes to the other RoI.
+    let class = &team.classes()[0];
+    let ws = team.workspace();
+    for (a, b) in [(0, 2), (2, 0), (1, 3), (3, 1), (1, 2), (2, 1)] {
+        let run = simulate_transition(class, ws, RoiId(a), RoiId(b), &TransitionSettings::default())
+            .expect("runs");
+        let gaps: Vec<String> = ws
+            .roi_ids()
+            .filter(|z| z.0 != a && z.0 != b)
+            .map(|z| {
+                let gap = run
+                    .states
+                    .iter()
+                    .map(|x| ws.clearance(z, &x[..2], class.radius))
+                    .fold(f64::INFINITY, f64::min);
+                format!("{z} {gap:.3}")
+            })
+            .collect();
+        println!("R{} → R{}: closest clearance {}", a + 1, b + 1, gaps.join(", "));
+    }
 }
