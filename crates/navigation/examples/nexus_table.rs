@@ -5,9 +5,7 @@
 
 use std::time::Instant;
 
-use navigation::{
-    nexus, simulate_transition, transition_tables, Entry, RoiId, TransitionSettings,
-};
+use navigation::{nexus, simulate_transition, transition_tables, Entry, RoiId, TransitionSettings};
 
 fn main() {
     let team = nexus::team(vec![mitl::Formula::True; 3]);
@@ -34,8 +32,14 @@ fn main() {
     let class = &team.classes()[0];
     let ws = team.workspace();
     for (a, b) in [(0, 2), (2, 0), (1, 3), (3, 1), (1, 2), (2, 1)] {
-        let run = simulate_transition(class, ws, RoiId(a), RoiId(b), &TransitionSettings::default())
-            .expect("runs");
+        let run = simulate_transition(
+            class,
+            ws,
+            RoiId(a),
+            RoiId(b),
+            &TransitionSettings::default(),
+        )
+        .expect("runs");
         let gaps: Vec<String> = ws
             .roi_ids()
             .filter(|z| z.0 != a && z.0 != b)
@@ -48,6 +52,11 @@ fn main() {
                 format!("{z} {gap:.3}")
             })
             .collect();
-        println!("R{} → R{}: closest clearance {}", a + 1, b + 1, gaps.join(", "));
+        println!(
+            "R{} → R{}: closest clearance {}",
+            a + 1,
+            b + 1,
+            gaps.join(", ")
+        );
     }
 }

@@ -46,7 +46,7 @@ use control::decentralized::{shifted_into, Transport};
 use control::nmpc::{
     solve, Cache, Dfhocp, Neighbour, Problem, SolveStatus, SolverSettings, WarmStart,
 };
-use dynamics::Model;
+use dynamics::{Model, SplitMix64};
 use mitl::Time;
 
 use crate::avoidance::RoiObstacles;
@@ -83,6 +83,9 @@ pub struct ExecutionSettings {
     /// (workspace units; default 10⁻³, a tenth of the default margin): a
     /// feasible suboptimal solution, as real-time NMPC uses.
     pub accept_violation: f64,
+    /// An additive bounded disturbance on the simulated plants (default
+    /// `None`: the nominal plants).
+    pub disturbance: Option<BoundedDisturbance>,
     /// The online solver's settings, if not the class's (a real-time
     /// iteration budget: a solve that exhausts it falls back).
     pub solver: Option<SolverSettings>,
@@ -100,9 +103,24 @@ impl ExecutionSettings {
             activity_tolerance: 0.02,
             max_bytes: 256 << 20,
             accept_violation: 1e-3,
+            disturbance: None,
             solver: None,
         }
     }
+}
+
+/// `ẋ_i = f_i(x_i, u_i) + w_i`, every component of `w_i` uniform in
+/// `[−bound, bound]`, drawn afresh for every output-sample interval and
+/// held over it, from a [`SplitMix64`] per robot seeded by `seed` and the
+/// robot's index (reproducible). The DFHOCP is solved from the measured
+/// (disturbed) state; Chapter 7 has no tube, so nothing is guaranteed under
+/// a disturbance: the option measures robustness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundedDisturbance {
+    /// The bound on every component (state units per second).
+    pub bound: f64,
+    /// The seed.
+    pub seed: u64,
 }
 
 /// One robot's controller: its solver cache, DFHOCP of the current leg,
@@ -121,6 +139,8 @@ struct Driver {
     received: Vec<Vec<f64>>,
     state: Vec<f64>,
     restart_from_plan: bool,
+    /// The disturbance generator and buffer, if disturbed.
+    noise: Option<(SplitMix64, Vec<f64>)>,
 }
 
 /// Runs the routes of `team` together for `settings.periods` sampling
@@ -196,6 +216,14 @@ pub fn execute<M: Model, T: Transport>(
             received: (0..robots.len()).map(held).collect(),
             state: robot.initial.clone(),
             restart_from_plan: false,
+            noise: settings.disturbance.map(|d| {
+                let mut mix =
+                    SplitMix64::new(d.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                (
+                    SplitMix64::new(mix.next_u64()),
+                    vec![0.0; class.model.state_dim()],
+                )
+            }),
         });
         debug_assert_eq!(drivers[i].predicted.len(), (steps + 1) * dim);
     }
@@ -243,9 +271,37 @@ pub fn execute<M: Model, T: Transport>(
             let m = class.model.input_dim();
             let u = d.plan[..m].to_vec();
             let trace = &mut traces[i];
-            advance(&class.model, &d.ocp, t_k, &mut d.state, &u, samples, |x| {
-                trace.states.push(x.to_vec())
-            });
+            let bound = settings.disturbance.map_or(0.0, |w| w.bound);
+            let noise = d.noise.as_mut().map(|(rng, w)| (w.as_mut_slice(), rng));
+            match noise {
+                None => advance(
+                    &class.model,
+                    &d.ocp,
+                    t_k,
+                    &mut d.state,
+                    &u,
+                    samples,
+                    None,
+                    |x| trace.states.push(x.to_vec()),
+                ),
+                Some((w, rng)) => {
+                    let mut draw = |w: &mut [f64]| {
+                        for wi in w.iter_mut() {
+                            *wi = rng.uniform(-bound, bound);
+                        }
+                    };
+                    advance(
+                        &class.model,
+                        &d.ocp,
+                        t_k,
+                        &mut d.state,
+                        &u,
+                        samples,
+                        Some((w, &mut draw)),
+                        |x| trace.states.push(x.to_vec()),
+                    )
+                }
+            }
             trace.inputs.push(u);
             shift_inputs(&mut d.plan, m);
             if arrived(team, RobotId(i), d, k + 1, exact_h) {
@@ -644,5 +700,38 @@ mod tests {
         assert!((x[0] + 1.2).abs() < 1e-9, "waited at the centre");
         let x = exec.state_at(RobotId(0), 15);
         assert!(x[0] > -1.2 + 0.05, "left at t = 1 s");
+    }
+
+    #[test]
+    fn disturbances_are_bounded_seeded_and_reproducible() {
+        let team = pair(row(vec![]), [[-1.2, 0.0, 0.0], [1.2, 0.0, 0.0]]);
+        let routes = [go(0, 1, 20), go(1, 0, 20)];
+        let run = |disturbance| {
+            let s = ExecutionSettings {
+                disturbance,
+                ..ExecutionSettings::new(10)
+            };
+            execute(&team, &routes, &mut InProcess::new(2), &s).expect("runs")
+        };
+        let nominal = run(None);
+        let w = |seed| Some(BoundedDisturbance { bound: 0.05, seed });
+        let (a, b, c) = (run(w(1)), run(w(1)), run(w(2)));
+        for (x, y) in a.robots.iter().zip(&b.robots) {
+            assert_eq!(
+                (&x.states, &x.inputs),
+                (&y.states, &y.inputs),
+                "same seed, same run"
+            );
+        }
+        assert_ne!(a.robots[0].states, c.robots[0].states);
+        // ‖x − x̄‖ grows by at most 0.05 √2 per second beyond what the
+        // (re-solved) inputs change; after 1 s the deviation is small but
+        // non-zero.
+        let end = nominal.robots[0].states.len() - 1;
+        let gap = distance(
+            &a.robots[0].states[end][..2],
+            &nominal.robots[0].states[end][..2],
+        );
+        assert!(gap > 0.0 && gap < 0.5, "{gap}");
     }
 }

@@ -37,7 +37,7 @@ pub mod transition;
 pub mod workspace;
 
 pub use error::NavError;
-pub use execution::{execute, ExecutionSettings};
+pub use execution::{execute, BoundedDisturbance, ExecutionSettings};
 pub use ids::{ClassId, RobotId, RoiId};
 pub use robot::{Robot, RobotClass, Team};
 pub use route::Route;

@@ -5,12 +5,42 @@
 //! positions of a given input sequence (the fallback's publication).
 
 use control::nmpc::Dfhocp;
-use dynamics::{rk4_step, Model};
+use dynamics::{rk4_step, Model, Scalar};
+
+/// `ẋ = f(t, x, u) + w` with `w` held: the real plant under an additive
+/// disturbance.
+struct Disturbed<'a, M> {
+    model: &'a M,
+    w: &'a [f64],
+}
+
+impl<M: Model> Model for Disturbed<'_, M> {
+    fn state_dim(&self) -> usize {
+        self.model.state_dim()
+    }
+
+    fn input_dim(&self) -> usize {
+        self.model.input_dim()
+    }
+
+    fn rhs<S: Scalar>(&self, t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+        self.model.rhs(t, x, u, dx);
+        for (d, &w) in dx.iter_mut().zip(self.w) {
+            *d += S::from(w);
+        }
+    }
+}
+
+/// A disturbance buffer and the function that refills it.
+pub(crate) type Noise<'a> = (&'a mut [f64], &'a mut dyn FnMut(&mut [f64]));
 
 /// Integrates `x` over one period of `ocp` from `t0` with the input `u`
 /// held, calling `observe(x)` at the `samples` equally spaced instants
 /// `t0 + j h / samples`, `j = 1, …, samples` (the last is `t0 + h`). Each
-/// sample interval takes `⌈substeps / samples⌉` RK4 steps.
+/// sample interval takes `⌈substeps / samples⌉` RK4 steps. When `w` is
+/// given, `draw(w)` fills the additive disturbance held over each sample
+/// interval (`ẋ = f(t, x, u) + w`).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn advance<M: Model>(
     model: &M,
     ocp: &Dfhocp,
@@ -18,6 +48,7 @@ pub(crate) fn advance<M: Model>(
     x: &mut [f64],
     u: &[f64],
     samples: usize,
+    mut w: Option<Noise<'_>>,
     mut observe: impl FnMut(&[f64]),
 ) {
     let horizon = ocp.data().horizon;
@@ -25,9 +56,15 @@ pub(crate) fn advance<M: Model>(
     let steps = horizon.substeps.div_ceil(samples).max(1);
     let dt = horizon.step / (samples * steps) as f64;
     for j in 0..samples {
+        if let Some((w, draw)) = &mut w {
+            draw(w);
+        }
         for s in 0..steps {
             let t = t0 + (j * steps + s) as f64 * dt;
-            rk4_step(model, t, dt, x, u);
+            match &w {
+                None => rk4_step(model, t, dt, x, u),
+                Some((w, _)) => rk4_step(&Disturbed { model, w }, t, dt, x, u),
+            }
         }
         observe(x);
     }

@@ -220,7 +220,7 @@ fn run<M: Model>(
         }
         let u = plan[..m].to_vec();
         let mut blocked = None;
-        advance(&class.model, &ocp, t_k, &mut x, &u, samples, |s| {
+        advance(&class.model, &ocp, t_k, &mut x, &u, samples, None, |s| {
             if blocked.is_none() {
                 let p = class.position_of(s);
                 blocked = others
