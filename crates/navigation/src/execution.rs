@@ -18,7 +18,7 @@
 //!   does) — and solves with the collision constraints
 //!   `‖p − q_j‖ ≥ 𝔯_i + 𝔯_j + margin` (Problem 7.1, (7.8c)) and the
 //!   RoI-avoidance constraints for every RoI other than the leg's source
-//!   and target ((7.8c), [`crate::avoidance`]), warm-started from its
+//!   and target ((7.8c), `avoidance.rs`), warm-started from its
 //!   previous solution; it applies `u_0` and publishes its predicted
 //!   positions.
 //! * Fallback (as Chapter 4): a solve that does not converge at `k > 0`
@@ -149,6 +149,29 @@ struct Driver {
 ///
 /// Cost per period: one DFHOCP solve per robot with up to
 /// `|V| − 1 + Z` distance constraints per prediction instant.
+///
+/// ```no_run
+/// use control::decentralized::InProcess;
+/// use mitl::Time;
+/// use navigation::{execute, nexus, ExecutionSettings, RoiId, Route};
+///
+/// let team = nexus::team(vec![mitl::Formula::True; 3]);
+/// // Every robot stays where it starts (a wait of 1000 s).
+/// let stay = |z| Route {
+///     visits: vec![RoiId(z)],
+///     times: vec![Time::ZERO],
+///     cycle_start: 0,
+///     period: Time::from_integer(1000),
+/// };
+/// let settings = ExecutionSettings {
+///     roi_reach: Some(nexus::REACH),
+///     solver: Some(nexus::online_solver()),
+///     ..ExecutionSettings::new(100)
+/// };
+/// let exec = execute(&team, &[stay(0), stay(1), stay(2)], &mut InProcess::new(3), &settings)?;
+/// assert_eq!(exec.times.len(), 100 * exec.samples_per_period + 1);
+/// # Ok::<(), navigation::NavError>(())
+/// ```
 ///
 /// # Errors
 /// [`NavError::Robot`] when a route does not start at its robot's start

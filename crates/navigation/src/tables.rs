@@ -25,6 +25,17 @@ use crate::transition::{exact_period, transition_time, TransitionSettings};
 /// Cost: `classes × Z (Z − 1)` runs of Algorithm 2, each up to
 /// `max_periods` DFHOCP solves.
 ///
+/// ```no_run
+/// use navigation::{nexus, transition_tables, RoiId, TransitionSettings};
+///
+/// let team = nexus::team(vec![mitl::Formula::True; 3]);
+/// let tables = transition_tables(&team, &TransitionSettings::default())?;
+/// // t_1(R1, R3) of Section 7.4, in seconds.
+/// let t = tables[0].time(RoiId(0), RoiId(2)).expect("a transition");
+/// assert!((t.to_f64() - 18.0).abs() <= 1.0);
+/// # Ok::<(), navigation::NavError>(())
+/// ```
+///
 /// # Errors
 /// [`NavError::Limit`] when `pairs × max_periods` exceeds
 /// [`TransitionSettings::max_work`]; [`NavError::Class`] or

@@ -8,7 +8,7 @@
 //!   arrival could be replaced by without changing the table).
 //! * Every period `k`: solve the DFHOCP with `x_d` at `y_d` and one
 //!   RoI-avoidance constraint per RoI other than `R_s` and `R_d`
-//!   ([`crate::avoidance`]), apply `u_0` over `[t_k, t_k + h]`, integrate
+//!   (`avoidance.rs`), apply `u_0` over `[t_k, t_k + h]`, integrate
 //!   the nominal model (RK4 with the DFHOCP's substeps).
 //! * Arrival (Algorithm 2, line 9, as the reading guide reads it):
 //!   `‖x̄_i(t_k) − y_d‖ + 𝔯_i < p_d`, checked at the sampling instants;
