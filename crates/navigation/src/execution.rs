@@ -51,7 +51,7 @@ use mitl::Time;
 
 use crate::avoidance::RoiObstacles;
 use crate::error::NavError;
-use crate::ids::RobotId;
+use crate::ids::{RobotId, RoiId};
 use crate::nominal::{advance, predict, shift_inputs};
 use crate::robot::Team;
 use crate::route::Route;
@@ -133,6 +133,9 @@ struct Driver {
     leg: Option<Leg>,
     /// The planned time of the leg's target visit, for waits.
     wait_until: Option<Time>,
+    /// The RoI the RoI constraints leave out: the current leg's source and
+    /// target (kept after the last leg, when the robot holds its target).
+    exempt: [RoiId; 2],
     plan: Vec<f64>,
     predicted: Vec<f64>,
     /// The latest trajectory of every robot (own slot unused).
@@ -234,6 +237,7 @@ pub fn execute<M: Model, T: Transport>(
             visit: 0,
             leg: None,
             wait_until: None,
+            exempt: [team.start(RobotId(i)); 2],
             plan: vec![0.0; steps * class.model.input_dim()],
             predicted: held(i),
             received: (0..robots.len()).map(held).collect(),
@@ -389,6 +393,7 @@ fn start_leg<M: Model>(
             return Ok(());
         };
         d.ocp = team.class_of(id).ocp(team.workspace(), to)?;
+        d.exempt = [from, to];
         d.wait_until = (from == to).then_some(planned);
         d.leg = Some(Leg {
             from,
@@ -439,10 +444,6 @@ fn step<M: Model, T: Transport>(
             }
         }
     }
-    let (from, to) = d
-        .leg
-        .as_ref()
-        .map_or((None, None), |l| (Some(l.from), Some(l.to)));
     let ws = team.workspace();
     let min_distance = |j: usize| class.radius + team.class_of(RobotId(j)).radius + settings.margin;
     let neighbours: Vec<Neighbour<'_>> = d
@@ -455,7 +456,7 @@ fn step<M: Model, T: Transport>(
             max_distance: None,
         })
         .chain(ws.roi_ids().map(|z| {
-            let avoided = Some(z) != from && Some(z) != to && obstacles.matters(z, me);
+            let avoided = !d.exempt.contains(&z) && obstacles.matters(z, me);
             obstacles.neighbour(z, avoided)
         }))
         .collect();
@@ -606,7 +607,6 @@ fn check_bytes<M: Model>(
 mod tests {
     use super::*;
     use crate::fixtures::{go, pair, row};
-    use crate::ids::RoiId;
     use control::decentralized::InProcess;
 
     /// The two robots at `A` and `B` swap, nearly head-on (the RoI are
