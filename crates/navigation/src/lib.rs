@@ -20,32 +20,49 @@
 //! | [`algorithm3`] | offline collision detection, re-planning, relaxation (Algorithm 3) |
 //! | [`verify`] | the independent checks of an execution (Problem 7.1) |
 //! | [`pipeline`] | the whole Chapter 7 flow as one call |
+//! | [`transition`] | Algorithm 2 for one ordered pair of RoI |
+//! | [`tables`] | Algorithm 2 for every pair of every class, in parallel |
+//! | [`execution`] | the online execution (7.8) under the sequential procedure (Section 7.3.1) |
+//! | [`nexus`] | the Section 7.4 set-up |
 //! | [`error`] | [`NavError`] |
 //!
 //! Choices where the thesis is silent are in `docs/navigation.md`.
 
 pub mod algorithm3;
+mod avoidance;
 pub mod duration;
 pub mod error;
+pub mod execution;
 #[cfg(test)]
 mod fixture;
+#[cfg(test)]
+mod fixtures;
 pub mod ids;
+pub mod nexus;
+mod nominal;
 pub mod pipeline;
 pub mod relax;
 pub mod robot;
 pub mod route;
 pub mod synthesis;
 pub mod table;
+pub mod tables;
 pub mod timed_run;
 pub mod trace;
+pub mod transition;
 pub mod verify;
 pub mod workspace;
 pub mod wts;
 
 pub use error::NavError;
+pub use execution::{execute, BoundedDisturbance, ExecutionSettings};
 pub use ids::{ClassId, RobotId, RoiId};
 pub use robot::{Robot, RobotClass, Team};
 pub use route::Route;
 pub use table::{Entry, Failure, TransitionTable};
+pub use tables::{transition_table, transition_tables};
 pub use trace::{Execution, Leg, RobotTrace, SolveStat};
+pub use transition::{
+    exact_period, simulate_transition, transition_time, TransitionRun, TransitionSettings,
+};
 pub use workspace::{distance, Roi, Workspace};
