@@ -41,7 +41,10 @@ pub fn horizon(formula: &Formula) -> Option<Time> {
 /// prefix when the formula has no horizon. `None` on overflow.
 pub fn decisive_time(route: &Route, formula: &Formula) -> Option<Time> {
     match horizon(formula) {
-        Some(h) => (0..).map_while(|l| route.visit(l)).find(|(_, t)| *t > h).map(|v| v.1),
+        Some(h) => (0..)
+            .map_while(|l| route.visit(l))
+            .find(|(_, t)| *t > h)
+            .map(|v| v.1),
         None => {
             let cycles = route.period.checked_mul_int(2)?;
             route.times[route.cycle_start].checked_add(&cycles)
@@ -65,7 +68,7 @@ pub fn execution_periods(
     let limit = || NavError::Limit {
         what: "the execution needed to decide the tasks".into(),
         limit: max_periods,
-        setting: "max_periods",
+        setting: "execution_periods::max_periods",
     };
     let mut end = Time::ZERO;
     for (route, formula) in routes.iter().zip(formulas) {
@@ -109,8 +112,14 @@ mod tests {
         // Visits at 0, 18, 36, 54, 72, 90, 108, 126: the first past 120 is 126.
         assert_eq!(decisive_time(&route, &f), Some(t(126)));
         let h = Time::from_fraction(1, 10).expect("h");
-        assert_eq!(execution_periods(&[route.clone()], &[&f], h, 0.0, 10_000), Ok(1260));
-        assert_eq!(execution_periods(&[route.clone()], &[&f], h, 0.5, 10_000), Ok(1890));
+        assert_eq!(
+            execution_periods(&[route.clone()], &[&f], h, 0.0, 10_000),
+            Ok(1260)
+        );
+        assert_eq!(
+            execution_periods(&[route.clone()], &[&f], h, 0.5, 10_000),
+            Ok(1890)
+        );
         assert!(matches!(
             execution_periods(&[route], &[&f], h, 0.0, 1000),
             Err(NavError::Limit { limit: 1000, .. })

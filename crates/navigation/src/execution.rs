@@ -123,6 +123,19 @@ pub struct BoundedDisturbance {
     pub seed: u64,
 }
 
+/// The online solver: the default settings with a real-time iteration
+/// budget of 5 inner iterations per outer iteration and 5 outer
+/// iterations (measured in `docs/navigation.md`: every solve of the
+/// Section 7.4 execution under `h / 10`; a solve out of budget is applied
+/// when feasible, see [`ExecutionSettings::accept_violation`]).
+pub fn real_time_solver() -> SolverSettings {
+    SolverSettings {
+        max_inner_iterations: 5,
+        max_outer_iterations: 5,
+        ..SolverSettings::default()
+    }
+}
+
 /// One robot's controller: its solver cache, DFHOCP of the current leg,
 /// plan and buffers.
 struct Driver {

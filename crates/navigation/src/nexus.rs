@@ -71,17 +71,9 @@ pub fn class() -> RobotClass<Omnidirectional> {
 /// (the body-frame box, rotated, bounds the planar speed by `0.15 √2`).
 pub const REACH: f64 = T * U_MAX * std::f64::consts::SQRT_2;
 
-/// The online solver: the class's settings with a real-time iteration
-/// budget of 5 inner iterations per outer iteration and 5 outer
-/// iterations (measured in `docs/navigation.md`: every solve of the
-/// three-robot execution under `h / 10`; a solve out of budget is applied
-/// when feasible, see [`crate::ExecutionSettings::accept_violation`]).
+/// The online solver: [`crate::execution::real_time_solver`].
 pub fn online_solver() -> SolverSettings {
-    SolverSettings {
-        max_inner_iterations: 5,
-        max_outer_iterations: 5,
-        ..SolverSettings::default()
-    }
+    crate::execution::real_time_solver()
 }
 
 /// The workspace with [`ROIS`].

@@ -20,9 +20,9 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use dynamics::Model;
-use planning::{optimal_run, Budget, SystemRunError, TickScale};
 use mitl::tba::{translate_within, Limits};
 use mitl::{Formula, Monitor, Semantics, StateId, Time, TimedRun, TimedWord, Verdict, Wts};
+use planning::{optimal_run, Budget, SystemRunError, TickScale};
 
 use crate::error::NavError;
 use crate::ids::{RobotId, RoiId};

@@ -30,6 +30,7 @@ pub const KINDS: &[&str] = &[
     "timed-plan",
     "tube-nmpc",
     "coupled-abstraction",
+    "navigation",
 ];
 
 /// Options of `marmot run` that apply across kinds.
@@ -66,6 +67,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         "timed-plan" => timed_plan::run(source, options),
         "tube-nmpc" => tube_nmpc::run(source, options),
         "coupled-abstraction" => coupled::run(source, options),
+        "navigation" => navigation::run(source, options),
         other => Err(source.error_at(
             kind.span(),
             format!(

@@ -1,0 +1,214 @@
+//! The settings of a navigation run from `[transitions]`, `[planning]`,
+//! `[execution]` and the command line, and the keys that raise each
+//! library limit (for the advice on a limit's error).
+
+use control::nmpc::SolverSettings;
+use dynamics::models::Plant;
+use mitl::{Formula, Time};
+use navigation::pipeline::PipelineSettings;
+use navigation::{ExecutionSettings, NavError, Route, TransitionSettings};
+
+use super::build::Built;
+use super::raw::RawScenario;
+use crate::input::{Located, Source};
+use crate::scenario::RunOptions;
+
+/// Default time limit of one transition (Algorithm 2), seconds.
+const TIME_LIMIT: f64 = 150.0;
+/// Default longest execution, seconds.
+const MAX_DURATION: f64 = 3600.0;
+/// The execution runs this much longer than the plans need (manoeuvres).
+const SLACK: f64 = 0.25;
+
+/// Everything the run needs besides the team.
+pub(super) struct Settings {
+    pub(super) transitions: TransitionSettings,
+    pub(super) execution: ExecutionSettings,
+    pub(super) pipeline: PipelineSettings,
+    /// A fixed duration (`execution.duration`), periods.
+    fixed_periods: Option<u64>,
+    max_periods: u64,
+}
+
+impl Settings {
+    /// Reads the optional tables; every number checked where read.
+    pub(super) fn read(
+        source: &Source,
+        raw: &RawScenario,
+        built: &Built,
+        options: RunOptions,
+    ) -> Result<Settings, Located> {
+        let h = built.h.to_f64();
+        let seconds = |value: Option<f64>, default: f64, what: &str, span| match value {
+            None => Ok(default),
+            Some(v) if v.is_finite() && v > 0.0 && v <= MAX_DURATION => Ok(v),
+            Some(v) => Err(source.error_at(
+                span,
+                format!("{what} = {v}: give a positive number of seconds, at most {MAX_DURATION}"),
+            )),
+        };
+        let periods = |s: f64| (s / h).ceil() as u64;
+        let reach = reach(built);
+        let mut transitions = TransitionSettings {
+            roi_reach: reach,
+            ..TransitionSettings::default()
+        };
+        if let Some(t) = &raw.transitions {
+            let limit = seconds(t.get_ref().time_limit, TIME_LIMIT, "time_limit", t.span())?;
+            transitions.max_periods = periods(limit);
+        } else {
+            transitions.max_periods = periods(TIME_LIMIT);
+        }
+        let mut execution = ExecutionSettings::new(1);
+        execution.roi_reach = reach;
+        execution.solver = Some(online_solver());
+        let mut fixed_periods = None;
+        if let Some(e) = &raw.execution {
+            let x = e.get_ref();
+            if let Some(d) = x.duration {
+                fixed_periods = Some(periods(seconds(Some(d), 0.0, "duration", e.span())?));
+            }
+            if let Some(s) = x.samples_per_period {
+                if !(1..=100).contains(&s) {
+                    return Err(source.error_at(
+                        e.span(),
+                        format!("samples_per_period = {s}: between 1 and 100"),
+                    ));
+                }
+                execution.samples_per_period = s;
+            }
+            if let Some(m) = x.margin {
+                if !(m.is_finite() && m >= 0.0) {
+                    return Err(
+                        source.error_at(e.span(), format!("margin = {m}: a non-negative distance"))
+                    );
+                }
+                execution.margin = m;
+            }
+        }
+        let mut pipeline = PipelineSettings {
+            semantics: options.semantics.unwrap_or(raw.semantics.into()),
+            ..PipelineSettings::default()
+        };
+        if let Some(p) = &raw.planning {
+            let x = p.get_ref();
+            if let Some(d) = x.dwell {
+                check_dwell(source, p.span(), d.0, built.h)?;
+                pipeline.dwell = Some(d.0);
+            }
+            if let Some(r) = x.replan_rounds {
+                if r > 20 {
+                    return Err(
+                        source.error_at(p.span(), format!("replan_rounds = {r}: at most 20"))
+                    );
+                }
+                pipeline.replan_rounds = r;
+            }
+        }
+        if let Some(s) = options.max_states {
+            pipeline.max_states = s;
+        }
+        if let Some(mib) = options.max_memory {
+            pipeline.max_bytes = mib.saturating_mul(1 << 20);
+        }
+        Ok(Settings {
+            transitions,
+            execution,
+            pipeline,
+            fixed_periods,
+            max_periods: periods(MAX_DURATION),
+        })
+    }
+
+    /// The sampling periods to execute `routes` for: the fixed duration, or
+    /// long enough for every executed run to decide its formula.
+    pub(super) fn periods(
+        &self,
+        routes: &[Route],
+        formulas: &[&Formula],
+        h: Time,
+    ) -> Result<usize, NavError> {
+        let periods = match self.fixed_periods {
+            Some(p) => p,
+            None => navigation::duration::execution_periods(
+                routes,
+                formulas,
+                h,
+                SLACK,
+                self.max_periods,
+            )?,
+        };
+        Ok(periods as usize)
+    }
+
+    /// A library error, located where the file names its cause, with the
+    /// key or option that raises a limit.
+    pub(super) fn locate(&self, source: &Source, built: &Built, e: &NavError) -> Located {
+        let advice = match e {
+            NavError::Limit { setting, .. } => match *setting {
+                "TransitionSettings::max_work" => " (fewer RoI, or a smaller [transitions] time_limit)",
+                "SynthesisSettings::max_states" => " (raise it with --max-states)",
+                "SynthesisSettings::max_bytes" => " (raise it with --max-memory MIB)",
+                "ExecutionSettings::max_bytes" => " (shorten [execution] duration or lower samples_per_period)",
+                "execution_periods::max_periods" => " (the plans need longer than an hour: give [execution] duration, or shorter deadlines)",
+                _ => "",
+            },
+            _ => "",
+        };
+        let located = built.spans.locate(source, e);
+        Located {
+            message: format!("{}{advice}", located.message),
+            ..located
+        }
+    }
+}
+
+/// A dwell must be positive and a whole number of sampling periods, so that
+/// a wait ends on a sampling instant.
+fn check_dwell(
+    source: &Source,
+    span: std::ops::Range<usize>,
+    dwell: Time,
+    h: Time,
+) -> Result<(), Located> {
+    let whole = !dwell.is_zero()
+        && dwell
+            .to_ticks(h.denom() * dwell.denom())
+            .zip(h.to_ticks(h.denom() * dwell.denom()))
+            .is_some_and(|(d, s)| s > 0 && d % s == 0);
+    if whole {
+        Ok(())
+    } else {
+        Err(source.error_at(
+            span,
+            format!("dwell = {dwell}: a positive whole number of sampling periods (h = {h})"),
+        ))
+    }
+}
+
+/// The farthest any robot travels over one horizon, when every class is a
+/// velocity-input robot whose planar speed its input box bounds (the
+/// omnidirectional robot: `T ‖(ū_x, ū_y)‖`); `None` otherwise (every RoI
+/// is then passed to the solver).
+fn reach(built: &Built) -> Option<f64> {
+    let mut reach: f64 = 0.0;
+    for class in built.team.classes() {
+        let Plant::Omnidirectional(_) = class.model else {
+            return None;
+        };
+        let b = &class.input_bounds;
+        let speed = (0..2)
+            .map(|k| b.lower[k].abs().max(b.upper[k].abs()).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        reach = reach.max(speed * class.horizon.step * class.horizon.steps as f64);
+    }
+    Some(reach)
+}
+
+/// The online solver's real-time budget: 5 inner iterations per outer
+/// iteration and 5 outer iterations (measured in `docs/navigation.md`,
+/// "Online execution").
+fn online_solver() -> SolverSettings {
+    navigation::execution::real_time_solver()
+}
