@@ -15,7 +15,7 @@ Exit codes: 0 success (check: satisfied), 1 a negative answer (violated, or a sc
 expected verdict not met), 2 bad input or usage, 3 inconclusive (a finite word too short to decide).
 
 Examples:
-  marmot run                                   # the embedded default scenario (thesis Example 5.1)
+  marmot run                                   # the embedded default scenario (thesis Section 7.4)
   marmot run scenarios/thesis/ex2.1-wts-runs.toml --out out/ex2.1
   marmot check --formula 'G (req -> F[0,5] grant)' --word trace.json
   marmot formula 'p U[1,3/2) q' --nnf")]
@@ -34,13 +34,14 @@ A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are err
 paths inside it are resolved against the file's directory. Known kinds: monitor, formation,\ntimed-plan, tube-nmpc, coupled-abstraction.
 
 Examples:
-  marmot run                                       # embedded default: thesis Example 5.1
+  marmot run                                       # embedded default: thesis Section 7.4 (Ch. 7)
   marmot run scenarios/thesis/ex2.1-wts-runs.toml
   marmot run scenarios/thesis/ch3-formation.toml --out out/ch3  # figures, CSV traces
   marmot run scenarios/thesis/ex5.1-collective-words.toml --semantics strict --format json
   marmot run scenarios/thesis/ex5.1-timed-plan.toml  # plan runs for individual and team tasks
   marmot run scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4  # tube-based NMPC (Chapter 4)
   marmot run scenarios/thesis/ch6-five-agents.toml  # coupled abstraction and synthesis (Chapter 6)
+  marmot run scenarios/thesis/ch7-nexus.toml --out out/ch7  # plan, execute and check (Chapter 7)
   marmot run my.toml --out results/               # results/summary.json")]
     Run(RunArgs),
     /// Check an MITL formula against a timed word or a run of a WTS.

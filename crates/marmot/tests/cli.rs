@@ -9,6 +9,9 @@ use common::{bad, json, marmot, marmot_with_input, scratch, stderr, stdout, writ
 fn default_scenario_runs_and_meets_the_thesis_verdicts() {
     let o = marmot(&["run"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("all checks passed"), "{}", stdout(&o));
+    let o = marmot(&["run", "scenarios/thesis/ex5.1-collective-words.toml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stdout(&o).contains("all as expected"), "{}", stdout(&o));
 }
 

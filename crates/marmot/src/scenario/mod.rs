@@ -17,10 +17,11 @@ use serde::Deserialize;
 use crate::input::{Located, Source};
 use crate::report::Report;
 
-/// The scenario `marmot run` uses when given no file: Example 5.1 of the thesis.
+/// The scenario `marmot run` uses when given no file: the Section 7.4
+/// experiment of the thesis (three robots, five RoI, Chapter 7's pipeline).
 pub const DEFAULT: (&str, &str) = (
-    "scenarios/thesis/ex5.1-collective-words.toml",
-    include_str!("../../../../scenarios/thesis/ex5.1-collective-words.toml"),
+    "scenarios/thesis/ch7-nexus.toml",
+    include_str!("../../../../scenarios/thesis/ch7-nexus.toml"),
 );
 
 /// The kinds this version of Marmot runs.
