@@ -86,6 +86,34 @@ pub struct Timeline {
     /// The time span shown; `None` fits the intervals. Given, it keeps rows
     /// that never hold, or an unrolled horizon past the last interval, visible.
     pub range: Option<(f64, f64)>,
+    /// Time windows shaded behind a row's intervals (e.g. the `[a, b]` of
+    /// an `F[a,b] atom` on the atom's row); empty for none.
+    pub windows: Vec<TimeWindow>,
+}
+
+/// A window `[from, to]` shaded across the height of row `row` of a
+/// [`Timeline`], behind its intervals. `to` may be infinite (an unbounded
+/// window): it is drawn to the end of the shown span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeWindow {
+    /// The row, counted from the top.
+    pub row: usize,
+    /// Where the window starts.
+    pub from: f64,
+    /// Where it ends.
+    pub to: f64,
+    /// How it is shaded.
+    pub kind: WindowKind,
+}
+
+/// The shading of a [`TimeWindow`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WindowKind {
+    /// Light grey, outlined: a window as the task states it.
+    Stated,
+    /// Light orange, drawn under the stated ones so that what a relaxation
+    /// added shows beyond them.
+    Relaxed,
 }
 
 /// Why a figure cannot be drawn.
@@ -473,9 +501,15 @@ impl Timeline {
             .rows
             .iter()
             .flat_map(|r| r.1.iter().flat_map(|&(s, e)| [s, e]));
-        let range = self
-            .range
-            .map_or_else(|| hull(ends), |(s, e)| hull([s, e].into_iter()));
+        let windows = self
+            .windows
+            .iter()
+            .flat_map(|w| [w.from, w.to])
+            .filter(|v| v.is_finite());
+        let range = match self.range {
+            None => hull(ends.chain(windows)),
+            Some((s, e)) => hull([s, e].into_iter().chain(windows)),
+        };
         let x = padded(range.ok_or_else(no_data)?, 0.0);
         let height = TITLE_HEIGHT + 100 + ROW_HEIGHT * self.rows.len() as u32;
         let mut svg = String::new();
@@ -508,6 +542,7 @@ impl Timeline {
         mesh.disable_y_mesh().y_labels(0).x_desc("time");
         axis_style(&mut mesh);
         mesh.draw()?;
+        self.draw_windows(&mut chart, &x)?;
         let instant = (x.end - x.start) * 0.003;
         // Row k, counted from the top, spans y in [n - k - 1, n - k].
         for (k, ((_, intervals), color)) in self.rows.iter().zip(PALETTE.iter().cycle()).enumerate()
@@ -523,6 +558,31 @@ impl Timeline {
             chart.draw_series(bars)?;
         }
         self.draw_labels(area, &chart, x.start)
+    }
+
+    /// The relaxed windows, then the stated ones over them, each across its
+    /// row's height and clipped to the shown span.
+    fn draw_windows(&self, chart: &mut Chart<'_, '_>, x: &Range<f64>) -> Result<(), FigureError> {
+        let n = self.rows.len() as f64;
+        for kind in [WindowKind::Relaxed, WindowKind::Stated] {
+            let (fill, edge) = match kind {
+                WindowKind::Relaxed => (RGBColor(255, 200, 140), RGBColor(230, 140, 60)),
+                WindowKind::Stated => (RGBColor(200, 200, 200), RGBColor(110, 110, 110)),
+            };
+            for w in self.windows.iter().filter(|w| w.kind == kind) {
+                let (from, to) = (w.from.max(x.start), w.to.min(x.end));
+                if w.row >= self.rows.len() || from.is_nan() || to.is_nan() || to <= from {
+                    continue;
+                }
+                let bottom = n - w.row as f64 - 1.0;
+                let corners = [(from, bottom + 0.97), (to, bottom + 0.03)];
+                chart.draw_series([
+                    Rectangle::new(corners, fill.mix(0.6).filled()),
+                    Rectangle::new(corners, edge.stroke_width(1)),
+                ])?;
+            }
+        }
+        Ok(())
     }
 
     /// Row labels left of the axis, level with their rows: plotters places
@@ -687,6 +747,7 @@ mod tests {
                 ("never".into(), vec![]),
             ],
             range: Some((0.0, 10.0)),
+            windows: vec![],
         };
         let svg = t.to_svg().expect("draws");
         assert!(svg.starts_with("<svg"));
@@ -699,5 +760,40 @@ mod tests {
             ..Timeline::default()
         };
         assert!(matches!(empty.to_svg(), Err(FigureError::NoData(_))));
+    }
+
+    #[test]
+    fn windows_shade_their_rows_and_widen_the_span() {
+        let window = |row, from, to, kind| TimeWindow {
+            row,
+            from,
+            to,
+            kind,
+        };
+        let plain = Timeline {
+            title: "F[10,25] a".into(),
+            rows: vec![("a".into(), vec![(12.0, 14.0)])],
+            range: Some((0.0, 20.0)),
+            ..Timeline::default()
+        };
+        let shaded = Timeline {
+            windows: vec![
+                window(0, 10.0, 25.0, WindowKind::Stated),
+                window(0, 10.0, 31.0, WindowKind::Relaxed),
+                window(0, 28.0, f64::INFINITY, WindowKind::Stated),
+                window(7, 0.0, 1.0, WindowKind::Stated),
+            ],
+            ..plain.clone()
+        };
+        let (a, b) = (
+            plain.to_svg().expect("draws"),
+            shaded.to_svg().expect("draws"),
+        );
+        assert!(!b.contains("NaN"));
+        // Two rectangles (fill and edge) per drawn window; the one on a
+        // missing row is skipped. The span grows to the relaxed window's
+        // end, 31, so the unbounded one from 28 shows.
+        let rects = |svg: &str| svg.matches("<rect").count();
+        assert_eq!(rects(&b), rects(&a) + 6);
     }
 }

@@ -222,7 +222,7 @@ impl Plane {
 
 /// A closed circle of `radius` in data units, as points (plotters sizes its
 /// circles in pixels).
-fn circle(centre: (f64, f64), radius: f64) -> Vec<(f64, f64)> {
+pub fn circle(centre: (f64, f64), radius: f64) -> Vec<(f64, f64)> {
     (0..=72)
         .map(|k| {
             let a = f64::from(k) * std::f64::consts::TAU / 72.0;

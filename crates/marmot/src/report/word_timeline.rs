@@ -53,6 +53,7 @@ pub fn word_timeline(title: &str, word: &TimedWord, formulas: &[&Formula]) -> Op
         subtitle,
         rows,
         range: Some((start.to_f64(), end.to_f64())),
+        windows: Vec::new(),
     })
 }
 
