@@ -2,6 +2,8 @@
 //! of interest with NMPC-realised transitions (thesis Chapter 7).
 
 mod build;
+#[allow(dead_code)] // until `run` writes `figures::files` (the lead wires it)
+mod figures;
 mod generate;
 mod raw;
 
