@@ -20,11 +20,12 @@ mod timeline;
 mod traces;
 
 use dynamics::Model;
-use mitl::Formula;
+use navigation::algorithm3::Treatment;
 use navigation::pipeline::Outcome;
 use navigation::timed_run::{observed_runs, ObservedRun};
 use navigation::{Execution, Team};
 
+use self::timeline::Relaxed;
 use crate::report::figure::FigureError;
 use crate::report::OutputFile;
 
@@ -37,26 +38,36 @@ pub(super) fn files<M: Model>(
     team: &Team<M>,
     outcome: &Outcome,
 ) -> Result<Vec<OutputFile>, FigureError> {
-    let mut relaxed: Vec<Option<Formula>> = vec![None; team.robots().len()];
-    for (r, f) in outcome
-        .algorithm3
-        .robots
-        .iter()
-        .zip(outcome.algorithm3.relaxed())
-    {
-        if let Some(slot) = relaxed.get_mut(r.robot.0) {
-            *slot = f;
-        }
-    }
-    files_of(team, outcome.execution(), &relaxed)
+    files_of(team, outcome.execution(), &relaxations(team, outcome))
 }
 
-/// [`files`] on an execution, with `φ̄_i` per robot where Algorithm 3
-/// relaxed `φ_i` (indexed by robot).
+/// `φ̄_i` and `max_i` of every robot whose formula Algorithm 3 relaxed
+/// (whether or not `φ̄_i` then held), indexed by robot.
+fn relaxations<M: Model>(team: &Team<M>, outcome: &Outcome) -> Vec<Option<Relaxed>> {
+    let mut out = vec![None; team.robots().len()];
+    for r in &outcome.algorithm3.robots {
+        let relaxed = match &r.treatment {
+            Treatment::Relaxed { relaxed, max, .. } | Treatment::Failed { relaxed, max, .. } => {
+                Relaxed {
+                    formula: relaxed.clone(),
+                    by: *max,
+                }
+            }
+            _ => continue,
+        };
+        if let Some(slot) = out.get_mut(r.robot.0) {
+            *slot = Some(relaxed);
+        }
+    }
+    out
+}
+
+/// [`files`] on an execution, with `φ̄_i` and `max_i` per robot where
+/// Algorithm 3 relaxed `φ_i` (indexed by robot).
 fn files_of<M: Model>(
     team: &Team<M>,
     execution: &Execution,
-    relaxed: &[Option<Formula>],
+    relaxed: &[Option<Relaxed>],
 ) -> Result<Vec<OutputFile>, FigureError> {
     // Without a timed run (Def. 7.1 needs a RoI at t = 0) the maps mark only
     // the start and the end, and there is no timeline.

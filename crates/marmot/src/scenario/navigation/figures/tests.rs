@@ -11,10 +11,10 @@ use navigation::{
     ClassId, Execution, Robot, RobotClass, RobotId, RobotTrace, Roi, Team, Workspace,
 };
 
-use super::timeline::{deadlines, windows, Deadline};
+use super::timeline::{deadlines, hold_last_letter, windows, Deadline, Relaxed};
 use super::traces::{clearance, trajectory_header};
 use super::*;
-use crate::report::figure::WindowKind;
+use crate::report::figure::{Timeline, WindowKind};
 
 const CENTRES: [[f64; 2]; 4] = [[-1.6, 1.6], [1.6, 1.6], [-1.6, -1.6], [1.6, -1.6]];
 
@@ -107,6 +107,14 @@ fn execution() -> Execution {
     }
 }
 
+/// `robot1`'s task relaxed by 5.
+fn relaxed() -> Relaxed {
+    Relaxed {
+        formula: mitl::parse("G[0,45] !obs && F[10,30] mission13").expect("formula"),
+        by: Time::from_integer(5),
+    }
+}
+
 fn deadline(atom: &str, from: f64, to: f64) -> Deadline {
     Deadline {
         atom: atom.into(),
@@ -149,6 +157,22 @@ fn windows_land_on_their_atoms_rows() {
     assert_eq!(w.len(), 1, "no row for `elsewhere`");
     assert_eq!((w[0].row, w[0].from, w[0].to), (1, 10.0, 25.0));
     assert_eq!(w[0].kind, WindowKind::Relaxed);
+}
+
+#[test]
+fn the_last_letter_is_held_to_the_end_of_the_execution() {
+    let mut t = Timeline {
+        rows: vec![
+            ("a".into(), vec![(0.0, 3.0), (5.0, 5.0)]),
+            ("b".into(), vec![(3.0, 5.0)]),
+        ],
+        range: Some((0.0, 5.0)),
+        ..Timeline::default()
+    };
+    hold_last_letter(&mut t, 5.0, 9.0);
+    assert_eq!(t.rows[0].1, [(0.0, 3.0), (5.0, 9.0)]);
+    assert_eq!(t.rows[1].1, [(3.0, 5.0)], "b ended with the last letter");
+    assert_eq!(t.range, Some((0.0, 9.0)));
 }
 
 #[test]
@@ -198,8 +222,7 @@ fn input_steps_hold_each_period() {
 #[test]
 fn every_file_is_written_and_names_what_it_shows() {
     let (team, exec) = (team(), execution());
-    let relaxed = mitl::parse("G[0,45] !obs && F[10,30] mission13").expect("formula");
-    let files = files_of(&team, &exec, &[Some(relaxed), None]).expect("files");
+    let files = files_of(&team, &exec, &[Some(relaxed()), None]).expect("files");
     let names: Vec<String> = files.iter().map(|f| f.name.display().to_string()).collect();
     assert_eq!(
         names,
@@ -239,7 +262,7 @@ fn every_file_is_written_and_names_what_it_shows() {
     let inputs = text("inputs-robot1.svg");
     assert!(inputs.contains("u_3") && inputs.contains("upper bound"));
     let t1 = text("timeline-robot1.svg");
-    assert!(t1.contains("mission13") && t1.contains("obs") && t1.contains("relaxed"));
+    assert!(t1.contains("mission13") && t1.contains("obs") && t1.contains("relaxed by 5"));
     assert!(!text("timeline-robot2.svg").contains("relaxed"));
 }
 

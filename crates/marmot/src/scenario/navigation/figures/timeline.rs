@@ -4,14 +4,23 @@
 //! deadlines of Section 7.4's tasks, e.g. `F[10,25] mission13`), and, when
 //! Algorithm 3 relaxed `φ_i`, the windows of `φ̄_i` under them.
 
-use mitl::{Formula, Upper};
+use mitl::{Formula, Time, Upper};
 use navigation::timed_run::ObservedRun;
 use navigation::Team;
 
 use super::file_part;
-use crate::report::figure::{FigureError, TimeWindow, WindowKind};
+use crate::report::figure::{FigureError, TimeWindow, Timeline, WindowKind};
 use crate::report::word_timeline::word_timeline;
 use crate::report::OutputFile;
+
+/// `φ̄_i = relaxBounds(φ_i, max_i)` of Algorithm 3.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Relaxed {
+    /// `φ̄_i`.
+    pub(super) formula: Formula,
+    /// `max_i`.
+    pub(super) by: Time,
+}
 
 /// The window of an `F[a,b] atom`: the atom must hold at some letter in
 /// `[from, to]` (`to` infinite for `F[a,∞)`).
@@ -56,23 +65,38 @@ pub(super) fn deadlines(f: &Formula) -> Vec<Deadline> {
 pub(super) fn visit_timeline<M: dynamics::Model>(
     team: &Team<M>,
     run: &ObservedRun,
-    relaxed: Option<&Formula>,
+    relaxed: Option<&Relaxed>,
 ) -> Result<Option<OutputFile>, FigureError> {
     let robot = team.robot(run.robot);
     let phi = &robot.formula;
-    let formulas: Vec<&Formula> = std::iter::once(phi).chain(relaxed).collect();
-    let title = format!("{}: RoI visits against {phi}", robot.name);
-    let Some(mut timeline) = word_timeline(&title, &run.word, &formulas) else {
+    let phi_bar = relaxed.map(|r| &r.formula);
+    let formulas: Vec<&Formula> = std::iter::once(phi).chain(phi_bar).collect();
+    let Some(mut timeline) = word_timeline(&robot.name, &run.word, &formulas) else {
         return Ok(None);
     };
+    timeline.title = format!("{}: φ = {phi}", robot.name);
+    if let Some(last) = run.word.prefix().last() {
+        hold_last_letter(&mut timeline, last.time.to_f64(), run.end.to_f64());
+    }
     let rows: Vec<&str> = timeline.rows.iter().map(|r| r.0.as_str()).collect();
     let mut windows = windows(&rows, phi, WindowKind::Stated);
-    windows.extend(relaxed.map_or_else(Vec::new, |f| windows_of(&rows, f)));
+    windows.extend(phi_bar.map_or_else(Vec::new, |f| windows_of(&rows, f)));
     timeline.windows = windows;
-    timeline.range = timeline.range.map(|(s, e)| (s, e.max(run.end.to_f64())));
-    timeline.subtitle = legend(&timeline.subtitle, relaxed);
+    timeline.subtitle = legend(relaxed.map(|r| r.by));
     let name = format!("timeline-{}.svg", file_part(&robot.name));
     OutputFile::timeline(name, &timeline).map(Some)
+}
+
+/// The last letter, at `last`, held to the end of the execution `end`
+/// (nothing happened in between: [`ObservedRun::end`]) rather than drawn
+/// as an instant, and the span shown to `end`.
+pub(super) fn hold_last_letter(timeline: &mut Timeline, last: f64, end: f64) {
+    for (_, intervals) in &mut timeline.rows {
+        if let Some(i) = intervals.last_mut().filter(|i| i.0 == last && i.1 <= last) {
+            i.1 = end;
+        }
+    }
+    timeline.range = timeline.range.map(|(s, e)| (s, e.max(end)));
 }
 
 fn windows_of(rows: &[&str], relaxed: &Formula) -> Vec<TimeWindow> {
@@ -96,12 +120,13 @@ pub(super) fn windows(rows: &[&str], f: &Formula, kind: WindowKind) -> Vec<TimeW
         .collect()
 }
 
-/// How to read the shading, after `word_timeline`'s own line.
-fn legend(subtitle: &str, relaxed: Option<&Formula>) -> String {
-    match relaxed {
-        None => format!("{subtitle}; grey: the F[a,b] windows of the task"),
-        Some(f) => format!(
-            "{subtitle}; grey: the F[a,b] windows of the task, orange: relaxed (Algorithm 3) to {f}"
-        ),
+/// How to read the figure: the shading and the bars.
+fn legend(relaxed_by: Option<Time>) -> String {
+    let bars = "bars: the executed word, each letter held to the next";
+    match relaxed_by {
+        None => format!("grey: the F[a,b] windows; {bars}"),
+        Some(max) => {
+            format!("grey: the F[a,b] windows; orange: relaxed by {max} (Algorithm 3); {bars}")
+        }
     }
 }
