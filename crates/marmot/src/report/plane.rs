@@ -75,6 +75,18 @@ fn agent_colour(k: usize) -> RGBColor {
     colours[k % colours.len()]
 }
 
+/// A region's fill, and an unsafe one's.
+const REGION_FILL: RGBColor = RGBColor(215, 215, 215);
+const DANGER_FILL: RGBColor = RGBColor(244, 190, 190);
+
+/// What a legend entry shows before its text: a track's line or mark, or a
+/// region's fill.
+#[derive(Clone, Copy)]
+enum Swatch {
+    Track(RGBColor),
+    Region(RGBColor),
+}
+
 const FONT: &str = "sans-serif";
 /// The longer side of the map, in pixels.
 const MAP: f64 = 720.0;
@@ -149,11 +161,11 @@ impl Plane {
                 .iter()
                 .map(|&(lo, hi)| Rectangle::new([lo, hi], thin)),
         )?;
-        let fill = RGBColor(215, 215, 215).mix(0.8).filled();
+        let fill = REGION_FILL.mix(0.8).filled();
         let edge = RGBColor(110, 110, 110).stroke_width(1);
         let name =
             TextStyle::from((FONT, 12).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
-        let danger = RGBColor(244, 190, 190).mix(0.9).filled();
+        let danger = DANGER_FILL.mix(0.9).filled();
         for r in &self.regions {
             let inside = if r.unsafe_region { danger } else { fill };
             if r.round {
@@ -200,21 +212,27 @@ impl Plane {
         Ok(())
     }
 
-    /// `(colour, mark, text)`: the tracks with a label, then the regions
-    /// (colour `None`: the regions' grey).
-    fn legend(&self) -> Vec<(Option<RGBColor>, Mark, String)> {
-        let tracks = self
-            .tracks
-            .iter()
-            .filter(|t| !t.label.is_empty())
-            .map(|t| (Some(agent_colour(t.colour)), t.mark, t.label.clone()));
+    /// `(swatch, mark, text)`: the tracks with a label, then the regions.
+    fn legend(&self) -> Vec<(Swatch, Mark, String)> {
+        let tracks = self.tracks.iter().filter(|t| !t.label.is_empty()).map(|t| {
+            (
+                Swatch::Track(agent_colour(t.colour)),
+                t.mark,
+                t.label.clone(),
+            )
+        });
         let regions = self.regions.iter().map(|r| {
             let text = if r.legend.is_empty() {
                 r.name.clone()
             } else {
                 format!("{}: {}", r.name, r.legend)
             };
-            (None, Mark::Line, text)
+            let fill = if r.unsafe_region {
+                DANGER_FILL
+            } else {
+                REGION_FILL
+            };
+            (Swatch::Region(fill), Mark::Line, text)
         });
         tracks.chain(regions).collect()
     }
@@ -231,7 +249,7 @@ pub fn circle(centre: (f64, f64), radius: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn legend_width(entries: &[(Option<RGBColor>, Mark, String)]) -> u32 {
+fn legend_width(entries: &[(Swatch, Mark, String)]) -> u32 {
     let longest = entries
         .iter()
         .map(|e| e.2.chars().count())
@@ -243,21 +261,22 @@ fn legend_width(entries: &[(Option<RGBColor>, Mark, String)]) -> u32 {
 /// The legend beside the map rather than over it, so it never hides data.
 fn draw_legend(
     area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
-    entries: &[(Option<RGBColor>, Mark, String)],
+    entries: &[(Swatch, Mark, String)],
 ) -> Result<(), FigureError> {
     let font = TextStyle::from((FONT, 13).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-    for (i, (colour, mark, text)) in entries.iter().enumerate() {
+    for (i, (swatch, mark, text)) in entries.iter().enumerate() {
         let y = (TOP + LEGEND_ROW * i as u32) as i32;
-        match (colour, mark) {
-            (None, _) => area.draw(&Rectangle::new(
-                [(8, y - 6), (32, y + 6)],
-                RGBColor(215, 215, 215).filled(),
-            ))?,
-            (Some(c), Mark::Line) => {
+        match (*swatch, mark) {
+            (Swatch::Region(fill), _) => {
+                area.draw(&Rectangle::new([(8, y - 6), (32, y + 6)], fill.filled()))?
+            }
+            (Swatch::Track(c), Mark::Line) => {
                 area.draw(&PathElement::new([(6, y), (34, y)], c.stroke_width(2)))?
             }
-            (Some(c), Mark::Dots) => area.draw(&Circle::new((20, y), 4, c.filled()))?,
-            (Some(c), Mark::Cross) => area.draw(&Cross::new((20, y), 6, c.stroke_width(3)))?,
+            (Swatch::Track(c), Mark::Dots) => area.draw(&Circle::new((20, y), 4, c.filled()))?,
+            (Swatch::Track(c), Mark::Cross) => {
+                area.draw(&Cross::new((20, y), 6, c.stroke_width(3)))?
+            }
         }
         area.draw(&Text::new(text.as_str(), (42, y), font.clone()))?;
     }

@@ -270,3 +270,37 @@ fn every_file_is_written_and_names_what_it_shows() {
 fn file_names_keep_only_safe_characters() {
     assert_eq!(file_part("robot 1/ü-x.y_z"), "robot_1_ü-x.y_z");
 }
+
+#[test]
+fn the_files_of_a_pipeline_outcome() {
+    use navigation::pipeline::{run, PipelineSettings};
+    use navigation::{Entry, TransitionTable};
+    // R1-R2-R3 pairwise in 16 periods; nothing enters the unsafe R4.
+    let entries = (0..4)
+        .map(|s| {
+            (0..4)
+                .map(|d| match (s, d) {
+                    _ if s == d => None,
+                    (_, 3) | (3, _) => Some(Entry::Unreachable(navigation::Failure::UnsafeTarget)),
+                    _ => Some(Entry::Reached { periods: 16 }),
+                })
+                .collect()
+        })
+        .collect();
+    let table = TransitionTable {
+        class: ClassId(0),
+        h: Time::from_integer(1),
+        entries,
+    };
+    let team = team();
+    let outcome = run(
+        &team,
+        vec![table],
+        |_| Ok(execution()),
+        &PipelineSettings::default(),
+    )
+    .expect("outcome");
+    let files = files(&team, &outcome).expect("files");
+    assert_eq!(files.len(), 9);
+    assert!(files.iter().all(|f| !f.contents.is_empty()));
+}
