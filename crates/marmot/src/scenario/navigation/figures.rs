@@ -22,7 +22,7 @@ mod traces;
 use dynamics::Model;
 use navigation::algorithm3::Treatment;
 use navigation::pipeline::Outcome;
-use navigation::timed_run::{observed_runs, ObservedRun};
+use navigation::timed_run::{observed_run, ObservedRun};
 use navigation::{Execution, Team};
 
 use self::timeline::Relaxed;
@@ -69,24 +69,25 @@ fn files_of<M: Model>(
     execution: &Execution,
     relaxed: &[Option<Relaxed>],
 ) -> Result<Vec<OutputFile>, FigureError> {
-    // Without a timed run (Def. 7.1 needs a RoI at t = 0) the maps mark only
-    // the start and the end, and there is no timeline.
-    let runs: Option<Vec<ObservedRun>> = observed_runs(team, execution).ok();
+    // A robot without a timed run (Def. 7.1 needs a RoI at t = 0) has its
+    // ball drawn at the start and the end only, and no timeline.
+    let runs: Vec<Option<ObservedRun>> = team
+        .robot_ids()
+        .map(|id| observed_run(team, execution, id).ok())
+        .collect();
     let mut files = Vec::new();
     if team.workspace().dim() == 2 {
-        files.push(map::team_map(team, execution, runs.as_deref())?);
+        files.push(map::team_map(team, execution, &runs)?);
         for id in team.robot_ids() {
-            files.push(map::robot_map(team, execution, runs.as_deref(), id)?);
+            files.push(map::robot_map(team, execution, &runs, id)?);
         }
     }
     for id in team.robot_ids() {
         files.extend(inputs::input_figure(team, execution, id)?);
     }
-    if let Some(runs) = &runs {
-        for run in runs {
-            let phi_bar = relaxed.get(run.robot.0).and_then(Option::as_ref);
-            files.extend(timeline::visit_timeline(team, run, phi_bar)?);
-        }
+    for run in runs.iter().flatten() {
+        let phi_bar = relaxed.get(run.robot.0).and_then(Option::as_ref);
+        files.extend(timeline::visit_timeline(team, run, phi_bar)?);
     }
     files.push(traces::trajectories(team, execution));
     files.extend(traces::distances(team, execution));

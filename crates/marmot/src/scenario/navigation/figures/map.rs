@@ -19,7 +19,7 @@ use crate::report::OutputFile;
 pub(super) fn team_map<M: Model>(
     team: &Team<M>,
     execution: &Execution,
-    runs: Option<&[ObservedRun]>,
+    runs: &[Option<ObservedRun>],
 ) -> Result<OutputFile, FigureError> {
     let mut plane = workspace(team, "Executed trajectories (Figs. 7.5-7.7)".into());
     for id in team.robot_ids() {
@@ -33,7 +33,7 @@ pub(super) fn team_map<M: Model>(
 pub(super) fn robot_map<M: Model>(
     team: &Team<M>,
     execution: &Execution,
-    runs: Option<&[ObservedRun]>,
+    runs: &[Option<ObservedRun>],
     id: RobotId,
 ) -> Result<OutputFile, FigureError> {
     let name = &team.robot(id).name;
@@ -94,7 +94,7 @@ fn labels_of<M: Model>(team: &Team<M>, z: usize) -> String {
 fn robot_tracks<M: Model>(
     team: &Team<M>,
     execution: &Execution,
-    runs: Option<&[ObservedRun]>,
+    runs: &[Option<ObservedRun>],
     id: RobotId,
 ) -> Vec<Track> {
     let path = path(team, execution, id);
@@ -141,11 +141,11 @@ pub(super) fn path<M: Model>(
 fn ball_centres<M: Model>(
     team: &Team<M>,
     execution: &Execution,
-    runs: Option<&[ObservedRun]>,
+    runs: &[Option<ObservedRun>],
     id: RobotId,
     path: &[(f64, f64)],
 ) -> Vec<(f64, f64)> {
-    let run = runs.and_then(|runs| runs.iter().find(|r| r.robot == id));
+    let run = runs.get(id.0).and_then(Option::as_ref);
     let Some(run) = run else {
         return path
             .first()

@@ -304,3 +304,14 @@ fn the_files_of_a_pipeline_outcome() {
     assert_eq!(files.len(), 9);
     assert!(files.iter().all(|f| !f.contents.is_empty()));
 }
+
+#[test]
+fn a_robot_without_a_timed_run_gets_no_timeline() {
+    let (team, mut exec) = (team(), execution());
+    // robot2 recorded in no RoI at t = 0: Def. 7.1 gives it no run.
+    exec.robots[1].states = vec![vec![0.0, 0.0, 0.0]; 21];
+    let files = files_of(&team, &exec, &[None, None]).expect("files");
+    let has = |name: &str| files.iter().any(|f| f.name.to_str() == Some(name));
+    assert!(has("timeline-robot1.svg") && !has("timeline-robot2.svg"));
+    assert!(has("workspace-robot2.svg") && has("distances.csv"));
+}
