@@ -23,6 +23,8 @@
 //! and reports the `summary` with its figures.
 
 mod build;
+#[allow(dead_code)] // until `run` writes `figures::files` (the lead wires it)
+mod figures;
 mod generate;
 mod raw;
 mod settings;
