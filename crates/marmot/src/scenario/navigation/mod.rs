@@ -80,13 +80,18 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         total: started.elapsed(),
         executions,
     };
-    Ok(summary::report(
+    let mut report = summary::report(
         &raw,
         &built,
         &outcome,
         &timings,
         settings.pipeline.semantics,
-    ))
+    );
+    if options.write_files {
+        report.files =
+            figures::files(&built.team, &outcome).map_err(|e| source.error(e.to_string()))?;
+    }
+    Ok(report)
 }
 
 /// The team from `[[rois]]` and `[[robots]]`, or from `[random]`.
