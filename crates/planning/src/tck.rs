@@ -27,7 +27,17 @@
 //! an instant deadlock (an agent is urgent but may not leave, and the team may
 //! not read twice at one instant), so the infinite runs are exactly the
 //! collective runs of Def. 5.2 with the team's letters read once per instant.
-//! The team's accepting locations carry the label `team_acc`.
+//! The team's accepting locations carry the label `team_acc`. Without a team
+//! task there is neither team process nor `pos<i>`, `arr`: the global
+//! product is then the agents' asynchronous product (Def. 5.7 with the
+//! trivial team automaton; before, agents that arrived waited for a team
+//! reading that never came, and the file was always empty).
+//!
+//! Every label of the check command is declared: a label that no transit
+//! (or team location) would carry, because its acceptance set is marked by
+//! no edge or the team automaton has no accepting location, sits on a
+//! location `unreached` without edges (TChecker refuses unknown labels; the
+//! answer is then `empty`, as it should be).
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::fmt::Write;
@@ -117,16 +127,19 @@ pub fn global_tck(
     }
     let mut s = String::new();
     header(&mut s, "global Büchi WTS (Defs. 5.7, 5.9)", scale, &labels);
-    s.push_str("system:global\nevent:go\nint:1:0:1:0:arr\n");
-    for (i, a) in agents.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "int:1:0:{}:0:pos{i}",
-            a.wts.num_states().saturating_sub(1)
-        );
+    s.push_str("system:global\nevent:go\n");
+    if team.is_some() {
+        s.push_str("int:1:0:1:0:arr\n");
+        for (i, a) in agents.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "int:1:0:{}:0:pos{i}",
+                a.wts.num_states().saturating_sub(1)
+            );
+        }
     }
     for (i, (a, tba)) in agents.iter().zip(automata).enumerate() {
-        agent_process(&mut s, i, a, tba, scale, true);
+        agent_process(&mut s, i, a, tba, scale, team.is_some());
     }
     if let Some(team) = team {
         team_process(&mut s, agents, team, scale);
@@ -150,15 +163,8 @@ fn acceptance_labels(i: usize, tba: &Tba) -> Vec<String> {
         .collect()
 }
 
-/// One agent's process (see the module docs); `global` adds the team's variables.
-fn agent_process(
-    s: &mut String,
-    i: usize,
-    agent: &Agent,
-    tba: &Tba,
-    scale: TickScale,
-    global: bool,
-) {
+/// One agent's process (see the module docs); `team` adds the team's variables.
+fn agent_process(s: &mut String, i: usize, agent: &Agent, tba: &Tba, scale: TickScale, team: bool) {
     let wts = &agent.wts;
     let y = format!("y{i}");
     let _ = writeln!(s, "clock:1:{y}");
@@ -178,7 +184,7 @@ fn agent_process(
     for &pi in wts.initial() {
         for &l in tba.initial() {
             let mut act = vec![format!("{y}=0")];
-            if global {
+            if team {
                 act.extend([format!("pos{i}={}", pi.0), "arr=1".to_string()]);
             }
             let _ = writeln!(
@@ -194,6 +200,7 @@ fn agent_process(
         }
     }
     let mut transits: BTreeSet<(usize, u32, u64)> = BTreeSet::new();
+    let mut marked: u64 = 0;
     while let Some((pi, l)) = queue.pop_front() {
         let _ = writeln!(s, "location:{p}:at{pi}_{l}{{invariant:{y}<=0}}");
         for (e_index, e) in tba
@@ -208,7 +215,7 @@ fn agent_process(
             let Some(mut guard) = edge_guard(tba, e, &|k| format!("a{i}_c{k}"), scale) else {
                 continue;
             };
-            if global {
+            if team {
                 guard.push("arr==0".to_string());
             }
             let mut act: Vec<String> = e
@@ -232,6 +239,7 @@ fn agent_process(
                     attrs(&guard, &act)
                 );
                 if transits.insert((t, e.target.0, marks)) {
+                    marked |= marks;
                     let acc: Vec<String> = (0..64)
                         .filter(|k| marks >> k & 1 == 1)
                         .map(|k| format!("acc{i}_{k}"))
@@ -243,7 +251,7 @@ fn agent_process(
                     };
                     let _ = writeln!(s, "location:{p}:{transit}{{invariant:{y}<={w}{label}}}");
                     let mut arrive = vec![format!("{y}=0")];
-                    if global {
+                    if team {
                         arrive.extend([format!("pos{i}={}", tr.to.0), "arr=1".to_string()]);
                     }
                     let _ = writeln!(
@@ -259,6 +267,13 @@ fn agent_process(
                 }
             }
         }
+    }
+    let unmarked: Vec<String> = (0..acceptance_labels(i, tba).len())
+        .filter(|k| marked >> k & 1 == 0)
+        .map(|k| format!("acc{i}_{k}"))
+        .collect();
+    if !unmarked.is_empty() {
+        let _ = writeln!(s, "location:{p}:unreached{{labels:{}}}", unmarked.join(","));
     }
     s.push_str(&lines);
 }
@@ -281,6 +296,9 @@ fn team_process(s: &mut String, agents: &[Agent], team: &Tba, scale: TickScale) 
             "{}"
         };
         let _ = writeln!(s, "location:team:g{l}{label}");
+    }
+    if accepting.is_empty() {
+        s.push_str("location:team:unreached{labels:team_acc}\n");
     }
     for e in team.edges() {
         let Some(mut guard) = edge_guard(&team, e, &|k| format!("g_c{k}"), scale) else {

@@ -122,6 +122,16 @@ pub fn arb_problem() -> impl Strategy<Value = Problem> {
         })
 }
 
+/// [`arb_problem`] with its team task kept (`with_team`) or dropped.
+pub fn arb_problem_with_team(with_team: bool) -> impl Strategy<Value = Problem> {
+    arb_problem().prop_map(move |mut p| {
+        if !with_team {
+            p.team = None;
+        }
+        p
+    })
+}
+
 /// A WTS with its first state initial; weights written as exact times.
 pub fn wts(states: &[(&str, &[&str])], transitions: &[(&str, &str, &str)]) -> Wts {
     Wts::new(
