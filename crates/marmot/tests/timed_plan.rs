@@ -368,3 +368,64 @@ fn the_summary_reports_beta_and_the_cost() {
         (Some("1"), Some("7"))
     );
 }
+
+/// `tck = true`, with and without the team task: every `summary.json` `tck`
+/// command names labels that its file declares, and `tck-zone` finds every
+/// product non-empty, as the planner finds the problem satisfiable (the
+/// global product without a team task was always empty before).
+#[test]
+fn every_tck_export_declares_its_labels_and_agrees_with_the_plan() {
+    let base =
+        std::fs::read_to_string(common::root().join("scenarios/thesis/ex5.1-timed-plan.toml"))
+            .expect("scenario");
+    let with_tck = base.replace(
+        "\nsemantics = \"strict\"",
+        "\nsemantics = \"strict\"\ntck = true",
+    );
+    let without_team: String = with_tck
+        .lines()
+        .filter(|l| !l.starts_with("team = "))
+        .collect::<Vec<_>>()
+        .join("\n");
+    for (name, text) in [("with-team", &with_tck), ("without-team", &without_team)] {
+        let dir = scratch(&format!("tck-labels-{name}"));
+        let file = write(&dir, "plan.toml", text);
+        let out = dir.join("out");
+        let o = marmot(&["run", &file, "--out", out.to_str().expect("utf-8")]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("summary.json")).expect("summary"),
+        )
+        .expect("JSON");
+        let commands = summary["tck"].as_object().expect("tck commands");
+        assert_eq!(commands.len(), 3, "{name}: {commands:?}");
+        for (file, command) in commands {
+            let command = command.as_str().expect("command");
+            let words: Vec<&str> = command.split_whitespace().collect();
+            let (labels, path) = match words.as_slice() {
+                ["tck-liveness", "-a", "couvscc", "-l", labels, path] => (*labels, *path),
+                _ => panic!("{name}: {command}"),
+            };
+            assert_eq!(path, format!("products/{file}"));
+            let text = std::fs::read_to_string(out.join(path)).expect("export");
+            let system = tck_zone::parse(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let labels: Vec<String> = labels.split(',').map(String::from).collect();
+            for label in &labels {
+                assert!(
+                    system
+                        .processes
+                        .iter()
+                        .flat_map(|p| &p.locations)
+                        .any(|l| l.labels.contains(label)),
+                    "{name}: {file}: `{label}` is declared by no location"
+                );
+            }
+            let report = tck_zone::check(&text, &labels, 1_000_000).expect("decided");
+            assert_eq!(
+                report.verdict,
+                tck_zone::Verdict::NonEmpty,
+                "{name}: {file}"
+            );
+        }
+    }
+}

@@ -82,6 +82,39 @@ fn tck_export_is_checked_non_empty_or_empty_as_the_formula_is_satisfiable() {
     }
 }
 
+/// Every label of the documented check command (`-l accepting,div`) is
+/// declared in the file, also for automata without accepting locations:
+/// TChecker refuses unknown labels. Fails today: `mitl::tba::tck::to_tck`
+/// writes `labels:accepting` only on accepting locations, and the
+/// degeneralized automaton of `G F p && F G !p` has none (crates/mitl/src/tba
+/// is outside this branch's boundaries; reported for a fix there, e.g. an
+/// edgeless location `location:tba:unreached{labels:accepting}` when the set
+/// is empty).
+#[test]
+#[ignore = "mitl::tba::tck leaves `accepting` undeclared without accepting locations (fix in crates/mitl/src/tba/tck.rs)"]
+fn tck_export_declares_every_label_of_its_check_command() {
+    for f in [
+        "G F p && F G !p",
+        "F[0,1] p && G !p",
+        "p && !p",
+        "G F[0,10] green",
+    ] {
+        let o = marmot(&["translate", "-f", f, "--to", "tck"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let system = tck_zone::parse(&stdout(&o)).expect("parses");
+        for label in ["accepting", "div"] {
+            assert!(
+                system
+                    .processes
+                    .iter()
+                    .flat_map(|p| &p.locations)
+                    .any(|l| l.labels.iter().any(|x| x == label)),
+                "{f}: label `{label}` is declared by no location"
+            );
+        }
+    }
+}
+
 #[test]
 fn out_dir_holds_summary_and_automaton() {
     let dir = scratch("translate-out");

@@ -73,16 +73,19 @@ pub(super) fn build(
     };
     check_unique(source, rois.iter().map(|r| &r.get_ref().name), "RoI")?;
     let built_rois = rois.iter().map(|r| roi(r.get_ref())).collect();
-    let workspace = Workspace::new(ws.lower.clone(), ws.upper.clone(), built_rois).map_err(|e| {
-        match e {
+    let workspace =
+        Workspace::new(ws.lower.clone(), ws.upper.clone(), built_rois).map_err(|e| match e {
             NavError::Workspace { .. } => source.error_at(raw.workspace.span(), e.to_string()),
             e => spans.locate(source, &e),
-        }
-    })?;
+        })?;
     if raw.classes.is_empty() {
         return Err(source.error("the scenario has no `[[classes]]`"));
     }
-    check_unique(source, raw.classes.iter().map(|c| &c.get_ref().name), "class")?;
+    check_unique(
+        source,
+        raw.classes.iter().map(|c| &c.get_ref().name),
+        "class",
+    )?;
     let mut classes = Vec::with_capacity(raw.classes.len());
     let mut h: Option<Time> = None;
     for entry in &raw.classes {
@@ -277,17 +280,15 @@ fn robot(
 ) -> Result<Robot, Located> {
     let r = entry.get_ref();
     let name = r.name.get_ref();
-    let bad = |span: Range<usize>, msg: String| source.error_at(span, format!("robot {name}: {msg}"));
+    let bad =
+        |span: Range<usize>, msg: String| source.error_at(span, format!("robot {name}: {msg}"));
     let class = match &r.class {
-        Some(c) => names
-            .iter()
-            .position(|n| n == c.get_ref())
-            .ok_or_else(|| {
-                bad(
-                    c.span(),
-                    format!("no class `{}` (classes: {})", c.get_ref(), names.join(", ")),
-                )
-            })?,
+        Some(c) => names.iter().position(|n| n == c.get_ref()).ok_or_else(|| {
+            bad(
+                c.span(),
+                format!("no class `{}` (classes: {})", c.get_ref(), names.join(", ")),
+            )
+        })?,
         None if names.len() == 1 => 0,
         None => return Err(bad(entry.span(), "name its `class`".into())),
     };
@@ -309,7 +310,11 @@ fn robot(
         (None, Some(p), None) => {
             return Err(bad(
                 entry.span(),
-                format!("position has {} coordinates, the workspace {}", p.len(), ws.dim()),
+                format!(
+                    "position has {} coordinates, the workspace {}",
+                    p.len(),
+                    ws.dim()
+                ),
             ))
         }
         (None, None, Some(x)) => x.clone(),
@@ -334,7 +339,10 @@ fn robot(
             .iter()
             .position(|z| z.get_ref().name.get_ref() == roi_name)
         else {
-            return Err(bad(labels_span.clone(), format!("labels: no RoI `{roi_name}`")));
+            return Err(bad(
+                labels_span.clone(),
+                format!("labels: no RoI `{roi_name}`"),
+            ));
         };
         labels[z].extend(props.iter().cloned());
     }

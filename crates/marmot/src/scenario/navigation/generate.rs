@@ -49,7 +49,9 @@ pub(super) fn generate(
     let bad = |msg: String| source.error_at(span.clone(), format!("random: {msg}"));
     let [r_lo, r_hi] = g.roi_radius;
     if !(r_lo.is_finite() && r_hi.is_finite() && 0.0 < r_lo && r_lo <= r_hi) {
-        return Err(bad(format!("roi_radius [{r_lo}, {r_hi}] must be positive and ordered")));
+        return Err(bad(format!(
+            "roi_radius [{r_lo}, {r_hi}] must be positive and ordered"
+        )));
     }
     if g.unsafe_rois >= g.rois {
         return Err(bad(format!(
@@ -66,7 +68,9 @@ pub(super) fn generate(
         )));
     }
     if !(g.horizon.is_finite() && g.horizon >= 2.0) || !(g.gap.is_finite() && g.gap >= 0.0) {
-        return Err(bad("horizon must be at least 2 s and gap non-negative".into()));
+        return Err(bad(
+            "horizon must be at least 2 s and gap non-negative".into()
+        ));
     }
     let mut rng = SplitMix64::new(g.seed);
     let discs = place_rois(&mut rng, g, lower, upper).ok_or_else(|| {
@@ -86,7 +90,11 @@ pub(super) fn generate(
                 name: Spanned::new(span.clone(), names[k].clone()),
                 centre: centre.clone(),
                 radius: *radius,
-                labels: if unsafe_region { vec!["obs".into()] } else { Vec::new() },
+                labels: if unsafe_region {
+                    vec!["obs".into()]
+                } else {
+                    Vec::new()
+                },
                 unsafe_region,
             };
             Spanned::new(span.clone(), raw)
@@ -127,10 +135,7 @@ fn place_rois(
                 .zip(upper)
                 .map(|(&l, &u)| rng.uniform(l + radius, u - radius))
                 .collect();
-            let fits = lower
-                .iter()
-                .zip(upper)
-                .all(|(&l, &u)| u - l > 2.0 * radius);
+            let fits = lower.iter().zip(upper).all(|(&l, &u)| u - l > 2.0 * radius);
             let clear = discs
                 .iter()
                 .all(|(c, r)| navigation::distance(c, &centre) > r + radius + g.gap);

@@ -22,7 +22,10 @@ pub fn run(source: &Source, _options: RunOptions) -> Result<Report, Located> {
                     "`[random]` draws the RoI and robots: remove `[[rois]]` and `[[robots]]`",
                 ));
             }
-            let class = raw.classes.first().ok_or_else(|| source.error("the scenario has no `[[classes]]`"))?;
+            let class = raw
+                .classes
+                .first()
+                .ok_or_else(|| source.error("the scenario has no `[[classes]]`"))?;
             let body = Body {
                 class: class.get_ref().name.get_ref().clone(),
                 radius: class.get_ref().radius,
