@@ -157,8 +157,12 @@ pub struct CheckArgs {
     /// A WTS file (TOML or JSON); use with --run.
     #[arg(long, value_name = "FILE", requires = "run")]
     pub wts: Option<PathBuf>,
-    /// A run of the WTS: a name from its [runs] table, or inline like 's0 (s1 s2)'.
-    #[arg(long, requires = "wts")]
+    /// A run of the WTS: a name from its `[runs]` table, or inline.
+    #[arg(
+        long,
+        requires = "wts",
+        help = "A run of the WTS: a name from its [runs] table, or inline like 's0 (s1 s2)'"
+    )]
     pub run: Option<String>,
     /// JSON lines of {formula, word, semantics?} (`-` for standard input); writes JSON lines.
     #[arg(long, value_name = "FILE", conflicts_with = "out")]

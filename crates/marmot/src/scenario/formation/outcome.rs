@@ -84,7 +84,7 @@ impl Outcome<'_> {
         })
     }
 
-    /// What [`verify`] found, with margins and final errors.
+    /// What [`control::formation::verify()`] found, with margins and final errors.
     fn verification_json(&self, closest: Option<([usize; 2], f64)>) -> Value {
         let c = self.check;
         let specs = &self.scenario.problem.edges;

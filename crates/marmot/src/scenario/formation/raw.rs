@@ -128,7 +128,7 @@ pub(super) struct RawTeam {
     pub(super) edges: Option<Spanned<Vec<Spanned<RawEdge>>>>,
 }
 
-/// `[l, m]`, or `{ edge = [l, m], d_des = ..., q_des = [...] }` overriding [formation].
+/// `[l, m]`, or `{ edge = [l, m], d_des = ..., q_des = [...] }` overriding `[formation]`.
 #[derive(Deserialize)]
 #[serde(untagged)]
 pub(super) enum RawEdge {

@@ -1,6 +1,6 @@
 //! `kind = "timed-plan"`: cooperative timed planning with individual and
 //! team MITL tasks over weighted transition systems (thesis Chapter 5,
-//! Problem 5.1), solved exactly by [`planning::solve`].
+//! Problem 5.1), solved exactly by [`planning::solve()`].
 //!
 //! ```toml
 //! kind = "timed-plan"
