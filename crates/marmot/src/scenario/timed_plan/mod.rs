@@ -51,13 +51,24 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             "`beta` must be positive: it weighs the cycle duration",
         ));
     }
+    for (key, limit) in [
+        ("max_states", &raw.max_states),
+        ("max_memory", &raw.max_memory),
+    ] {
+        if let Some(limit) = limit.as_ref().filter(|l| *l.get_ref() == 0) {
+            return Err(source.error_at(
+                limit.span(),
+                format!("`{key}` must be at least 1: it bounds what the planner may store"),
+            ));
+        }
+    }
     let max_states = options
         .max_states
-        .or(raw.max_states)
+        .or(raw.max_states.as_ref().map(|l| *l.get_ref()))
         .unwrap_or(Options::default().max_states);
     let max_bytes = options
         .max_memory
-        .or(raw.max_memory)
+        .or(raw.max_memory.as_ref().map(|l| *l.get_ref()))
         .map_or(Options::default().max_bytes, |mib| {
             mib.saturating_mul(1 << 20)
         });

@@ -23,10 +23,10 @@ pub struct RawScenario {
     /// The weight β of the cycle duration in the cost (default 1).
     pub beta: Option<Spanned<TimeValue>>,
     /// The most states of any product (default 5,000,000; `--max-states` overrides).
-    pub max_states: Option<usize>,
+    pub max_states: Option<Spanned<usize>>,
     /// The most MiB any product or the search may store (default 4096;
     /// `--max-memory` overrides).
-    pub max_memory: Option<usize>,
+    pub max_memory: Option<Spanned<usize>>,
     /// Write TChecker exports of the products into `--out DIR/products/`.
     #[serde(default)]
     pub tck: bool,
