@@ -509,16 +509,14 @@ fn tube_nmpc(rng: &mut Rng, n: u64) -> String {
         .replace("gain = 3.5", &format!("gain = {}", rng.real(3.0, 4.0)));
     let mut s = format!("kind = \"tube-nmpc\"\nname = \"differential tube-nmpc {n}\"\n{body}\n");
     let agents = rng.int(1, 3);
-    for (i, (initial, target)) in [
+    for (initial, target) in [
         ([-3.0, 2.9], [0.1206, 1.1155]),
         ([-2.5, -0.2], [2.0, 0.0]),
         ([-2.9, -4.0], [0.9, -2.8]),
     ]
     .iter()
-    .enumerate()
     .take(agents as usize)
     {
-        let _ = i;
         s.push_str(&format!(
             "\n[[agents]]\ninitial = [{}, {}]\ntarget = [{}, {}]\n",
             initial[0] + rng.real(-0.2, 0.2),
