@@ -82,8 +82,8 @@ fn events(t: &[f64], x: &[f64], y: &[f64], rois: &[Disc]) -> Vec<(String, f64)> 
         let here = rois
             .iter()
             .position(|r| dist([x[k], y[k]], r.centre) + RADIUS < r.radius);
-        if here.is_some() && here != inside_before {
-            out.push((rois[here.expect("some")].name.clone(), instant / 10.0));
+        if let Some(z) = here.filter(|_| here != inside_before) {
+            out.push((rois[z].name.clone(), instant / 10.0));
         }
         inside_before = here;
     }

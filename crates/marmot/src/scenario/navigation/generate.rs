@@ -67,7 +67,7 @@ pub(super) fn generate(
             g.rois - g.unsafe_rois
         )));
     }
-    if !(g.horizon.is_finite() && g.horizon >= 2.0) || !(g.gap.is_finite() && g.gap >= 0.0) {
+    if !(g.horizon.is_finite() && g.horizon >= 2.0 && g.gap.is_finite() && g.gap >= 0.0) {
         return Err(bad(
             "horizon must be at least 2 s and gap non-negative".into()
         ));
