@@ -184,6 +184,18 @@ pub(super) struct RawExecution {
     pub(super) samples_per_period: Option<usize>,
     /// Added to `𝔯_i + 𝔯_j` in the collision constraints.
     pub(super) margin: Option<f64>,
+    /// A bounded additive disturbance on the simulated plants.
+    pub(super) disturbance: Option<RawDisturbance>,
+}
+
+/// `{ bound, seed }`: every state derivative component disturbed by a
+/// uniform value in `[-bound, bound]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawDisturbance {
+    pub(super) bound: f64,
+    #[serde(default)]
+    pub(super) seed: u64,
 }
 
 /// Numbers the thesis prints.

@@ -6,7 +6,7 @@ use control::nmpc::SolverSettings;
 use dynamics::models::Plant;
 use mitl::{Formula, Time};
 use navigation::pipeline::PipelineSettings;
-use navigation::{ExecutionSettings, NavError, Route, TransitionSettings};
+use navigation::{BoundedDisturbance, ExecutionSettings, NavError, Route, TransitionSettings};
 
 use super::build::Built;
 use super::raw::RawScenario;
@@ -84,6 +84,18 @@ impl Settings {
                     );
                 }
                 execution.margin = m;
+            }
+            if let Some(d) = &x.disturbance {
+                if !(d.bound.is_finite() && d.bound >= 0.0) {
+                    return Err(source.error_at(
+                        e.span(),
+                        format!("disturbance.bound = {}: a non-negative number", d.bound),
+                    ));
+                }
+                execution.disturbance = Some(BoundedDisturbance {
+                    bound: d.bound,
+                    seed: d.seed,
+                });
             }
         }
         let mut pipeline = PipelineSettings {
