@@ -279,8 +279,15 @@ fn runs_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
             .tasks
             .iter()
             .map(|t| {
+                let labels: serde_json::Map<String, Value> = team
+                    .workspace()
+                    .roi_ids()
+                    .map(|z| (roi_name(team, z).to_string(), json!(team.robot(t.robot).labels[z.0])))
+                    .collect();
                 json!({
                     "robot": robot_name(team, t.robot),
+                    "radius": team.class_of(t.robot).radius,
+                    "labels": labels,
                     "events": t.run.events.iter().map(|e| json!({
                         "roi": roi_name(team, e.roi), "time": e.time.to_string(),
                     })).collect::<Vec<_>>(),
