@@ -45,6 +45,13 @@ impl Boundedness {
         let lambda2 = graph.lambda2();
         let incidence_norm = graph.incidence_norm();
         let k2 = 2.0 * n.sqrt() * (n - 1.0) * incidence_norm / (lambda2 * lambda2);
+        if !(k2 * v_max).is_finite() {
+            return Err(AbstractionError::NotFinite {
+                name: "K2·v_max",
+                value: k2 * v_max,
+                v_max,
+            });
+        }
         if r_bar <= k2 * v_max {
             return Err(AbstractionError::RadiusTooSmall { r_bar, k2, v_max });
         }
@@ -70,7 +77,15 @@ impl Boundedness {
         positive("v_max", v_max)?;
         positive("the margin on R̄", margin)?;
         let probe = Boundedness::new(graph, v_max, f64::MAX)?;
-        Boundedness::new(graph, v_max, (1.0 + margin) * probe.k2 * v_max)
+        let r_bar = (1.0 + margin) * probe.k2 * v_max;
+        if !r_bar.is_finite() {
+            return Err(AbstractionError::NotFinite {
+                name: "R̄ = (1 + margin)·K2·v_max",
+                value: r_bar,
+                v_max,
+            });
+        }
+        Boundedness::new(graph, v_max, r_bar)
     }
 }
 

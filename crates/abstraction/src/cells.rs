@@ -67,6 +67,20 @@ impl Cells {
                 expected: n,
             });
         }
+        for region in decomposition.regions() {
+            let b = &region.bounds;
+            let axis = (0..n).find(|&k| b.lo()[k] < roi.lo()[k] || b.hi()[k] > roi.hi()[k]);
+            if let Some(axis) = axis {
+                return Err(AbstractionError::RegionOutside {
+                    name: region.name.clone(),
+                    axis,
+                    lo: b.lo()[axis],
+                    hi: b.hi()[axis],
+                    roi_lo: roi.lo()[axis],
+                    roi_hi: roi.hi()[axis],
+                });
+            }
+        }
         let widths: Vec<f64> = roi.lo().iter().zip(roi.hi()).map(|(l, h)| h - l).collect();
         let counts: Vec<usize> = widths
             .iter()

@@ -45,6 +45,8 @@ fn design(constants: &Constants, lambda: f64, v_max: f64) -> Result<(), Abstract
         return Err(AbstractionError::LambdaOutOfRange(lambda));
     }
     positive("v_max", v_max)?;
+    finite("M", constants.m, v_max)?;
+    finite("M·L", constants.ml(), v_max)?;
     if v_max >= constants.m {
         return Err(AbstractionError::VelocityNotBelowBound {
             m: constants.m,
@@ -94,9 +96,29 @@ pub fn time_step_interval(
             discriminant,
         });
     }
+    finite("(1-λ)²v_max²", a * a, v_max)?;
+    finite("4·M·L·d_max", 4.0 * ml * d_max, v_max)?;
     let root = discriminant.sqrt();
     // τ- in the cancellation-free form 2 d / (a + root), equal to (a - root) / (2 M L).
-    Ok((2.0 * d_max / (a + root), (a + root) / (2.0 * ml)))
+    let (lower, upper) = (2.0 * d_max / (a + root), (a + root) / (2.0 * ml));
+    finite("τ+", upper, v_max)?;
+    if !(lower.is_finite() && lower > 0.0) {
+        return Err(AbstractionError::NotFinite {
+            name: "τ-",
+            value: lower,
+            v_max,
+        });
+    }
+    Ok((lower, upper))
+}
+
+/// `Ok` when the derived constant `value` is finite.
+fn finite(name: &'static str, value: f64, v_max: f64) -> Result<(), AbstractionError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(AbstractionError::NotFinite { name, value, v_max })
+    }
 }
 
 impl Discretization {

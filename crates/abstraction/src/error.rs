@@ -51,6 +51,33 @@ pub enum AbstractionError {
         /// Its value.
         value: f64,
     },
+    /// A constant derived from the data overflowed (or underflowed to an
+    /// indefinite value): every check of (6.8)-(6.9) would pass vacuously.
+    #[error("the constant {name} = {value} is not finite with v_max = {v_max:e}: v_max is too large for the constants of (6.8)-(6.9) (or d_max too small) to be computed in floating point")]
+    NotFinite {
+        /// The constant.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The input bound it was derived from.
+        v_max: f64,
+    },
+    /// A region of the decomposition reaches outside the region of interest.
+    #[error("region `{name}` reaches outside the region of interest on coordinate {}: [{lo}, {hi}] is not inside [{roi_lo}, {roi_hi}] (Def. 6.1: the regions decompose the region of interest)", axis + 1)]
+    RegionOutside {
+        /// The region's name.
+        name: String,
+        /// The axis.
+        axis: usize,
+        /// The region's bounds on that axis.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+        /// The region of interest's bounds on that axis.
+        roi_lo: f64,
+        /// Upper bound.
+        roi_hi: f64,
+    },
     /// The design parameter λ of (6.8)-(6.9) outside (0, 1).
     #[error("the design parameter λ must lie in (0, 1), got {0}")]
     LambdaOutOfRange(f64),

@@ -481,3 +481,67 @@ fn a_reused_cache_solves_a_new_instance_like_a_fresh_one() {
         );
     }
 }
+
+#[test]
+fn a_one_step_horizon_solves_and_shifts() {
+    let ocp = agent_ocp(1);
+    let mut cache = Cache::new(&ocp, 1, settings(INNER[0]));
+    let mut x = vec![-1.0, 1.8];
+    let mut pred = Vec::new();
+    for s in 0..3 {
+        let t0 = s as f64 * H;
+        agent2_prediction(t0, 1, &mut pred);
+        let neighbours = [agent_neighbour(&pred)];
+        let problem = Problem {
+            model: &Agent44,
+            ocp: &ocp,
+            t0,
+            x0: &x,
+            neighbours: &neighbours,
+        };
+        let start = if s == 0 { WarmStart::Cold } else { WarmStart::Previous };
+        let report = solve(&mut cache, &problem, start);
+        assert!(report.cost.is_finite(), "{report:?}");
+        let u0 = cache.inputs()[..2].to_vec();
+        advance(&Agent44, t0, &mut x, &u0);
+        cache.shift();
+        assert_eq!(cache.inputs(), &u0[..], "N = 1: the input is kept");
+    }
+}
+
+/// `ẋ = 1/x₁ + u`: not finite on `x₁ = 0`.
+struct Pole;
+
+impl dynamics::Model for Pole {
+    fn state_dim(&self) -> usize {
+        1
+    }
+    fn input_dim(&self) -> usize {
+        1
+    }
+    fn rhs<S: dynamics::Scalar>(&self, _t: f64, x: &[S], u: &[S], dx: &mut [S]) {
+        dx[0] = x[0].recip() + u[0];
+    }
+}
+
+#[test]
+fn a_model_not_finite_at_the_target_is_an_error_naming_the_point() {
+    let err = equilibrium_input(&Pole, &[0.0], &[0.0]).unwrap_err();
+    assert!(
+        matches!(&err, NmpcError::NonFinite { component: 0, state, .. } if state == &vec![0.0]),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("x = [0.0]"), "{err}");
+    let (q, r) = (DMatrix::identity(1, 1), DMatrix::identity(1, 1));
+    let b = Bounds::symmetric(1, 1.0);
+    let design = TerminalDesign {
+        horizon: Horizon { steps: 1, step: 0.1, substeps: 1 },
+        q: &q,
+        r: &r,
+        scaling: 1.5,
+        input_bounds: &b,
+        state_bounds: None,
+    };
+    let err = terminal_ingredients(&Pole, &design, &[0.0], &[0.0]).unwrap_err();
+    assert!(matches!(err, NmpcError::NonFinite { .. }), "{err:?}");
+}

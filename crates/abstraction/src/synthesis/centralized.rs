@@ -55,8 +55,20 @@ pub(crate) fn centralized<C: Coupling>(
         product,
         start: initial.iter().map(|l| l.0 as u32).collect(),
         dt,
+        limit: max_states,
+        over_limit: None,
     };
-    let plan = automaton.plan(&mut system, max_states, "product T_p ⊗ A_p")?;
+    let plan = automaton.plan(&mut system, max_states, "product T_p ⊗ A_p");
+    // A run found is a run of T_p even with a tuple left unexpanded; without
+    // one, the tuple over the limit leaves satisfiability undecided.
+    let found = matches!(&plan, Ok(p) if p.run.is_some());
+    if let (Some(count), false) = (system.over_limit, found) {
+        return Err(SynthesisError::TooManyStates {
+            what: format!("product T_p ⊗ A_p (one tuple of T_p has {count} successors)"),
+            limit: max_states,
+        });
+    }
+    let plan = plan?;
     let buchi_states = plan.product.states;
     let Some(found) = plan.run else {
         return Ok(Centralized {
@@ -90,6 +102,10 @@ struct Joint<'p, 'a, C: Coupling> {
     product: &'p mut ProductWts<'a, C>,
     start: Tuple,
     dt: Time,
+    /// The state limit: a tuple with more successors is not enumerated.
+    limit: usize,
+    /// The successor count of the first tuple found above `limit`.
+    over_limit: Option<u128>,
 }
 
 impl<C: Coupling> LabelledSystem for Joint<'_, '_, C> {
@@ -110,6 +126,13 @@ impl<C: Coupling> LabelledSystem for Joint<'_, '_, C> {
     fn successors(&mut self, t: &Tuple, scale: i128) -> Vec<(Tuple, u64)> {
         let dt = step_ticks(self.dt, scale).expect("the automaton's scale covers δt");
         let mut next = Vec::new();
+        let count = self.product.successor_count(t);
+        if count > self.limit as u128 {
+            // Counted before enumerating: the product has more than `limit`
+            // states. Stop the search here; `centralized` reports it.
+            self.over_limit.get_or_insert(count);
+            return next;
+        }
         self.product
             .successors(t, |s| next.push((Tuple::from(s), dt)));
         next

@@ -64,6 +64,16 @@ impl<'a, C: Coupling> ProductWts<'a, C> {
         })
     }
 
+    /// The number of successors of `tuple` in `T_p`, the product of the
+    /// agents' successor counts, computed without enumerating them (the
+    /// agents' lists are computed and cached). The successors are distinct
+    /// tuples, so a count above a state limit proves the limit exceeded.
+    pub fn successor_count(&mut self, tuple: &[u32]) -> u128 {
+        (0..tuple.len()).fold(1u128, |acc, i| {
+            acc.saturating_mul(self.post(i, tuple).len() as u128)
+        })
+    }
+
     /// Calls `visit` on every successor of `tuple` in `T_p` (the Cartesian
     /// product of the agents' successor lists); returns their number.
     pub fn successors(&mut self, tuple: &[u32], mut visit: impl FnMut(&[u32])) -> usize {
@@ -120,10 +130,15 @@ pub struct Layers {
     pub layers: Vec<Layer>,
     /// The step whose layer exceeded `max_states`, if the exploration stopped there.
     pub stopped_at: Option<usize>,
+    /// When the exploration stopped because one tuple alone has more than
+    /// `max_states` successors (counted before enumerating them), that count.
+    pub successors_over_limit: Option<u128>,
 }
 
 /// Explores `T_p` layer by layer from `initial` for `steps` steps, stopping
-/// when a layer would hold more than `max_states` tuples.
+/// when a layer would hold more than `max_states` tuples. Each tuple's
+/// successors are counted before they are enumerated: a tuple with more
+/// than `max_states` of them stops the exploration at once.
 pub fn explore_layers<C: Coupling>(
     product: &mut ProductWts<'_, C>,
     initial: &[CellId],
@@ -141,6 +156,14 @@ pub fn explore_layers<C: Coupling>(
         let mut transitions = 0;
         let mut full = false;
         for tuple in &current {
+            let count = product.successor_count(tuple);
+            if count > max_states as u128 {
+                return Layers {
+                    layers,
+                    stopped_at: Some(step),
+                    successors_over_limit: Some(count),
+                };
+            }
             transitions += product.successors(tuple, |t| {
                 if full || seen.contains_key(t) {
                     return;
@@ -154,6 +177,7 @@ pub fn explore_layers<C: Coupling>(
                 return Layers {
                     layers,
                     stopped_at: Some(step),
+                    successors_over_limit: None,
                 };
             }
         }
@@ -164,6 +188,7 @@ pub fn explore_layers<C: Coupling>(
     Layers {
         layers,
         stopped_at: None,
+        successors_over_limit: None,
     }
 }
 
@@ -187,7 +212,8 @@ fn layer(step: usize, tuples: &[Tuple], transitions: usize, seconds: f64, agents
 
 /// The whole reachable part of `T_p` from `initial`: the tuples (the
 /// initial one first) and the successor indices of each, or `None` when
-/// more than `max_states` tuples are reachable.
+/// more than `max_states` tuples are reachable (also found by counting one
+/// tuple's successors before enumerating them).
 pub fn reachable<C: Coupling>(
     product: &mut ProductWts<'_, C>,
     initial: &[CellId],
@@ -202,6 +228,9 @@ pub fn reachable<C: Coupling>(
     while k < tuples.len() {
         let mut out = Vec::new();
         let from = tuples[k].clone();
+        if product.successor_count(&from) > max_states as u128 {
+            return None;
+        }
         product.successors(&from, |t| {
             let id = match ids.get(t) {
                 Some(&id) => id,

@@ -68,6 +68,22 @@ pub enum NmpcError {
         "the linearisation at the target is not stabilisable (Riccati iteration did not converge)"
     )]
     NotStabilisable,
+    /// The model evaluates to NaN or an infinity where the construction
+    /// needs it (a division by zero, an overflowing power or exponential):
+    /// caught before the number reaches a factorisation.
+    #[error("the model is not finite at x = {state:?}, u = {input:?}: component {} of {what} is {value}", component + 1)]
+    NonFinite {
+        /// What was evaluated: `f(x, u)`, `the Jacobian df/du`, `the period map F` or its Jacobians.
+        what: &'static str,
+        /// The component (state equation) that is not finite, from 0.
+        component: usize,
+        /// Its value.
+        value: f64,
+        /// The state it was evaluated at.
+        state: Vec<f64>,
+        /// The input it was evaluated at.
+        input: Vec<f64>,
+    },
     /// No positive terminal-set level passes the checks of the terminal construction.
     #[error("no terminal set: {reason}")]
     NoTerminalSet {

@@ -228,9 +228,12 @@ impl Cache {
     /// `u_k ← u_{k+1}`, the last input repeated, multipliers shifted likewise.
     pub fn shift(&mut self) {
         let m = self.m;
-        self.inputs.copy_within(m.., 0);
-        let len = self.inputs.len();
-        self.inputs.copy_within(len - 2 * m..len - m, len - m);
+        // With one step (N = 1) the only input is also the last one: it stays.
+        if self.steps > 1 {
+            self.inputs.copy_within(m.., 0);
+            let len = self.inputs.len();
+            self.inputs.copy_within(len - 2 * m..len - m, len - m);
+        }
         let per_stage = self.multipliers.len() / self.steps;
         self.multipliers.copy_within(per_stage.., 0);
         let len = self.multipliers.len();

@@ -117,6 +117,8 @@ pub fn equilibrium_input<M: Model>(
                 f[i] = dx[i].re;
             }
         }
+        finite("f(x, u)", f.as_slice(), n, target, &u)?;
+        finite("the Jacobian df/du", jac.as_slice(), n, target, &u)?;
         residual = f.norm();
         if residual <= 1e-12 {
             break;
@@ -131,6 +133,28 @@ pub fn equilibrium_input<M: Model>(
         Ok(u)
     } else {
         Err(NmpcError::NotAnEquilibrium { residual })
+    }
+}
+
+/// `Err(NonFinite)` naming the first entry of `values` that is NaN or
+/// infinite; `values` is a vector of `rows` components or a column-major
+/// matrix of `rows` rows (the component is the row, the state equation).
+fn finite(
+    what: &'static str,
+    values: &[f64],
+    rows: usize,
+    state: &[f64],
+    input: &[f64],
+) -> Result<(), NmpcError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(at) => Err(NmpcError::NonFinite {
+            what,
+            component: at % rows.max(1),
+            value: values[at],
+            state: state.to_vec(),
+            input: input.to_vec(),
+        }),
     }
 }
 
@@ -149,6 +173,10 @@ pub fn terminal_ingredients<M: Model>(
         });
     }
     let (a, b, next) = linearise(model, design.horizon, target, input);
+    let n = target.len();
+    finite("the period map F(x, u)", &next, n, target, input)?;
+    finite("the Jacobian dF/dx", a.as_slice(), n, target, input)?;
+    finite("the Jacobian dF/du", b.as_slice(), n, target, input)?;
     let residual = next
         .iter()
         .zip(target)

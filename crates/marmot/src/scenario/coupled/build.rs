@@ -39,6 +39,7 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
         return Err(at(raw.graph.span(), "agents are numbered from 1".into()));
     }
     let graph = Graph::new(n, &edges).map_err(|e| at(raw.graph.span(), format!("graph: {e}")))?;
+    check_synthesis(source, raw)?;
     let a = raw.abstraction.get_ref();
     let span = raw.abstraction.span();
     let fail = |e: abstraction::AbstractionError| at(span.clone(), format!("abstraction: {e}"));
@@ -73,7 +74,13 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
         .map(|r| region(source, r, n, dim))
         .collect::<Result<Vec<_>, _>>()?;
     let s = decomposition(source, raw, n, dim, regions)?;
-    let cells = Cells::compliant(roi, a.d_max, &s).map_err(fail)?;
+    let cells = Cells::compliant(roi, a.d_max, &s).map_err(|e| match &e {
+        abstraction::AbstractionError::RegionOutside { name, .. } => {
+            let entry = raw.regions.iter().find(|r| &r.get_ref().name == name);
+            at(entry.map_or(span.clone(), |r| r.span()), format!("regions: {e}"))
+        }
+        _ => fail(e),
+    })?;
     let abstraction = Abstraction::new(Consensus::new(graph, dim), cells, disc).map_err(fail)?;
     let mut positions = Vec::with_capacity(n);
     let mut initial = Vec::with_capacity(n);
@@ -122,6 +129,32 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
         initial,
         formulas,
     })
+}
+
+/// The most `synthesis.product_steps`, `synthesis.selections` and
+/// `synthesis.samples_per_step` (each a loop of the run).
+pub(super) const MAX_PRODUCT_STEPS: usize = 10_000;
+/// See [`MAX_PRODUCT_STEPS`].
+pub(super) const MAX_SELECTIONS: usize = 10_000;
+/// See [`MAX_PRODUCT_STEPS`].
+pub(super) const MAX_SAMPLES_PER_STEP: usize = 10_000;
+
+/// The `[synthesis]` counts within their limits.
+fn check_synthesis(source: &Source, raw: &RawScenario) -> Result<(), Located> {
+    let s = raw.synthesis.get_ref();
+    for (key, value, limit) in [
+        ("product_steps", s.product_steps, MAX_PRODUCT_STEPS),
+        ("selections", s.selections, MAX_SELECTIONS),
+        ("samples_per_step", s.samples_per_step, MAX_SAMPLES_PER_STEP),
+    ] {
+        if value > limit {
+            return Err(source.error_at(
+                raw.synthesis.span(),
+                format!("synthesis.{key} = {value} exceeds the limit of {limit}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Checks that a vector of the file has `dim` coordinates, the dimension of

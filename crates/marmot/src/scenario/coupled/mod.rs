@@ -67,7 +67,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let raw: RawScenario = source.toml()?;
     let built = build::build(source, &raw)?;
     let started = Instant::now();
-    let settings = &raw.synthesis;
+    let settings = raw.synthesis.get_ref();
     let bug = |e: synthesis::SynthesisError| source.error(e.to_string());
     let mut product = ProductWts::new(&built.abstraction);
     let product_limit = options

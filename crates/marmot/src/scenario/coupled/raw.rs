@@ -24,8 +24,8 @@ pub(super) struct RawScenario {
     pub(super) notes: Vec<String>,
     pub(super) graph: Spanned<RawGraph>,
     pub(super) abstraction: Spanned<RawAbstraction>,
-    #[serde(default)]
-    pub(super) synthesis: RawSynthesis,
+    #[serde(default = "default_synthesis")]
+    pub(super) synthesis: Spanned<RawSynthesis>,
     #[serde(default)]
     pub(super) regions: Vec<Spanned<RawRegion>>,
     pub(super) agents: Vec<Spanned<RawAgent>>,
@@ -95,6 +95,10 @@ impl Default for RawSynthesis {
             samples_per_step: default_samples(),
         }
     }
+}
+
+fn default_synthesis() -> Spanned<RawSynthesis> {
+    Spanned::new(0..0, RawSynthesis::default())
 }
 
 fn default_selections() -> usize {

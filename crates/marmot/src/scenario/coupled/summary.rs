@@ -113,6 +113,7 @@ pub(super) fn report(raw: &RawScenario, o: &Outcome<'_>) -> Report {
         "product": {
             "table": table,
             "stopped_at_step": o.layers.stopped_at,
+            "successors_over_limit": o.layers.successors_over_limit.map(|c| c.to_string()),
             "thesis_total_seconds": 1105,
         },
         "synthesis": {
@@ -196,7 +197,11 @@ fn text(o: &Outcome<'_>, method: &str) -> String {
         );
     }
     if let Some(k) = o.layers.stopped_at {
-        t += &format!("  step {k:>2}: exceeds the state limit; exploration stopped\n");
+        let why = match o.layers.successors_over_limit {
+            Some(c) => format!("one tuple has {c} successors (counted, not enumerated), more than"),
+            None => "the layer exceeds".to_string(),
+        };
+        t += &format!("  step {k:>2}: {why} the state limit (synthesis.max_product_states or --max-states raises it); exploration stopped\n");
     }
     t += &format!(
         "synthesis: {method} after {} selection(s)\n",

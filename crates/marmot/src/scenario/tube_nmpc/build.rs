@@ -7,7 +7,8 @@ use std::ops::Range;
 
 use control::decentralized::{Agent, FeedbackUpdate, Link, LoopSettings, Team};
 use control::nmpc::{
-    equilibrium_input, terminal_ingredients, Bounds, Dfhocp, DfhocpData, Horizon, TerminalDesign,
+    equilibrium_input, terminal_ingredients, Bounds, Dfhocp, DfhocpData, Horizon, NmpcError,
+    TerminalDesign,
 };
 use control::tube::{tighten_pair, PairDistances, Region, TubeDesign};
 use dynamics::models::Plant;
@@ -16,20 +17,28 @@ use nalgebra::{DMatrix, DVector};
 
 use super::design::{read_designs, read_sets, Designs, Sets};
 use super::model::{disturbance_fn, read_model, BuiltModel};
-use super::raw::{RawFeedback, RawScenario, RawSimulation, RawTerminal, RawWeight, RawWeights};
+use super::raw::{
+    RawFeedback, RawScenario, RawSimulation, RawTerminal, RawWeight, RawWeights, MAX_HORIZON,
+    MAX_PERIODS, MAX_TRACE_MB,
+};
 use super::roster::{read_roster, Roster};
 use super::Scenario;
+use crate::input::number::{self, Need};
 use crate::input::{Located, Source};
 
 /// Builds the [`Scenario`].
 pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Located> {
     let model = read_model(source, &raw.model)?;
     let (n, m) = (model.plant.state_dim(), model.plant.input_dim());
+    let mut timing_notes = Vec::new();
+    let (horizon, periods) = read_timing(source, &raw.simulation, &mut timing_notes)?;
+    check_numbers(source, raw)?;
     let sets = read_sets(source, &raw.sets, model.order, n, m)?;
     let designs = read_designs(source, &model.plant, model.order, &sets, &raw.tube)?;
     let mut notes = designs.notes.clone();
-    let (horizon, periods) = read_timing(source, &raw.simulation, &mut notes)?;
+    notes.extend(timing_notes);
     let roster = read_roster(source, raw, model.order, n)?;
+    check_trace_size(source, &raw.simulation, periods, roster.labels.len(), n, m)?;
     let weights = read_weights(source, raw, horizon.step, n, m)?;
     let own = own_models(source, raw, &model, &sets, &roster, &mut notes)?;
     let design_of = |i: usize| own[i].as_ref().map_or(&designs.used, |(_, d)| &d.used);
@@ -49,8 +58,17 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
         if i == 0 || agent_own.is_some() {
             notes.extend(agent_notes);
         }
-        let ocp =
-            agent_ocp(&agent_model.plant, &weights, &bounds, horizon, &roster, i).map_err(at)?;
+        let ocp = agent_ocp(&agent_model.plant, &weights, &bounds, horizon, &roster, i)
+            .map_err(|(msg, component)| {
+                let raw_model = raw.agents[i].get_ref().model.as_ref().unwrap_or(&raw.model);
+                match component.and_then(|c| expression_of(raw_model, model.order, c)) {
+                    Some((span, text)) => source.error_at(
+                        span,
+                        format!("agent {}: {msg} (the expression `{text}`)", roster.labels[i]),
+                    ),
+                    None => at(msg),
+                }
+            })?;
         let radii: Vec<f64> = (0..roster.labels.len())
             .map(|j| design_of(j).radius)
             .collect();
@@ -67,6 +85,13 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
         state_bounds.push(bounds.state);
     }
     check_data(&mut notes, &roster, &pairs, &state_bounds);
+    let targets_outside = targets_outside(&sets, &roster);
+    for &i in &targets_outside {
+        notes.push(format!(
+            "warning: agent {}: the target {:?} lies outside the state set (sets.state): the state constraint keeps the agent from reaching it, so the result speaks of the constraints and the tube only, not of reaching the target",
+            roster.labels[i], roster.targets[i]
+        ));
+    }
     let team = Team::new(agents).map_err(|e| source.error(e.to_string()))?;
     Ok(Scenario {
         name: raw.name.clone().unwrap_or_else(|| source.name.clone()),
@@ -80,7 +105,72 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
         disturbance_bound: *raw.tube.get_ref().disturbance_bound.get_ref(),
         roster,
         notes,
+        targets_outside,
     })
+}
+
+/// The agents whose target (its first-order state, or its positions) lies
+/// outside `sets.state`.
+fn targets_outside(sets: &Sets, roster: &Roster) -> Vec<usize> {
+    let b = &sets.state;
+    (0..roster.targets.len())
+        .filter(|&i| {
+            let t = &roster.targets[i];
+            !(t.iter()
+                .zip(b.lo.iter().zip(&b.hi))
+                .all(|(x, (l, h))| l <= x && x <= h))
+        })
+        .collect()
+}
+
+/// Range checks of the numbers the other readers take as given: the
+/// model's parameters, the tube's constants, the team's radii, the agents'
+/// states, the weights' input reference.
+fn check_numbers(source: &Source, raw: &RawScenario) -> Result<(), Located> {
+    let models = std::iter::once(&raw.model).chain(raw.agents.iter().filter_map(|a| a.get_ref().model.as_ref()));
+    for model in models {
+        for (name, &v) in &model.get_ref().params {
+            number::check(source, model.span(), &format!("params.{name}"), v, Need::Finite)?;
+        }
+    }
+    let tubes = std::iter::once(&raw.tube).chain(raw.agents.iter().filter_map(|a| a.get_ref().tube.as_ref()));
+    for tube in tubes {
+        let (t, span) = (tube.get_ref(), tube.span());
+        let bound = &t.disturbance_bound;
+        number::check(source, bound.span(), "tube.disturbance_bound", *bound.get_ref(), Need::NonNegative)?;
+        for (key, value) in [
+            ("gain", t.gain),
+            ("rho", t.rho),
+            ("radius", t.radius),
+            ("lipschitz", t.lipschitz),
+            ("j_lower", t.j_lower),
+            ("lipschitz_position", t.lipschitz_position),
+            ("lipschitz_velocity", t.lipschitz_velocity),
+            ("g_lower", t.g_lower),
+        ] {
+            number::check_opt(source, span.clone(), &format!("tube.{key}"), value, Need::Positive)?;
+        }
+        if let Some(s) = &t.feedback_directions {
+            number::check_all(source, span.clone(), "tube.feedback_directions", s, Need::Finite)?;
+        }
+    }
+    if let Some(team) = &raw.team {
+        let (t, span) = (team.get_ref(), team.span());
+        number::check_opt(source, span.clone(), "team.sensing", t.sensing, Need::Positive)?;
+        number::check_opt(source, span, "team.body_radius", t.body_radius, Need::Positive)?;
+    }
+    for (i, agent) in raw.agents.iter().enumerate() {
+        let (a, span) = (agent.get_ref(), agent.span());
+        let key = |k: &str| format!("agents[{}].{k}", i + 1);
+        number::check_opt(source, span.clone(), &key("sensing"), a.sensing, Need::Positive)?;
+        number::check_opt(source, span.clone(), &key("body_radius"), a.body_radius, Need::Positive)?;
+        number::check_all(source, span.clone(), &key("initial"), &a.initial, Need::Finite)?;
+        number::check_all(source, span, &key("target"), &a.target, Need::Finite)?;
+    }
+    if let Some(u) = &raw.weights.get_ref().input_reference {
+        number::check_all(source, raw.weights.span(), "weights.input_reference", u, Need::Finite)?;
+    }
+    Ok(())
 }
 
 /// The agents' own models and tube designs (Remark 4.9), where given: the
@@ -147,11 +237,34 @@ fn read_timing(
         let msg = format!("duration must be at least one period, got {duration}");
         return Err(source.error_at(sim.duration.span(), msg));
     }
+    let span = simulation.span();
     if *sim.horizon.get_ref() == 0 || sim.substeps == 0 {
         let msg = "horizon and substeps must be at least 1";
         return Err(source.error_at(sim.horizon.span(), msg));
     }
-    let periods = (duration / h).round() as usize;
+    let steps = sim.horizon.get_ref().saturating_mul(sim.substeps);
+    if steps > sim.max_horizon {
+        let msg = format!(
+            "horizon {} x substeps {} = {steps} RK4 steps per horizon exceeds the limit of {} (simulation.max_horizon raises it; default {MAX_HORIZON})",
+            sim.horizon.get_ref(), sim.substeps, sim.max_horizon
+        );
+        return Err(source.error_at(sim.horizon.span(), msg));
+    }
+    let ratio = (duration / h).round();
+    if ratio > sim.max_periods as f64 {
+        let msg = format!(
+            "duration {duration} / sampling {h} = {ratio} periods exceeds the limit of {} (simulation.max_periods raises it; default {MAX_PERIODS})",
+            sim.max_periods
+        );
+        return Err(source.error_at(sim.duration.span(), msg));
+    }
+    number::check(source, span.clone(), "simulation.rtol", sim.rtol, Need::Positive)?;
+    number::check(source, span.clone(), "simulation.atol", sim.atol, Need::Positive)?;
+    number::check(source, span.clone(), "simulation.tube_tolerance", sim.tube_tolerance, Need::NonNegative)?;
+    if sim.outputs_per_period == 0 {
+        return Err(source.error_at(span, "`simulation.outputs_per_period` must be at least 1"));
+    }
+    let periods = ratio as usize;
     if (periods as f64 * h - duration).abs() > 1e-9 * duration {
         notes.push(format!(
             "duration {duration} is not a multiple of h = {h}: {periods} periods run"
@@ -163,6 +276,32 @@ fn read_timing(
         substeps: sim.substeps,
     };
     Ok((horizon, periods))
+}
+
+/// Refuses a run whose recorded trace would exceed `simulation.max_trace_mb`:
+/// per sample and agent five vectors (states, nominal states, inputs,
+/// nominal inputs, disturbances), per period and agent one solve record.
+fn check_trace_size(
+    source: &Source,
+    simulation: &toml::Spanned<RawSimulation>,
+    periods: usize,
+    agents: usize,
+    n: usize,
+    m: usize,
+) -> Result<(), Located> {
+    let sim = simulation.get_ref();
+    let samples = periods as f64 * sim.outputs_per_period as f64 + 1.0;
+    let per_sample = 8.0 + agents as f64 * (5.0 * 40.0 + 8.0 * (3 * n + 2 * m) as f64);
+    let bytes = samples * per_sample + (periods * agents) as f64 * 64.0;
+    let mib = bytes / (1024.0 * 1024.0);
+    if mib > sim.max_trace_mb as f64 {
+        let msg = format!(
+            "the traces of {periods} periods x {} outputs_per_period x {agents} agents would take about {mib:.0} MiB, above the limit of {} MiB (simulation.max_trace_mb raises it; default {MAX_TRACE_MB})",
+            sim.outputs_per_period, sim.max_trace_mb
+        );
+        return Err(source.error_at(simulation.span(), msg));
+    }
+    Ok(())
 }
 
 fn loop_settings(sim: &RawSimulation, periods: usize) -> LoopSettings {
@@ -281,6 +420,22 @@ fn matrix(
     }
 }
 
+/// The expression of `[model]` that gives state equation `component`: `f`'s
+/// entry (first order) or `field`'s (second order, the velocity equations);
+/// `None` for built-in models and the position equations `ẋ = v`.
+fn expression_of(
+    raw: &toml::Spanned<super::raw::RawModel>,
+    order: super::model::Order,
+    component: usize,
+) -> Option<(Range<usize>, String)> {
+    let m = raw.get_ref();
+    let entry = match order {
+        super::model::Order::First => m.f.as_ref()?.get_ref().get(component)?,
+        super::model::Order::Second(n) => m.field.as_ref()?.get_ref().get(component.checked_sub(n)?)?,
+    };
+    Some((entry.span(), entry.get_ref().clone()))
+}
+
 /// Agent `i`'s DFHOCP (4.17): the cost centred on the target and the input
 /// reference, the tightened boxes, the terminal ingredients if asked.
 fn agent_ocp(
@@ -290,13 +445,21 @@ fn agent_ocp(
     horizon: Horizon,
     roster: &Roster,
     i: usize,
-) -> Result<Dfhocp, String> {
+) -> Result<Dfhocp, (String, Option<usize>)> {
     let (n, m) = (plant.state_dim(), plant.input_dim());
     let target = &roster.targets[i];
+    let non_finite = |e: &NmpcError| match e {
+        NmpcError::NonFinite { component, .. } => Some(*component),
+        _ => None,
+    };
     let u_ref = match &w.raw.input_reference {
         Some(u) => u.clone(),
-        None => equilibrium_input(plant, target, &vec![0.0; m]).map_err(|e| {
-            format!("no equilibrium input at the target ({e}); give weights.input_reference")
+        None => equilibrium_input(plant, target, &vec![0.0; m]).map_err(|e| match non_finite(&e) {
+            Some(c) => (format!("at the target: {e}"), Some(c)),
+            None => (
+                format!("no equilibrium input at the target ({e}); give weights.input_reference"),
+                None,
+            ),
         })?,
     };
     let (p, level) = match w.raw.terminal {
@@ -311,7 +474,7 @@ fn agent_ocp(
                 state_bounds: Some(&bounds.state),
             };
             let t = terminal_ingredients(plant, &design, target, &u_ref)
-                .map_err(|e| format!("terminal ingredients: {e}"))?;
+                .map_err(|e| (format!("terminal ingredients: {e}"), non_finite(&e)))?;
             (t.p, Some(t.level))
         }
     };
@@ -327,7 +490,7 @@ fn agent_ocp(
         terminal_level: level,
         position: roster.position.clone(),
     };
-    Dfhocp::new(n, m, data).map_err(|e| format!("DFHOCP: {e}"))
+    Dfhocp::new(n, m, data).map_err(|e| (format!("DFHOCP: {e}"), None))
 }
 
 /// Agent `i`'s coupling constraints to each `j ∈ N_i`, tightened by both

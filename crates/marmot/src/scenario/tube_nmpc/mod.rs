@@ -56,6 +56,8 @@ struct Scenario {
     tolerance: f64,
     disturbance_bound: f64,
     notes: Vec<String>,
+    /// The agents whose target lies outside the state set (a warning).
+    targets_outside: Vec<usize>,
 }
 
 impl Scenario {

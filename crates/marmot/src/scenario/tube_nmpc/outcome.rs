@@ -125,6 +125,7 @@ impl<'a> Outcome<'a> {
                 "wall_time_s": self.wall,
             },
             "data_notes": self.notes,
+            "targets_outside_state_set": s.targets_outside.iter().map(|&i| &s.roster.labels[i]).collect::<Vec<_>>(),
         });
         Report {
             answer: if self.passed() {
@@ -262,6 +263,13 @@ impl<'a> Outcome<'a> {
         } else {
             "  result: FAILED\n"
         };
+        if !s.targets_outside.is_empty() {
+            let labels: Vec<&str> = s.targets_outside.iter().map(|&i| s.roster.labels[i].as_str()).collect();
+            out += &format!(
+                "  warning: the targets of agents {} lie outside the state set and cannot be reached (see the notes)\n",
+                labels.join(", ")
+            );
+        }
         out
     }
 }

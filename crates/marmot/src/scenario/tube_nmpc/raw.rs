@@ -45,6 +45,32 @@ pub(super) struct RawSimulation {
     /// Allowed excess of `‖x − x̄‖` over the tube radius (integration error).
     #[serde(default = "default_tolerance")]
     pub(super) tube_tolerance: f64,
+    /// The most RK4 steps `N × substeps` of one horizon.
+    #[serde(default = "default_max_horizon")]
+    pub(super) max_horizon: usize,
+    /// The most periods `duration / h`.
+    #[serde(default = "default_max_periods")]
+    pub(super) max_periods: usize,
+    /// The most memory of the recorded traces, in MiB (estimated before the run).
+    #[serde(default = "default_max_trace_mb")]
+    pub(super) max_trace_mb: usize,
+}
+
+/// Default of `simulation.max_horizon`.
+pub(super) const MAX_HORIZON: usize = 10_000;
+/// Default of `simulation.max_periods`.
+pub(super) const MAX_PERIODS: usize = 100_000;
+/// Default of `simulation.max_trace_mb`.
+pub(super) const MAX_TRACE_MB: usize = 2048;
+
+fn default_max_horizon() -> usize {
+    MAX_HORIZON
+}
+fn default_max_periods() -> usize {
+    MAX_PERIODS
+}
+fn default_max_trace_mb() -> usize {
+    MAX_TRACE_MB
 }
 
 fn one() -> usize {
