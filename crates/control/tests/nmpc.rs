@@ -499,7 +499,11 @@ fn a_one_step_horizon_solves_and_shifts() {
             x0: &x,
             neighbours: &neighbours,
         };
-        let start = if s == 0 { WarmStart::Cold } else { WarmStart::Previous };
+        let start = if s == 0 {
+            WarmStart::Cold
+        } else {
+            WarmStart::Previous
+        };
         let report = solve(&mut cache, &problem, start);
         assert!(report.cost.is_finite(), "{report:?}");
         let u0 = cache.inputs()[..2].to_vec();
@@ -535,7 +539,11 @@ fn a_model_not_finite_at_the_target_is_an_error_naming_the_point() {
     let (q, r) = (DMatrix::identity(1, 1), DMatrix::identity(1, 1));
     let b = Bounds::symmetric(1, 1.0);
     let design = TerminalDesign {
-        horizon: Horizon { steps: 1, step: 0.1, substeps: 1 },
+        horizon: Horizon {
+            steps: 1,
+            step: 0.1,
+            substeps: 1,
+        },
         q: &q,
         r: &r,
         scaling: 1.5,

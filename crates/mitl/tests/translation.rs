@@ -564,3 +564,23 @@ fn narrow_far_window() {
         );
     }
 }
+
+/// A narrow interval under both polarities (`<->` nested in `G`) needs a
+/// tester with many clocks whose combined moves are long: the work is
+/// counted before each combination is built, and the translation is
+/// refused within its budget instead of growing for minutes.
+#[test]
+fn narrow_interval_under_mixed_polarity_is_refused_within_its_budget() {
+    let started = std::time::Instant::now();
+    let f = parse("G((p U[10,10.5] q) <-> r)").expect("parses");
+    let limits = Limits {
+        max_edges: 20_000,
+        ..Limits::default()
+    };
+    let e = translate_within(&f, Semantics::Weak, limits).expect_err("too large");
+    assert!(
+        matches!(e, mitl::tba::TranslateError::TooMuchWork(20_000, 1, 20_000)),
+        "{e}"
+    );
+    assert!(started.elapsed().as_secs() < 20, "{:?}", started.elapsed());
+}

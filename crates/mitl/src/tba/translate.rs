@@ -40,6 +40,12 @@ pub enum TranslateError {
     /// The automaton outgrew [`Limits::max_locations`] or [`Limits::max_edges`].
     #[error("the automaton exceeds {0} locations or {1} edges")]
     TooLarge(usize, usize),
+    /// Building the product of the testers' moves needs more work than
+    /// [`Limits::max_edges`] allows for, counted before each product is
+    /// built as combinations times their size (guard constraints and
+    /// resets): narrow intervals (many clocks) nested under both polarities.
+    #[error("the automaton would need more than {0} guard constraints and resets in its testers' combined moves to build (a budget of {1} per allowed edge, from the limit of {2} edges): the formula's intervals are too narrow for its nesting")]
+    TooMuchWork(u64, u64, usize),
     /// Arithmetic on the interval bounds overflowed.
     #[error("the interval bounds of the formula overflow exact arithmetic")]
     Overflow,
@@ -349,7 +355,14 @@ struct Builder<'p> {
     ids: HashMap<Key, usize>,
     edges: Vec<(usize, Shape, LetterConstraint)>,
     memo: HashMap<(usize, State, bool, bool, bool), Vec<Move>>,
+    /// Work of the combinations built so far (see [`WORK_PER_EDGE`]).
+    work: u64,
 }
+
+/// Units of work (a combination of tester moves, each of its guard
+/// constraints and resets) allowed per edge of [`Limits::max_edges`]: many
+/// combinations merge into one edge (letters into cubes, equal shapes).
+const WORK_PER_EDGE: u64 = 1;
 
 impl<'p> Builder<'p> {
     fn new(program: &'p Program, specs: &'p [Spec], limits: Limits) -> Builder<'p> {
@@ -381,6 +394,7 @@ impl<'p> Builder<'p> {
             ids: HashMap::new(),
             edges: Vec::new(),
             memo: HashMap::new(),
+            work: 0,
         }
     }
 
@@ -471,6 +485,36 @@ impl<'p> Builder<'p> {
     ) -> Result<Vec<Shape>, TranslateError> {
         let mut partial: Vec<Combined> = vec![(Vec::new(), Vec::new(), Vec::new(), 0)];
         let mut mark = 0;
+        // Count the work before building the combinations: their number
+        // times their size (guard constraints and resets of every tester).
+        let mut combinations = 1u64;
+        let mut size = 1u64;
+        for (t, spec) in self.specs.iter().enumerate() {
+            let Node::Until(_, a, b) = self.program.nodes[self.program.untils[t]] else {
+                unreachable!("translate: an until index names a boolean node")
+            };
+            let key = (t, states[t].clone(), v[a], v[b], guess & (1 << t) != 0);
+            if !self.memo.contains_key(&key) {
+                let moves = spec.step(&key.1, key.2, key.3, key.4);
+                self.memo.insert(key.clone(), moves);
+            }
+            let moves = &self.memo[&key];
+            combinations = combinations.saturating_mul(moves.len() as u64);
+            size += moves
+                .iter()
+                .map(|m| (m.guard.len() + m.resets.len()) as u64)
+                .max()
+                .unwrap_or(0);
+        }
+        self.work = self.work.saturating_add(combinations.saturating_mul(size));
+        let budget = WORK_PER_EDGE.saturating_mul(self.limits.max_edges as u64);
+        if self.work > budget {
+            return Err(TranslateError::TooMuchWork(
+                budget,
+                WORK_PER_EDGE,
+                self.limits.max_edges,
+            ));
+        }
         for (t, spec) in self.specs.iter().enumerate() {
             let Node::Until(_, a, b) = self.program.nodes[self.program.untils[t]] else {
                 unreachable!("translate: an until index names a boolean node")

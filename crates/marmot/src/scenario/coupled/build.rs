@@ -77,7 +77,10 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     let cells = Cells::compliant(roi, a.d_max, &s).map_err(|e| match &e {
         abstraction::AbstractionError::RegionOutside { name, .. } => {
             let entry = raw.regions.iter().find(|r| &r.get_ref().name == name);
-            at(entry.map_or(span.clone(), |r| r.span()), format!("regions: {e}"))
+            at(
+                entry.map_or(span.clone(), |r| r.span()),
+                format!("regions: {e}"),
+            )
         }
         _ => fail(e),
     })?;

@@ -58,17 +58,21 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
         if i == 0 || agent_own.is_some() {
             notes.extend(agent_notes);
         }
-        let ocp = agent_ocp(&agent_model.plant, &weights, &bounds, horizon, &roster, i)
-            .map_err(|(msg, component)| {
+        let ocp = agent_ocp(&agent_model.plant, &weights, &bounds, horizon, &roster, i).map_err(
+            |(msg, component)| {
                 let raw_model = raw.agents[i].get_ref().model.as_ref().unwrap_or(&raw.model);
                 match component.and_then(|c| expression_of(raw_model, model.order, c)) {
                     Some((span, text)) => source.error_at(
                         span,
-                        format!("agent {}: {msg} (the expression `{text}`)", roster.labels[i]),
+                        format!(
+                            "agent {}: {msg} (the expression `{text}`)",
+                            roster.labels[i]
+                        ),
                     ),
                     None => at(msg),
                 }
-            })?;
+            },
+        )?;
         let radii: Vec<f64> = (0..roster.labels.len())
             .map(|j| design_of(j).radius)
             .collect();
@@ -127,17 +131,31 @@ fn targets_outside(sets: &Sets, roster: &Roster) -> Vec<usize> {
 /// model's parameters, the tube's constants, the team's radii, the agents'
 /// states, the weights' input reference.
 fn check_numbers(source: &Source, raw: &RawScenario) -> Result<(), Located> {
-    let models = std::iter::once(&raw.model).chain(raw.agents.iter().filter_map(|a| a.get_ref().model.as_ref()));
+    let models = std::iter::once(&raw.model)
+        .chain(raw.agents.iter().filter_map(|a| a.get_ref().model.as_ref()));
     for model in models {
         for (name, &v) in &model.get_ref().params {
-            number::check(source, model.span(), &format!("params.{name}"), v, Need::Finite)?;
+            number::check(
+                source,
+                model.span(),
+                &format!("params.{name}"),
+                v,
+                Need::Finite,
+            )?;
         }
     }
-    let tubes = std::iter::once(&raw.tube).chain(raw.agents.iter().filter_map(|a| a.get_ref().tube.as_ref()));
+    let tubes = std::iter::once(&raw.tube)
+        .chain(raw.agents.iter().filter_map(|a| a.get_ref().tube.as_ref()));
     for tube in tubes {
         let (t, span) = (tube.get_ref(), tube.span());
         let bound = &t.disturbance_bound;
-        number::check(source, bound.span(), "tube.disturbance_bound", *bound.get_ref(), Need::NonNegative)?;
+        number::check(
+            source,
+            bound.span(),
+            "tube.disturbance_bound",
+            *bound.get_ref(),
+            Need::NonNegative,
+        )?;
         for (key, value) in [
             ("gain", t.gain),
             ("rho", t.rho),
@@ -148,27 +166,75 @@ fn check_numbers(source: &Source, raw: &RawScenario) -> Result<(), Located> {
             ("lipschitz_velocity", t.lipschitz_velocity),
             ("g_lower", t.g_lower),
         ] {
-            number::check_opt(source, span.clone(), &format!("tube.{key}"), value, Need::Positive)?;
+            number::check_opt(
+                source,
+                span.clone(),
+                &format!("tube.{key}"),
+                value,
+                Need::Positive,
+            )?;
         }
         if let Some(s) = &t.feedback_directions {
-            number::check_all(source, span.clone(), "tube.feedback_directions", s, Need::Finite)?;
+            number::check_all(
+                source,
+                span.clone(),
+                "tube.feedback_directions",
+                s,
+                Need::Finite,
+            )?;
         }
     }
     if let Some(team) = &raw.team {
         let (t, span) = (team.get_ref(), team.span());
-        number::check_opt(source, span.clone(), "team.sensing", t.sensing, Need::Positive)?;
-        number::check_opt(source, span, "team.body_radius", t.body_radius, Need::Positive)?;
+        number::check_opt(
+            source,
+            span.clone(),
+            "team.sensing",
+            t.sensing,
+            Need::Positive,
+        )?;
+        number::check_opt(
+            source,
+            span,
+            "team.body_radius",
+            t.body_radius,
+            Need::Positive,
+        )?;
     }
     for (i, agent) in raw.agents.iter().enumerate() {
         let (a, span) = (agent.get_ref(), agent.span());
         let key = |k: &str| format!("agents[{}].{k}", i + 1);
-        number::check_opt(source, span.clone(), &key("sensing"), a.sensing, Need::Positive)?;
-        number::check_opt(source, span.clone(), &key("body_radius"), a.body_radius, Need::Positive)?;
-        number::check_all(source, span.clone(), &key("initial"), &a.initial, Need::Finite)?;
+        number::check_opt(
+            source,
+            span.clone(),
+            &key("sensing"),
+            a.sensing,
+            Need::Positive,
+        )?;
+        number::check_opt(
+            source,
+            span.clone(),
+            &key("body_radius"),
+            a.body_radius,
+            Need::Positive,
+        )?;
+        number::check_all(
+            source,
+            span.clone(),
+            &key("initial"),
+            &a.initial,
+            Need::Finite,
+        )?;
         number::check_all(source, span, &key("target"), &a.target, Need::Finite)?;
     }
     if let Some(u) = &raw.weights.get_ref().input_reference {
-        number::check_all(source, raw.weights.span(), "weights.input_reference", u, Need::Finite)?;
+        number::check_all(
+            source,
+            raw.weights.span(),
+            "weights.input_reference",
+            u,
+            Need::Finite,
+        )?;
     }
     Ok(())
 }
@@ -258,9 +324,27 @@ fn read_timing(
         );
         return Err(source.error_at(sim.duration.span(), msg));
     }
-    number::check(source, span.clone(), "simulation.rtol", sim.rtol, Need::Positive)?;
-    number::check(source, span.clone(), "simulation.atol", sim.atol, Need::Positive)?;
-    number::check(source, span.clone(), "simulation.tube_tolerance", sim.tube_tolerance, Need::NonNegative)?;
+    number::check(
+        source,
+        span.clone(),
+        "simulation.rtol",
+        sim.rtol,
+        Need::Positive,
+    )?;
+    number::check(
+        source,
+        span.clone(),
+        "simulation.atol",
+        sim.atol,
+        Need::Positive,
+    )?;
+    number::check(
+        source,
+        span.clone(),
+        "simulation.tube_tolerance",
+        sim.tube_tolerance,
+        Need::NonNegative,
+    )?;
     if sim.outputs_per_period == 0 {
         return Err(source.error_at(span, "`simulation.outputs_per_period` must be at least 1"));
     }
@@ -431,7 +515,9 @@ fn expression_of(
     let m = raw.get_ref();
     let entry = match order {
         super::model::Order::First => m.f.as_ref()?.get_ref().get(component)?,
-        super::model::Order::Second(n) => m.field.as_ref()?.get_ref().get(component.checked_sub(n)?)?,
+        super::model::Order::Second(n) => {
+            m.field.as_ref()?.get_ref().get(component.checked_sub(n)?)?
+        }
     };
     Some((entry.span(), entry.get_ref().clone()))
 }
@@ -454,13 +540,17 @@ fn agent_ocp(
     };
     let u_ref = match &w.raw.input_reference {
         Some(u) => u.clone(),
-        None => equilibrium_input(plant, target, &vec![0.0; m]).map_err(|e| match non_finite(&e) {
-            Some(c) => (format!("at the target: {e}"), Some(c)),
-            None => (
-                format!("no equilibrium input at the target ({e}); give weights.input_reference"),
-                None,
-            ),
-        })?,
+        None => {
+            equilibrium_input(plant, target, &vec![0.0; m]).map_err(|e| match non_finite(&e) {
+                Some(c) => (format!("at the target: {e}"), Some(c)),
+                None => (
+                    format!(
+                        "no equilibrium input at the target ({e}); give weights.input_reference"
+                    ),
+                    None,
+                ),
+            })?
+        }
     };
     let (p, level) = match w.raw.terminal {
         RawTerminal::None => (w.p.clone(), None),

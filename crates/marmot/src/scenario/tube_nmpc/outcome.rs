@@ -264,7 +264,11 @@ impl<'a> Outcome<'a> {
             "  result: FAILED\n"
         };
         if !s.targets_outside.is_empty() {
-            let labels: Vec<&str> = s.targets_outside.iter().map(|&i| s.roster.labels[i].as_str()).collect();
+            let labels: Vec<&str> = s
+                .targets_outside
+                .iter()
+                .map(|&i| s.roster.labels[i].as_str())
+                .collect();
             out += &format!(
                 "  warning: the targets of agents {} lie outside the state set and cannot be reached (see the notes)\n",
                 labels.join(", ")
