@@ -293,4 +293,11 @@ fn layers_of_the_product_grow_from_the_initial_tuple() {
     }
     let stopped = explore_layers(&mut product, &problem.initial, 4, expected - 1);
     assert_eq!(stopped.stopped_at, Some(1));
+    // Counted before enumerating: the initial tuple alone has `expected`
+    // successors, more than the limit.
+    assert_eq!(stopped.successors_over_limit, Some(expected as u128));
+    assert_eq!(
+        product.successor_count(&[problem.initial[0].0 as u32, problem.initial[1].0 as u32]),
+        expected as u128
+    );
 }

@@ -12,10 +12,12 @@ use super::raw::{RawPlant, RawRho0, RawScenario, RawSimulation, RawStepping};
 use super::spans::Spans;
 use super::team::read_team;
 use super::Scenario;
+use crate::input::number::{self, Need};
 use crate::input::{Located, Source};
 
 /// Builds the [`Scenario`] and notes where its parts were written.
 pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<(Scenario, Spans), Located> {
+    check_numbers(source, raw)?;
     let mut team = read_team(source, raw)?;
     let n = team.initial.len();
     let mut notes = Vec::new();
@@ -122,6 +124,46 @@ fn read_bodies(
         .collect()
 }
 
+/// Range checks of `[formation]`'s distances and `[plant]`'s gravity, which
+/// the specification takes as given (its own checks cover the envelopes).
+fn check_numbers(source: &Source, raw: &RawScenario) -> Result<(), Located> {
+    let (f, span) = (raw.formation.get_ref(), raw.formation.span());
+    number::check_opt(
+        source,
+        span.clone(),
+        "formation.d_col",
+        f.d_col,
+        Need::Positive,
+    )?;
+    number::check_opt(
+        source,
+        span.clone(),
+        "formation.d_con",
+        f.d_con,
+        Need::Positive,
+    )?;
+    number::check_opt(
+        source,
+        span.clone(),
+        "formation.C_col",
+        f.c_col,
+        Need::Finite,
+    )?;
+    number::check_opt(source, span, "formation.C_con", f.c_con, Need::Finite)?;
+    let gravity = raw.plant.get_ref().gravity;
+    number::check(
+        source,
+        raw.plant.span(),
+        "plant.gravity",
+        gravity,
+        Need::Finite,
+    )?;
+    Ok(())
+}
+
+/// The most output samples of a run (`duration × output_rate`).
+const MAX_SAMPLES: f64 = 1e7;
+
 /// The integrator and the output times `0, 1/rate, ...`, ending at `duration`.
 fn read_solver(
     source: &Source,
@@ -136,10 +178,19 @@ fn read_solver(
             format!("duration must be positive, got {duration}"),
         ));
     }
-    if !(rate.is_finite() && rate > 0.0 && duration * rate <= 1e7) {
+    if !(rate.is_finite() && rate > 0.0) {
         return Err(source.error_at(
             s.output_rate.span(),
-            format!("output_rate must be positive and give at most 1e7 samples, got {rate}"),
+            format!("output_rate must be positive, got {rate}"),
+        ));
+    }
+    if duration * rate > MAX_SAMPLES {
+        return Err(source.error_at(
+            s.duration.span(),
+            format!(
+                "duration {duration} x output_rate {rate} = {:e} samples exceeds the limit of {MAX_SAMPLES:e} (a fixed limit: shorten simulation.duration or lower simulation.output_rate)",
+                duration * rate
+            ),
         ));
     }
     let positive = [

@@ -10,6 +10,7 @@ use toml::Spanned;
 
 use super::raw::{RawEdge, RawRandomTeam, RawScenario, RawTeam};
 use super::spans::Spans;
+use crate::input::number::{self, Need};
 use crate::input::{Located, Source};
 
 /// An edge given in the file, with its overrides.
@@ -71,9 +72,41 @@ fn explicit_team(
                 )
             })
         };
+        let key = |k: &str| format!("team.agents[{}].{k}", i + 1);
+        number::check_opt(source, a.span(), &key("gamma"), agent.gamma, Need::Positive)?;
+        number::check_all(
+            source,
+            a.span(),
+            &key("position"),
+            &agent.position,
+            Need::Finite,
+        )?;
+        number::check_all(
+            source,
+            a.span(),
+            &key("velocity"),
+            &agent.velocity,
+            Need::Finite,
+        )?;
+        let angles = agent.orientation.map(|q| q.0);
+        number::check_all(source, a.span(), &key("orientation"), &angles, Need::Finite)?;
         gains.push(agent.gamma);
-        radii.push(pick(agent.radius, t.radius, "radius")?);
-        sensing.push(pick(agent.sensing, t.sensing, "sensing")?);
+        let radius = pick(agent.radius, t.radius, "radius")?;
+        let sense = pick(agent.sensing, t.sensing, "sensing")?;
+        let where_ = if agent.radius.is_some() {
+            key("radius")
+        } else {
+            "team.radius".into()
+        };
+        number::check(source, a.span(), &where_, radius, Need::Positive)?;
+        let where_ = if agent.sensing.is_some() {
+            key("sensing")
+        } else {
+            "team.sensing".into()
+        };
+        number::check(source, a.span(), &where_, sense, Need::Positive)?;
+        radii.push(radius);
+        sensing.push(sense);
         initial.push(AgentInit {
             position: agent.position,
             orientation: agent.orientation.map(|q| q.0),
@@ -131,6 +164,14 @@ fn generated_team(
         gap: g.gap,
         q_max: g.q_max.0,
     };
+    for (key, v, need) in [
+        ("radius", g.radius, Need::Positive),
+        ("sensing", g.sensing, Need::Positive),
+        ("gap", g.gap, Need::NonNegative),
+        ("q_max", g.q_max.0, Need::NonNegative),
+    ] {
+        number::check(source, r.span(), &format!("random_team.{key}"), v, need)?;
+    }
     let sane = (2..=MAX_RANDOM_AGENTS).contains(&g.agents)
         && g.radius > 0.0
         && g.gap >= 0.0

@@ -1,0 +1,281 @@
+//! Hostile input (issue 12): each class of bad number, non-finite model,
+//! unbounded size and runaway work refused with exit 2, a message located
+//! in the file (`file:line:col`) that names the key or limit, and in bounded
+//! time; never a panic.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use common::{marmot, scratch, stderr, stdout, write};
+
+fn text(path: &str) -> String {
+    std::fs::read_to_string(common::root().join(path)).expect("scenario")
+}
+
+/// `path`'s text with `from` replaced by `to` (which must occur), written to a scratch file.
+fn variant(name: &str, path: &str, from: &str, to: &str) -> String {
+    let t = text(path);
+    assert!(t.contains(from), "{from}");
+    write(
+        &scratch(&format!("hostile-{name}")),
+        "scenario.toml",
+        &t.replacen(from, to, 1),
+    )
+}
+
+/// Runs `marmot run FILE` expecting exit 2 within `secs`, a message located
+/// at a line and column of FILE, containing every one of `needles`.
+fn refused(file: &str, secs: u64, needles: &[&str]) -> String {
+    let started = Instant::now();
+    let o = marmot(&["run", file]);
+    let elapsed = started.elapsed();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{file}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.contains(&format!("{file}:"))
+            && err
+                .split(&format!("{file}:"))
+                .nth(1)
+                .is_some_and(|r| r.chars().next().is_some_and(|c| c.is_ascii_digit())),
+        "not located: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "missing `{n}` in: {err}");
+    }
+    assert!(elapsed < Duration::from_secs(secs), "took {elapsed:?}");
+    err
+}
+
+const TUBE: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
+const F1: &str = "\"(0.1 - 0.1*exp(-x2))/(1 + exp(-x2)) + 0.25*x1^2 + 2*u1\"";
+
+#[test]
+fn tube_nmpc_model_dividing_by_zero_names_the_expression_and_the_point() {
+    let f = variant("nan", TUBE, F1, "\"1/(x1 - x1) + 2*u1\"");
+    let err = refused(
+        &f,
+        60,
+        &[
+            "not finite",
+            "1/(x1 - x1) + 2*u1",
+            "x = [0.1206, 1.1155]",
+            ":18:",
+        ],
+    );
+    assert!(err.contains("agent 1"), "{err}");
+}
+
+#[test]
+fn tube_nmpc_model_overflowing_is_refused_not_a_panic() {
+    let f = variant("inf", TUBE, F1, "\"exp(1000)*x1 + 2*u1\"");
+    refused(&f, 60, &["not finite", "exp(1000)*x1 + 2*u1"]);
+}
+
+#[test]
+fn tube_nmpc_horizon_one_runs() {
+    let f = variant("h1", TUBE, "horizon = 10", "horizon = 1");
+    let f2 = f.replace("scenario.toml", "short.toml");
+    std::fs::write(
+        &f2,
+        std::fs::read_to_string(&f)
+            .unwrap()
+            .replacen("duration = 10.0", "duration = 1.0", 1),
+    )
+    .unwrap();
+    let o = marmot(&["run", &f2]);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+}
+
+#[test]
+fn tube_nmpc_limits_name_their_keys() {
+    let f = variant("horizon", TUBE, "horizon = 10", "horizon = 4000000000");
+    refused(&f, 10, &["simulation.max_horizon", "10000"]);
+    let f = variant("duration", TUBE, "duration = 10.0", "duration = 1e12");
+    refused(&f, 10, &["simulation.max_periods", "100000"]);
+    let f = variant(
+        "outputs",
+        TUBE,
+        "outputs_per_period = 10",
+        "outputs_per_period = 10000000",
+    );
+    refused(&f, 10, &["simulation.max_trace_mb", "MiB"]);
+    // A limit raised in the file is honoured (the run then fails later for its own reason or runs).
+    let f = variant(
+        "raised",
+        TUBE,
+        "horizon = 10",
+        "horizon = 20000\nmax_horizon = 10",
+    );
+    refused(&f, 10, &["limit of 10 "]);
+}
+
+#[test]
+fn tube_nmpc_numbers_are_range_checked_where_read() {
+    for (from, to, key) in [
+        ("sensing = 5.0", "sensing = -5.0", "team.sensing"),
+        (
+            "body_radius = 1.0",
+            "body_radius = -1.0",
+            "team.body_radius",
+        ),
+        (
+            "disturbance_bound = 0.3",
+            "disturbance_bound = nan",
+            "tube.disturbance_bound",
+        ),
+        ("gain = 3.5", "gain = -3.5", "tube.gain"),
+        (
+            "outputs_per_period = 10",
+            "outputs_per_period = 10\nrtol = -1e-9",
+            "simulation.rtol",
+        ),
+        (
+            "target = [2.0, 0.0]",
+            "target = [2.0, inf]",
+            "agents[2].target[2]",
+        ),
+    ] {
+        let f = variant(&format!("range-{key}"), TUBE, from, to);
+        refused(&f, 30, &[key]);
+    }
+}
+
+#[test]
+fn tube_nmpc_target_outside_the_state_set_is_a_warning_naming_the_consequence() {
+    let f = variant("target", TUBE, "target = [2.0, 0.0]", "target = [9.0, 0.0]");
+    let f2 = f.replace("scenario.toml", "short.toml");
+    std::fs::write(
+        &f2,
+        std::fs::read_to_string(&f)
+            .unwrap()
+            .replacen("duration = 10.0", "duration = 0.5", 1),
+    )
+    .unwrap();
+    let o = marmot(&["run", &f2]);
+    let out = stdout(&o);
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    assert!(
+        out.contains("warning: the targets of agents 2 lie outside the state set"),
+        "{out}"
+    );
+}
+
+const COUPLED: &str = "scenarios/thesis/ch6-five-agents.toml";
+
+#[test]
+fn coupled_region_outside_the_region_of_interest_is_refused_at_the_region() {
+    let f = variant(
+        "outside",
+        COUPLED,
+        "lo = [-1.4, 4.2]\nhi = [-0.4, 5.2]",
+        "lo = [-1.4, 40.2]\nhi = [-0.4, 50.2]",
+    );
+    refused(
+        &f,
+        10,
+        &[
+            "region `light green` reaches outside the region of interest",
+            ":56:",
+        ],
+    );
+}
+
+#[test]
+fn coupled_overflowing_constants_are_refused() {
+    for v in ["1e200", "1e300", "inf"] {
+        let f = variant(
+            &format!("vmax-{v}"),
+            COUPLED,
+            "\nv_max = 1e4",
+            &format!("\nv_max = {v}"),
+        );
+        let err = refused(&f, 10, &["abstraction:"]);
+        assert!(
+            err.contains("not finite") || err.contains("positive finite"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn coupled_successors_are_counted_before_they_are_enumerated() {
+    // v_max = 1e5 with its admissible δt: balls of many cells, so one tuple
+    // has far more successors than the limit. The exploration stops at once.
+    let f = variant("successors", COUPLED, "\nv_max = 1e4", "\nv_max = 1e5");
+    let f = {
+        let t = std::fs::read_to_string(&f)
+            .unwrap()
+            .replacen("\ndt = 1e-4", "", 1);
+        let p = f.replace("scenario.toml", "no-dt.toml");
+        std::fs::write(&p, t).unwrap();
+        p
+    };
+    let started = Instant::now();
+    let o = marmot(&["run", &f, "--max-states", "2000", "--format", "json"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("state limit of 2000"), "{err}");
+    assert!(
+        started.elapsed() < Duration::from_secs(60),
+        "{:?}",
+        started.elapsed()
+    );
+}
+
+#[test]
+fn coupled_synthesis_counts_have_limits() {
+    let f = variant(
+        "steps",
+        COUPLED,
+        "product_steps = 15",
+        "product_steps = 1000000000",
+    );
+    refused(&f, 10, &["synthesis.product_steps", "limit of 10000"]);
+}
+
+const FORMATION: &str = "scenarios/thesis/ch3-formation.toml";
+
+#[test]
+fn formation_radii_and_distances_are_range_checked() {
+    for (from, to, key) in [
+        ("radius = 0.5", "radius = -0.5", "team.radius"),
+        ("sensing = 4.0", "sensing = -4.0", "team.sensing"),
+        ("d_col = 1.0", "d_col = -1.0", "formation.d_col"),
+        ("d_con = 4.0", "d_con = inf", "formation.d_con"),
+        ("gravity = 9.81", "gravity = nan", "plant.gravity"),
+    ] {
+        let f = variant(&format!("formation-{key}"), FORMATION, from, to);
+        refused(&f, 30, &[key]);
+    }
+    let f = variant(
+        "formation-samples",
+        FORMATION,
+        "duration = 10.0",
+        "duration = 1e300",
+    );
+    refused(&f, 10, &["exceeds the limit of 1e7"]);
+}
+
+#[test]
+fn a_zero_state_limit_is_refused_on_the_command_line() {
+    let o = marmot(&["run", COUPLED, "--max-states", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("at least 1"), "{}", stderr(&o));
+}
+
+#[test]
+fn translation_of_a_narrow_interval_under_mixed_polarity_ends_within_its_budget() {
+    let started = Instant::now();
+    let o = marmot(&["translate", "--formula", "F[0,1]((p U[10,10.5] q) <-> r)"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("too narrow for its nesting"), "{err}");
+    assert!(
+        started.elapsed() < Duration::from_secs(120),
+        "{:?}",
+        started.elapsed()
+    );
+}
