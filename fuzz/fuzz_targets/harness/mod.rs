@@ -75,7 +75,7 @@ fn hostile(c: &mut Choices<'_>, like: &Value) -> Value {
         _ => match like {
             Value::Float(f) => Value::Float(-f),
             Value::Integer(i) => Value::Integer(i.wrapping_neg()),
-            other => Value::Float(FLOATS[c.below(FLOATS.len())]),
+            _ => Value::Float(FLOATS[c.below(FLOATS.len())]),
         },
     }
 }
