@@ -116,7 +116,7 @@ pub struct RunArgs {
     pub semantics: Option<Semantics>,
     /// Stop beyond this many states: of any product or the search (timed-plan), of the
     /// explored product or the synthesis search (coupled-abstraction); overrides the file.
-    #[arg(long, value_name = "N", value_parser = parse_limit)]
+    #[arg(long, value_name = "N")]
     pub max_states: Option<usize>,
     #[command(flatten)]
     #[allow(missing_docs)]
@@ -211,13 +211,4 @@ pub struct TranslateArgs {
 fn parse_semantics(s: &str) -> Result<Semantics, String> {
     s.parse()
         .map_err(|e: mitl::semantics::UnknownSemantics| e.to_string())
-}
-
-/// A state limit: a whole number of at least 1.
-fn parse_limit(text: &str) -> Result<usize, String> {
-    match text.parse::<usize>() {
-        Ok(0) => Err("the state limit must be at least 1".into()),
-        Ok(n) => Ok(n),
-        Err(e) => Err(format!("not a whole number of states ({e})")),
-    }
 }

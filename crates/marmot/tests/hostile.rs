@@ -260,13 +260,6 @@ fn formation_radii_and_distances_are_range_checked() {
 }
 
 #[test]
-fn a_zero_state_limit_is_refused_on_the_command_line() {
-    let o = marmot(&["run", COUPLED, "--max-states", "0"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("at least 1"), "{}", stderr(&o));
-}
-
-#[test]
 fn translation_of_a_narrow_interval_under_mixed_polarity_ends_within_its_budget() {
     let started = Instant::now();
     let o = marmot(&["translate", "--formula", "F[0,1]((p U[10,10.5] q) <-> r)"]);
