@@ -52,7 +52,9 @@ fn columns(text: &str) -> BTreeMap<String, Vec<f64>> {
         header.iter().map(|h| (h.to_string(), Vec::new())).collect();
     for line in lines {
         for (h, v) in header.iter().zip(line.split(',')) {
-            cols.get_mut(*h).expect("column").push(v.parse().unwrap_or(f64::NAN));
+            cols.get_mut(*h)
+                .expect("column")
+                .push(v.parse().unwrap_or(f64::NAN));
         }
     }
     cols
@@ -65,8 +67,19 @@ fn satisfying_executed_runs_are_satisfying_for_the_monitor() {
         let dir = scratch(&format!("nav-random-{seed}"));
         let file = write(&dir, "s.toml", &scenario(seed));
         let out = dir.join("out");
-        let o = marmot(&["run", &file, "--format", "json", "--out", &out.display().to_string()]);
-        assert!(matches!(o.status.code(), Some(0 | 1 | 3)), "seed {seed}: {}", stderr(&o));
+        let o = marmot(&[
+            "run",
+            &file,
+            "--format",
+            "json",
+            "--out",
+            &out.display().to_string(),
+        ]);
+        assert!(
+            matches!(o.status.code(), Some(0 | 1 | 3)),
+            "seed {seed}: {}",
+            stderr(&o)
+        );
         let s: Value = serde_json::from_str(&common::stdout(&o)).expect("json");
         let cols = columns(&std::fs::read_to_string(out.join("trajectories.csv")).expect("csv"));
         let rois: Vec<(String, [f64; 2], f64)> = s["workspace"]["rois"]
@@ -74,8 +87,15 @@ fn satisfying_executed_runs_are_satisfying_for_the_monitor() {
             .expect("rois")
             .iter()
             .map(|r| {
-                let c = [r["centre"][0].as_f64().expect("x"), r["centre"][1].as_f64().expect("y")];
-                (r["name"].as_str().expect("name").to_string(), c, r["radius"].as_f64().expect("r"))
+                let c = [
+                    r["centre"][0].as_f64().expect("x"),
+                    r["centre"][1].as_f64().expect("y"),
+                ];
+                (
+                    r["name"].as_str().expect("name").to_string(),
+                    c,
+                    r["radius"].as_f64().expect("r"),
+                )
             })
             .collect();
         let t = &cols["t"];
@@ -118,7 +138,11 @@ fn satisfying_executed_runs_are_satisfying_for_the_monitor() {
                 }
                 before = here;
             }
-            let word = write(&dir, &format!("{robot}.json"), &json!({ "prefix": letters }).to_string());
+            let word = write(
+                &dir,
+                &format!("{robot}.json"),
+                &json!({ "prefix": letters }).to_string(),
+            );
             let formula = run["formula"].as_str().expect("formula");
             let o = marmot(&["check", "--formula", formula, "--word", &word]);
             assert_eq!(

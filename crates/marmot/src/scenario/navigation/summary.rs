@@ -282,7 +282,12 @@ fn runs_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
                 let labels: serde_json::Map<String, Value> = team
                     .workspace()
                     .roi_ids()
-                    .map(|z| (roi_name(team, z).to_string(), json!(team.robot(t.robot).labels[z.0])))
+                    .map(|z| {
+                        (
+                            roi_name(team, z).to_string(),
+                            json!(team.robot(t.robot).labels[z.0]),
+                        )
+                    })
                     .collect();
                 json!({
                     "robot": robot_name(team, t.robot),
