@@ -3,7 +3,6 @@
 //! layout (the thesis's figure is missing), its transition tables, and
 //! hand-built executions.
 
-use std::collections::BTreeSet;
 
 use control::nmpc::{Bounds, Horizon, SolverSettings};
 use dynamics::models::Omnidirectional;
@@ -63,21 +62,6 @@ pub fn section_7_4() -> Team<Omnidirectional> {
         state_bounds: None,
         solver: SolverSettings::default(),
     };
-    let labels = |i: usize| -> Vec<BTreeSet<String>> {
-        let mission = [[1, 3], [2, 4], [3, 2]][i];
-        (1..=5)
-            .map(|z| {
-                let mut l = BTreeSet::new();
-                if z == 5 {
-                    l.insert("obs".to_string());
-                }
-                if mission.contains(&z) {
-                    l.insert(format!("mission{}{z}", i + 1));
-                }
-                l
-            })
-            .collect()
-    };
     let robots = (0..3)
         .map(|i| {
             let start = CENTRES[[0, 1, 2][i]];
@@ -86,7 +70,7 @@ pub fn section_7_4() -> Team<Omnidirectional> {
                 class: ClassId(0),
                 initial: vec![start[0], start[1], 0.0],
                 sensing: 2.0,
-                labels: labels(i),
+                labels: crate::nexus::labels(i),
                 formula: mitl::parse(TASKS[i]).expect("task"),
             }
         })

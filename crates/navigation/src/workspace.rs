@@ -2,6 +2,8 @@
 //! of `ℝⁿ`, each RoI a ball `R_z = B(y_z, p_z)`, pairwise disjoint, and the
 //! ball predicates Definitions 7.1 and (7.8c) are written in.
 
+pub use control::decentralized::distance;
+
 use crate::error::NavError;
 use crate::ids::RoiId;
 
@@ -154,15 +156,6 @@ impl Workspace {
     pub fn region_of(&self, x: &[f64], r: f64) -> Option<RoiId> {
         self.roi_ids().find(|&z| self.ball_inside(z, x, r))
     }
-}
-
-/// The Euclidean distance `‖a − b‖₂`.
-pub fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 #[cfg(test)]
