@@ -125,13 +125,18 @@ pub struct BoundedDisturbance {
 
 /// The online solver: the default settings with a real-time iteration
 /// budget of 5 inner iterations per outer iteration and 5 outer
-/// iterations (measured in `docs/navigation.md`: every solve of the
-/// Section 7.4 execution under `h / 10`; a solve out of budget is applied
-/// when feasible, see [`ExecutionSettings::accept_violation`]).
+/// iterations, and at most 16 line-search trials per inner iteration (40
+/// by default; no search of the Section 7.4 execution needs more than 14).
+/// The work of one solve is then bounded: at most 26 simulations with
+/// Jacobians, 325 Riccati recursions and 405 plain simulations, plus the
+/// independent check (measured in `docs/navigation.md` and
+/// `docs/benchmarks.md`). A solve out of budget is applied when feasible,
+/// see [`ExecutionSettings::accept_violation`].
 pub fn real_time_solver() -> SolverSettings {
     SolverSettings {
         max_inner_iterations: 5,
         max_outer_iterations: 5,
+        max_backtracks: 16,
         ..SolverSettings::default()
     }
 }
@@ -533,6 +538,8 @@ fn step<M: Model, T: Transport>(
         time: report.time,
         neighbours: near.iter().filter(|&&b| b).count(),
         fallback: !converged,
+        violation: report.violation,
+        work: report.work,
     })
 }
 

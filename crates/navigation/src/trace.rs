@@ -6,7 +6,7 @@
 use std::collections::BTreeSet;
 use std::time::Duration;
 
-use control::nmpc::SolveStatus;
+use control::nmpc::{SolveStatus, SolveWork, Violation};
 use mitl::Time;
 
 use crate::ids::{RobotId, RoiId};
@@ -27,6 +27,10 @@ pub struct SolveStat {
     /// The previous solution, shifted, was applied instead (the solve did
     /// not converge).
     pub fallback: bool,
+    /// The solve's independent constraint check (before any fallback).
+    pub violation: Violation,
+    /// The solve's work (simulations, Riccati recursions).
+    pub work: SolveWork,
 }
 
 /// One transition as driven online: from `from` to `to`, started at

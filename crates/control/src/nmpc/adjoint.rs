@@ -47,6 +47,8 @@ pub(crate) struct Evaluator {
     /// current problem, and whether `a`, `b` belong to them.
     rolled: Vec<f64>,
     jacobians_valid: bool,
+    /// Simulations run (plain, with Jacobians), for [`super::SolveWork`].
+    pub(crate) simulations: [usize; 2],
 }
 
 impl Evaluator {
@@ -63,6 +65,7 @@ impl Evaluator {
             stage_gradient: vec![0.0; (steps + 1) * n],
             rolled: vec![f64::NAN; steps * m],
             jacobians_valid: false,
+            simulations: [0; 2],
         }
     }
 
@@ -90,6 +93,7 @@ impl Evaluator {
             .all(|(a, b)| a.to_bits() == b.to_bits());
         if !(same && (self.jacobians_valid || !jacobians)) {
             self.simulate(problem, u, jacobians);
+            self.simulations[usize::from(jacobians)] += 1;
             self.rolled.copy_from_slice(u);
             self.jacobians_valid = jacobians;
         }

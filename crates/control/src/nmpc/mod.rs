@@ -67,7 +67,9 @@ pub mod violation;
 pub use constraint::ConstraintId;
 pub use error::NmpcError;
 pub use problem::{Bounds, Dfhocp, DfhocpData, Horizon, Neighbour, Problem};
-pub use solver::{solve, Cache, InnerSolver, SolveReport, SolveStatus, SolverSettings, WarmStart};
+pub use solver::{
+    solve, Cache, InnerSolver, SolveReport, SolveStatus, SolveWork, SolverSettings, WarmStart,
+};
 pub use terminal::{
     equilibrium_input, linearise, lqr_gain, lyapunov, terminal_ingredients, terminal_level,
     TerminalDesign, TerminalIngredients,

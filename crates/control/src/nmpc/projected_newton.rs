@@ -20,7 +20,6 @@ use super::inner::{InnerOutcome, Objective, StageBox};
 
 const ARMIJO: f64 = 1e-4;
 const ACTIVE_EPSILON: f64 = 1e-3;
-const MAX_BACKTRACKS: usize = 40;
 
 /// Work vectors, allocated once.
 #[derive(Debug, Clone)]
@@ -30,17 +29,20 @@ pub(crate) struct ProjectedNewton {
     trial: Vec<f64>,
     active: Vec<bool>,
     passes: usize,
+    backtracks: usize,
 }
 
 impl ProjectedNewton {
-    /// Work vectors for `dim` inputs; `passes` active-set passes per direction.
-    pub(crate) fn new(dim: usize, passes: usize) -> Self {
+    /// Work vectors for `dim` inputs; `passes` active-set passes per
+    /// direction, `backtracks` trials per line search.
+    pub(crate) fn new(dim: usize, passes: usize, backtracks: usize) -> Self {
         Self {
             g: vec![0.0; dim],
             d: vec![0.0; dim],
             trial: vec![0.0; dim],
             active: vec![false; dim],
             passes,
+            backtracks,
         }
     }
 
@@ -77,7 +79,7 @@ impl ProjectedNewton {
             self.direction(bounds, u, ACTIVE_EPSILON.min(residual), objective);
             let mut alpha = 1.0;
             let mut accepted = false;
-            for _ in 0..MAX_BACKTRACKS {
+            for _ in 0..self.backtracks {
                 let mut predicted = 0.0;
                 for i in 0..dim {
                     let z = (u[i] + alpha * self.d[i]).clamp(bounds.lower(i), bounds.upper(i));

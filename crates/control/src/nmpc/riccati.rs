@@ -71,6 +71,8 @@ pub(crate) struct RiccatiStep {
     trajectory: Vec<f64>,
     /// The penalty terms at `u` and the model's active set.
     terms: ModelTerms,
+    /// Recursions run, for [`super::SolveWork`].
+    pub(crate) recursions: usize,
 }
 
 /// The penalty terms at `u`, instant after instant (`start[k]..start[k + 1]`):
@@ -122,6 +124,7 @@ impl RiccatiStep {
                 on: vec![false; terms],
                 base_w: vec![0.0; (steps + 1) * n * n],
             },
+            recursions: 0,
         }
     }
 
@@ -162,6 +165,7 @@ impl RiccatiStep {
         match (n, m) {
             (2, 2) => self.passes(Fixed::<2, 2>, run, d),
             (4, 2) => self.passes(Fixed::<4, 2>, run, d),
+            (3, 3) => self.passes(Fixed::<3, 3>, run, d),
             _ => self.passes(Runtime { n, m }, run, d),
         }
     }
@@ -173,6 +177,7 @@ impl RiccatiStep {
         let mut changed_up_to = steps;
         for pass in 0..run.passes.max(1) {
             self.pass(dims, run.ev, run.problem, run.u, run.rho, d, changed_up_to);
+            self.recursions += 1;
             if pass + 1 >= run.passes {
                 break;
             }
@@ -288,6 +293,7 @@ impl RiccatiStep {
             held,
             trajectory,
             terms,
+            recursions: _,
         } = self;
         let (p, pa, w, next_p) = (&mut p[..nn], &mut pa[..nn], &mut w[..nn], &mut next_p[..nn]);
         let (p_vec, next_p_vec) = (&mut p_vec[..n], &mut next_p_vec[..n]);

@@ -58,6 +58,13 @@ pub struct SolverSettings {
     /// terms' active set (1: the plain Gauss–Newton step; see
     /// `nmpc/riccati.rs`). Gauss–Newton only.
     pub model_passes: usize,
+    /// Armijo backtracking trials per Gauss–Newton line search (each one
+    /// plain simulation; default 40). With `model_passes`, it bounds the
+    /// work of one inner iteration: one simulation with Jacobians, at most
+    /// `model_passes + 1` Riccati recursions and `max_backtracks` plain
+    /// simulations. A search that runs out ends the inner solve
+    /// unconverged. Gauss–Newton only.
+    pub max_backtracks: usize,
     /// Penalty `ρ` of the first outer iteration.
     pub initial_penalty: f64,
     /// Factor applied to `ρ` when the violation does not shrink enough.
@@ -79,6 +86,7 @@ impl Default for SolverSettings {
             max_outer_iterations: 30,
             lbfgs_memory: 10,
             model_passes: 12,
+            max_backtracks: 40,
             initial_penalty: 100.0,
             penalty_growth: 10.0,
             sufficient_decrease: 0.25,
@@ -139,6 +147,21 @@ pub struct SolveReport {
     pub penalty: f64,
     /// Wall-clock time of the solve, the check included.
     pub time: Duration,
+    /// The work done, load-independent (the time is not).
+    pub work: SolveWork,
+}
+
+/// The work of one solve, in the units its cost is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SolveWork {
+    /// Plain simulations of the horizon (line-search trials, multiplier
+    /// updates).
+    pub simulations: usize,
+    /// Simulations with Jacobians (one per gradient evaluation).
+    pub jacobian_simulations: usize,
+    /// Riccati recursions (Gauss–Newton only: up to `model_passes` per
+    /// inner iteration).
+    pub riccati_recursions: usize,
 }
 
 /// Everything a solve needs, allocated once per agent and reused every
@@ -182,7 +205,11 @@ impl Cache {
             evaluator: Evaluator::new(n, m, steps, max_neighbours),
             riccati: RiccatiStep::new(n, m, steps, max_neighbours),
             panoc: Panoc::new(steps * m, settings.lbfgs_memory.max(1)),
-            newton: ProjectedNewton::new(steps * m, settings.model_passes),
+            newton: ProjectedNewton::new(
+                steps * m,
+                settings.model_passes,
+                settings.max_backtracks.max(1),
+            ),
             constraint_values: vec![0.0; slots],
         }
     }
@@ -300,6 +327,7 @@ pub fn solve<M: Model>(
     let start = Instant::now();
     cache.assert_fits(problem);
     cache.evaluator.invalidate();
+    let work_before = cache.work();
     let s = cache.settings;
     match warm_start {
         WarmStart::Cold => {
@@ -386,7 +414,14 @@ pub fn solve<M: Model>(
         tolerance = (tolerance * 0.1).min(violation).max(s.tolerance);
     }
     cache.solved = true;
-    finish(cache, problem, outcome, residual, inner, outer, rho, start)
+    let mut report = finish(cache, problem, outcome, residual, inner, outer, rho, start);
+    let work = cache.work();
+    report.work = SolveWork {
+        simulations: work.simulations - work_before.simulations,
+        jacobian_simulations: work.jacobian_simulations - work_before.jacobian_simulations,
+        riccati_recursions: work.riccati_recursions - work_before.riccati_recursions,
+    };
+    report
 }
 
 /// Why the outer loop stopped.
@@ -398,6 +433,15 @@ enum Outcome {
 }
 
 impl Cache {
+    /// The work counted since the cache was built.
+    fn work(&self) -> SolveWork {
+        SolveWork {
+            simulations: self.evaluator.simulations[0],
+            jacobian_simulations: self.evaluator.simulations[1],
+            riccati_recursions: self.riccati.recursions,
+        }
+    }
+
     /// Evaluates the constraints at the current inputs, returns the ALM
     /// violation `‖max(g, −y/ρ)‖_∞` and updates `y ← max(0, y + ρ g)`.
     fn update_multipliers<M: Model>(&mut self, problem: &Problem<'_, M>, rho: f64) -> f64 {
@@ -468,6 +512,7 @@ fn finish<M: Model>(
         outer_iterations,
         penalty,
         time: start.elapsed(),
+        work: SolveWork::default(),
     }
 }
 
