@@ -40,6 +40,10 @@ const TIMING_FIELDS: &[&str] = &[
     "seconds_selection",
     "seconds_centralized",
     "seconds",
+    "time_ms",
+    "timing",
+    "p99_ms",
+    "max_under_h_over_10",
 ];
 
 /// SplitMix64: a small, seeded, portable generator.
@@ -267,32 +271,8 @@ fn insert(text: &str, after: Option<&str>, line: &str) -> Mutation {
 /// the report, not silently skipped: the test still runs them (killed after
 /// [`KNOWN_TIMEOUT`]) and prints what it observed, and says when one is fixed.
 ///
-/// All of them lie in `crates/marmot/src/scenario/tube_nmpc/**` and
-/// `crates/marmot/src/scenario/coupled/**`, which another engineer is
-/// hardening against hostile input now.
-const KNOWN: &[(&str, &str, &str)] = &[
-    (
-        "tube-nmpc",
-        "horizon = 1000000000",
-        "accepted, then runs for longer than the timeout (no bound on the horizon)",
-    ),
-    (
-        "tube-nmpc",
-        "duration = 1e12",
-        "accepted, then runs for longer than the timeout (no bound on the number of periods)",
-    ),
-    (
-        "tube-nmpc",
-        "body_radius = -1.0",
-        "accepted: exit 0, no message",
-    ),
-    ("tube-nmpc", "sensing = nan", "accepted: exit 0, no message"),
-    (
-        "coupled-abstraction",
-        "samples_per_step = 0",
-        "accepted: exit 0, no message (a closed loop checked at no instant)",
-    ),
-];
+/// None is known today; the list stays for the next one found.
+const KNOWN: &[(&str, &str, &str)] = &[];
 
 /// The timeout of the [`KNOWN`] cases, shorter so that known hangs cost little.
 const KNOWN_TIMEOUT: Duration = Duration::from_secs(3);
@@ -579,6 +559,42 @@ formula = "F[0,0.05] goal2"
 }
 
 /// `count` valid files of one kind, each run twice, then the mutations of the first.
+fn navigation(rng: &mut Rng, n: u64) -> String {
+    format!(
+        r#"kind = "navigation"
+name = "differential navigation {n}"
+[workspace]
+lower = [-3, -3]
+upper = [3, 3]
+[[classes]]
+name = "fast"
+model = {{ builtin = "omnidirectional" }}
+position = [1, 2]
+radius = 0.2
+input = {{ bound = {bound} }}
+sampling = 0.1
+horizon = {horizon}
+q = 1
+r = 0.5
+integral = true
+[random]
+seed = {seed}
+robots = {robots}
+rois = 4
+roi_radius = [0.45, 0.6]
+gap = 0.3
+sensing = 1.5
+visits = 1
+horizon = 30
+unsafe_rois = 1
+"#,
+        bound = rng.real(0.4, 0.6),
+        horizon = rng.int(8, 12),
+        seed = rng.int(1, 1000),
+        robots = rng.int(1, 3),
+    )
+}
+
 fn differential(
     kind: &str,
     seed: u64,
@@ -689,6 +705,24 @@ fn coupled_abstraction_scenarios() {
             set(v, "v_max", "-1e4"),
             set(v, "samples_per_step", "0"),
             insert(v, Some("[abstraction]"), "radius = 0.3"),
+        ]
+    });
+}
+
+#[test]
+fn navigation_scenarios() {
+    differential("navigation", 6, 3, navigation, |v| {
+        vec![
+            remove(v, "radius"),
+            remove(v, "sampling"),
+            set(v, "radius", "-0.2"),
+            set(v, "radius", "nan"),
+            set(v, "sampling", "0"),
+            set(v, "horizon", "1000000000"),
+            set(v, "sensing", "-1.0"),
+            set(v, "rois", "100000"),
+            set(v, "roi_radius", "[0.6, 0.45]"),
+            insert(v, Some("[random]"), "colour = \"red\""),
         ]
     });
 }

@@ -3,7 +3,6 @@
 //! layout (the thesis's figure is missing), its transition tables, and
 //! hand-built executions.
 
-
 use control::nmpc::{Bounds, Horizon, SolverSettings};
 use dynamics::models::Omnidirectional;
 use mitl::Time;

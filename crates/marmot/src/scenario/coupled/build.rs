@@ -157,6 +157,12 @@ fn check_synthesis(source: &Source, raw: &RawScenario) -> Result<(), Located> {
             ));
         }
     }
+    if s.samples_per_step == 0 {
+        return Err(source.error_at(
+            raw.synthesis.span(),
+            "synthesis.samples_per_step = 0: the closed loop would be checked at no instant; give at least 1",
+        ));
+    }
     Ok(())
 }
 
