@@ -91,7 +91,6 @@ fn tck_export_is_checked_non_empty_or_empty_as_the_formula_is_satisfiable() {
 /// edgeless location `location:tba:unreached{labels:accepting}` when the set
 /// is empty).
 #[test]
-#[ignore = "mitl::tba::tck leaves `accepting` undeclared without accepting locations (fix in crates/mitl/src/tba/tck.rs)"]
 fn tck_export_declares_every_label_of_its_check_command() {
     for f in [
         "G F p && F G !p",

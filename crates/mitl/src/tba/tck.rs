@@ -24,6 +24,10 @@
 //!   automaton is `D` units of the file (a header comment states `D`).
 //! * **One acceptance set.** The automaton is [degeneralized](crate::tba::degeneralize())
 //!   and its accepting locations carry the label `accepting`.
+//!   (An automaton without accepting locations declares the label on an
+//!   extra location `unreached` that no edge reaches: the file stays valid
+//!   for TChecker, whose check command names the label, and its language
+//!   is empty.)
 //! * **Letters** become events, one per distinct letter constraint, named
 //!   `letter0`, `letter1`, … (a comment gives each one's constraint).
 //! * **Strictly increasing times.** Positions of a timed word have strictly
@@ -97,6 +101,11 @@ pub fn to_tck(tba: &Tba, name: &str) -> Result<String, TckError> {
             "{}"
         };
         let _ = writeln!(s, "# l{i}: {desc}\nlocation:tba:l{i}{label}");
+    }
+    if accepting.is_empty() {
+        // The check command names `accepting`: declare it on a location no
+        // edge reaches, so that the file is valid and its language empty.
+        s.push_str("# no accepting location: the label on an unreachable one\nlocation:tba:unreached{labels:accepting}\n");
     }
     for e in tba.edges() {
         let event = letters[&e.letter];
