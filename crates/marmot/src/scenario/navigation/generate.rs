@@ -7,7 +7,8 @@
 //! radius, redrawn until every other RoI is at least `gap` away; the last
 //! `unsafe_rois` are unsafe and labelled `obs`. Robot `k` starts in the
 //! `k`-th safe RoI (cyclically) at a uniform point where its whole ball is
-//! inside and it is `gap` away from the robots placed before it. Its task
+//! inside and it is `robot_gap` (default `gap`) away from the robots placed
+//! before it. Its task
 //! visits `visits` other safe RoI, each labelled `visit<j>` for it alone,
 //! within deadlines uniform in `[horizon/2, horizon]` (whole seconds), and
 //! never meets an unsafe RoI: `G[0, horizon] !obs && F[0, b_1] visit1 && …`.
@@ -67,9 +68,13 @@ pub(super) fn generate(
             g.rois - g.unsafe_rois
         )));
     }
-    if !(g.horizon.is_finite() && g.horizon >= 2.0) || !(g.gap.is_finite() && g.gap >= 0.0) {
+    let robot_gap = g.robot_gap.unwrap_or(g.gap);
+    if !(g.horizon.is_finite() && g.horizon >= 2.0)
+        || !(g.gap.is_finite() && g.gap >= 0.0)
+        || !(robot_gap.is_finite() && robot_gap >= 0.0)
+    {
         return Err(bad(
-            "horizon must be at least 2 s and gap non-negative".into()
+            "horizon must be at least 2 s, gap and robot_gap non-negative".into(),
         ));
     }
     let mut rng = SplitMix64::new(g.seed);
@@ -105,7 +110,7 @@ pub(super) fn generate(
     for k in 0..g.robots {
         let start = k % safe;
         let (centre, radius) = &discs[start];
-        let at = place_robot(&mut rng, centre, *radius, body.radius, g.gap, &placed).ok_or_else(
+        let at = place_robot(&mut rng, centre, *radius, body.radius, robot_gap, &placed).ok_or_else(
             || {
                 bad(format!(
                     "could not place robot {} inside RoI {} clear of the others; use larger RoI or fewer robots",

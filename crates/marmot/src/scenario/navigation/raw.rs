@@ -138,6 +138,8 @@ pub(super) struct RawRandom {
     /// The least gap between two RoI.
     #[serde(default = "default_gap")]
     pub(super) gap: f64,
+    /// The least gap between two robots' balls at the start (default `gap`).
+    pub(super) robot_gap: Option<f64>,
     /// Every robot's sensing radius.
     pub(super) sensing: f64,
     /// Visits per robot task: `F[a, b] visit_k` conjunctions.

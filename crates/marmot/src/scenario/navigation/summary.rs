@@ -203,8 +203,21 @@ fn plans_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
                         "missing_atoms": lack.missing_atoms,
                     }),
                 };
+                let robot = team.robot(first.robot);
+                // `L_i` as a map from RoI to its propositions (non-empty
+                // ones), so that the plan can be re-posed elsewhere (the
+                // Chapter 5 comparison of bench/navigation/scale.sh).
+                let labels: serde_json::Map<String, Value> = robot
+                    .labels
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, l)| !l.is_empty())
+                    .map(|(z, l)| (roi_name(team, RoiId(z)).to_string(), json!(l)))
+                    .collect();
                 json!({
                     "robot": robot_name(team, first.robot),
+                    "start": roi_name(team, team.start(first.robot)),
+                    "labels": labels,
                     "formula": first.formula.to_string(),
                     "first": status(first),
                     "final": status(last),
