@@ -113,11 +113,11 @@ mod tests {
         assert_eq!(decisive_time(&route, &f), Some(t(126)));
         let h = Time::from_fraction(1, 10).expect("h");
         assert_eq!(
-            execution_periods(&[route.clone()], &[&f], h, 0.0, 10_000),
+            execution_periods(std::slice::from_ref(&route), &[&f], h, 0.0, 10_000),
             Ok(1260)
         );
         assert_eq!(
-            execution_periods(&[route.clone()], &[&f], h, 0.5, 10_000),
+            execution_periods(std::slice::from_ref(&route), &[&f], h, 0.5, 10_000),
             Ok(1890)
         );
         assert!(matches!(

@@ -69,9 +69,11 @@ pub(super) fn generate(
         )));
     }
     let robot_gap = g.robot_gap.unwrap_or(g.gap);
-    if !(g.horizon.is_finite() && g.horizon >= 2.0)
-        || !(g.gap.is_finite() && g.gap >= 0.0)
-        || !(robot_gap.is_finite() && robot_gap >= 0.0)
+    let non_negative = |x: f64| x.is_finite() && x >= 0.0;
+    if !(g.horizon.is_finite()
+        && g.horizon >= 2.0
+        && non_negative(g.gap)
+        && non_negative(robot_gap))
     {
         return Err(bad(
             "horizon must be at least 2 s, gap and robot_gap non-negative".into(),
