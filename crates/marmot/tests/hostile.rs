@@ -79,11 +79,13 @@ fn tube_nmpc_horizon_one_runs() {
     let f2 = f.replace("scenario.toml", "short.toml");
     std::fs::write(
         &f2,
-        std::fs::read_to_string(&f)
-            .unwrap()
-            .replacen("duration = 10.0", "duration = 1.0", 1),
+        std::fs::read_to_string(&f).expect("the scenario").replacen(
+            "duration = 10.0",
+            "duration = 1.0",
+            1,
+        ),
     )
-    .unwrap();
+    .expect("written");
     let o = marmot(&["run", &f2]);
     assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"));
@@ -149,11 +151,13 @@ fn tube_nmpc_target_outside_the_state_set_is_a_warning_naming_the_consequence() 
     let f2 = f.replace("scenario.toml", "short.toml");
     std::fs::write(
         &f2,
-        std::fs::read_to_string(&f)
-            .unwrap()
-            .replacen("duration = 10.0", "duration = 0.5", 1),
+        std::fs::read_to_string(&f).expect("the scenario").replacen(
+            "duration = 10.0",
+            "duration = 0.5",
+            1,
+        ),
     )
-    .unwrap();
+    .expect("written");
     let o = marmot(&["run", &f2]);
     let out = stdout(&o);
     assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
@@ -207,10 +211,10 @@ fn coupled_successors_are_counted_before_they_are_enumerated() {
     let f = variant("successors", COUPLED, "\nv_max = 1e4", "\nv_max = 1e5");
     let f = {
         let t = std::fs::read_to_string(&f)
-            .unwrap()
+            .expect("the scenario")
             .replacen("\ndt = 1e-4", "", 1);
         let p = f.replace("scenario.toml", "no-dt.toml");
-        std::fs::write(&p, t).unwrap();
+        std::fs::write(&p, t).expect("written");
         p
     };
     let started = Instant::now();
