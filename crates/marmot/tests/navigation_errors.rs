@@ -166,6 +166,33 @@ fn unknown_names_and_bad_numbers_are_located() {
 }
 
 #[test]
+fn tube_keys_are_validated() {
+    let at = line_of("\n[thesis]\n") + 1;
+    refused(
+        "tube gain",
+        "\n[thesis]\n",
+        "\n[execution]\ntube = { gain = -1 }\n\n[thesis]\n",
+        at,
+        "tube: gain = -1: a positive number",
+    );
+    refused(
+        "tube radius",
+        "\n[thesis]\n",
+        "\n[execution]\ntube = { gain = 2, radius = -0.1 }\n\n[thesis]\n",
+        at,
+        "tube: radius = -0.1",
+    );
+    // The thesis robots take body-frame inputs: δ̃ / k does not apply.
+    refused(
+        "tube body frame",
+        "\n[thesis]\n",
+        "\n[execution]\ndisturbance = { bound = 0.01 }\ntube = { gain = 2 }\n\n[thesis]\n",
+        at,
+        "no `radius` given",
+    );
+}
+
+#[test]
 fn a_random_workspace_too_small_for_its_rois_is_refused() {
     let text = r#"kind = "navigation"
 [workspace]

@@ -46,6 +46,7 @@ use control::decentralized::{shifted_into, Transport};
 use control::nmpc::{
     solve, Cache, Dfhocp, Neighbour, Problem, SolveStatus, SolverSettings, WarmStart,
 };
+use control::tube::tighten_pair;
 use dynamics::{Model, SplitMix64};
 use mitl::Time;
 
@@ -57,10 +58,11 @@ use crate::robot::Team;
 use crate::route::Route;
 use crate::trace::{Execution, Leg, RobotTrace, SolveStat};
 use crate::transition::exact_period;
+use crate::tube::{advance_tube, Tube};
 use crate::workspace::distance;
 
 /// Settings of an execution.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ExecutionSettings {
     /// Sampling periods to run (duration `periods · h`).
     pub periods: usize,
@@ -86,6 +88,10 @@ pub struct ExecutionSettings {
     /// An additive bounded disturbance on the simulated plants (default
     /// `None`: the nominal plants).
     pub disturbance: Option<BoundedDisturbance>,
+    /// The tube of Chapter 4 (default `None`): the DFHOCP is solved from
+    /// the nominal state with tightened constraints and the plant gets the
+    /// feedback `κ` (see [`crate::tube`]). One tube for every robot.
+    pub tube: Option<Tube>,
     /// The online solver's settings, if not the class's (a real-time
     /// iteration budget: a solve that exhausts it falls back).
     pub solver: Option<SolverSettings>,
@@ -104,6 +110,7 @@ impl ExecutionSettings {
             max_bytes: 256 << 20,
             accept_violation: 1e-3,
             disturbance: None,
+            tube: None,
             solver: None,
         }
     }
@@ -112,9 +119,12 @@ impl ExecutionSettings {
 /// `ẋ_i = f_i(x_i, u_i) + w_i`, every component of `w_i` uniform in
 /// `[−bound, bound]`, drawn afresh for every output-sample interval and
 /// held over it, from a [`SplitMix64`] per robot seeded by `seed` and the
-/// robot's index (reproducible). The DFHOCP is solved from the measured
-/// (disturbed) state; Chapter 7 has no tube, so nothing is guaranteed under
-/// a disturbance: the option measures robustness.
+/// robot's index (reproducible). Without a tube the DFHOCP is solved from
+/// the measured (disturbed) state and nothing is guaranteed under a
+/// disturbance: the option measures robustness. With
+/// [`ExecutionSettings::tube`] the constraints hold for the real states as
+/// long as `‖x − x̄‖` stays within the tube's radius, which the design
+/// guarantees for a disturbance within its bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoundedDisturbance {
     /// The bound on every component (state units per second).
@@ -158,7 +168,12 @@ struct Driver {
     predicted: Vec<f64>,
     /// The latest trajectory of every robot (own slot unused).
     received: Vec<Vec<f64>>,
+    /// The real state `x`.
     state: Vec<f64>,
+    /// With a tube, the nominal state `x̄` the DFHOCP is solved from.
+    nominal: Option<Vec<f64>>,
+    /// The tube, if any.
+    tube: Option<Tube>,
     restart_from_plan: bool,
     /// The disturbance generator and buffer, if disturbed.
     noise: Option<(SplitMix64, Vec<f64>)>,
@@ -222,13 +237,31 @@ pub fn execute<M: Model, T: Transport>(
         });
     }
     let exact_h = exact_period(h)?;
+    if let Some(tube) = &settings.tube {
+        for r in team.robot_ids() {
+            let c = team.class_of(r);
+            let name = &team.robot(r).name;
+            tube.check(c.model.state_dim(), c.model.input_dim(), name)?;
+            let (_, dt, _) = crate::tube::substep(&c.ocp(ws, team.start(r))?, samples);
+            if tube.gain() * dt > 1.0 {
+                return Err(NavError::Robot {
+                    robot: name.clone(),
+                    what: format!(
+                        "its tube gain {} times the integration step {dt} s exceeds 1: κ, re-evaluated at every step, would overshoot",
+                        tube.gain()
+                    ),
+                });
+            }
+        }
+    }
+    let tube_radius = settings.tube.as_ref().map_or(0.0, |t| t.radius);
     let obstacles: Vec<RoiObstacles> = team
         .robot_ids()
         .map(|r| {
             let c = team.class_of(r);
             RoiObstacles::new(
                 ws,
-                c.radius,
+                c.radius + tube_radius,
                 c.horizon.steps,
                 settings.roi_margin,
                 settings.roi_reach,
@@ -244,7 +277,12 @@ pub fn execute<M: Model, T: Transport>(
             let c = team.class_of(RobotId(j));
             c.position_of(&robots[j].initial).repeat(steps + 1)
         };
-        let ocp = class.ocp(ws, team.start(RobotId(i)))?;
+        let ocp = leg_ocp(
+            team,
+            RobotId(i),
+            team.start(RobotId(i)),
+            settings.tube.as_ref(),
+        )?;
         drivers.push(Driver {
             cache: Cache::new(
                 &ocp,
@@ -260,6 +298,8 @@ pub fn execute<M: Model, T: Transport>(
             predicted: held(i),
             received: (0..robots.len()).map(held).collect(),
             state: robot.initial.clone(),
+            nominal: settings.tube.as_ref().map(|_| robot.initial.clone()),
+            tube: settings.tube.clone(),
             restart_from_plan: false,
             noise: settings.disturbance.map(|d| {
                 let mut mix =
@@ -283,6 +323,16 @@ pub fn execute<M: Model, T: Transport>(
             inputs: Vec::with_capacity(settings.periods),
             solves: Vec::with_capacity(settings.periods),
             legs: Vec::new(),
+            deviation: d.nominal.as_ref().map_or_else(Vec::new, |_| {
+                let mut v = Vec::with_capacity(settings.periods * samples + 1);
+                v.push(0.0);
+                v
+            }),
+            nominal_positions: d.nominal.as_ref().map_or_else(Vec::new, |x| {
+                let mut v = Vec::with_capacity(settings.periods * samples + 1);
+                v.push(first.position_of(x));
+                v
+            }),
         })
         .collect();
     for (i, d) in drivers.iter_mut().enumerate() {
@@ -318,33 +368,65 @@ pub fn execute<M: Model, T: Transport>(
             let trace = &mut traces[i];
             let bound = settings.disturbance.map_or(0.0, |w| w.bound);
             let noise = d.noise.as_mut().map(|(rng, w)| (w.as_mut_slice(), rng));
-            match noise {
-                None => advance(
-                    &class.model,
-                    &d.ocp,
-                    t_k,
-                    &mut d.state,
-                    &u,
-                    samples,
-                    None,
-                    |x| trace.states.push(x.to_vec()),
-                ),
-                Some((w, rng)) => {
-                    let mut draw = |w: &mut [f64]| {
-                        for wi in w.iter_mut() {
-                            *wi = rng.uniform(-bound, bound);
-                        }
-                    };
-                    advance(
+            let draw = |w: &mut [f64], rng: &mut SplitMix64| {
+                for wi in w.iter_mut() {
+                    *wi = rng.uniform(-bound, bound);
+                }
+            };
+            if let (Some(nominal), Some(tube)) = (&mut d.nominal, &d.tube) {
+                let mut observe = |x: &[f64], xb: &[f64]| {
+                    trace.states.push(x.to_vec());
+                    trace.deviation.push(distance(x, xb));
+                    trace.nominal_positions.push(class.position_of(xb));
+                };
+                match noise {
+                    None => advance_tube(
+                        &class.model,
+                        &d.ocp,
+                        &tube.feedback,
+                        t_k,
+                        &mut d.state,
+                        nominal,
+                        &u,
+                        samples,
+                        None,
+                        &mut observe,
+                    ),
+                    Some((w, rng)) => advance_tube(
+                        &class.model,
+                        &d.ocp,
+                        &tube.feedback,
+                        t_k,
+                        &mut d.state,
+                        nominal,
+                        &u,
+                        samples,
+                        Some((w, &mut |w: &mut [f64]| draw(w, rng))),
+                        &mut observe,
+                    ),
+                }
+            } else {
+                match noise {
+                    None => advance(
                         &class.model,
                         &d.ocp,
                         t_k,
                         &mut d.state,
                         &u,
                         samples,
-                        Some((w, &mut draw)),
+                        None,
                         |x| trace.states.push(x.to_vec()),
-                    )
+                    ),
+                    Some((w, rng)) => advance(
+                        &class.model,
+                        &d.ocp,
+                        t_k,
+                        &mut d.state,
+                        &u,
+                        samples,
+                        Some((w, &mut |w: &mut [f64]| draw(w, rng))),
+                        |x| trace.states.push(x.to_vec()),
+                    ),
                 }
             }
             trace.inputs.push(u);
@@ -390,6 +472,22 @@ fn arrived<M: Model>(team: &Team<M>, id: RobotId, d: &Driver, k: usize, h: Time)
     inside && due
 }
 
+/// The DFHOCP of robot `id` towards `to`; with a tube, solved for the
+/// nominal state, its boxes tightened ([`Tube::tighten`]: the position
+/// bounds of `W` are then shrunk by `𝔯_i + r`).
+fn leg_ocp<M: Model>(
+    team: &Team<M>,
+    id: RobotId,
+    to: RoiId,
+    tube: Option<&Tube>,
+) -> Result<control::nmpc::Dfhocp, NavError> {
+    let class = team.class_of(id);
+    match tube {
+        None => class.ocp(team.workspace(), to),
+        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &team.robot(id).name),
+    }
+}
+
 /// Starts the leg from visit `d.visit` at period `k`, ending at once the
 /// legs that are already over (a wait whose time has come while inside).
 fn start_leg<M: Model>(
@@ -410,7 +508,7 @@ fn start_leg<M: Model>(
             d.leg = None;
             return Ok(());
         };
-        d.ocp = team.class_of(id).ocp(team.workspace(), to)?;
+        d.ocp = leg_ocp(team, id, to, d.tube.as_ref())?;
         d.exempt = [from, to];
         d.wait_until = (from == to).then_some(planned);
         d.leg = Some(Leg {
@@ -449,6 +547,11 @@ fn step<M: Model, T: Transport>(
     let robot = team.robot(id);
     let dim = class.position.len();
     let me = &positions[id.0];
+    // With a tube the DFHOCP is the nominal's: solved from `x̄`, its own
+    // position the nominal one.
+    let x0: &[f64] = d.nominal.as_deref().unwrap_or(&d.state);
+    let own = class.position_of(x0);
+    let tube_radius = d.tube.as_ref().map_or(0.0, |t| t.radius);
     // N_i(t_k) (7.3).
     let near: Vec<bool> = positions
         .iter()
@@ -463,7 +566,12 @@ fn step<M: Model, T: Transport>(
         }
     }
     let ws = team.workspace();
-    let min_distance = |j: usize| class.radius + team.class_of(RobotId(j)).radius + settings.margin;
+    // (7.8c), with a tube tightened by both radii (the same tube for all).
+    let min_distance = |j: usize| {
+        let collision = class.radius + team.class_of(RobotId(j)).radius + settings.margin;
+        tighten_pair(f64::INFINITY, collision, tube_radius, tube_radius)
+            .map_or(f64::INFINITY, |p| p.collision)
+    };
     let neighbours: Vec<Neighbour<'_>> = d
         .received
         .iter()
@@ -474,7 +582,7 @@ fn step<M: Model, T: Transport>(
             max_distance: None,
         })
         .chain(ws.roi_ids().map(|z| {
-            let avoided = !d.exempt.contains(&z) && obstacles.matters(z, me);
+            let avoided = !d.exempt.contains(&z) && obstacles.matters(z, &own);
             obstacles.neighbour(z, avoided)
         }))
         .collect();
@@ -482,7 +590,7 @@ fn step<M: Model, T: Transport>(
         model: &class.model,
         ocp: &d.ocp,
         t0: t_k,
-        x0: &d.state,
+        x0,
         neighbours: &neighbours,
     };
     let warm = if k == 0 {
@@ -510,7 +618,7 @@ fn step<M: Model, T: Transport>(
         predict(
             &class.model,
             &d.ocp,
-            &d.state,
+            d.nominal.as_deref().unwrap_or(&d.state),
             &d.plan,
             t_k,
             &mut d.predicted,
@@ -601,7 +709,13 @@ fn check_bytes<M: Model>(
             let c = team.class_of(r);
             let n = c.model.state_dim() as u64;
             let m = c.model.input_dim() as u64;
-            let states = outputs.saturating_mul(8 * n + 24);
+            let tube = if settings.tube.is_some() {
+                // The deviation and the nominal position.
+                8 + 8 * c.position.len() as u64 + 24
+            } else {
+                0
+            };
+            let states = outputs.saturating_mul(8 * n + 24 + tube);
             let inputs = (settings.periods as u64).saturating_mul(8 * m + 24);
             let solves =
                 (settings.periods as u64).saturating_mul(std::mem::size_of::<SolveStat>() as u64);
@@ -626,7 +740,8 @@ fn check_bytes<M: Model>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fixtures::{go, pair, row};
+    use crate::fixtures::{go, pair, pair_world, row};
+    use crate::verify::{verify, VerifySettings};
     use control::decentralized::InProcess;
 
     /// The two robots at `A` and `B` swap, nearly head-on (the RoI are
@@ -776,5 +891,111 @@ mod tests {
             &nominal.robots[0].states[end][..2],
         );
         assert!(gap > 0.0 && gap < 0.5, "{gap}");
+    }
+
+    /// The swap of [`swap`] by world-frame robots (`ẋ = u`) under a
+    /// disturbance of `bound`, with or without the tube of gain 2.
+    fn disturbed_swap(
+        bound: f64,
+        tube: Option<f64>,
+    ) -> (Team<dynamics::models::Omnidirectional>, Execution) {
+        let team = pair_world(row(vec![]), [[-1.2, 0.05, 0.0], [1.2, -0.05, 0.0]]);
+        let routes = [go(0, 1, 20), go(1, 0, 20)];
+        let s = ExecutionSettings {
+            disturbance: Some(BoundedDisturbance { bound, seed: 7 }),
+            tube: tube.map(|k| Tube::integrator(k, 3, bound).expect("valid")),
+            ..ExecutionSettings::new(300)
+        };
+        let exec = execute(&team, &routes, &mut InProcess::new(2), &s).expect("runs");
+        (team, exec)
+    }
+
+    #[test]
+    fn the_tube_bounds_the_deviation_and_keeps_the_real_robots_safe() {
+        let bound = 0.03;
+        let (team, exec) = disturbed_swap(bound, Some(2.0));
+        let radius = bound * 3f64.sqrt() / 2.0;
+        for r in &exec.robots {
+            assert_eq!(r.deviation.len(), exec.times.len());
+            assert_eq!(r.nominal_positions.len(), exec.times.len());
+            let worst = r.deviation.iter().copied().fold(0.0, f64::max);
+            assert!(worst > 0.0 && worst <= radius, "{worst} > {radius}");
+            // The nominal positions and the real states agree with it.
+            for ((x, p), dev) in r.states.iter().zip(&r.nominal_positions).zip(&r.deviation) {
+                assert!(distance(&x[..2], p) <= dev + 1e-12);
+            }
+        }
+        // The real states: no collision, no RoI intrusion, and the recorded
+        // inputs (the nominal `ū`) within the box.
+        let report =
+            verify(&team, &exec, &[None, None], &VerifySettings::default()).expect("checks");
+        assert!(report.passed(), "{:?}", report.failures);
+        // The real ball is inside at arrival.
+        for (i, r) in exec.robots.iter().enumerate() {
+            let leg = &r.legs[0];
+            let x = exec.state_at(RobotId(i), leg.arrival.expect("arrived"));
+            assert!(team
+                .workspace()
+                .ball_inside(leg.to, &x[..2], crate::nexus::RADIUS));
+        }
+    }
+
+    #[test]
+    fn without_the_tube_the_deviation_is_not_bounded_the_same_way() {
+        // The same disturbance with and without the tube of gain 4: with
+        // it, ‖x − x̄‖ ≤ δ̃ / 4; without it, the re-solved NMPC alone lets the
+        // real run stray from the undisturbed one by more than that.
+        let bound = 0.03;
+        let radius = bound * 3f64.sqrt() / 4.0;
+        let (_, nominal) = disturbed_swap(0.0, None);
+        let (_, open) = disturbed_swap(bound, None);
+        let (_, tubed) = disturbed_swap(bound, Some(4.0));
+        let worst = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0, f64::max);
+        for i in 0..2 {
+            assert!(
+                open.robots[i].deviation.is_empty(),
+                "no nominal without a tube"
+            );
+            let strayed = worst(
+                &mut open.robots[i]
+                    .states
+                    .iter()
+                    .zip(&nominal.robots[i].states)
+                    .map(|(x, y)| distance(x, y)),
+            );
+            let deviation = worst(&mut tubed.robots[i].deviation.iter().copied());
+            assert!(deviation <= radius, "robot {i}: {deviation} > {radius}");
+            assert!(strayed > radius, "robot {i}: {strayed} ≤ {radius}");
+        }
+    }
+
+    #[test]
+    fn tubes_are_validated() {
+        assert!(Tube::integrator(0.0, 3, 0.1).is_err());
+        assert!(Tube::integrator(1.0, 3, -0.1).is_err());
+        let t = Tube::integrator(2.0, 3, 0.02).expect("valid");
+        assert!((t.radius - 0.02 * 3f64.sqrt() / 2.0).abs() < 1e-15);
+        assert!((t.kappa_bound() - 0.02 * 3f64.sqrt()).abs() < 1e-15);
+        let team = pair_world(row(vec![]), [[-1.2, 0.0, 0.0], [1.2, 0.0, 0.0]]);
+        let routes = [go(0, 1, 20), go(1, 0, 20)];
+        let run = |tube| {
+            let s = ExecutionSettings {
+                tube: Some(tube),
+                ..ExecutionSettings::new(2)
+            };
+            execute(&team, &routes, &mut InProcess::new(2), &s)
+        };
+        // |κ| ≤ 0.2 > 0.15: no input left for the nominal.
+        let wide = Tube::integrator(2.0, 3, 0.2 / 3f64.sqrt()).expect("valid");
+        assert!(matches!(run(wide), Err(NavError::Robot { .. })));
+        // k · dt = 100 · 0.02 > 1.
+        let stiff = Tube::integrator(100.0, 3, 0.01).expect("valid");
+        assert!(matches!(run(stiff), Err(NavError::Robot { .. })));
+        // A second-order feedback on a first-order model.
+        let wrong = Tube {
+            feedback: control::tube::TubeFeedback::PositionVelocity { gain: 1.0 },
+            radius: 0.01,
+        };
+        assert!(matches!(run(wrong), Err(NavError::Robot { .. })));
     }
 }

@@ -3,7 +3,6 @@
 //! layout (the thesis's figure is missing), its transition tables, and
 //! hand-built executions.
 
-
 use control::nmpc::{Bounds, Horizon, SolverSettings};
 use dynamics::models::Omnidirectional;
 use mitl::Time;
@@ -141,6 +140,7 @@ pub fn execution(paths: &[Vec<[f64; 2]>], legs: Vec<Vec<Leg>>) -> Execution {
             inputs: vec![vec![0.0; 3]; periods],
             solves: Vec::new(),
             legs,
+            ..RobotTrace::default()
         })
         .collect();
     Execution {

@@ -48,6 +48,23 @@ pub(crate) fn pair(
     Team::new(ws, vec![nexus::class()], robots).expect("valid team")
 }
 
+/// [`pair`] with world-frame inputs (`ẋ = u`, the model of
+/// [`crate::Tube::integrator`]).
+pub(crate) fn pair_world(
+    ws: Workspace,
+    starts: [[f64; 3]; 2],
+) -> Team<dynamics::models::Omnidirectional> {
+    let team = pair(ws, starts);
+    let mut class = nexus::class();
+    class.model = dynamics::models::Omnidirectional { body_frame: false };
+    Team::new(
+        team.workspace().clone(),
+        vec![class],
+        team.robots().to_vec(),
+    )
+    .expect("valid team")
+}
+
 /// `from` at 0, then `to` at `at` seconds, then waiting in `to` for ever.
 pub(crate) fn go(from: usize, to: usize, at: u64) -> Route {
     Route {

@@ -50,6 +50,7 @@ pub mod tables;
 pub mod timed_run;
 pub mod trace;
 pub mod transition;
+pub mod tube;
 pub mod verify;
 pub mod workspace;
 pub mod wts;
@@ -65,4 +66,5 @@ pub use trace::{Execution, Leg, RobotTrace, SolveStat};
 pub use transition::{
     exact_period, simulate_transition, transition_time, TransitionRun, TransitionSettings,
 };
+pub use tube::Tube;
 pub use workspace::{distance, Roi, Workspace};

@@ -9,9 +9,9 @@ use dynamics::{rk4_step, Model, Scalar};
 
 /// `ẋ = f(t, x, u) + w` with `w` held: the real plant under an additive
 /// disturbance.
-struct Disturbed<'a, M> {
-    model: &'a M,
-    w: &'a [f64],
+pub(crate) struct Disturbed<'a, M> {
+    pub(crate) model: &'a M,
+    pub(crate) w: &'a [f64],
 }
 
 impl<M: Model> Model for Disturbed<'_, M> {
@@ -51,10 +51,7 @@ pub(crate) fn advance<M: Model>(
     mut w: Option<Noise<'_>>,
     mut observe: impl FnMut(&[f64]),
 ) {
-    let horizon = ocp.data().horizon;
-    let samples = samples.max(1);
-    let steps = horizon.substeps.div_ceil(samples).max(1);
-    let dt = horizon.step / (samples * steps) as f64;
+    let (samples, dt, steps) = crate::tube::substep(ocp, samples);
     for j in 0..samples {
         if let Some((w, draw)) = &mut w {
             draw(w);

@@ -67,7 +67,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             built.team.robots().iter().map(|r| &r.formula).collect();
         let periods = settings.periods(routes, &formulas, built.h)?;
         let mut transport = InProcess::new(built.team.robots().len());
-        let mut execution = settings.execution;
+        let mut execution = settings.execution.clone();
         execution.periods = periods;
         let result = execute(&built.team, routes, &mut transport, &execution);
         executions.push(begun.elapsed());

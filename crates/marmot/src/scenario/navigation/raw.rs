@@ -186,6 +186,18 @@ pub(super) struct RawExecution {
     pub(super) margin: Option<f64>,
     /// A bounded additive disturbance on the simulated plants.
     pub(super) disturbance: Option<RawDisturbance>,
+    /// The tube of Chapter 4 on the execution.
+    pub(super) tube: Option<RawTube>,
+}
+
+/// `{ gain, radius }`: the tube feedback `κ = −k (x − x̄)` (or (D.8) for
+/// second-order classes) and the tube radius (default `δ̃ / k` for the
+/// world-frame omnidirectional robot, `ẋ = u`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawTube {
+    pub(super) gain: f64,
+    pub(super) radius: Option<f64>,
 }
 
 /// `{ bound, seed }`: every state derivative component disturbed by a

@@ -3,13 +3,17 @@
 //! library limit (for the advice on a limit's error).
 
 use control::nmpc::SolverSettings;
-use dynamics::models::Plant;
+use control::tube::TubeFeedback;
+use dynamics::models::{Omnidirectional, Plant};
+use dynamics::Model;
 use mitl::{Formula, Time};
 use navigation::pipeline::PipelineSettings;
-use navigation::{BoundedDisturbance, ExecutionSettings, NavError, Route, TransitionSettings};
+use navigation::{
+    BoundedDisturbance, ExecutionSettings, NavError, Route, TransitionSettings, Tube,
+};
 
 use super::build::Built;
-use super::raw::RawScenario;
+use super::raw::{RawScenario, RawTube};
 use crate::input::{Located, Source};
 use crate::scenario::RunOptions;
 
@@ -96,6 +100,11 @@ impl Settings {
                     bound: d.bound,
                     seed: d.seed,
                 });
+            }
+            if let Some(t) = &x.tube {
+                let tube = tube(built, t, x.disturbance.as_ref().map(|d| d.bound))
+                    .map_err(|what| source.error_at(e.span(), format!("tube: {what}")))?;
+                execution.tube = Some(tube);
             }
         }
         let mut pipeline = PipelineSettings {
@@ -216,6 +225,53 @@ fn reach(built: &Built) -> Option<f64> {
         reach = reach.max(speed * class.horizon.step * class.horizon.steps as f64);
     }
     Some(reach)
+}
+
+/// The tube of `[execution] tube = { gain, radius }`: `κ = −k (x − x̄)`
+/// (4.12) when every class has as many inputs as states, (D.8) when every
+/// class has twice as many states (`[x; v]`). The radius, if not given, is
+/// `δ̃ / k` with `δ̃ = bound √n` ([`Tube::integrator`]), which holds for
+/// `ẋ = u` only: every class must then be the world-frame omnidirectional
+/// robot.
+fn tube(built: &Built, raw: &RawTube, bound: Option<f64>) -> Result<Tube, String> {
+    let k = raw.gain;
+    if !(k.is_finite() && k > 0.0) {
+        return Err(format!("gain = {k}: a positive number"));
+    }
+    let classes = built.team.classes();
+    let dims: Vec<(usize, usize)> = classes
+        .iter()
+        .map(|c| (c.model.state_dim(), c.model.input_dim()))
+        .collect();
+    let feedback = if dims.iter().all(|&(n, m)| n == m) && dims.windows(2).all(|w| w[0] == w[1]) {
+        TubeFeedback::Proportional {
+            gain: k,
+            directions: vec![1.0; dims[0].0],
+        }
+    } else if dims.iter().all(|&(n, m)| n == 2 * m) {
+        TubeFeedback::PositionVelocity { gain: k }
+    } else {
+        return Err("the classes need one state per input (first order, all of one size) or two (second order)".into());
+    };
+    let radius = match raw.radius {
+        Some(r) if r.is_finite() && r >= 0.0 => r,
+        Some(r) => return Err(format!("radius = {r}: a non-negative distance")),
+        None => {
+            let integrator = classes.iter().all(|c| {
+                matches!(
+                    c.model,
+                    Plant::Omnidirectional(Omnidirectional { body_frame: false })
+                )
+            });
+            if !integrator {
+                return Err("no `radius` given, and δ̃ / k is only known for `ẋ = u` (the omnidirectional model with `body_frame = false`)".into());
+            }
+            Tube::integrator(k, dims[0].0, bound.unwrap_or(0.0))
+                .map_err(|e| e.to_string())?
+                .radius
+        }
+    };
+    Ok(Tube { feedback, radius })
 }
 
 /// The online solver's real-time budget: 5 inner iterations per outer
