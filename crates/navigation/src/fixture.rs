@@ -140,6 +140,7 @@ pub fn execution(paths: &[Vec<[f64; 2]>], legs: Vec<Vec<Leg>>) -> Execution {
             inputs: vec![vec![0.0; 3]; periods],
             solves: Vec::new(),
             legs,
+            ..RobotTrace::default()
         })
         .collect();
     Execution {
