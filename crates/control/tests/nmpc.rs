@@ -530,7 +530,7 @@ impl dynamics::Model for Pole {
 
 #[test]
 fn a_model_not_finite_at_the_target_is_an_error_naming_the_point() {
-    let err = equilibrium_input(&Pole, &[0.0], &[0.0]).unwrap_err();
+    let err = equilibrium_input(&Pole, &[0.0], &[0.0]).expect_err("a non-finite model is refused");
     assert!(
         matches!(&err, NmpcError::NonFinite { component: 0, state, .. } if state == &vec![0.0]),
         "{err:?}"
@@ -550,6 +550,7 @@ fn a_model_not_finite_at_the_target_is_an_error_naming_the_point() {
         input_bounds: &b,
         state_bounds: None,
     };
-    let err = terminal_ingredients(&Pole, &design, &[0.0], &[0.0]).unwrap_err();
+    let err = terminal_ingredients(&Pole, &design, &[0.0], &[0.0])
+        .expect_err("a non-finite model is refused");
     assert!(matches!(err, NmpcError::NonFinite { .. }), "{err:?}");
 }
