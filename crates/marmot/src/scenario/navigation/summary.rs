@@ -29,6 +29,8 @@ pub(super) fn report(
 ) -> Report {
     let team = &built.team;
     let solves = SolveStats::of(outcome, built.h.to_f64());
+    let thesis = thesis_json(raw, built, outcome);
+    let clearances = unsafe_clearance(team, outcome);
     let summary = json!({
         "kind": "navigation",
         "name": raw.name,
@@ -37,11 +39,11 @@ pub(super) fn report(
         "semantics": semantics.name(),
         "workspace": workspace_json(team),
         "transition_tables": outcome.tables.iter().map(|t| table_json(team, t)).collect::<Vec<_>>(),
-        "thesis_transition_times": thesis_json(raw, built, outcome),
+        "thesis_transition_times": thesis,
         "plans": plans_json(team, outcome),
         "algorithm3": algorithm3_json(team, outcome),
         "executed_runs": runs_json(team, outcome),
-        "verification": verification_json(team, outcome),
+        "verification": verification_json(team, outcome, &clearances),
         "solver": solves.json(),
         "timing": json!({
             "tables_s": timings.tables.as_secs_f64(),
@@ -50,7 +52,17 @@ pub(super) fn report(
             "total_s": timings.total.as_secs_f64(),
         }),
     });
-    let text = text(raw, built, outcome, &solves, timings);
+    let text = text(
+        raw,
+        built,
+        outcome,
+        &Seen {
+            solves: &solves,
+            timings,
+            thesis: &summary["thesis_transition_times"],
+            clearances: &clearances,
+        },
+    );
     Report {
         answer: answer(outcome),
         summary,
@@ -321,7 +333,7 @@ fn runs_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
     )
 }
 
-fn verification_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
+fn verification_json(team: &Team<Plant>, outcome: &Outcome, clearances: &[Clearance]) -> Value {
     let v = &outcome.verification;
     let pair = |p: &navigation::verify::PairDistance| {
         json!({
@@ -334,7 +346,7 @@ fn verification_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
         "failures": v.failures.iter().map(ToString::to_string).collect::<Vec<_>>(),
         "closest": v.closest.as_ref().map(pair),
         "pairs": v.pairs.iter().map(pair).collect::<Vec<_>>(),
-        "unsafe_clearance": unsafe_clearance(team, outcome).iter().map(|c| json!({
+        "unsafe_clearance": clearances.iter().map(|c| json!({
             "robot": robot_name(team, c.0), "roi": roi_name(team, c.1), "clearance": c.2, "time": c.3,
         })).collect::<Vec<_>>(),
         "inputs": v.inputs.iter().map(|i| json!({
@@ -344,12 +356,12 @@ fn verification_json(team: &Team<Plant>, outcome: &Outcome) -> Value {
     })
 }
 
+/// `(robot, unsafe RoI, least clearance, when)`.
+type Clearance = (RobotId, RoiId, f64, f64);
+
 /// Per robot and unsafe RoI: the least clearance `‖x − y_z‖ − 𝔯 − p_z`
 /// over the execution's samples, and when.
-pub(super) fn unsafe_clearance(
-    team: &Team<Plant>,
-    outcome: &Outcome,
-) -> Vec<(RobotId, RoiId, f64, f64)> {
+pub(super) fn unsafe_clearance(team: &Team<Plant>, outcome: &Outcome) -> Vec<Clearance> {
     let ws = team.workspace();
     let exec = outcome.execution();
     let mut out = Vec::new();
@@ -430,13 +442,16 @@ fn visits(team: &Team<Plant>, route: &Route) -> String {
     format!("{})", shown.join(" "))
 }
 
-fn text(
-    raw: &RawScenario,
-    built: &Built,
-    outcome: &Outcome,
-    solves: &SolveStats,
-    timings: &Timings,
-) -> String {
+/// What the text repeats from the summary, computed once.
+struct Seen<'a> {
+    solves: &'a SolveStats,
+    timings: &'a Timings,
+    thesis: &'a Value,
+    clearances: &'a [Clearance],
+}
+
+fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) -> String {
+    let (solves, timings) = (seen.solves, seen.timings);
     let team = &built.team;
     let mut out = String::new();
     let _ = writeln!(
@@ -461,7 +476,7 @@ fn text(
             timings.tables.as_secs_f64()
         );
     }
-    if let Some(Value::Array(rows)) = Some(thesis_json(raw, built, outcome)) {
+    if let Value::Array(rows) = seen.thesis {
         let shown: Vec<String> = rows
             .iter()
             .map(|r| {
@@ -526,10 +541,7 @@ fn text(
             c.time
         );
     }
-    if let Some(c) = unsafe_clearance(team, outcome)
-        .iter()
-        .min_by(|a, b| a.2.total_cmp(&b.2))
-    {
+    if let Some(c) = seen.clearances.iter().min_by(|a, b| a.2.total_cmp(&b.2)) {
         let _ = writeln!(
             out,
             "  closest to an unsafe RoI: {} to {} at {:.3} m",
