@@ -114,6 +114,8 @@ pub struct RobotPlan {
     pub product_states: usize,
     /// Its transitions.
     pub product_transitions: usize,
+    /// States expanded by the lasso search.
+    pub search_states: usize,
     /// Wall-clock time of translation, product and search.
     pub time: Duration,
 }
@@ -335,6 +337,7 @@ fn plan_job(
         tba_clocks: tba.clocks().len(),
         product_states: plan.product.states,
         product_transitions: plan.product.transitions,
+        search_states: plan.search_expanded,
         time: began.elapsed(),
     })
 }

@@ -84,6 +84,102 @@ enum Node {
     Cycle { at: u32, mask: u64, anchor: u32 },
 }
 
+/// A cycle search state's key: `(at, mask, anchor)`.
+type CycleKey = (u32, u64, u32);
+
+/// The search states stored, with their best cost and the move that
+/// reached them: prefix states in arrays indexed by vertex (every vertex may
+/// become one), cycle states in hash maps (few of the `|V|² · 2^k` are met).
+struct Table {
+    prefix_cost: Vec<u128>,
+    /// The prefix state and arc a prefix state was reached from
+    /// (`u32::MAX`: none, an initial vertex).
+    prefix_parent: Vec<(u32, u32)>,
+    prefixes: usize,
+    cycle_cost: StateMap<CycleKey, u128>,
+    cycle_parent: StateMap<CycleKey, (Node, usize)>,
+}
+
+impl Table {
+    fn new(vertices: usize) -> Table {
+        Table {
+            prefix_cost: vec![u128::MAX; vertices],
+            prefix_parent: vec![(u32::MAX, u32::MAX); vertices],
+            prefixes: 0,
+            cycle_cost: StateMap::default(),
+            cycle_parent: StateMap::default(),
+        }
+    }
+
+    /// The search states stored.
+    fn len(&self) -> usize {
+        self.prefixes + self.cycle_cost.len()
+    }
+
+    /// The best cost found for `node`, if it was reached.
+    fn cost(&self, node: Node) -> Option<u128> {
+        match node {
+            Node::Prefix(v) => Some(self.prefix_cost[v as usize]).filter(|&c| c != u128::MAX),
+            Node::Cycle { at, mask, anchor } => self.cycle_cost.get(&(at, mask, anchor)).copied(),
+        }
+    }
+
+    /// Records `node` reached at `cost` by `parent` (its state and arc).
+    fn insert(&mut self, node: Node, cost: u128, parent: Option<(Node, usize)>) {
+        match node {
+            Node::Prefix(v) => {
+                if self.prefix_cost[v as usize] == u128::MAX {
+                    self.prefixes += 1;
+                }
+                self.prefix_cost[v as usize] = cost;
+                if let Some((p, arc)) = parent {
+                    self.prefix_parent[v as usize] = (node_vertex(p), arc as u32);
+                }
+            }
+            Node::Cycle { at, mask, anchor } => {
+                self.cycle_cost.insert((at, mask, anchor), cost);
+                if let Some(p) = parent {
+                    self.cycle_parent.insert((at, mask, anchor), p);
+                }
+            }
+        }
+    }
+
+    /// The state and arc `node` was reached from (`None`: an initial state).
+    fn parent(&self, node: Node) -> Option<(Node, usize)> {
+        match node {
+            Node::Prefix(v) => {
+                let (p, arc) = self.prefix_parent[v as usize];
+                (p != u32::MAX).then_some((Node::Prefix(p), arc as usize))
+            }
+            Node::Cycle { at, mask, anchor } => self.cycle_parent.get(&(at, mask, anchor)).copied(),
+        }
+    }
+
+    /// The bytes of the arrays of prefix states.
+    fn dense_bytes(&self) -> usize {
+        vec_bytes::<u128>(self.prefix_cost.capacity())
+            + vec_bytes::<(u32, u32)>(self.prefix_parent.capacity())
+    }
+
+    /// The bytes of the tables of cycle states.
+    fn cycle_bytes(&self) -> usize {
+        table_bytes::<CycleKey, u128>(self.cycle_cost.capacity())
+            + table_bytes::<CycleKey, (Node, usize)>(self.cycle_parent.capacity())
+    }
+
+    /// The growth of the tables of cycle states when `more` are added.
+    fn cycle_growth(&self, more: usize) -> usize {
+        let (len, cost_cap) = (self.cycle_cost.len(), self.cycle_cost.capacity());
+        table_growth::<CycleKey, u128>(len, cost_cap, more)
+            + table_growth::<CycleKey, (Node, usize)>(
+                self.cycle_parent.len(),
+                self.cycle_parent.capacity(),
+                more,
+            )
+    }
+}
+
 /// The optimal accepting lasso of `graph` whose cycle meets every set of
 /// `full`, for the cycle weight `beta`, storing at most `budget.max_states`
 /// search states and at most `budget.max_bytes` bytes with the graph it
@@ -115,23 +211,24 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Se
                 .map(|d| beta.of(0, d)),
         }
     };
-    let mut best: StateMap<Node, u128> = StateMap::default();
-    let mut parent: StateMap<Node, (Node, usize)> = StateMap::default();
+    let mut table = Table::new(graph.num_vertices());
     let mut heap = BinaryHeap::new();
     for &v in &graph.initial {
-        if best.insert(Node::Prefix(v), 0).is_none() {
+        if table.cost(Node::Prefix(v)).is_none() {
+            table.insert(Node::Prefix(v), 0, None);
             heap.push(Reverse((0u128, 0u128, Node::Prefix(v))));
         }
     }
+    let fixed = fixed + table.dense_bytes();
     let mut expanded = 0;
     while let Some(Reverse((_, cost, node))) = heap.pop() {
-        if best.get(&node).is_some_and(|&c| c < cost) {
+        if table.cost(node).is_some_and(|c| c < cost) {
             continue;
         }
         expanded += 1;
         if let Node::Cycle { at, mask, anchor } = node {
             if at == anchor && mask & full == full {
-                return Search::Found(rebuild(graph, &parent, node), expanded);
+                return Search::Found(rebuild(graph, &table, node), expanded);
             }
         }
         moves(
@@ -141,31 +238,27 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Se
             beta,
             |next, arc, step| {
                 let c = cost + step;
-                if best.get(&next).is_none_or(|&old| c < old) {
+                if table.cost(next).is_none_or(|old| c < old) {
                     if let Some(h) = estimate(next) {
-                        best.insert(next, c);
-                        parent.insert(next, (node, arc));
+                        table.insert(next, c, Some((node, arc)));
                         heap.push(Reverse((c + h, c, next)));
                     }
                 }
             },
         );
-        if best.len() > budget.max_states {
+        if table.len() > budget.max_states {
             return Search::Exhausted(Exceeded::States(budget.max_states));
         }
         // The next expansion adds at most one entry per arc.
         let more = graph.succ[node_vertex(node) as usize].len().max(1) * 2;
-        let held = fixed
-            + table_bytes::<Node, u128>(best.capacity())
-            + table_bytes::<Node, (Node, usize)>(parent.capacity())
-            + vec_bytes::<Reverse<(u128, u128, Node)>>(heap.capacity());
-        let growth = table_growth::<Node, u128>(best.len(), best.capacity(), more)
-            + table_growth::<Node, (Node, usize)>(parent.len(), parent.capacity(), more)
+        let held =
+            fixed + table.cycle_bytes() + vec_bytes::<Reverse<(u128, u128, Node)>>(heap.capacity());
+        let growth = table.cycle_growth(more)
             + vec_growth::<Reverse<(u128, u128, Node)>>(heap.len(), heap.capacity(), more);
         if held + growth > budget.max_bytes {
             return Search::Exhausted(Exceeded::Bytes {
                 limit: budget.max_bytes,
-                states: best.len(),
+                states: table.len(),
             });
         }
     }
@@ -239,12 +332,7 @@ fn moves(
 /// bound on the rest of its cycle, and a consistent one (each arc lowers it
 /// by at most its duration), so the search stays exact as an A* search.
 fn set_distances(graph: &Graph, full: u64) -> Vec<(u64, Vec<u64>)> {
-    let mut pred: Vec<Vec<(u32, u64)>> = vec![Vec::new(); graph.num_vertices()];
-    for (v, arcs) in graph.succ.iter().enumerate() {
-        for a in arcs {
-            pred[a.to as usize].push((v as u32, a.delay));
-        }
-    }
+    let pred = predecessors(graph);
     (0..64)
         .map(|k| 1u64 << k)
         .filter(|set| full & set != 0)
@@ -266,7 +354,7 @@ fn set_distances(graph: &Graph, full: u64) -> Vec<(u64, Vec<u64>)> {
                 if d > dist[v as usize] {
                     continue;
                 }
-                for &(u, delay) in &pred[v as usize] {
+                for &(u, delay) in pred.of(v) {
                     let nd = d.saturating_add(delay);
                     if nd < dist[u as usize] {
                         dist[u as usize] = nd;
@@ -277,6 +365,40 @@ fn set_distances(graph: &Graph, full: u64) -> Vec<(u64, Vec<u64>)> {
             (set, dist)
         })
         .collect()
+}
+
+/// The arcs into each vertex, `(source, delay)`, in one array: those into
+/// `v` are `arcs[start[v]..start[v + 1]]`.
+struct Predecessors {
+    start: Vec<usize>,
+    arcs: Vec<(u32, u64)>,
+}
+
+impl Predecessors {
+    fn of(&self, v: u32) -> &[(u32, u64)] {
+        &self.arcs[self.start[v as usize]..self.start[v as usize + 1]]
+    }
+}
+
+/// The reverse of `graph`, by counting sort on the arcs' targets.
+fn predecessors(graph: &Graph) -> Predecessors {
+    let n = graph.num_vertices();
+    let mut start = vec![0usize; n + 1];
+    for a in graph.succ.iter().flatten() {
+        start[a.to as usize + 1] += 1;
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut arcs = vec![(0u32, 0u64); start[n]];
+    for (v, out) in graph.succ.iter().enumerate() {
+        for a in out {
+            arcs[fill[a.to as usize]] = (v as u32, a.delay);
+            fill[a.to as usize] += 1;
+        }
+    }
+    Predecessors { start, arcs }
 }
 
 /// The shortest duration from the initial vertices to each vertex
@@ -306,10 +428,10 @@ fn distances(graph: &Graph) -> Vec<u64> {
 /// The lasso ending at the complete cycle node `goal`: the arcs between
 /// prefix nodes form the prefix, the rest (from the arc that starts the
 /// cycle) the cycle.
-fn rebuild(graph: &Graph, parent: &StateMap<Node, (Node, usize)>, goal: Node) -> Lasso {
+fn rebuild(graph: &Graph, table: &Table, goal: Node) -> Lasso {
     let mut steps = Vec::new();
     let mut node = goal;
-    while let Some(&(p, arc)) = parent.get(&node) {
+    while let Some((p, arc)) = table.parent(node) {
         steps.push((p, node, arc));
         node = p;
     }

@@ -37,7 +37,7 @@
 //!
 //! | layer | modules |
 //! |---|---|
-//! | 0 | [`scale`] (ticks), [`budget`] (limits) |
+//! | 0 | [`scale`] (ticks), [`budget`] (limits), `state_index` (state tables) |
 //! | 1 | [`problem`], [`outcome`], [`system`], [`bisimulation`] |
 //! | 2 | [`lasso`] (the optimal lasso search) |
 //! | 3 | [`local`] (Def. 5.4) |
@@ -59,6 +59,7 @@ mod projection;
 mod reduction;
 pub mod scale;
 pub mod solve;
+mod state_index;
 pub mod system;
 pub mod tck;
 

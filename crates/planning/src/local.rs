@@ -28,6 +28,7 @@ use crate::budget::{
     alloc_bytes, label_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
 };
 use crate::scale::{ticks, TickScale};
+use crate::state_index::StateIndex;
 use crate::system::LabelledSystem;
 
 /// The reachable product of a labelled system with a TBA (Def. 5.4), with
@@ -150,60 +151,60 @@ pub(crate) fn explore<Y: LabelledSystem>(
     let ticked = Ticked::new(tba, scale.get());
     let cap = ticks(&tba.largest_constant(), scale) + 1;
     let mut systems = Systems::new();
-    let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
-    let mut keys: Vec<Box<[u64]>> = Vec::new();
+    // A state's key: system state, TBA location, clock ticks.
+    let mut keys = StateIndex::new(2 + tba.clocks().len());
     let mut graph = Graph::default();
-    // The bytes owned by the stored keys (two copies each) and arc lists.
+    // The bytes owned by the arc lists.
     let mut heap = 0usize;
-    let key_bytes = 2 * alloc_bytes(vec_bytes::<u64>(2 + tba.clocks().len()));
     let mut fanout = 1;
     let start = vec![0u64; tba.clocks().len()];
     for pi in system.initial() {
         let pi = systems.intern(system, tba, pi);
         for &s in tba.initial() {
-            let id = intern(&mut ids, &mut keys, key(pi, s, &start));
+            let id = keys.intern(&key(pi, s, &start));
             graph.initial.push(id);
         }
     }
     let mut moves = Vec::new();
     let mut next = 0;
+    // Scratch buffers reused for every state: its clocks, the clocks after
+    // an edge, a successor's key, its arcs and their origins.
+    let (mut clocks, mut fired, mut target) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut arc_buf, mut origin_buf) = (Vec::new(), Vec::new());
     while next < keys.len() {
-        let (pi, loc) = (keys[next][0] as u32, LocId(keys[next][1] as u32));
-        let clocks = keys[next][2..].to_vec();
+        let here = keys.key(next as u32);
+        let (pi, loc) = (here[0] as u32, LocId(here[1] as u32));
+        clocks.clear();
+        clocks.extend_from_slice(&here[2..]);
         systems.expand(system, tba, pi, scale);
         let letter = systems.letters[pi as usize];
         let successors = systems.successors[pi as usize]
             .as_deref()
             .unwrap_or_default();
-        let (mut arcs, mut origins) = (Vec::new(), Vec::new());
-        let mut target = Vec::with_capacity(start.len() + 2);
+        arc_buf.clear();
+        origin_buf.clear();
         for edge in &ticked.by_source[loc.index()] {
-            // The clocks after the edge depend on the duration only, not on
-            // the successor: computed once per run of equal durations.
-            let mut after: Option<(u64, Option<Vec<u64>>)> = None;
+            // Whether the edge is enabled, and the clocks after it, do not
+            // depend on the successor: fired once, then each successor's
+            // duration elapses on a copy.
+            if !ticked.fire_into(loc, edge, letter, &clocks, &mut fired) {
+                continue;
+            }
             for (k, &(to, delay)) in successors.iter().enumerate() {
-                if after.as_ref().is_none_or(|(d, _)| *d != delay) {
-                    let v = ticked.step(loc, edge, letter, &clocks, (delay, cap));
-                    after = Some((delay, v));
-                }
-                let Some((_, Some(v))) = &after else {
-                    continue;
-                };
                 target.clear();
                 target.extend([u64::from(to), u64::from(edge.target.0)]);
-                target.extend_from_slice(v);
-                let to = match ids.get(&target[..]) {
-                    Some(&id) => id,
-                    None => intern(&mut ids, &mut keys, target.as_slice().into()),
-                };
-                arcs.push(Arc {
+                target.extend_from_slice(&fired);
+                ticked.elapse(edge.target, &mut target[2..], (delay, cap));
+                let to = keys.intern(&target);
+                arc_buf.push(Arc {
                     to,
                     delay,
                     marks: edge.marks,
                 });
-                origins.push((k as u32, edge.index as u32));
+                origin_buf.push((k as u32, edge.index as u32));
             }
         }
+        let (arcs, origins) = (arc_buf.to_vec(), origin_buf.to_vec());
         if keys.len() > budget.max_states {
             return Err(Exceeded::States(budget.max_states));
         }
@@ -215,16 +216,13 @@ pub(crate) fn explore<Y: LabelledSystem>(
         next += 1;
         // What is stored, the origins to come, and the growth of the next
         // expansion (at most `fanout` new states, one arc list).
-        let held = table_bytes::<Box<[u64]>, u32>(ids.capacity())
-            + vec_bytes::<Box<[u64]>>(keys.capacity())
-            + keys.len() * key_bytes
+        let held = keys.bytes()
             + vec_bytes::<Vec<Arc>>(graph.succ.capacity())
             + vec_bytes::<Vec<(u32, u32)>>(moves.capacity())
             + vec_bytes::<(u32, LocId)>(keys.len())
             + heap
             + systems.bytes(fanout);
-        let growth = table_growth::<Box<[u64]>, u32>(ids.len(), ids.capacity(), fanout)
-            + vec_growth::<Box<[u64]>>(keys.len(), keys.capacity(), fanout)
+        let growth = keys.growth(fanout)
             + vec_growth::<Vec<Arc>>(graph.succ.len(), graph.succ.capacity(), 1)
             + vec_growth::<Vec<(u32, u32)>>(moves.len(), moves.capacity(), 1);
         if held + growth > budget.max_bytes {
@@ -237,9 +235,11 @@ pub(crate) fn explore<Y: LabelledSystem>(
             tick(next);
         }
     }
-    let origin = keys
-        .iter()
-        .map(|k| (k[0] as u32, LocId(k[1] as u32)))
+    let origin = (0..keys.len() as u32)
+        .map(|v| {
+            let k = keys.key(v);
+            (k[0] as u32, LocId(k[1] as u32))
+        })
         .collect();
     Ok(Explored {
         graph,

@@ -85,15 +85,10 @@ impl Ticked {
         edge: &TickedEdge,
         letter: u64,
         clocks: &[u64],
-        (delay, cap): (u64, u64),
+        elapsed: (u64, u64),
     ) -> Option<Vec<u64>> {
         let mut v = self.fire(loc, edge, letter, clocks)?;
-        advance(&mut v, delay, cap);
-        for (x, &on) in v.iter_mut().zip(&self.active[edge.target.index()]) {
-            if !on {
-                *x = 0;
-            }
-        }
+        self.elapse(edge.target, &mut v, elapsed);
         Some(v)
     }
 
@@ -107,18 +102,50 @@ impl Ticked {
         letter: u64,
         clocks: &[u64],
     ) -> Option<Vec<u64>> {
+        let mut v = Vec::with_capacity(clocks.len());
+        self.fire_into(loc, edge, letter, clocks, &mut v)
+            .then_some(v)
+    }
+
+    /// [`Ticked::fire`] without allocating: the clocks after the edge are
+    /// written to `out` (replacing its content) and `true` is returned when
+    /// the edge is enabled; `false` (and `out` unspecified) otherwise.
+    /// Whether an edge is enabled does not depend on the duration that
+    /// follows it, so an exploration fires each edge once per state and
+    /// lets every successor's duration [`Ticked::elapse`] on the result.
+    pub fn fire_into(
+        &self,
+        loc: LocId,
+        edge: &TickedEdge,
+        letter: u64,
+        clocks: &[u64],
+        out: &mut Vec<u64>,
+    ) -> bool {
         let enabled = letter & edge.present == edge.present
             && letter & edge.absent == 0
             && holds(&edge.guard, clocks)
             && holds(&self.invariants[loc.index()], clocks);
         if !enabled {
-            return None;
+            return false;
         }
-        let mut v = clocks.to_vec();
+        out.clear();
+        out.extend_from_slice(clocks);
         for &r in &edge.resets {
-            v[r] = 0;
+            out[r] = 0;
         }
-        holds(&self.invariants[edge.target.index()], &v).then_some(v)
+        holds(&self.invariants[edge.target.index()], out)
+    }
+
+    /// Lets `delay` ticks elapse on `clocks` (capped at `cap`) after an edge
+    /// into `target`, and sets the clocks inactive at `target` to 0: the
+    /// canonical clock values at the next position.
+    pub fn elapse(&self, target: LocId, clocks: &mut [u64], (delay, cap): (u64, u64)) {
+        advance(clocks, delay, cap);
+        for (x, &on) in clocks.iter_mut().zip(&self.active[target.index()]) {
+            if !on {
+                *x = 0;
+            }
+        }
     }
 }
 
