@@ -86,7 +86,11 @@ fn rois(rng: &mut SplitMix64) -> Vec<Roi> {
 fn robot(rng: &mut SplitMix64, k: usize, rois: &[Roi]) -> Robot {
     let safe = ROIS - 1;
     let start = k % safe;
-    let side = if (k / safe).is_multiple_of(2) { -0.35 } else { 0.35 };
+    let side = if (k / safe).is_multiple_of(2) {
+        -0.35
+    } else {
+        0.35
+    };
     let c = &rois[start].centre;
     let mut labels = vec![BTreeSet::new(); ROIS];
     labels[ROIS - 1].insert("obs".to_string());

@@ -42,10 +42,10 @@ pub(crate) struct Explored<S> {
     pub labels: Vec<BTreeSet<String>>,
     /// The system state index and TBA location of each product state.
     pub origin: Vec<(u32, LocId)>,
-    /// Per product transition, parallel to `graph.succ`: the index of the
-    /// system's successor (in the order of [`LabelledSystem::successors`])
-    /// and of the TBA edge.
-    pub moves: Vec<Vec<(u32, u32)>>,
+    /// Per product transition, in the order of `graph.succ` flattened
+    /// (state by state, arc by arc): the index of the system's successor
+    /// (in the order of [`LabelledSystem::successors`]) and of the TBA edge.
+    pub moves: Vec<(u32, u32)>,
 }
 
 impl<S> Explored<S> {
@@ -204,27 +204,26 @@ pub(crate) fn explore<Y: LabelledSystem>(
                 origin_buf.push((k as u32, edge.index as u32));
             }
         }
-        let (arcs, origins) = (arc_buf.to_vec(), origin_buf.to_vec());
+        let arcs = arc_buf.to_vec();
         if keys.len() > budget.max_states {
             return Err(Exceeded::States(budget.max_states));
         }
         fanout = fanout.max(arcs.len());
-        heap += alloc_bytes(vec_bytes::<Arc>(arcs.capacity()))
-            + alloc_bytes(vec_bytes::<(u32, u32)>(origins.capacity()));
+        heap += alloc_bytes(vec_bytes::<Arc>(arcs.capacity()));
         graph.succ.push(arcs);
-        moves.push(origins);
+        moves.extend_from_slice(&origin_buf);
         next += 1;
         // What is stored, the origins to come, and the growth of the next
         // expansion (at most `fanout` new states, one arc list).
         let held = keys.bytes()
             + vec_bytes::<Vec<Arc>>(graph.succ.capacity())
-            + vec_bytes::<Vec<(u32, u32)>>(moves.capacity())
+            + vec_bytes::<(u32, u32)>(moves.capacity())
             + vec_bytes::<(u32, LocId)>(keys.len())
             + heap
             + systems.bytes(fanout);
         let growth = keys.growth(fanout)
             + vec_growth::<Vec<Arc>>(graph.succ.len(), graph.succ.capacity(), 1)
-            + vec_growth::<Vec<(u32, u32)>>(moves.len(), moves.capacity(), 1);
+            + vec_growth::<(u32, u32)>(moves.len(), moves.capacity(), fanout);
         if held + growth > budget.max_bytes {
             return Err(Exceeded::Bytes {
                 limit: budget.max_bytes,
@@ -294,13 +293,16 @@ impl LocalProduct {
             .iter()
             .map(|&(s, loc)| (explored.states[s as usize], loc))
             .collect();
+        let mut flat = explored.moves.iter();
         let moves = explored
-            .moves
+            .graph
+            .succ
             .iter()
             .zip(&explored.origin)
             .map(|(arcs, &(s, _))| {
                 let outgoing = wts.outgoing_indices(explored.states[s as usize]);
-                arcs.iter()
+                flat.by_ref()
+                    .take(arcs.len())
                     .map(|&(k, edge)| MoveOrigin {
                         transition: outgoing[k as usize],
                         edge: edge as usize,

@@ -62,7 +62,11 @@ impl StateIndex {
         assert_eq!(key.len(), self.width, "a state key of the wrong width");
         let hash = self.hash(key);
         let (width, words) = (self.width, &self.words);
-        let same = |&id: &u32| &words[id as usize * width..(id as usize + 1) * width] == key;
+        // Word by word: keys are a few words, shorter than a call to memcmp.
+        let same = |&id: &u32| {
+            let stored = &words[id as usize * width..(id as usize + 1) * width];
+            stored.iter().zip(key).all(|(x, y)| x == y)
+        };
         if let Some(&id) = self.table.find(hash, same) {
             return id;
         }
