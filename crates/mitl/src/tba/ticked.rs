@@ -136,15 +136,15 @@ impl Ticked {
         holds(&self.invariants[edge.target.index()], out)
     }
 
-    /// Lets `delay` ticks elapse on `clocks` (capped at `cap`) after an edge
-    /// into `target`, and sets the clocks inactive at `target` to 0: the
-    /// canonical clock values at the next position.
+    /// Lets `delay` ticks elapse on `clocks` (capped at `cap`: a value above
+    /// the largest constant satisfies the same constraints as the cap does)
+    /// after an edge into `target`, and sets the clocks inactive at `target`
+    /// to 0: the canonical clock values at the next position.
     pub fn elapse(&self, target: LocId, clocks: &mut [u64], (delay, cap): (u64, u64)) {
-        advance(clocks, delay, cap);
+        // One pass, without branches: an active clock advances, capped; an
+        // inactive one is 0.
         for (x, &on) in clocks.iter_mut().zip(&self.active[target.index()]) {
-            if !on {
-                *x = 0;
-            }
+            *x = x.saturating_add(delay).min(cap) * u64::from(on);
         }
     }
 }
@@ -190,14 +190,6 @@ fn active_clocks(
         }
     }
     active
-}
-
-/// Lets `clocks` advance by `delay` ticks, capped at `cap` (a value above the
-/// largest constant satisfies the same constraints as the cap does).
-pub(crate) fn advance(clocks: &mut [u64], delay: u64, cap: u64) {
-    clocks
-        .iter_mut()
-        .for_each(|x| *x = x.saturating_add(delay).min(cap));
 }
 
 /// Whether every constraint holds on the clock ticks `v`.
