@@ -395,3 +395,118 @@ pub(crate) fn intern(
     keys.push(k);
     id
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::{BTreeMap, VecDeque};
+
+    use mitl::{parse, translate, Semantics, Time};
+
+    use super::*;
+
+    /// The product built the plain way, independently of [`explore`]: every
+    /// (edge, successor) pair stepped by [`Ticked::step`], keys in a B-tree,
+    /// states numbered breadth-first.
+    fn reference(wts: &Wts, tba: &Tba, scale: TickScale) -> Graph {
+        let ticked = Ticked::new(tba, scale.get());
+        let cap = ticks(&tba.largest_constant(), scale) + 1;
+        let mut ids: BTreeMap<(StateId, LocId, Vec<u64>), u32> = BTreeMap::new();
+        let mut queue = VecDeque::new();
+        let mut graph = Graph::default();
+        let mut number = |key: (StateId, LocId, Vec<u64>), queue: &mut VecDeque<_>| {
+            let next = ids.len() as u32;
+            *ids.entry(key.clone()).or_insert_with(|| {
+                queue.push_back(key);
+                next
+            })
+        };
+        for &pi in wts.initial() {
+            for &s in tba.initial() {
+                let id = number((pi, s, vec![0; tba.clocks().len()]), &mut queue);
+                graph.initial.push(id);
+            }
+        }
+        while let Some((pi, loc, clocks)) = queue.pop_front() {
+            let letter = atom_mask(tba, wts.label(pi));
+            let mut arcs = Vec::new();
+            for edge in &ticked.by_source[loc.index()] {
+                for t in wts.outgoing(pi) {
+                    let delay = ticks(&t.weight, scale);
+                    if let Some(v) = ticked.step(loc, edge, letter, &clocks, (delay, cap)) {
+                        let to = number((t.to, edge.target, v), &mut queue);
+                        arcs.push(Arc {
+                            to,
+                            delay,
+                            marks: edge.marks,
+                        });
+                    }
+                }
+            }
+            graph.succ.push(arcs);
+        }
+        graph
+    }
+
+    /// A random WTS of 1-5 states labelled from `{p, q}`, weights in halves.
+    fn random_wts(next: &mut impl FnMut(u64) -> u64) -> Wts {
+        let n = 1 + next(5) as usize;
+        let name = |k: usize| format!("s{k}");
+        let states = (0..n)
+            .map(|k| {
+                let mut label = BTreeSet::new();
+                for atom in ["p", "q"] {
+                    if next(2) == 1 {
+                        label.insert(atom.to_string());
+                    }
+                }
+                (name(k), label)
+            })
+            .collect();
+        let transitions = (0..1 + next(3 * n as u64))
+            .map(|_| {
+                let weight = Time::from_fraction(1 + next(6), 2).expect("time");
+                (
+                    name(next(n as u64) as usize),
+                    None,
+                    name(next(n as u64) as usize),
+                    weight,
+                )
+            })
+            .collect();
+        Wts::new(states, &[name(0)], transitions).expect("wts")
+    }
+
+    #[test]
+    fn explores_the_same_product_as_stepping_every_pair() {
+        let formulas = [
+            "G[0,4] !q && F[0,5] p && F[0,3] q",
+            "G (p -> F[1,3] q)",
+            "F[2,4] p && G F q",
+            "p U[1,2] q",
+        ];
+        let tbas: Vec<Tba> = formulas
+            .iter()
+            .map(|f| translate(&parse(f).expect("formula"), Semantics::Weak).expect("tba"))
+            .collect();
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let scale = TickScale::new(2).expect("scale");
+        for _ in 0..60 {
+            let wts = random_wts(&mut next);
+            for tba in &tbas {
+                let explored =
+                    explore(&mut &wts, tba, scale, Budget::default(), &mut |_| {}).expect("small");
+                let expected = reference(&wts, tba, scale);
+                assert_eq!(explored.graph.initial, expected.initial);
+                assert_eq!(explored.graph.succ, expected.succ);
+                let arcs: usize = explored.graph.succ.iter().map(Vec::len).sum();
+                assert_eq!(explored.moves.len(), arcs);
+            }
+        }
+    }
+}
