@@ -22,6 +22,17 @@
 //! priority adds the longest distance to an arc of a set it still misses, a
 //! consistent lower bound (see `set_distances`). The work is proportional to the
 //! search states cheaper than the optimum.
+//!
+//! The prefix states need no search of their own: their costs are `den`
+//! times the shortest durations from the initial vertices, which the order
+//! above needs anyway. One Dijkstra pass (`shortest_paths`) gives them, with
+//! the arc that first reached each vertex and the order in which they
+//! settle; the search then merges that order with its heap of cycle states
+//! by the heap's own order (priority, cost, state), so it expands exactly
+//! the states, in exactly the order, of one search over both kinds, and
+//! returns the same lasso, ties included (a unit test compares it with that
+//! search on random graphs with ties and zero durations). Only cycle states
+//! are stored in hash tables and pass through the heap.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -87,94 +98,58 @@ enum Node {
 /// A cycle search state's key: `(at, mask, anchor)`.
 type CycleKey = (u32, u64, u32);
 
-/// The search states stored, with their best cost and the move that
-/// reached them: prefix states in arrays indexed by vertex (every vertex may
-/// become one), cycle states in hash maps (few of the `|V|² · 2^k` are met).
-struct Table {
-    prefix_cost: Vec<u128>,
-    /// The prefix state and arc a prefix state was reached from
-    /// (`u32::MAX`: none, an initial vertex).
-    prefix_parent: Vec<(u32, u32)>,
-    prefixes: usize,
-    cycle_cost: StateMap<CycleKey, u128>,
-    cycle_parent: StateMap<CycleKey, (Node, usize)>,
+/// The cycle search states stored, with their best cost and the move that
+/// reached them (few of the `|V|² · 2^k` are met, so in hash tables; the
+/// prefix states are [`ShortestPaths`]).
+#[derive(Default)]
+struct CycleTable {
+    cost: StateMap<CycleKey, u128>,
+    parent: StateMap<CycleKey, (Node, usize)>,
 }
 
-impl Table {
-    fn new(vertices: usize) -> Table {
-        Table {
-            prefix_cost: vec![u128::MAX; vertices],
-            prefix_parent: vec![(u32::MAX, u32::MAX); vertices],
-            prefixes: 0,
-            cycle_cost: StateMap::default(),
-            cycle_parent: StateMap::default(),
-        }
-    }
-
-    /// The search states stored.
+impl CycleTable {
+    /// The cycle states stored.
     fn len(&self) -> usize {
-        self.prefixes + self.cycle_cost.len()
+        self.cost.len()
     }
 
-    /// The best cost found for `node`, if it was reached.
+    /// The best cost found for the cycle state `node`, if it was reached.
     fn cost(&self, node: Node) -> Option<u128> {
         match node {
-            Node::Prefix(v) => Some(self.prefix_cost[v as usize]).filter(|&c| c != u128::MAX),
-            Node::Cycle { at, mask, anchor } => self.cycle_cost.get(&(at, mask, anchor)).copied(),
+            Node::Prefix(_) => None,
+            Node::Cycle { at, mask, anchor } => self.cost.get(&(at, mask, anchor)).copied(),
         }
     }
 
-    /// Records `node` reached at `cost` by `parent` (its state and arc).
-    fn insert(&mut self, node: Node, cost: u128, parent: Option<(Node, usize)>) {
-        match node {
-            Node::Prefix(v) => {
-                if self.prefix_cost[v as usize] == u128::MAX {
-                    self.prefixes += 1;
-                }
-                self.prefix_cost[v as usize] = cost;
-                if let Some((p, arc)) = parent {
-                    self.prefix_parent[v as usize] = (node_vertex(p), arc as u32);
-                }
-            }
-            Node::Cycle { at, mask, anchor } => {
-                self.cycle_cost.insert((at, mask, anchor), cost);
-                if let Some(p) = parent {
-                    self.cycle_parent.insert((at, mask, anchor), p);
-                }
-            }
+    /// Records the cycle state `node` reached at `cost` by `parent` (its
+    /// state and arc).
+    fn insert(&mut self, node: Node, cost: u128, parent: (Node, usize)) {
+        if let Node::Cycle { at, mask, anchor } = node {
+            self.cost.insert((at, mask, anchor), cost);
+            self.parent.insert((at, mask, anchor), parent);
         }
     }
 
-    /// The state and arc `node` was reached from (`None`: an initial state).
+    /// The state and arc the cycle state `node` was reached from.
     fn parent(&self, node: Node) -> Option<(Node, usize)> {
         match node {
-            Node::Prefix(v) => {
-                let (p, arc) = self.prefix_parent[v as usize];
-                (p != u32::MAX).then_some((Node::Prefix(p), arc as usize))
-            }
-            Node::Cycle { at, mask, anchor } => self.cycle_parent.get(&(at, mask, anchor)).copied(),
+            Node::Prefix(_) => None,
+            Node::Cycle { at, mask, anchor } => self.parent.get(&(at, mask, anchor)).copied(),
         }
     }
 
-    /// The bytes of the arrays of prefix states.
-    fn dense_bytes(&self) -> usize {
-        vec_bytes::<u128>(self.prefix_cost.capacity())
-            + vec_bytes::<(u32, u32)>(self.prefix_parent.capacity())
+    /// The bytes of its tables.
+    fn bytes(&self) -> usize {
+        table_bytes::<CycleKey, u128>(self.cost.capacity())
+            + table_bytes::<CycleKey, (Node, usize)>(self.parent.capacity())
     }
 
-    /// The bytes of the tables of cycle states.
-    fn cycle_bytes(&self) -> usize {
-        table_bytes::<CycleKey, u128>(self.cycle_cost.capacity())
-            + table_bytes::<CycleKey, (Node, usize)>(self.cycle_parent.capacity())
-    }
-
-    /// The growth of the tables of cycle states when `more` are added.
-    fn cycle_growth(&self, more: usize) -> usize {
-        let (len, cost_cap) = (self.cycle_cost.len(), self.cycle_cost.capacity());
-        table_growth::<CycleKey, u128>(len, cost_cap, more)
+    /// The growth of its tables when `more` states are added.
+    fn growth(&self, more: usize) -> usize {
+        table_growth::<CycleKey, u128>(self.cost.len(), self.cost.capacity(), more)
             + table_growth::<CycleKey, (Node, usize)>(
-                self.cycle_parent.len(),
-                self.cycle_parent.capacity(),
+                self.parent.len(),
+                self.parent.capacity(),
                 more,
             )
     }
@@ -186,79 +161,98 @@ impl Table {
 /// searches (checked before each expansion, see [`crate::budget`]).
 ///
 /// # Complexity
-/// `O(S log S)` for the `S` search states cheaper than the optimum; at most
-/// `|V| + |V|² · 2^k` for `k` acceptance sets, far fewer in practice.
+/// `O(A log V)` for the `A` arcs (Tarjan's components, the shortest
+/// durations and the bounds, one pass each), plus `O(C log C)` for the `C`
+/// cycle states cheaper than the optimum; at most `|V|² · 2^k` of those for
+/// `k` acceptance sets, far fewer in practice. The state limit counts the
+/// prefix states settled and the cycle states stored.
 pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Search {
     let comp = tarjan(graph);
     let accepting = accepting_components(graph, &comp, full);
     if !accepting.iter().any(|&a| a) {
         return Search::Empty;
     }
-    let order = distances(graph);
+    let prefix = shortest_paths(graph);
     let to_sets = set_distances(graph, full);
     // The graph and the tables above, held throughout the search.
     let fixed = graph_bytes(graph)
-        + vec_bytes::<u64>(graph.num_vertices()) * (2 + to_sets.len())
+        + vec_bytes::<u64>(graph.num_vertices()) * (1 + to_sets.len())
+        + prefix.bytes()
         + vec_bytes::<bool>(accepting.len());
-    let estimate = |node: Node| -> Option<u128> {
-        match node {
-            Node::Prefix(_) => Some(0),
-            Node::Cycle { at, mask, .. } => to_sets
-                .iter()
-                .filter(|(set, _)| mask & set == 0)
-                .map(|(_, d)| d[at as usize])
-                .try_fold(0, |m: u64, d| (d != u64::MAX).then_some(m.max(d)))
-                .map(|d| beta.of(0, d)),
-        }
+    let estimate = |at: u32, mask: u64| -> Option<u128> {
+        to_sets
+            .iter()
+            .filter(|(set, _)| mask & set == 0)
+            .map(|(_, d)| d[at as usize])
+            .try_fold(0, |m: u64, d| (d != u64::MAX).then_some(m.max(d)))
+            .map(|d| beta.of(0, d))
     };
-    let mut table = Table::new(graph.num_vertices());
-    let mut heap = BinaryHeap::new();
-    for &v in &graph.initial {
-        if table.cost(Node::Prefix(v)).is_none() {
-            table.insert(Node::Prefix(v), 0, None);
-            heap.push(Reverse((0u128, 0u128, Node::Prefix(v))));
-        }
-    }
-    let fixed = fixed + table.dense_bytes();
+    let mut cycles = CycleTable::default();
+    let mut heap: BinaryHeap<Reverse<(u128, u128, Node)>> = BinaryHeap::new();
+    // Prefix states are settled in the order of `prefix.settled`, merged
+    // with the heap of cycle states by the heap's own order (a prefix
+    // state's priority is its cost): the order of one search over both.
+    let mut settled = 0;
     let mut expanded = 0;
-    while let Some(Reverse((_, cost, node))) = heap.pop() {
-        if table.cost(node).is_some_and(|c| c < cost) {
-            continue;
-        }
+    loop {
+        let next_prefix = prefix.settled.get(settled).map(|&v| {
+            let c = u128::from(beta.den) * prefix.dist[v as usize];
+            (c, c, Node::Prefix(v))
+        });
+        let (cost, node) = match (next_prefix, heap.peek()) {
+            (Some(p), top) if top.is_none_or(|Reverse(t)| p <= *t) => {
+                settled += 1;
+                (p.1, p.2)
+            }
+            (_, Some(_)) => {
+                let Some(Reverse((_, cost, node))) = heap.pop() else {
+                    unreachable!("the heap has a top")
+                };
+                if cycles.cost(node).is_some_and(|c| c < cost) {
+                    continue;
+                }
+                (cost, node)
+            }
+            (_, None) => break,
+        };
         expanded += 1;
         if let Node::Cycle { at, mask, anchor } = node {
             if at == anchor && mask & full == full {
-                return Search::Found(rebuild(graph, &table, node), expanded);
+                return Search::Found(rebuild(graph, &prefix, &cycles, node), expanded);
             }
         }
-        moves(
+        cycle_moves(
             graph,
-            (&comp, &accepting, &order),
+            (&comp, &accepting, &prefix.dist),
             node,
             beta,
             |next, arc, step| {
                 let c = cost + step;
-                if table.cost(next).is_none_or(|old| c < old) {
-                    if let Some(h) = estimate(next) {
-                        table.insert(next, c, Some((node, arc)));
+                let Node::Cycle { at, mask, .. } = next else {
+                    return;
+                };
+                if cycles.cost(next).is_none_or(|old| c < old) {
+                    if let Some(h) = estimate(at, mask) {
+                        cycles.insert(next, c, (node, arc));
                         heap.push(Reverse((c + h, c, next)));
                     }
                 }
             },
         );
-        if table.len() > budget.max_states {
+        let stored = settled + cycles.len();
+        if stored > budget.max_states {
             return Search::Exhausted(Exceeded::States(budget.max_states));
         }
         // The next expansion adds at most one entry per arc.
         let more = graph.succ[node_vertex(node) as usize].len().max(1) * 2;
         let held =
-            fixed + table.cycle_bytes() + vec_bytes::<Reverse<(u128, u128, Node)>>(heap.capacity());
-        let growth = table.cycle_growth(more)
+            fixed + cycles.bytes() + vec_bytes::<Reverse<(u128, u128, Node)>>(heap.capacity());
+        let growth = cycles.growth(more)
             + vec_growth::<Reverse<(u128, u128, Node)>>(heap.len(), heap.capacity(), more);
         if held + growth > budget.max_bytes {
             return Search::Exhausted(Exceeded::Bytes {
                 limit: budget.max_bytes,
-                states: table.len(),
+                states: stored,
             });
         }
     }
@@ -288,40 +282,34 @@ pub(crate) fn normalise_lasso<T: PartialEq>(prefix: &mut Vec<T>, cycle: &mut Vec
     cycle.truncate(period);
 }
 
-/// Calls `visit(next node, arc index, added cost)` for each search move from `node`.
-fn moves(
+/// Calls `visit(next node, arc index, added cost)` for each move from `node`
+/// to a cycle state: the cycles a prefix state starts, or the next step of
+/// a cycle (the moves between prefix states are [`shortest_paths`]).
+fn cycle_moves(
     graph: &Graph,
-    (comp, accepting, order): (&[usize], &[bool], &[u64]),
+    (comp, accepting, order): (&[usize], &[bool], &[u128]),
     node: Node,
     beta: Cost,
     mut visit: impl FnMut(Node, usize, u128),
 ) {
     let from = node_vertex(node);
     let here = comp[from as usize];
+    if !accepting[here] {
+        return;
+    }
     let after = |w: u32, anchor: u32| (order[w as usize], w) >= (order[anchor as usize], anchor);
+    let (mask, anchor) = match node {
+        Node::Prefix(u) => (0, u),
+        Node::Cycle { mask, anchor, .. } => (mask, anchor),
+    };
     for (i, arc) in graph.succ[from as usize].iter().enumerate() {
-        let inside = comp[arc.to as usize] == here;
-        match node {
-            Node::Prefix(u) => {
-                visit(Node::Prefix(arc.to), i, beta.of(arc.delay, 0));
-                if inside && accepting[here] && after(arc.to, u) {
-                    let start = Node::Cycle {
-                        at: arc.to,
-                        mask: arc.marks,
-                        anchor: u,
-                    };
-                    visit(start, i, beta.of(0, arc.delay));
-                }
-            }
-            Node::Cycle { mask, anchor, .. } if inside && after(arc.to, anchor) => {
-                let next = Node::Cycle {
-                    at: arc.to,
-                    mask: mask | arc.marks,
-                    anchor,
-                };
-                visit(next, i, beta.of(0, arc.delay));
-            }
-            Node::Cycle { .. } => {}
+        if comp[arc.to as usize] == here && after(arc.to, anchor) {
+            let next = Node::Cycle {
+                at: arc.to,
+                mask: mask | arc.marks,
+                anchor,
+            };
+            visit(next, i, beta.of(0, arc.delay));
         }
     }
 }
@@ -401,37 +389,78 @@ fn predecessors(graph: &Graph) -> Predecessors {
     Predecessors { start, arcs }
 }
 
-/// The shortest duration from the initial vertices to each vertex
-/// (`u64::MAX` where unreachable), by Dijkstra's algorithm.
-fn distances(graph: &Graph) -> Vec<u64> {
-    let mut dist = vec![u64::MAX; graph.num_vertices()];
+/// The prefix half of the search: Dijkstra's algorithm from the initial
+/// vertices, with the durations exact (`u128`).
+struct ShortestPaths {
+    /// The shortest duration to each vertex (`u128::MAX`: unreachable).
+    dist: Vec<u128>,
+    /// The vertex and arc that first reached each vertex at that duration
+    /// (`u32::MAX`: none, an initial or unreachable vertex).
+    parent: Vec<(u32, u32)>,
+    /// The reachable vertices in the order settled: by (duration, index),
+    /// as a search over prefix states pops them.
+    settled: Vec<u32>,
+}
+
+impl ShortestPaths {
+    /// The bytes of its arrays.
+    fn bytes(&self) -> usize {
+        vec_bytes::<u128>(self.dist.capacity())
+            + vec_bytes::<(u32, u32)>(self.parent.capacity())
+            + vec_bytes::<u32>(self.settled.capacity())
+    }
+}
+
+/// The shortest durations from the initial vertices (see [`ShortestPaths`]).
+/// `O(A log V)` for `A` arcs.
+fn shortest_paths(graph: &Graph) -> ShortestPaths {
+    let n = graph.num_vertices();
+    let mut dist = vec![u128::MAX; n];
+    let mut parent = vec![(u32::MAX, u32::MAX); n];
+    let mut done = vec![false; n];
+    let mut settled = Vec::with_capacity(n);
     let mut heap = BinaryHeap::new();
     for &v in &graph.initial {
-        dist[v as usize] = 0;
-        heap.push(Reverse((0u64, v)));
+        if dist[v as usize] == u128::MAX {
+            dist[v as usize] = 0;
+            heap.push(Reverse((0u128, v)));
+        }
     }
     while let Some(Reverse((d, v))) = heap.pop() {
-        if d > dist[v as usize] {
+        if std::mem::replace(&mut done[v as usize], true) {
             continue;
         }
-        for a in &graph.succ[v as usize] {
-            let nd = d.saturating_add(a.delay);
+        settled.push(v);
+        for (i, a) in graph.succ[v as usize].iter().enumerate() {
+            let nd = d + u128::from(a.delay);
             if nd < dist[a.to as usize] {
                 dist[a.to as usize] = nd;
+                parent[a.to as usize] = (v, i as u32);
                 heap.push(Reverse((nd, a.to)));
             }
         }
     }
-    dist
+    ShortestPaths {
+        dist,
+        parent,
+        settled,
+    }
 }
 
 /// The lasso ending at the complete cycle node `goal`: the arcs between
 /// prefix nodes form the prefix, the rest (from the arc that starts the
 /// cycle) the cycle.
-fn rebuild(graph: &Graph, table: &Table, goal: Node) -> Lasso {
+fn rebuild(graph: &Graph, prefix: &ShortestPaths, cycles: &CycleTable, goal: Node) -> Lasso {
+    let parent = |node: Node| match node {
+        Node::Prefix(v) => {
+            let (p, arc) = prefix.parent[v as usize];
+            (p != u32::MAX).then_some((Node::Prefix(p), arc as usize))
+        }
+        Node::Cycle { .. } => cycles.parent(node),
+    };
     let mut steps = Vec::new();
     let mut node = goal;
-    while let Some((p, arc)) = table.parent(node) {
+    while let Some((p, arc)) = parent(node) {
         steps.push((p, node, arc));
         node = p;
     }
@@ -603,6 +632,154 @@ mod tests {
                 Search::Exhausted(_) => panic!("tiny graph exhausted the search"),
             }
         }
+    }
+
+    /// The search as one best-first search over prefix and cycle states in
+    /// a single heap, every state in a hash map (the version before the
+    /// prefix states were settled by [`shortest_paths`]): the reference for
+    /// the very lasso chosen, ties included. Returns the lasso's arcs and
+    /// the states expanded.
+    fn one_heap_search(g: &Graph, full: u64, beta: Cost) -> Option<(Vec<(u32, usize)>, usize)> {
+        use std::collections::HashMap;
+        let comp = tarjan(g);
+        let accepting = accepting_components(g, &comp, full);
+        let mut order = vec![u64::MAX; g.num_vertices()];
+        let mut queue = BinaryHeap::new();
+        for &v in &g.initial {
+            order[v as usize] = 0;
+            queue.push(Reverse((0u64, v)));
+        }
+        while let Some(Reverse((d, v))) = queue.pop() {
+            if d <= order[v as usize] {
+                for a in &g.succ[v as usize] {
+                    if d + a.delay < order[a.to as usize] {
+                        order[a.to as usize] = d + a.delay;
+                        queue.push(Reverse((d + a.delay, a.to)));
+                    }
+                }
+            }
+        }
+        let to_sets = set_distances(g, full);
+        let estimate = |node: Node| match node {
+            Node::Prefix(_) => Some(0),
+            Node::Cycle { at, mask, .. } => to_sets
+                .iter()
+                .filter(|(set, _)| mask & set == 0)
+                .map(|(_, d)| d[at as usize])
+                .try_fold(0, |m: u64, d| (d != u64::MAX).then_some(m.max(d)))
+                .map(|d| beta.of(0, d)),
+        };
+        let after = |w: u32, a: u32| (order[w as usize], w) >= (order[a as usize], a);
+        let mut best: HashMap<Node, u128> = HashMap::new();
+        let mut parent: HashMap<Node, (Node, usize)> = HashMap::new();
+        let mut heap = BinaryHeap::new();
+        for &v in &g.initial {
+            if best.insert(Node::Prefix(v), 0).is_none() {
+                heap.push(Reverse((0u128, 0u128, Node::Prefix(v))));
+            }
+        }
+        let mut expanded = 0;
+        while let Some(Reverse((_, cost, node))) = heap.pop() {
+            if best.get(&node).is_some_and(|&c| c < cost) {
+                continue;
+            }
+            expanded += 1;
+            if let Node::Cycle { at, mask, anchor } = node {
+                if at == anchor && mask & full == full {
+                    let mut arcs = Vec::new();
+                    let mut n = node;
+                    while let Some(&(p, arc)) = parent.get(&n) {
+                        arcs.push((node_vertex(p), arc));
+                        n = p;
+                    }
+                    arcs.reverse();
+                    return Some((arcs, expanded));
+                }
+            }
+            let from = node_vertex(node);
+            let here = comp[from as usize];
+            for (i, arc) in g.succ[from as usize].iter().enumerate() {
+                let inside = comp[arc.to as usize] == here;
+                let mut next = Vec::new();
+                match node {
+                    Node::Prefix(u) => {
+                        next.push((Node::Prefix(arc.to), beta.of(arc.delay, 0)));
+                        if inside && accepting[here] && after(arc.to, u) {
+                            let at = arc.to;
+                            let start = Node::Cycle {
+                                at,
+                                mask: arc.marks,
+                                anchor: u,
+                            };
+                            next.push((start, beta.of(0, arc.delay)));
+                        }
+                    }
+                    Node::Cycle { mask, anchor, .. } if inside && after(arc.to, anchor) => {
+                        let mask = mask | arc.marks;
+                        next.push((
+                            Node::Cycle {
+                                at: arc.to,
+                                mask,
+                                anchor,
+                            },
+                            beta.of(0, arc.delay),
+                        ));
+                    }
+                    Node::Cycle { .. } => {}
+                }
+                for (n, step) in next {
+                    let c = cost + step;
+                    if best.get(&n).is_none_or(|&old| c < old) {
+                        if let Some(h) = estimate(n) {
+                            best.insert(n, c);
+                            parent.insert(n, (node, i));
+                            heap.push(Reverse((c + h, c, n)));
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn chooses_the_lasso_of_one_heap_search_ties_included() {
+        let mut seed = 0x0DDB_1A5E_5BAD_5EEDu64;
+        let mut next = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let mut found = 0;
+        for _ in 0..400 {
+            let n = 1 + next(12) as usize;
+            // Few distinct delays (0 included) and marks: many ties.
+            let arcs: Vec<(u32, u32, u64, u64)> = (0..next(4 * n as u64 + 1))
+                .map(|_| {
+                    let (a, b) = (next(n as u64) as u32, next(n as u64) as u32);
+                    (a, b, next(3), next(4))
+                })
+                .collect();
+            let mut g = graph(n, &arcs);
+            g.initial = (0..1 + next(2)).map(|_| next(n as u64) as u32).collect();
+            let beta = Cost {
+                num: 1 + next(3),
+                den: 1 + next(3),
+            };
+            let reference = one_heap_search(&g, 0b11, beta);
+            match optimal_lasso(&g, 0b11, beta, states(100_000)) {
+                Search::Found(l, expanded) => {
+                    let path: Vec<(u32, usize)> =
+                        l.prefix.iter().chain(&l.cycle).copied().collect();
+                    assert_eq!(reference, Some((path, expanded)), "{arcs:?}");
+                    found += 1;
+                }
+                Search::Empty => assert_eq!(reference, None, "{arcs:?}"),
+                Search::Exhausted(_) => panic!("tiny graph exhausted the search"),
+            }
+        }
+        assert!(found > 50, "only {found} graphs with a lasso");
     }
 
     /// The lasso is a real path: it starts initially, its arcs chain, the cycle closes and meets every set.
