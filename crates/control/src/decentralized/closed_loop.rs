@@ -24,6 +24,11 @@
 //! `x̄_i(t_k)` to give the trajectory published; it is recorded as a
 //! fallback and the next solve starts from it. At `k = 0` there is nothing
 //! to fall back on: the run stops with [`LoopError::InitialInfeasible`].
+//!
+//! [`run_agent`] runs the same steps for one agent alone, for a team whose
+//! agents run in separate processes: before each solve a [`Rendezvous`]
+//! waits for the neighbours' trajectories the sequential procedure reads;
+//! when they are late the period falls back as above without solving.
 
 use std::convert::Infallible;
 
@@ -189,6 +194,101 @@ pub fn run<M: Model, T: Transport>(
     Ok(trace)
 }
 
+/// Whether the neighbours' trajectories a period needs arrived in time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arrival {
+    /// Every trajectory the sequential procedure reads is there.
+    Complete,
+    /// The deadline passed first: the period falls back without solving.
+    Late,
+}
+
+/// Where one agent of a distributed team meets the others (Section 4.3.2):
+/// a [`Transport`] that can wait for the trajectories of a period.
+pub trait Rendezvous: Transport {
+    /// Blocks until agent `agent` can read, for period `period`, the
+    /// trajectory of period `period` of each neighbour of higher priority
+    /// and of period `period − 1` of each of lower priority (what [`run`]
+    /// reads), or until a deadline. After it, [`Transport::latest`] must
+    /// return exactly those trajectories (not newer ones), so that a
+    /// fault-free distributed run equals [`run`].
+    fn arrive(&mut self, agent: usize, period: usize) -> Arrival;
+}
+
+/// Algorithm 1 for agent `index` of `team` alone: the steps of [`run`] for
+/// that agent, its plant simulated here, its neighbours' trajectories read
+/// from `transport` after [`Rendezvous::arrive`]. A late period at `k > 0`
+/// applies the fallback without solving and is recorded with
+/// [`SolveRecord::late`]; at `k = 0` there is nothing to fall back on, the
+/// solve runs on the neighbours' initial positions held.
+///
+/// Returns the output times and the agent's trace. Errors as [`run`].
+///
+/// # Panics
+/// When `index` is not an agent of `team`.
+pub fn run_agent<M: Model, T: Rendezvous>(
+    team: &Team<M>,
+    index: usize,
+    transport: &mut T,
+    settings: &LoopSettings,
+) -> Result<(Vec<f64>, AgentTrace), LoopError> {
+    let agents = team.agents();
+    let agent = &agents[index];
+    let mut c = Controller::new(agent, agents, settings.solver);
+    c.hold_position(agent);
+    let h = agent.ocp.data().horizon.step;
+    let outputs = settings.outputs_per_period.max(1);
+    let integrator = Dopri5 {
+        stepping: Stepping::Exact,
+        ..settings.integrator
+    };
+    let (mut times, mut trace) = (Vec::new(), AgentTrace::default());
+    for k in 0..settings.periods {
+        let t_k = k as f64 * h;
+        let arrival = transport.arrive(index, k);
+        let record = if arrival == Arrival::Late && k > 0 {
+            fall_back(agent, &mut c, k, t_k)
+        } else {
+            step_agent(agent, &mut c, k, t_k, transport, agents)?
+        };
+        transport.publish(index, k, &c.predicted);
+        trace.solves.push(record);
+        let period: Vec<f64> = (usize::from(k > 0)..=outputs)
+            .map(|j| t_k + h * j as f64 / outputs as f64)
+            .collect();
+        let span = (t_k, t_k + h);
+        integrate_period(
+            agent,
+            &mut c,
+            &integrator,
+            settings.feedback,
+            span,
+            &period,
+            &mut trace,
+        )?;
+        shift_inputs(&mut c.plan, agent.ocp.input_dim());
+        times.extend(period);
+    }
+    Ok((times, trace))
+}
+
+/// A period without a solve: the shifted previous plan, re-simulated from
+/// `x̄_i(t_k)` to give the trajectory published (the fallback of Chapter 4).
+fn fall_back<M: Model>(agent: &Agent<M>, c: &mut Controller, k: usize, t_k: f64) -> SolveRecord {
+    predict(agent, &c.nominal, &c.plan, t_k, &mut c.predicted);
+    c.restart_from_plan = true;
+    SolveRecord {
+        period: k,
+        status: SolveStatus::MaxIterations,
+        fallback: true,
+        late: true,
+        solve_time: std::time::Duration::ZERO,
+        cost: f64::NAN,
+        inner_iterations: 0,
+        violation: f64::NAN,
+    }
+}
+
 /// The number of publications: one per agent at Step 0 and one per solve.
 fn count_messages(trace: &Trace, agents: usize) -> u64 {
     (agents + trace.agents.iter().map(|a| a.solves.len()).sum::<usize>()) as u64
@@ -249,6 +349,7 @@ fn step_agent<M: Model, T: Transport>(
         period: k,
         status: report.status,
         fallback: !converged,
+        late: false,
         solve_time: report.time,
         cost: report.cost,
         inner_iterations: report.inner_iterations,

@@ -6,7 +6,7 @@
 //! | [`neighbours`] | the neighbour sets `N_i` from the sensing radii at `t = 0` (Section 4.2.2) |
 //! | [`transport`] | the exchange of predicted trajectories (Section 4.3.2, Remark 4.3) behind the [`Transport`] trait |
 //! | [`agent`] | an agent: plant, disturbance, DFHOCP (4.17), feedback `κ`, coupling constraints (4.16) |
-//! | [`closed_loop`] | Algorithm 1 under the sequential priority procedure, with the fallback policy |
+//! | [`closed_loop`] | Algorithm 1 under the sequential priority procedure, with the fallback policy; one agent alone behind a [`Rendezvous`] |
 //! | [`trace`] | what a run records |
 //! | [`error`] | [`LoopError`] |
 //!
@@ -21,7 +21,7 @@ pub mod trace;
 pub mod transport;
 
 pub use agent::{Agent, DisturbanceFn, Link, Team};
-pub use closed_loop::{run, FeedbackUpdate, LoopSettings};
+pub use closed_loop::{run, run_agent, Arrival, FeedbackUpdate, LoopSettings, Rendezvous};
 pub use error::LoopError;
 pub use neighbours::{distance, neighbour_sets};
 pub use trace::{AgentTrace, SolveRecord, Trace};

@@ -16,6 +16,12 @@ pub struct SolveRecord {
     /// Whether the shifted previous solution was applied instead (the solve
     /// did not converge to a feasible point).
     pub fallback: bool,
+    /// Whether the neighbours' trajectories did not arrive before the
+    /// deadline (a distributed run, [`super::run_agent`]): no solve ran, the
+    /// fallback was applied; the status is then `MaxIterations` with zero
+    /// iterations (the time budget ran out before the first), the cost and
+    /// violation NaN.
+    pub late: bool,
     /// Wall-clock time of the solve, as the solver measured it.
     pub solve_time: Duration,
     /// Cost (4.17a) of the solver's inputs.
