@@ -1,4 +1,4 @@
-//! The command line: `marmot run`, `check`, `formula`, `translate`, `collective`.
+//! The command line: `marmot run`, `check`, `formula`, `translate`, `collective`, `agent`, `deploy`.
 
 use std::path::PathBuf;
 
@@ -94,6 +94,77 @@ Examples:
   marmot collective --words plan-words.json
   marmot collective --words words.json --format json --out out/collective")]
     Collective(CollectiveArgs),
+    /// Run one robot of a tube-nmpc team in this process, over Zenoh (docs/runtime.md).
+    #[command(after_help = "\
+The agent loads the whole scenario, simulates its own plant and solves its own DFHOCP; it
+exchanges predictions with the robots it senses on marmot/<scenario>/<robot>/{prediction,state}
+and announces itself with a liveliness token on .../status. Zenoh runs in peer mode with
+multicast scouting off; give each agent a --listen endpoint and --connect to the others'.
+
+Examples:
+  marmot agent scenarios/thesis/ch4-tube-nmpc.toml --robot 1 --listen tcp/127.0.0.1:7447
+  marmot agent scenarios/thesis/ch4-tube-nmpc.toml --robot 2 --listen tcp/127.0.0.1:7448 \\
+      --connect tcp/127.0.0.1:7447 --trace robot-2.json")]
+    Agent(AgentArgs),
+    /// Run a tube-nmpc scenario as one `marmot agent` process per robot on this machine.
+    #[command(after_help = "\
+Each agent gets a free loopback port; the run is assembled from the agents' trace files and
+reported as `marmot run` reports it (summary.json, traces, figures), with the faults and the
+traffic of the deployment under `deployment`. Agent logs and traces go to DIR/agents.
+
+Examples:
+  marmot deploy scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4-deployed")]
+    Deploy(DeployArgs),
+}
+
+/// `marmot agent`.
+#[derive(Args, Debug)]
+pub struct AgentArgs {
+    /// The scenario file (kind tube-nmpc).
+    pub scenario: PathBuf,
+    /// The label of the robot to run.
+    #[arg(long, value_name = "LABEL")]
+    pub robot: String,
+    /// A Zenoh configuration file (JSON5) for real networks: routers, TLS, other endpoints.
+    #[arg(long, value_name = "FILE")]
+    pub zenoh_config: Option<PathBuf>,
+    /// An endpoint to listen on, e.g. tcp/127.0.0.1:7447 (repeatable).
+    #[arg(long, value_name = "ENDPOINT")]
+    pub listen: Vec<String>,
+    /// An endpoint of another agent to connect to (repeatable).
+    #[arg(long, value_name = "ENDPOINT")]
+    pub connect: Vec<String>,
+    /// How long a period waits for the neighbours' predictions before falling back.
+    #[arg(long, value_name = "MS", default_value_t = 2000)]
+    pub deadline_ms: u64,
+    /// How long the start waits for the neighbours to appear.
+    #[arg(long, value_name = "S", default_value_t = 30.0)]
+    pub start_timeout_s: f64,
+    /// Start period k no earlier than k * MS after period 0 (real-time pacing).
+    #[arg(long, value_name = "MS")]
+    pub pace_ms: Option<u64>,
+    /// Write this agent's part of the run here (JSON), for `marmot deploy`.
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<PathBuf>,
+}
+
+/// `marmot deploy`.
+#[derive(Args, Debug)]
+pub struct DeployArgs {
+    /// The scenario file (kind tube-nmpc).
+    pub scenario: PathBuf,
+    /// A Zenoh configuration file passed to every agent.
+    #[arg(long, value_name = "FILE")]
+    pub zenoh_config: Option<PathBuf>,
+    /// The agents' period deadline.
+    #[arg(long, value_name = "MS", default_value_t = 2000)]
+    pub deadline_ms: u64,
+    /// Kill every agent if the run takes longer.
+    #[arg(long, value_name = "S", default_value_t = 600.0)]
+    pub timeout_s: f64,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
 }
 
 /// Output options shared by every command that produces results.

@@ -31,6 +31,11 @@ fn execute(cli: &Cli) -> anyhow::Result<u8> {
         Command::Formula(args) => (commands::formula::run(args)?, &args.output),
         Command::Translate(args) => (commands::translate::run(args)?, &args.output),
         Command::Collective(args) => (commands::collective::run(args)?, &args.output),
+        Command::Deploy(args) => (commands::deploy::run(args)?, &args.output),
+        Command::Agent(args) => {
+            commands::agent::run(args)?;
+            return Ok(0);
+        }
         Command::Check(args) => match &args.batch {
             Some(path) => {
                 commands::batch::run(path, args.semantics)?;

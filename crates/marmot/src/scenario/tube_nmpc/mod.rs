@@ -29,7 +29,10 @@ mod roster;
 
 use std::time::Instant;
 
-use control::decentralized::{run as run_loop, InProcess, LoopError, LoopSettings, Team};
+use control::decentralized::{
+    run as run_loop, run_agent, AgentTrace, InProcess, LoopError, LoopSettings, Rendezvous, Team,
+    Trace,
+};
 use dynamics::models::Plant;
 
 use self::design::{Designs, Sets};
@@ -71,19 +74,109 @@ impl Scenario {
 
 /// Reads, validates, runs and reports a tube-NMPC scenario.
 pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
-    let raw: RawScenario = source.toml()?;
-    let scenario = build::build(source, &raw)?;
+    let opened = Opened::open(source)?;
     let started = Instant::now();
-    let mut transport = InProcess::new(scenario.roster.labels.len());
-    let trace = run_loop(&scenario.team, &mut transport, &scenario.settings).map_err(|e| {
-        let span = match &e {
+    let mut transport = InProcess::new(opened.labels().len());
+    let trace = run_loop(
+        &opened.scenario.team,
+        &mut transport,
+        &opened.scenario.settings,
+    )
+    .map_err(|e| opened.loop_error(source, &e))?;
+    let wall = started.elapsed().as_secs_f64();
+    opened.report(source, &trace, wall, options.write_files)
+}
+
+/// A validated scenario, for the distributed runs of `marmot agent` and
+/// `marmot deploy`: one agent's loop, and the report of a whole trace
+/// assembled from the agents' parts (the same report as [`run`]).
+pub(crate) struct Opened {
+    raw: RawScenario,
+    scenario: Scenario,
+}
+
+impl Opened {
+    /// Reads and validates the scenario, which must be of this kind.
+    pub(crate) fn open(source: &Source) -> Result<Opened, Located> {
+        let header: toml::Table = source.toml()?;
+        let kind = header.get("kind").and_then(toml::Value::as_str);
+        if kind != Some("tube-nmpc") {
+            return Err(source.error(format!(
+                "`kind = {}`: only tube-nmpc scenarios run as one process per robot",
+                kind.unwrap_or("(missing)")
+            )));
+        }
+        let raw: RawScenario = source.toml()?;
+        let scenario = build::build(source, &raw)?;
+        Ok(Opened { raw, scenario })
+    }
+
+    /// The agents' labels, in priority order.
+    pub(crate) fn labels(&self) -> &[String] {
+        &self.scenario.roster.labels
+    }
+
+    /// The neighbour sets `N_i` (Section 4.2.2).
+    pub(crate) fn neighbours(&self) -> &[Vec<usize>] {
+        &self.scenario.roster.neighbours
+    }
+
+    /// Position components.
+    pub(crate) fn position_dim(&self) -> usize {
+        self.scenario.roster.position.len()
+    }
+
+    /// The sampling period `h`.
+    pub(crate) fn step(&self) -> f64 {
+        self.scenario
+            .team
+            .agents()
+            .first()
+            .map_or(0.0, |a| a.ocp.data().horizon.step)
+    }
+
+    /// Sampling periods of the run.
+    pub(crate) fn periods(&self) -> usize {
+        self.scenario.settings.periods
+    }
+
+    /// Runs agent `i` alone over `transport`.
+    pub(crate) fn run_agent<T: Rendezvous>(
+        &self,
+        source: &Source,
+        i: usize,
+        transport: &mut T,
+    ) -> Result<(Vec<f64>, AgentTrace), Located> {
+        run_agent(&self.scenario.team, i, transport, &self.scenario.settings)
+            .map_err(|e| self.loop_error(source, &e))
+    }
+
+    /// The report of a finished run, as `marmot run` writes it.
+    pub(crate) fn report(
+        &self,
+        source: &Source,
+        trace: &Trace,
+        wall: f64,
+        write_files: bool,
+    ) -> Result<Report, Located> {
+        let outcome = Outcome::new(&self.scenario, trace, self.raw.thesis.as_ref(), wall);
+        let mut report = outcome.report(self.raw.description.as_deref());
+        if write_files {
+            report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;
+        }
+        Ok(report)
+    }
+
+    /// A loop error, located at the agent it names.
+    fn loop_error(&self, source: &Source, e: &LoopError) -> Located {
+        let roster = &self.scenario.roster;
+        let span = match e {
             LoopError::InitialInfeasible { agent, .. } | LoopError::Integration { agent, .. } => {
-                scenario
-                    .roster
+                roster
                     .labels
                     .iter()
                     .position(|l| l == agent)
-                    .map(|i| scenario.roster.spans[i].clone())
+                    .map(|i| roster.spans[i].clone())
             }
             LoopError::Team { .. } => None,
         };
@@ -91,12 +184,5 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             Some(span) => source.error_at(span, e.to_string()),
             None => source.error(e.to_string()),
         }
-    })?;
-    let wall = started.elapsed().as_secs_f64();
-    let outcome = Outcome::new(&scenario, &trace, raw.thesis.as_ref(), wall);
-    let mut report = outcome.report(raw.description.as_deref());
-    if options.write_files {
-        report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;
     }
-    Ok(report)
 }

@@ -1,0 +1,191 @@
+//! `marmot deploy SCENARIO`: one `marmot agent` process per robot of a
+//! `tube-nmpc` team on this machine, Zenoh peers on loopback ports chosen
+//! free here (agent `i` listens on its own and connects to those of the
+//! agents before it); each agent simulates its own plant and writes its part
+//! of the run; the parts are assembled and reported as `marmot run` reports
+//! the in-process run, with the deployment's faults and traffic added
+//! under `deployment`. Every process is killed if the run fails or passes
+//! its time limit.
+
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context};
+use control::decentralized::Trace;
+use serde_json::json;
+
+use super::agent::{scenario_key, Part};
+use crate::cli::DeployArgs;
+use crate::input::Source;
+use crate::report::Report;
+use crate::scenario::tube_nmpc::Opened;
+
+/// The agents' processes, killed when dropped.
+struct Agents {
+    children: Vec<(String, Child)>,
+}
+
+impl Drop for Agents {
+    fn drop(&mut self) {
+        for (_, child) in &mut self.children {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+    }
+}
+
+impl Agents {
+    /// Waits for every agent to exit, at most `limit`; the first failure or
+    /// the limit is an error naming the agent and its log.
+    fn wait(&mut self, limit: Duration, logs: &Path) -> anyhow::Result<()> {
+        let until = Instant::now() + limit;
+        let mut done: Vec<Option<ExitStatus>> = vec![None; self.children.len()];
+        while done.iter().any(Option::is_none) {
+            for ((label, child), status) in self.children.iter_mut().zip(&mut done) {
+                if status.is_some() {
+                    continue;
+                }
+                if let Some(s) = child.try_wait()? {
+                    if !s.success() {
+                        bail!(
+                            "agent {label} failed ({s}); its log: {}",
+                            log_path(logs, label).display()
+                        );
+                    }
+                    *status = Some(s);
+                }
+            }
+            if Instant::now() >= until {
+                bail!(
+                    "the agents did not finish within {} s (raise it with --timeout-s); logs in {}",
+                    limit.as_secs_f64(),
+                    logs.display()
+                );
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        Ok(())
+    }
+}
+
+fn log_path(dir: &Path, label: &str) -> PathBuf {
+    dir.join(format!("robot-{label}.log"))
+}
+
+fn trace_path(dir: &Path, label: &str) -> PathBuf {
+    dir.join(format!("robot-{label}.json"))
+}
+
+/// A loopback port free now.
+fn free_port() -> anyhow::Result<u16> {
+    let listener = TcpListener::bind("127.0.0.1:0").context("no free loopback port")?;
+    Ok(listener.local_addr()?.port())
+}
+
+/// Deploys, runs and reports the scenario.
+pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
+    let source = Source::read(&args.scenario)?;
+    let opened = Opened::open(&source)?;
+    let labels = opened.labels().to_vec();
+    let dir = match &args.output.out {
+        Some(out) => out.join("agents"),
+        None => std::env::temp_dir().join(format!("marmot-deploy-{}", std::process::id())),
+    };
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let endpoints: Vec<String> = labels
+        .iter()
+        .map(|_| free_port().map(|p| format!("tcp/127.0.0.1:{p}")))
+        .collect::<anyhow::Result<_>>()?;
+    let exe = std::env::current_exe().context("cannot find the marmot executable")?;
+    let started = Instant::now();
+    let mut agents = Agents {
+        children: Vec::new(),
+    };
+    for (i, label) in labels.iter().enumerate() {
+        let log = std::fs::File::create(log_path(&dir, label))?;
+        let mut cmd = Command::new(&exe);
+        cmd.arg("agent")
+            .arg(&args.scenario)
+            .args(["--robot", label, "--listen", &endpoints[i]])
+            .arg("--trace")
+            .arg(trace_path(&dir, label))
+            .args(["--deadline-ms", &args.deadline_ms.to_string()]);
+        for e in &endpoints[..i] {
+            cmd.args(["--connect", e]);
+        }
+        if let Some(c) = &args.zenoh_config {
+            cmd.arg("--zenoh-config").arg(c);
+        }
+        let child = cmd
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(log)
+            .spawn()
+            .with_context(|| format!("cannot start agent {label}"))?;
+        agents.children.push((label.clone(), child));
+    }
+    agents.wait(Duration::from_secs_f64(args.timeout_s), &dir)?;
+    let wall = started.elapsed().as_secs_f64();
+    let parts: Vec<Part> = labels
+        .iter()
+        .map(|l| Part::read(&trace_path(&dir, l)))
+        .collect::<anyhow::Result<_>>()?;
+    let trace = assemble(&opened, &parts)?;
+    let mut report = opened.report(&source, &trace, wall, args.output.out.is_some())?;
+    report.summary["deployment"] = deployment_json(&args.scenario, &parts, &endpoints);
+    report.text.push_str(&deployment_text(&parts));
+    Ok(report)
+}
+
+/// The team's trace from the agents' parts.
+fn assemble(opened: &Opened, parts: &[Part]) -> anyhow::Result<Trace> {
+    let times = parts.first().map(|p| p.times.clone()).unwrap_or_default();
+    for p in parts {
+        if p.times != times {
+            bail!(
+                "agent {}: its output times differ from agent {}'s",
+                p.robot,
+                parts[0].robot
+            );
+        }
+    }
+    let h = opened.step();
+    Ok(Trace {
+        times,
+        sampling_times: (0..opened.periods()).map(|k| k as f64 * h).collect(),
+        agents: parts
+            .iter()
+            .map(Part::trace)
+            .collect::<anyhow::Result<_>>()?,
+        messages: parts.iter().map(|p| p.solves.len() as u64).sum(),
+    })
+}
+
+fn deployment_json(scenario: &Path, parts: &[Part], endpoints: &[String]) -> serde_json::Value {
+    json!({
+        "processes": parts.len(),
+        "key_prefix": format!("marmot/{}", runtime::keys::chunk(&scenario_key(scenario))),
+        "agents": parts.iter().zip(endpoints).map(|(p, e)| json!({
+            "robot": p.robot,
+            "endpoint": e,
+            "late_periods": p.faults.late_periods,
+            "silenced": p.faults.silenced,
+            "malformed_payloads": p.faults.malformed,
+            "messages_sent": p.traffic.messages,
+            "bytes_sent": p.traffic.bytes,
+            "wall_time_s": p.wall_s,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn deployment_text(parts: &[Part]) -> String {
+    let late: usize = parts.iter().map(|p| p.faults.late_periods.len()).sum();
+    let silenced: usize = parts.iter().map(|p| p.faults.silenced.len()).sum();
+    let bytes: u64 = parts.iter().map(|p| p.traffic.bytes).sum();
+    format!(
+        "  deployed: {} agent processes over Zenoh, {late} late period(s), {silenced} neighbour(s) silenced, {bytes} bytes sent\n",
+        parts.len()
+    )
+}

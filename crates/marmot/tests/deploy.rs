@@ -1,0 +1,218 @@
+//! One process per robot over Zenoh, on loopback: `marmot deploy` of
+//! Section 4.4 gives the in-process run of `marmot run` (every trace value
+//! to 1e-9); an agent process killed mid-run leaves the others safe, its
+//! silence seen and reported. Every process is started and stopped here,
+//! every wait bounded.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{marmot, root, scratch, stderr};
+use serde_json::Value;
+
+const THESIS: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
+
+/// A CSV trace as rows of numbers (header dropped).
+fn read_csv(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect()
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The in-process run's output directory (run once per test binary).
+fn in_process(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let out = marmot(&["run", THESIS, "--out", dir.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    dir
+}
+
+#[test]
+fn the_deployed_run_equals_the_in_process_run() {
+    let reference = in_process("deploy-reference");
+    let dir = scratch("deploy-equal");
+    let started = Instant::now();
+    let out = marmot(&[
+        "deploy",
+        THESIS,
+        "--out",
+        dir.to_str().expect("utf-8"),
+        "--timeout-s",
+        "300",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(started.elapsed() < Duration::from_secs(300));
+    for label in ["1", "2", "3"] {
+        let name = format!("traces/agent-{label}.csv");
+        let (a, b) = (read_csv(&reference.join(&name)), read_csv(&dir.join(&name)));
+        assert_eq!(a.len(), 1001, "{name}");
+        assert_eq!(a.len(), b.len(), "{name}");
+        for (k, (ra, rb)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(ra.len(), rb.len());
+            for (c, (x, y)) in ra.iter().zip(rb).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-9,
+                    "{name} row {k} column {c}: {x} vs {y}"
+                );
+            }
+        }
+    }
+    let (a, b) = (
+        read_json(&reference.join("summary.json")),
+        read_json(&dir.join("summary.json")),
+    );
+    assert_eq!(a["passed"], Value::Bool(true));
+    assert_eq!(b["passed"], Value::Bool(true));
+    assert_eq!(a["solver"]["fallbacks"], b["solver"]["fallbacks"]);
+    assert!(dir.join("figures/fig4.8-workspace.svg").is_file());
+    let agents = b["deployment"]["agents"]
+        .as_array()
+        .expect("deployment agents");
+    assert_eq!(agents.len(), 3);
+    for a in agents {
+        assert_eq!(a["late_periods"].as_array().map(Vec::len), Some(0), "{a}");
+        assert_eq!(a["silenced"].as_array().map(Vec::len), Some(0), "{a}");
+        // One prediction and one position per period.
+        assert_eq!(a["messages_sent"], 200, "{a}");
+    }
+}
+
+/// An agent process, killed when dropped.
+struct Agent(Child);
+
+impl Drop for Agent {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn free_endpoint() -> String {
+    let port = TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port");
+    format!("tcp/127.0.0.1:{port}")
+}
+
+/// Section 4.4 with robot 2 (the one both others sense) killed after it
+/// reported period 30: robots 1 and 3 finish the run, see robot 2 fall
+/// silent, and keep clear of where it was; up to the kill their runs are
+/// the in-process run.
+#[test]
+fn killing_an_agent_leaves_the_others_safe() {
+    let reference = in_process("deploy-kill-reference");
+    let dir = scratch("deploy-kill");
+    let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
+    let mut agents: Vec<Agent> = Vec::new();
+    for (i, label) in ["1", "2", "3"].iter().enumerate() {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_marmot"));
+        cmd.current_dir(root())
+            .args(["agent", THESIS, "--robot", label, "--listen", &endpoints[i]])
+            .args(["--pace-ms", "40", "--deadline-ms", "500"])
+            .arg("--trace")
+            .arg(dir.join(format!("robot-{label}.json")));
+        for e in &endpoints[..i] {
+            cmd.args(["--connect", e]);
+        }
+        let child = cmd
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("agent starts");
+        agents.push(Agent(child));
+    }
+    // Robot 2's progress lines, until period 30.
+    let err = agents[1].0.stderr.take().expect("stderr");
+    let mut killed_after = None;
+    for line in BufReader::new(err).lines() {
+        let line = line.expect("a line");
+        if let Some(k) = line
+            .strip_prefix("robot 2: period ")
+            .and_then(|r| r.split('/').next())
+            .and_then(|k| k.parse::<usize>().ok())
+        {
+            if k >= 30 {
+                agents[1].0.kill().expect("kill robot 2");
+                killed_after = Some(k);
+                break;
+            }
+        }
+    }
+    let killed_after = killed_after.expect("robot 2 reached period 30");
+    let until = Instant::now() + Duration::from_secs(120);
+    for i in [0, 2] {
+        loop {
+            if let Some(status) = agents[i].0.try_wait().expect("try_wait") {
+                assert!(status.success(), "robot {} exited with {status}", i + 1);
+                break;
+            }
+            assert!(Instant::now() < until, "robot {} did not finish", i + 1);
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+    let robot2 = read_csv(&reference.join("traces/agent-2.csv"));
+    for label in ["1", "3"] {
+        let part = read_json(&dir.join(format!("robot-{label}.json")));
+        let silenced = part["faults"]["silenced"].as_array().expect("silenced");
+        assert_eq!(silenced.len(), 1, "robot {label}: {part:?}");
+        assert_eq!(silenced[0][0], "2");
+        let at = silenced[0][1].as_u64().expect("period") as usize;
+        assert!(
+            at > 0 && at <= killed_after + 2,
+            "silenced at {at}, killed after {killed_after}"
+        );
+        let states = part["states"].as_array().expect("states");
+        assert_eq!(states.len(), 1001, "robot {label} ran every period");
+        // Up to the kill, the in-process run.
+        let reference = read_csv(&reference.join(format!("traces/agent-{label}.csv")));
+        for (k, s) in states.iter().enumerate().take(10 * (at - 1)) {
+            let x: Vec<f64> = s
+                .as_array()
+                .expect("row")
+                .iter()
+                .filter_map(Value::as_f64)
+                .collect();
+            assert!(
+                (x[0] - reference[k][1]).abs() <= 1e-9 && (x[1] - reference[k][2]).abs() <= 1e-9
+            );
+        }
+        // No collision (body radii 1 + 1) with robot 2 where it was when it
+        // fell silent (its nominal position then, columns xbar1, xbar2), at
+        // any time after.
+        let last = &robot2[10 * at];
+        for s in states.iter().skip(10 * at) {
+            let x: Vec<f64> = s
+                .as_array()
+                .expect("row")
+                .iter()
+                .filter_map(Value::as_f64)
+                .collect();
+            let d = ((x[0] - last[3]).powi(2) + (x[1] - last[4]).powi(2)).sqrt();
+            assert!(d > 2.0, "robot {label} at {x:?} within {d} of robot 2");
+        }
+        let fallbacks = part["solves"]
+            .as_array()
+            .expect("solves")
+            .iter()
+            .filter(|s| s["fallback"] == Value::Bool(true))
+            .count();
+        let late = part["faults"]["late_periods"]
+            .as_array()
+            .map_or(0, Vec::len);
+        assert!(fallbacks >= late, "every late period is a fallback");
+    }
+}
