@@ -107,14 +107,10 @@ fn free_endpoint() -> String {
     format!("tcp/127.0.0.1:{port}")
 }
 
-/// Section 4.4 with robot 2 (the one both others sense) killed after it
-/// reported period 30: robots 1 and 3 finish the run, see robot 2 fall
-/// silent, and keep clear of where it was; up to the kill their runs are
-/// the in-process run.
-#[test]
-fn killing_an_agent_leaves_the_others_safe() {
-    let reference = in_process("deploy-kill-reference");
-    let dir = scratch("deploy-kill");
+/// The three agents of Section 4.4 on free loopback ports, paced at 40 ms
+/// a period, with a 500 ms deadline, their traces into `dir`, their
+/// standard error piped.
+fn start_agents(dir: &Path) -> Vec<Agent> {
     let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
     let mut agents: Vec<Agent> = Vec::new();
     for (i, label) in ["1", "2", "3"].iter().enumerate() {
@@ -135,26 +131,33 @@ fn killing_an_agent_leaves_the_others_safe() {
             .expect("agent starts");
         agents.push(Agent(child));
     }
-    // Robot 2's progress lines, until period 30.
-    let err = agents[1].0.stderr.take().expect("stderr");
-    let mut killed_after = None;
-    for line in BufReader::new(err).lines() {
-        let line = line.expect("a line");
-        if let Some(k) = line
-            .strip_prefix("robot 2: period ")
-            .and_then(|r| r.split('/').next())
-            .and_then(|k| k.parse::<usize>().ok())
-        {
-            if k >= 30 {
-                agents[1].0.kill().expect("kill robot 2");
-                killed_after = Some(k);
-                break;
-            }
-        }
-    }
-    let killed_after = killed_after.expect("robot 2 reached period 30");
+    agents
+}
+
+/// Reads agent `agent`'s progress lines until it reports period `period`;
+/// the rest of its standard error is drained by a thread.
+fn await_period(agent: &mut Agent, label: &str, period: usize) -> usize {
+    let err = agent.0.stderr.take().expect("stderr");
+    let mut lines = BufReader::new(err).lines();
+    let prefix = format!("robot {label}: period ");
+    let reached = lines
+        .by_ref()
+        .map_while(Result::ok)
+        .filter_map(|l| {
+            l.strip_prefix(&prefix)
+                .and_then(|r| r.split('/').next())
+                .and_then(|k| k.parse::<usize>().ok())
+        })
+        .find(|&k| k >= period)
+        .unwrap_or_else(|| panic!("robot {label} did not reach period {period}"));
+    std::thread::spawn(move || lines.for_each(drop));
+    reached
+}
+
+/// Waits (bounded) for the agents at `which` to exit successfully.
+fn await_exit(agents: &mut [Agent], which: &[usize]) {
     let until = Instant::now() + Duration::from_secs(120);
-    for i in [0, 2] {
+    for &i in which {
         loop {
             if let Some(status) = agents[i].0.try_wait().expect("try_wait") {
                 assert!(status.success(), "robot {} exited with {status}", i + 1);
@@ -164,6 +167,84 @@ fn killing_an_agent_leaves_the_others_safe() {
             std::thread::sleep(Duration::from_millis(50));
         }
     }
+}
+
+/// A row of numbers of a trace file's JSON array.
+fn row(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("row")
+        .iter()
+        .filter_map(Value::as_f64)
+        .collect()
+}
+
+/// Section 4.4 with robot 3 stalled (SIGSTOP) for 1.5 s after it reported
+/// period 30, then resumed: robot 2, which reads it, misses the deadline,
+/// falls back (counted), reads robot 3 as an obstacle until it catches up;
+/// everybody finishes, and robots 2 and 3 never come closer than their
+/// radii (1 + 1).
+#[test]
+fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
+    let dir = scratch("deploy-stall");
+    let mut agents = start_agents(&dir);
+    let stalled_at = await_period(&mut agents[2], "3", 30);
+    let pid = agents[2].0.id().to_string();
+    let signal = |s: &str| {
+        let status = Command::new("kill")
+            .args([s, &pid])
+            .status()
+            .expect("kill runs");
+        assert!(status.success(), "kill {s} {pid}");
+    };
+    signal("-STOP");
+    std::thread::sleep(Duration::from_millis(1500));
+    signal("-CONT");
+    await_exit(&mut agents, &[0, 1, 2]);
+    let part = |label: &str| read_json(&dir.join(format!("robot-{label}.json")));
+    let (two, three) = (part("2"), part("3"));
+    let late: Vec<usize> = two["faults"]["late_periods"]
+        .as_array()
+        .expect("late periods")
+        .iter()
+        .filter_map(Value::as_u64)
+        .map(|k| k as usize)
+        .collect();
+    assert!(!late.is_empty(), "robot 2 met no deadline miss: {two:?}");
+    assert!(
+        late.iter().all(|&k| k > stalled_at && k <= stalled_at + 3),
+        "{late:?}"
+    );
+    let solves = two["solves"].as_array().expect("solves");
+    for &k in &late {
+        assert_eq!(solves[k]["fallback"], Value::Bool(true), "period {k}");
+        assert_eq!(solves[k]["late"], Value::Bool(true), "period {k}");
+    }
+    let silenced = two["faults"]["silenced"].as_array().expect("silenced");
+    assert!(silenced.iter().any(|s| s[0] == "3"), "{silenced:?}");
+    let (a, b) = (
+        two["states"].as_array().expect("states"),
+        three["states"].as_array().expect("states"),
+    );
+    assert_eq!((a.len(), b.len()), (1001, 1001));
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        let (x, y) = (row(x), row(y));
+        let d = ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)).sqrt();
+        assert!(d > 2.0, "robots 2 and 3 {d} apart at sample {k}");
+    }
+}
+
+/// Section 4.4 with robot 2 (the one both others sense) killed after it
+/// reported period 30: robots 1 and 3 finish the run, see robot 2 fall
+/// silent, and keep clear of where it was; up to the kill their runs are
+/// the in-process run.
+#[test]
+fn killing_an_agent_leaves_the_others_safe() {
+    let reference = in_process("deploy-kill-reference");
+    let dir = scratch("deploy-kill");
+    let mut agents = start_agents(&dir);
+    let killed_after = await_period(&mut agents[1], "2", 30);
+    agents[1].0.kill().expect("kill robot 2");
+    await_exit(&mut agents, &[0, 2]);
     let robot2 = read_csv(&reference.join("traces/agent-2.csv"));
     for label in ["1", "3"] {
         let part = read_json(&dir.join(format!("robot-{label}.json")));
