@@ -297,3 +297,20 @@ fn killing_an_agent_leaves_the_others_safe() {
         assert!(fallbacks >= late, "every late period is a fallback");
     }
 }
+
+/// Bad input: exit 2 with the place and the reason, before any network.
+#[test]
+fn bad_input_is_refused_with_exit_2() {
+    let out = marmot(&["agent", THESIS, "--robot", "9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--robot 9") && stderr(&out).contains("labels: 1, 2, 3"));
+    let out = marmot(&["deploy", "scenarios/thesis/ch3-formation.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("ch3-formation.toml") && stderr(&out).contains("tube-nmpc"));
+    let out = marmot(&["agent", THESIS, "--robot", "1", "--listen", "bogus"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--listen"), "{}", stderr(&out));
+    let out = marmot(&["agent", THESIS, "--robot", "1", "--start-timeout-s", "0.2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("did not appear") && stderr(&out).contains("--start-timeout-s"));
+}

@@ -52,7 +52,9 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
         deadline: Duration::from_millis(args.deadline_ms),
         start_deadline: Duration::from_secs_f64(args.start_timeout_s),
     };
-    let peer = ZenohPeer::join(settings, config)?;
+    let peer = ZenohPeer::join(settings, config).context(
+        "joining the team (the start waits --start-timeout-s for the neighbours to appear)",
+    )?;
     let started = Instant::now();
     let mut paced = Paced {
         peer,
