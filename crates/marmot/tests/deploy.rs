@@ -43,6 +43,8 @@ fn in_process(name: &str) -> PathBuf {
 fn the_deployed_run_equals_the_in_process_run() {
     let reference = in_process("deploy-reference");
     let dir = scratch("deploy-equal");
+    // A deadline no fault-free period on a loaded machine reaches: a late
+    // period would (rightly) break the equality.
     let started = Instant::now();
     let out = marmot(&[
         "deploy",
@@ -51,6 +53,8 @@ fn the_deployed_run_equals_the_in_process_run() {
         dir.to_str().expect("utf-8"),
         "--timeout-s",
         "300",
+        "--deadline-ms",
+        "20000",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(started.elapsed() < Duration::from_secs(300));

@@ -4,7 +4,9 @@
 //! agents before it); each agent simulates its own plant and writes its part
 //! of the run; the parts are assembled and reported as `marmot run` reports
 //! the in-process run, with the deployment's faults and traffic added
-//! under `deployment`. Every process is killed if the run fails or passes
+//! under `deployment`. The agents' logs and traces stay in `DIR/agents` with
+//! `--out DIR`; without it they go to a temporary directory, removed after
+//! a successful run and kept (and named in the error) after a failed one. Every process is killed if the run fails or passes
 //! its time limit.
 
 use std::net::TcpListener;
@@ -132,6 +134,10 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         .iter()
         .map(|l| Part::read(&trace_path(&dir, l)))
         .collect::<anyhow::Result<_>>()?;
+    if args.output.out.is_none() {
+        // The agents' files were only the way to assemble the run.
+        let _ = std::fs::remove_dir_all(&dir);
+    }
     let trace = assemble(&opened, &parts)?;
     let mut report = opened.report(&source, &trace, wall, args.output.out.is_some())?;
     report.summary["deployment"] = deployment_json(&args.scenario, &parts, &endpoints);
