@@ -1,0 +1,320 @@
+//! One process per robot over Zenoh, on loopback: `marmot deploy` of
+//! Section 4.4 gives the in-process run of `marmot run` (every trace value
+//! to 1e-9); an agent process killed mid-run leaves the others safe, its
+//! silence seen and reported. Every process is started and stopped here,
+//! every wait bounded.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{marmot, root, scratch, stderr};
+use serde_json::Value;
+
+const THESIS: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
+
+/// A CSV trace as rows of numbers (header dropped).
+fn read_csv(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect()
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The in-process run's output directory (run once per test binary).
+fn in_process(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let out = marmot(&["run", THESIS, "--out", dir.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    dir
+}
+
+#[test]
+fn the_deployed_run_equals_the_in_process_run() {
+    let reference = in_process("deploy-reference");
+    let dir = scratch("deploy-equal");
+    // A deadline no fault-free period on a loaded machine reaches: a late
+    // period would (rightly) break the equality.
+    let started = Instant::now();
+    let out = marmot(&[
+        "deploy",
+        THESIS,
+        "--out",
+        dir.to_str().expect("utf-8"),
+        "--timeout-s",
+        "300",
+        "--deadline-ms",
+        "20000",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(started.elapsed() < Duration::from_secs(300));
+    for label in ["1", "2", "3"] {
+        let name = format!("traces/agent-{label}.csv");
+        let (a, b) = (read_csv(&reference.join(&name)), read_csv(&dir.join(&name)));
+        assert_eq!(a.len(), 1001, "{name}");
+        assert_eq!(a.len(), b.len(), "{name}");
+        for (k, (ra, rb)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(ra.len(), rb.len());
+            for (c, (x, y)) in ra.iter().zip(rb).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-9,
+                    "{name} row {k} column {c}: {x} vs {y}"
+                );
+            }
+        }
+    }
+    let (a, b) = (
+        read_json(&reference.join("summary.json")),
+        read_json(&dir.join("summary.json")),
+    );
+    assert_eq!(a["passed"], Value::Bool(true));
+    assert_eq!(b["passed"], Value::Bool(true));
+    assert_eq!(a["solver"]["fallbacks"], b["solver"]["fallbacks"]);
+    assert!(dir.join("figures/fig4.8-workspace.svg").is_file());
+    let agents = b["deployment"]["agents"]
+        .as_array()
+        .expect("deployment agents");
+    assert_eq!(agents.len(), 3);
+    for a in agents {
+        assert_eq!(a["late_periods"].as_array().map(Vec::len), Some(0), "{a}");
+        assert_eq!(a["silenced"].as_array().map(Vec::len), Some(0), "{a}");
+        // One prediction and one position per period.
+        assert_eq!(a["messages_sent"], 200, "{a}");
+    }
+}
+
+/// An agent process, killed when dropped.
+struct Agent(Child);
+
+impl Drop for Agent {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn free_endpoint() -> String {
+    let port = TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port");
+    format!("tcp/127.0.0.1:{port}")
+}
+
+/// The three agents of Section 4.4 on free loopback ports, paced at 40 ms
+/// a period, with a 500 ms deadline, their traces into `dir`, their
+/// standard error piped.
+fn start_agents(dir: &Path) -> Vec<Agent> {
+    let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
+    let mut agents: Vec<Agent> = Vec::new();
+    for (i, label) in ["1", "2", "3"].iter().enumerate() {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_marmot"));
+        cmd.current_dir(root())
+            .args(["agent", THESIS, "--robot", label, "--listen", &endpoints[i]])
+            .args(["--pace-ms", "40", "--deadline-ms", "500"])
+            .arg("--trace")
+            .arg(dir.join(format!("robot-{label}.json")));
+        for e in &endpoints[..i] {
+            cmd.args(["--connect", e]);
+        }
+        let child = cmd
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("agent starts");
+        agents.push(Agent(child));
+    }
+    agents
+}
+
+/// Reads agent `agent`'s progress lines until it reports period `period`;
+/// the rest of its standard error is drained by a thread.
+fn await_period(agent: &mut Agent, label: &str, period: usize) -> usize {
+    let err = agent.0.stderr.take().expect("stderr");
+    let mut lines = BufReader::new(err).lines();
+    let prefix = format!("robot {label}: period ");
+    let reached = lines
+        .by_ref()
+        .map_while(Result::ok)
+        .filter_map(|l| {
+            l.strip_prefix(&prefix)
+                .and_then(|r| r.split('/').next())
+                .and_then(|k| k.parse::<usize>().ok())
+        })
+        .find(|&k| k >= period)
+        .unwrap_or_else(|| panic!("robot {label} did not reach period {period}"));
+    std::thread::spawn(move || lines.for_each(drop));
+    reached
+}
+
+/// Waits (bounded) for the agents at `which` to exit successfully.
+fn await_exit(agents: &mut [Agent], which: &[usize]) {
+    let until = Instant::now() + Duration::from_secs(120);
+    for &i in which {
+        loop {
+            if let Some(status) = agents[i].0.try_wait().expect("try_wait") {
+                assert!(status.success(), "robot {} exited with {status}", i + 1);
+                break;
+            }
+            assert!(Instant::now() < until, "robot {} did not finish", i + 1);
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+/// A row of numbers of a trace file's JSON array.
+fn row(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("row")
+        .iter()
+        .filter_map(Value::as_f64)
+        .collect()
+}
+
+/// Section 4.4 with robot 3 stalled (SIGSTOP) for 1.5 s after it reported
+/// period 30, then resumed: robot 2, which reads it, misses the deadline,
+/// falls back (counted), reads robot 3 as an obstacle until it catches up;
+/// everybody finishes, and robots 2 and 3 never come closer than their
+/// radii (1 + 1).
+#[test]
+fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
+    let dir = scratch("deploy-stall");
+    let mut agents = start_agents(&dir);
+    let stalled_at = await_period(&mut agents[2], "3", 30);
+    let pid = agents[2].0.id().to_string();
+    let signal = |s: &str| {
+        let status = Command::new("kill")
+            .args([s, &pid])
+            .status()
+            .expect("kill runs");
+        assert!(status.success(), "kill {s} {pid}");
+    };
+    signal("-STOP");
+    std::thread::sleep(Duration::from_millis(1500));
+    signal("-CONT");
+    await_exit(&mut agents, &[0, 1, 2]);
+    let part = |label: &str| read_json(&dir.join(format!("robot-{label}.json")));
+    let (two, three) = (part("2"), part("3"));
+    let late: Vec<usize> = two["faults"]["late_periods"]
+        .as_array()
+        .expect("late periods")
+        .iter()
+        .filter_map(Value::as_u64)
+        .map(|k| k as usize)
+        .collect();
+    assert!(!late.is_empty(), "robot 2 met no deadline miss: {two:?}");
+    assert!(
+        late.iter().all(|&k| k > stalled_at && k <= stalled_at + 3),
+        "{late:?}"
+    );
+    let solves = two["solves"].as_array().expect("solves");
+    for &k in &late {
+        assert_eq!(solves[k]["fallback"], Value::Bool(true), "period {k}");
+        assert_eq!(solves[k]["late"], Value::Bool(true), "period {k}");
+    }
+    let silenced = two["faults"]["silenced"].as_array().expect("silenced");
+    assert!(silenced.iter().any(|s| s[0] == "3"), "{silenced:?}");
+    let (a, b) = (
+        two["states"].as_array().expect("states"),
+        three["states"].as_array().expect("states"),
+    );
+    assert_eq!((a.len(), b.len()), (1001, 1001));
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        let (x, y) = (row(x), row(y));
+        let d = ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)).sqrt();
+        assert!(d > 2.0, "robots 2 and 3 {d} apart at sample {k}");
+    }
+}
+
+/// Section 4.4 with robot 2 (the one both others sense) killed after it
+/// reported period 30: robots 1 and 3 finish the run, see robot 2 fall
+/// silent, and keep clear of where it was; up to the kill their runs are
+/// the in-process run.
+#[test]
+fn killing_an_agent_leaves_the_others_safe() {
+    let reference = in_process("deploy-kill-reference");
+    let dir = scratch("deploy-kill");
+    let mut agents = start_agents(&dir);
+    let killed_after = await_period(&mut agents[1], "2", 30);
+    agents[1].0.kill().expect("kill robot 2");
+    await_exit(&mut agents, &[0, 2]);
+    let robot2 = read_csv(&reference.join("traces/agent-2.csv"));
+    for label in ["1", "3"] {
+        let part = read_json(&dir.join(format!("robot-{label}.json")));
+        let silenced = part["faults"]["silenced"].as_array().expect("silenced");
+        assert_eq!(silenced.len(), 1, "robot {label}: {part:?}");
+        assert_eq!(silenced[0][0], "2");
+        let at = silenced[0][1].as_u64().expect("period") as usize;
+        assert!(
+            at > 0 && at <= killed_after + 2,
+            "silenced at {at}, killed after {killed_after}"
+        );
+        let states = part["states"].as_array().expect("states");
+        assert_eq!(states.len(), 1001, "robot {label} ran every period");
+        // Up to the kill, the in-process run.
+        let reference = read_csv(&reference.join(format!("traces/agent-{label}.csv")));
+        for (k, s) in states.iter().enumerate().take(10 * (at - 1)) {
+            let x: Vec<f64> = s
+                .as_array()
+                .expect("row")
+                .iter()
+                .filter_map(Value::as_f64)
+                .collect();
+            assert!(
+                (x[0] - reference[k][1]).abs() <= 1e-9 && (x[1] - reference[k][2]).abs() <= 1e-9
+            );
+        }
+        // No collision (body radii 1 + 1) with robot 2 where it was when it
+        // fell silent (its nominal position then, columns xbar1, xbar2), at
+        // any time after.
+        let last = &robot2[10 * at];
+        for s in states.iter().skip(10 * at) {
+            let x: Vec<f64> = s
+                .as_array()
+                .expect("row")
+                .iter()
+                .filter_map(Value::as_f64)
+                .collect();
+            let d = ((x[0] - last[3]).powi(2) + (x[1] - last[4]).powi(2)).sqrt();
+            assert!(d > 2.0, "robot {label} at {x:?} within {d} of robot 2");
+        }
+        let fallbacks = part["solves"]
+            .as_array()
+            .expect("solves")
+            .iter()
+            .filter(|s| s["fallback"] == Value::Bool(true))
+            .count();
+        let late = part["faults"]["late_periods"]
+            .as_array()
+            .map_or(0, Vec::len);
+        assert!(fallbacks >= late, "every late period is a fallback");
+    }
+}
+
+/// Bad input: exit 2 with the place and the reason, before any network.
+#[test]
+fn bad_input_is_refused_with_exit_2() {
+    let out = marmot(&["agent", THESIS, "--robot", "9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--robot 9") && stderr(&out).contains("labels: 1, 2, 3"));
+    let out = marmot(&["deploy", "scenarios/thesis/ch3-formation.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("ch3-formation.toml") && stderr(&out).contains("tube-nmpc"));
+    let out = marmot(&["agent", THESIS, "--robot", "1", "--listen", "bogus"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--listen"), "{}", stderr(&out));
+    let out = marmot(&["agent", THESIS, "--robot", "1", "--start-timeout-s", "0.2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("did not appear") && stderr(&out).contains("--start-timeout-s"));
+}
