@@ -35,7 +35,7 @@ fn report(label: &str, exec: &Execution) {
     ms.sort_by(f64::total_cmp);
     let at = |q: f64| ms[((ms.len() as f64 - 1.0) * q).round() as usize];
     let solves = || exec.robots.iter().flat_map(|r| r.solves.iter());
-    let fallbacks = solves().filter(|s| s.fallback).count();
+    let fallbacks = solves().filter(|s| s.fallback()).count();
     let iterations = solves().map(|s| s.iterations).max().unwrap_or(0);
     println!(
         "{label}: {} solves, median {:.3} ms, p99 {:.3} ms, max {:.3} ms, \
@@ -46,7 +46,7 @@ fn report(label: &str, exec: &Execution) {
         ms[ms.len() - 1],
     );
     for (i, r) in exec.robots.iter().enumerate() {
-        for s in r.solves.iter().filter(|s| s.fallback) {
+        for s in r.solves.iter().filter(|s| s.fallback()) {
             let leg = r
                 .legs
                 .iter()

@@ -52,8 +52,9 @@ use mitl::Time;
 
 use crate::avoidance::RoiObstacles;
 use crate::error::NavError;
+use crate::fallback::{self, Applied};
 use crate::ids::{RobotId, RoiId};
-use crate::nominal::{advance, predict, shift_inputs};
+use crate::nominal::{advance, shift_inputs};
 use crate::robot::Team;
 use crate::route::Route;
 use crate::trace::{Execution, Leg, RobotTrace, SolveStat};
@@ -601,30 +602,33 @@ fn step<M: Model, T: Transport>(
         WarmStart::Previous
     };
     let report = solve(&mut d.cache, &problem, warm);
-    let converged = report.status == SolveStatus::Converged
+    let solved = report.status == SolveStatus::Converged
         || (report.status == SolveStatus::MaxIterations
             && report.violation.max <= settings.accept_violation);
-    if converged {
+    let (applied, applied_violation) = if solved {
         d.plan.copy_from_slice(d.cache.inputs());
         d.cache.predicted_positions(&d.ocp, &mut d.predicted);
         d.cache.shift();
-    } else if k == 0 {
-        return Err(NavError::Infeasible {
-            robot: robot.name.clone(),
-            period: k,
-            status: format!("{:?}", report.status),
-        });
+        (Applied::Solution, report.violation.max)
     } else {
-        predict(
-            &class.model,
-            &d.ocp,
-            d.nominal.as_deref().unwrap_or(&d.state),
-            &d.plan,
-            t_k,
+        let choice = fallback::choose(&problem, d.cache.inputs(), (k > 0).then_some(&d.plan[..]));
+        if !choice.violation.max.is_finite() {
+            return Err(NavError::Infeasible {
+                robot: robot.name.clone(),
+                period: k,
+                status: format!("{:?}", report.status),
+            });
+        }
+        d.plan.copy_from_slice(&choice.inputs);
+        positions_into(
+            &choice.states,
+            class.model.state_dim(),
+            &class.position,
             &mut d.predicted,
         );
-    }
-    d.restart_from_plan = !converged;
+        (choice.applied, choice.violation.max)
+    };
+    d.restart_from_plan = !solved;
     if let Some(leg) = &mut d.leg {
         let steps = class.horizon.steps;
         for j in (0..near.len()).filter(|&j| near[j]) {
@@ -645,10 +649,21 @@ fn step<M: Model, T: Transport>(
         iterations: report.inner_iterations,
         time: report.time,
         neighbours: near.iter().filter(|&&b| b).count(),
-        fallback: !converged,
+        applied,
         violation: report.violation,
+        applied_violation,
         work: report.work,
     })
+}
+
+/// The position components `position` of every state of `states` (rows
+/// of `n`), row after row into `out`.
+fn positions_into(states: &[f64], n: usize, position: &[usize], out: &mut [f64]) {
+    for (x, row) in states.chunks(n).zip(out.chunks_mut(position.len())) {
+        for (o, &c) in row.iter_mut().zip(position) {
+            *o = x[c];
+        }
+    }
 }
 
 /// One route per robot, starting at its start RoI, with one time per visit.
@@ -795,7 +810,7 @@ mod tests {
         assert!(exec
             .robots
             .iter()
-            .all(|r| r.solves.iter().all(|s| !s.fallback)));
+            .all(|r| r.solves.iter().all(|s| !s.fallback())));
     }
 
     #[test]

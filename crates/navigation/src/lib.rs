@@ -12,6 +12,7 @@
 //! | [`table`] | the transition table `t_i(R_s, R_d)` (7.5) |
 //! | [`route`] | a planned timed run as the execution follows it |
 //! | [`trace`] | what an execution records |
+//! | [`sampling`] | the clearances that keep sampled constraints between the instants |
 //! | [`duration`] | how long an execution must run to decide the tasks |
 //! | [`wts`] | the WTS `T_i` of one robot (Def. 7.3) |
 //! | [`synthesis`] | `T_i ⊗ A_i` and its optimal run, per robot (Section 7.3.3) |
@@ -23,6 +24,7 @@
 //! | [`transition`] | Algorithm 2 for one ordered pair of RoI |
 //! | [`tables`] | Algorithm 2 for every pair of every class, in parallel |
 //! | [`execution`] | the online execution (7.8) under the sequential procedure (Section 7.3.1) |
+//! | [`fallback`] | what a robot applies when its online solve fails (beyond the thesis) |
 //! | [`nexus`] | the Section 7.4 set-up |
 //! | [`error`] | [`NavError`] |
 //!
@@ -33,6 +35,7 @@ mod avoidance;
 pub mod duration;
 pub mod error;
 pub mod execution;
+pub mod fallback;
 #[cfg(test)]
 mod fixture;
 #[cfg(test)]
@@ -44,6 +47,7 @@ pub mod pipeline;
 pub mod relax;
 pub mod robot;
 pub mod route;
+pub mod sampling;
 pub mod synthesis;
 pub mod table;
 pub mod tables;
@@ -57,6 +61,7 @@ pub mod wts;
 
 pub use error::NavError;
 pub use execution::{execute, BoundedDisturbance, ExecutionSettings};
+pub use fallback::Applied;
 pub use ids::{ClassId, RobotId, RoiId};
 pub use robot::{Robot, RobotClass, Team};
 pub use route::Route;

@@ -9,6 +9,7 @@ use std::time::Duration;
 use control::nmpc::{SolveStatus, SolveWork, Violation};
 use mitl::Time;
 
+use crate::fallback::Applied;
 use crate::ids::{RobotId, RoiId};
 
 /// One solve of a robot's DFHOCP at a sampling instant.
@@ -24,13 +25,22 @@ pub struct SolveStat {
     pub time: Duration,
     /// Neighbours `N_i(t_k)` (7.3) whose trajectories constrained it.
     pub neighbours: usize,
-    /// The previous solution, shifted, was applied instead (the solve did
-    /// not converge).
-    pub fallback: bool,
+    /// What was applied ([`crate::fallback`]).
+    pub applied: Applied,
     /// The solve's independent constraint check (before any fallback).
     pub violation: Violation,
+    /// The independent check of what was applied (the solve's when
+    /// [`Applied::Solution`]).
+    pub applied_violation: f64,
     /// The solve's work (simulations, Riccati recursions).
     pub work: SolveWork,
+}
+
+impl SolveStat {
+    /// Whether something other than a converged solution was applied.
+    pub fn fallback(&self) -> bool {
+        self.applied != Applied::Solution
+    }
 }
 
 /// One transition as driven online: from `from` to `to`, started at

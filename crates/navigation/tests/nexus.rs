@@ -195,7 +195,7 @@ fn three_robots_execute_their_routes() {
         .robots
         .iter()
         .flat_map(|r| &r.solves)
-        .filter(|s| s.fallback)
+        .filter(|s| s.fallback())
         .count();
     let (median, p99, max) = quantiles(times);
     let (worst_robot, worst) = exec
@@ -212,7 +212,7 @@ fn three_robots_execute_their_routes() {
         worst.status,
         worst.iterations,
         worst.neighbours,
-        worst.fallback
+        worst.fallback()
     );
     println!(
         "solve time over {} solves: median {median:.3} ms, p99 {p99:.3} ms, max {max:.3} ms; {fallbacks} fallbacks; closest approach {closest:.3}",

@@ -8,6 +8,7 @@ use dynamics::models::{Omnidirectional, Plant};
 use dynamics::Model;
 use mitl::{Formula, Time};
 use navigation::pipeline::PipelineSettings;
+use navigation::sampling::PeriodMotion;
 use navigation::{
     BoundedDisturbance, ExecutionSettings, NavError, Route, TransitionSettings, Tube,
 };
@@ -107,6 +108,7 @@ impl Settings {
                 execution.tube = Some(tube);
             }
         }
+        between_samples(built, &mut execution);
         let mut pipeline = PipelineSettings {
             semantics: options.semantics.unwrap_or(raw.semantics.into()),
             ..PipelineSettings::default()
@@ -204,6 +206,52 @@ fn check_dwell(
             span,
             format!("dwell = {dwell}: a positive whole number of sampling periods (h = {h})"),
         ))
+    }
+}
+
+/// Raises the collision and RoI margins to what keeps the constraints,
+/// imposed at the sampling instants, between them too
+/// ([`PeriodMotion::clearance`]), plus the violation an accepted solve
+/// may have, when every class is the omnidirectional robot (its motion
+/// over a period is known). The worst case is the smallest radius sum:
+/// `𝔯_i + 𝔯_j` for robots, `𝔯_i + min p_z` for RoI.
+fn between_samples(built: &Built, execution: &mut ExecutionSettings) {
+    let h = built.h.to_f64();
+    let motions: Option<Vec<(f64, PeriodMotion)>> = built
+        .team
+        .classes()
+        .iter()
+        .map(|c| match c.model {
+            Plant::Omnidirectional(Omnidirectional { body_frame }) => {
+                let b = &c.input_bounds;
+                Some((
+                    c.radius,
+                    PeriodMotion::omnidirectional(&b.lower, &b.upper, body_frame, h),
+                ))
+            }
+            _ => None,
+        })
+        .collect();
+    let Some(motions) = motions else { return };
+    let smallest_roi = built
+        .team
+        .workspace()
+        .rois()
+        .iter()
+        .map(|z| z.radius)
+        .fold(f64::INFINITY, f64::min);
+    let slack = execution.accept_violation;
+    for &(ri, mi) in &motions {
+        if smallest_roi.is_finite() {
+            execution.roi_margin = execution
+                .roi_margin
+                .max(mi.clearance(ri + smallest_roi) + slack);
+        }
+        for &(rj, mj) in &motions {
+            execution.margin = execution
+                .margin
+                .max(mi.relative(mj).clearance(ri + rj) + slack);
+        }
     }
 }
 

@@ -413,7 +413,7 @@ impl SolveStats {
             median: at(0.5),
             p99: at(0.99),
             max: ms.last().copied().unwrap_or(0.0),
-            fallbacks: solves().filter(|s| s.fallback).count(),
+            fallbacks: solves().filter(|s| s.fallback()).count(),
             max_iterations: solves().map(|s| s.iterations).max().unwrap_or(0),
             h: h * 1e3,
         }
