@@ -6,7 +6,9 @@ mod common;
 
 use common::formulas::{arb_formula, arb_interval};
 use common::naive;
-use common::words::{arb_finite, arb_finite_with_extension, arb_lasso, quarters};
+use common::words::{
+    arb_finite, arb_finite_with_extension, arb_lasso, arb_observed_with_extension, quarters,
+};
 use mitl::{
     check, Formula, Interval, Letter, Monitor, MonitorError, Semantics, Time, TimedWord, Upper,
     Verdict,
@@ -395,6 +397,31 @@ proptest! {
         }
     }
 
+    /// A word observed until `end` (no letter after its last one up to
+    /// `end`): a definite verdict holds on every continuation with letters
+    /// after `end` only, it is the plain finite verdict when `end` is the
+    /// last letter's time, and it is never less definite than that.
+    #[test]
+    fn observed_verdicts_are_sound(
+        (w, end, e) in arb_observed_with_extension(),
+        f in arb_formula(4),
+    ) {
+        let last = w.prefix().last().expect("non-empty").time;
+        for s in BOTH {
+            let monitor = Monitor::new(&f, s);
+            let observed = monitor.check_observed(&w, &end).expect("small");
+            let plain = monitor.check(&w).expect("small");
+            let on_lasso = monitor.check(&e).expect("small");
+            if observed != Inconclusive {
+                prop_assert_eq!(observed, on_lasso, "{:?} on {:?} until {} then {:?}", f, w, end, e);
+            }
+            if plain != Inconclusive {
+                prop_assert_eq!(observed, plain);
+            }
+            prop_assert_eq!(monitor.check_observed(&w, &last).expect("small"), plain);
+        }
+    }
+
     /// With bounded intervals only, a word spanning the sum of the upper
     /// bounds along every nesting path decides the formula, and the verdict
     /// is that of any continuation.
@@ -440,6 +467,12 @@ fn finite_words_are_three_valued() {
         Satisfied
     );
     assert_eq!(weak(&always(Formula::not(atom("r")))), Inconclusive);
+    // Observed until 6 with nothing after 4: no r can come in [0, 5.5].
+    let no_r = Formula::always(closed("0", "5.5"), Formula::not(atom("r")));
+    let monitor = Monitor::new(&no_r, Semantics::Weak);
+    assert_eq!(monitor.check(&w), Ok(Inconclusive));
+    assert_eq!(monitor.check_observed(&w, &t("6")), Ok(Satisfied));
+    assert_eq!(monitor.check_observed(&w, &t("5")), Ok(Inconclusive));
     // p fails at 1, so no later q can witness p U q, observed or not.
     let pu = |b: &str| Formula::until(closed("0", b), atom("p"), atom("r"));
     assert_eq!(weak(&pu("10")), Violated);

@@ -282,7 +282,7 @@ where
             .iter()
             .zip(&monitors)
             .map(|(run, m)| {
-                m.check(&run.word).map_err(|e| NavError::Execution {
+                run.verdict(m).map_err(|e| NavError::Execution {
                     what: format!("{}: the monitor cannot judge its run: {e}", run.robot),
                 })
             })
@@ -405,8 +405,8 @@ where
             PlanStatus::Planned { .. } => {
                 let max = max_of(id);
                 let relaxed = relax_bounds(phi, max)?;
-                let verdict = Monitor::new(&relaxed, synthesis.semantics)
-                    .check(&run.word)
+                let verdict = run
+                    .verdict(&Monitor::new(&relaxed, synthesis.semantics))
                     .map_err(|e| NavError::Execution {
                         what: format!("{id}: the monitor cannot judge its run: {e}"),
                     })?;

@@ -17,7 +17,7 @@
 use std::collections::BTreeSet;
 
 use dynamics::Model;
-use mitl::{Letter, Time, TimedWord};
+use mitl::{Letter, Monitor, MonitorError, Time, TimedWord, Verdict};
 
 use crate::error::NavError;
 use crate::ids::{RobotId, RoiId};
@@ -49,6 +49,20 @@ pub struct ObservedRun {
     /// The last sampling instant's time, `periods · h`: nothing happened
     /// after the last event up to it.
     pub end: Time,
+}
+
+impl ObservedRun {
+    /// The verdict of `monitor` on the run's word observed until
+    /// [`ObservedRun::end`] ([`Monitor::check_observed`]): no event happened
+    /// after the last one up to the end of the execution, so a robot that
+    /// stays out of every RoI until then has decided `G[0, b] ¬obs` for
+    /// `b < end`, where the word alone would leave it open.
+    ///
+    /// # Errors
+    /// As [`Monitor::check_observed`].
+    pub fn verdict(&self, monitor: &Monitor) -> Result<Verdict, MonitorError> {
+        monitor.check_observed(&self.word, &self.end)
+    }
 }
 
 /// The executed run of `robot` (see the module documentation).

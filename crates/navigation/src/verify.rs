@@ -380,8 +380,7 @@ pub fn verify<M: Model>(
     for id in team.robot_ids() {
         let run = observed_run(team, execution, id)?;
         let judge = |f: &Formula| {
-            Monitor::new(f, settings.semantics)
-                .check(&run.word)
+            run.verdict(&Monitor::new(f, settings.semantics))
                 .map_err(|e| NavError::Execution {
                     what: format!("{id}: the monitor cannot judge its run: {e}"),
                 })

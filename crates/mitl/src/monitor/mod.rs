@@ -50,6 +50,7 @@ mod fixtures {
 use crate::formula::Formula;
 use crate::interval::Upper;
 use crate::semantics::{Semantics, Verdict};
+use crate::time::Time;
 use crate::word::{Letter, TimedWord};
 
 use compile::{Node, Program};
@@ -125,6 +126,22 @@ impl Monitor {
     /// # Errors
     /// [`MonitorError::Overflow`] when the times cannot be scaled exactly.
     pub fn check(&self, word: &TimedWord) -> Result<Verdict, MonitorError> {
+        self.judge(word, None)
+    }
+
+    /// The verdict on a finite `word` observed until `end`: nothing
+    /// happened in `(τ(n−1), end]`, so its continuations have letters
+    /// strictly after `end` only (a robot's log that ends later than its
+    /// last event, say). With `end ≤ τ(n−1)` this is [`Monitor::check`];
+    /// a lasso word is judged exactly and `end` is not read.
+    ///
+    /// # Errors
+    /// [`MonitorError::Overflow`] when the times cannot be scaled exactly.
+    pub fn check_observed(&self, word: &TimedWord, end: &Time) -> Result<Verdict, MonitorError> {
+        self.judge(word, Some(end))
+    }
+
+    fn judge(&self, word: &TimedWord, end: Option<&Time>) -> Result<Verdict, MonitorError> {
         let denom = self.denom.ok_or(MonitorError::Overflow)?;
         let cycle = word.cycle();
         let letters: Vec<&Letter> = word
@@ -133,15 +150,22 @@ impl Monitor {
             .chain(cycle.map_or(&[][..], |c| c.letters()))
             .collect();
         let period = cycle.map(|c| c.period());
-        let denom = Scale::lcm(denom, letters.iter().map(|l| &l.time).chain(&period))?;
+        let denom = Scale::lcm(
+            denom,
+            letters.iter().map(|l| &l.time).chain(&period).chain(end),
+        )?;
         let scale = Scale::new(denom);
-        let value = match cycle {
-            Some(cycle) => {
+        let value = match (cycle, end) {
+            (Some(cycle), _) => {
                 let trace = LassoTrace::new(word.prefix(), cycle, scale)?;
                 evaluate(&self.program, self.semantics, &trace, &letters, scale)?
             }
-            None => {
+            (None, None) => {
                 let trace = FiniteTrace::new(word.prefix(), scale)?;
+                evaluate(&self.program, self.semantics, &trace, &letters, scale)?
+            }
+            (None, Some(end)) => {
+                let trace = FiniteTrace::observed_until(word.prefix(), end, scale)?;
                 evaluate(&self.program, self.semantics, &trace, &letters, scale)?
             }
         };

@@ -251,17 +251,33 @@ pub(crate) trait Trace {
 }
 
 /// A finite word: observed letters, then an unknown continuation (letters
-/// with arbitrary propositions at arbitrary strictly later times).
+/// with arbitrary propositions at arbitrary times strictly after the last
+/// letter, or after the end of the observation when it is known).
 #[derive(Clone, Debug)]
 pub(crate) struct FiniteTrace {
     ticks: Vec<i128>,
+    /// The end of the observation, in ticks: no letter lies in
+    /// `(τ(n−1), quiet]` (`None`: the last letter's time).
+    quiet: Option<i128>,
 }
 
 impl FiniteTrace {
     /// The word `letters` in ticks of `scale`.
     pub(crate) fn new(letters: &[Letter], scale: Scale) -> Result<FiniteTrace, MonitorError> {
         let ticks = scale.ticks_of(letters.iter())?;
-        Ok(FiniteTrace { ticks })
+        Ok(FiniteTrace { ticks, quiet: None })
+    }
+
+    /// [`FiniteTrace::new`] for a word observed until `end`: its
+    /// continuations have letters strictly after `end` only.
+    pub(crate) fn observed_until(
+        letters: &[Letter],
+        end: &Time,
+        scale: Scale,
+    ) -> Result<FiniteTrace, MonitorError> {
+        let mut trace = FiniteTrace::new(letters, scale)?;
+        trace.quiet = Some(scale.ticks(end)?);
+        Ok(trace)
     }
 
     fn slot(&self, i: Index) -> Option<usize> {
@@ -316,8 +332,12 @@ impl Trace for FiniteTrace {
     }
 
     fn unobserved_before(&self, sup: Option<i128>) -> bool {
-        match (sup, self.ticks.last()) {
-            (Some(sup), Some(&last)) => sup > last,
+        let last = match (self.ticks.last(), self.quiet) {
+            (Some(&last), Some(quiet)) => Some(last.max(quiet)),
+            (last, quiet) => last.copied().or(quiet),
+        };
+        match (sup, last) {
+            (Some(sup), Some(last)) => sup > last,
             _ => true,
         }
     }

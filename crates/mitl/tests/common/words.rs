@@ -89,3 +89,32 @@ pub fn arb_finite_with_extension() -> impl Strategy<Value = (TimedWord, TimedWor
         },
     )
 }
+
+/// A finite word of 1-8 letters, the end of its observation (0-16 quarters
+/// after its last letter, in quarters) and a lasso extending it with no
+/// letter up to that end: the word's letters, 0-4 more, then a cycle of
+/// 1-4 letters, the first of them 1-8 quarters after the end.
+pub fn arb_observed_with_extension() -> impl Strategy<Value = (TimedWord, Time, TimedWord)> {
+    (
+        (0u64..4, steps(1..=8), 0u64..=16),
+        (steps(0..=4), steps(1..=4), 1u64..=8),
+    )
+        .prop_map(|((first, seen, quiet), (more, cyc, extra))| {
+            let mut parts = timeline(first, &[&seen]);
+            let letters = parts.remove(0).0;
+            let end = letters
+                .last()
+                .expect("non-empty")
+                .time
+                .checked_add(&quarters(quiet))
+                .expect("small");
+            let finite = TimedWord::finite(letters).expect("increasing times");
+            let (mut more, mut cyc) = (more, cyc);
+            match more.first_mut() {
+                Some(next) => next.1 += quiet,
+                None => cyc[0].1 += quiet,
+            }
+            let prefix: Steps = seen.into_iter().chain(more).collect();
+            (finite, end, lasso_from(first, &prefix, &cyc, extra))
+        })
+}
