@@ -175,6 +175,8 @@ struct Driver {
     nominal: Option<Vec<f64>>,
     /// The tube, if any.
     tube: Option<Tube>,
+    /// [`ExecutionSettings::accept_violation`].
+    accept_violation: f64,
     restart_from_plan: bool,
     /// The disturbance generator and buffer, if disturbed.
     noise: Option<(SplitMix64, Vec<f64>)>,
@@ -283,6 +285,7 @@ pub fn execute<M: Model, T: Transport>(
             RobotId(i),
             team.start(RobotId(i)),
             settings.tube.as_ref(),
+            settings.accept_violation,
         )?;
         drivers.push(Driver {
             cache: Cache::new(
@@ -301,6 +304,7 @@ pub fn execute<M: Model, T: Transport>(
             state: robot.initial.clone(),
             nominal: settings.tube.as_ref().map(|_| robot.initial.clone()),
             tube: settings.tube.clone(),
+            accept_violation: settings.accept_violation,
             restart_from_plan: false,
             noise: settings.disturbance.map(|d| {
                 let mut mix =
@@ -475,18 +479,35 @@ fn arrived<M: Model>(team: &Team<M>, id: RobotId, d: &Driver, k: usize, h: Time)
 
 /// The DFHOCP of robot `id` towards `to`; with a tube, solved for the
 /// nominal state, its boxes tightened ([`Tube::tighten`]: the position
-/// bounds of `W` are then shrunk by `𝔯_i + r`).
+/// bounds of `W` are then shrunk by `𝔯_i + r`). The position bounds are
+/// shrunk by `accept_violation` too: an accepted solve may violate them by
+/// as much, and the robot must stay in `W` (the collision and RoI margins
+/// of `marmot` include it likewise).
 fn leg_ocp<M: Model>(
     team: &Team<M>,
     id: RobotId,
     to: RoiId,
     tube: Option<&Tube>,
+    accept_violation: f64,
 ) -> Result<control::nmpc::Dfhocp, NavError> {
     let class = team.class_of(id);
-    match tube {
-        None => class.ocp(team.workspace(), to),
-        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &team.robot(id).name),
+    let ocp = match tube {
+        None => class.ocp(team.workspace(), to)?,
+        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &team.robot(id).name)?,
+    };
+    let mut data = ocp.data().clone();
+    if let Some(bounds) = &mut data.state_bounds {
+        for &c in &class.position {
+            bounds.lower[c] += accept_violation;
+            bounds.upper[c] -= accept_violation;
+        }
     }
+    Dfhocp::new(ocp.state_dim(), ocp.input_dim(), data).map_err(|e| NavError::Robot {
+        robot: team.robot(id).name.clone(),
+        what: format!(
+            "its DFHOCP with the workspace shrunk by accept_violation = {accept_violation}: {e}"
+        ),
+    })
 }
 
 /// Starts the leg from visit `d.visit` at period `k`, ending at once the
@@ -509,7 +530,7 @@ fn start_leg<M: Model>(
             d.leg = None;
             return Ok(());
         };
-        d.ocp = leg_ocp(team, id, to, d.tube.as_ref())?;
+        d.ocp = leg_ocp(team, id, to, d.tube.as_ref(), d.accept_violation)?;
         d.exempt = [from, to];
         d.wait_until = (from == to).then_some(planned);
         d.leg = Some(Leg {
@@ -611,7 +632,12 @@ fn step<M: Model, T: Transport>(
         d.cache.shift();
         (Applied::Solution, report.violation.max)
     } else {
-        let choice = fallback::choose(&problem, d.cache.inputs(), (k > 0).then_some(&d.plan[..]));
+        let choice = fallback::choose(
+            &problem,
+            d.cache.inputs(),
+            (k > 0).then_some(&d.plan[..]),
+            settings.accept_violation,
+        );
         if !choice.violation.max.is_finite() {
             return Err(NavError::Infeasible {
                 robot: robot.name.clone(),

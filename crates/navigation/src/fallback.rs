@@ -10,17 +10,20 @@
 //! drives them into each other. So every candidate is judged by the
 //! solver's independent check ([`control::nmpc::violation::check`]: the
 //! inputs re-simulated, every constraint of (7.8) measured in its units,
-//! the collision constraints against the neighbours' latest predictions)
-//! and the least violating one is applied:
+//! the collision constraints against the neighbours' latest predictions):
 //!
-//! 1. the solver's own last iterate ([`Applied::Unconverged`]);
-//! 2. the previous solution shifted ([`Applied::Shifted`], `k > 0`);
-//! 3. holding still, every input zero ([`Applied::Hold`]), when the input
-//!    box contains zero. For the velocity-controlled robots of (7.1) with
-//!    `ẋ = J(x) u` the robot stops where it is; for other models the
-//!    check says what zero input does.
+//! 1. the previous solution shifted ([`Applied::Shifted`], `k > 0`), if it
+//!    violates nothing beyond `accept_violation` (Chapter 4's policy,
+//!    kept whenever it is safe);
+//! 2. else holding still, every input zero ([`Applied::Hold`]), if zero is
+//!    an admissible input and holding violates nothing beyond
+//!    `accept_violation`. For the velocity-controlled robots of (7.1) with
+//!    `ẋ = J(x) u` the robot stops where it is; for other models the check
+//!    says what zero input does;
+//! 3. else the least violating of the solver's last iterate
+//!    ([`Applied::Unconverged`]), the shifted solution and the hold.
 //!
-//! Ties go to the earlier candidate. A robot that holds is a static
+//! Ties in 3 go to the earlier candidate. A robot that holds is a static
 //! obstacle the lower-priority robots see at once (its prediction is
 //! published before they solve), and at `k = 0` holding agrees with what
 //! every higher-priority robot assumed (the initial position held), so
@@ -56,16 +59,16 @@ pub(crate) struct Choice {
     pub states: Vec<f64>,
 }
 
-/// The least violating of the solver's iterate `iterate`, the shifted
-/// previous solution `shifted` (if any) and the hold (if zero is an
-/// admissible input), in that order of preference on ties.
+/// The candidate to apply (see the module documentation) among the
+/// solver's iterate `iterate`, the shifted previous solution `shifted` (if
+/// any) and the hold (if zero is an admissible input).
 pub(crate) fn choose<M: Model>(
     problem: &Problem<'_, M>,
     iterate: &[f64],
     shifted: Option<&[f64]>,
+    accept_violation: f64,
 ) -> Choice {
     let data = problem.ocp.data();
-    let states_len = (data.horizon.steps + 1) * problem.ocp.state_dim();
     let hold = data
         .input_bounds
         .lower
@@ -73,29 +76,50 @@ pub(crate) fn choose<M: Model>(
         .zip(&data.input_bounds.upper)
         .all(|(&l, &u)| l <= 0.0 && 0.0 <= u)
         .then(|| vec![0.0; iterate.len()]);
-    let candidates = [
-        (Applied::Unconverged, Some(iterate)),
+    let judged: Vec<Choice> = [
         (Applied::Shifted, shifted),
         (Applied::Hold, hold.as_deref()),
-    ];
-    let mut best: Option<Choice> = None;
-    for (applied, inputs) in candidates {
-        let Some(inputs) = inputs else { continue };
-        let mut states = vec![0.0; states_len];
-        let violation = check(problem, inputs, &mut states);
-        if best
-            .as_ref()
-            .is_none_or(|b| less(violation.max, b.violation.max))
-        {
-            best = Some(Choice {
-                applied,
-                inputs: inputs.to_vec(),
-                violation,
-                states,
-            });
-        }
+        (Applied::Unconverged, Some(iterate)),
+    ]
+    .into_iter()
+    .filter_map(|(applied, inputs)| inputs.map(|u| judge(problem, applied, u)))
+    .collect();
+    if let Some(safe) = judged
+        .iter()
+        .position(|c| c.applied != Applied::Unconverged && c.violation.max <= accept_violation)
+    {
+        return judged.into_iter().nth(safe).expect("found");
     }
-    best.expect("the solver's iterate is always a candidate")
+    let order = |c: &Choice| match c.applied {
+        Applied::Unconverged => 0,
+        Applied::Shifted => 1,
+        _ => 2,
+    };
+    judged
+        .into_iter()
+        .reduce(|best, c| {
+            let better = less(c.violation.max, best.violation.max)
+                || (c.violation.max == best.violation.max && order(&c) < order(&best));
+            if better {
+                c
+            } else {
+                best
+            }
+        })
+        .expect("the solver's iterate is always a candidate")
+}
+
+/// `inputs` simulated from the problem's state and checked.
+fn judge<M: Model>(problem: &Problem<'_, M>, applied: Applied, inputs: &[f64]) -> Choice {
+    let data = problem.ocp.data();
+    let mut states = vec![0.0; (data.horizon.steps + 1) * problem.ocp.state_dim()];
+    let violation = check(problem, inputs, &mut states);
+    Choice {
+        applied,
+        inputs: inputs.to_vec(),
+        violation,
+        states,
+    }
 }
 
 /// `a < b`, a non-finite violation (`+∞` when the simulation diverged)
@@ -113,9 +137,9 @@ mod tests {
     use crate::ids::RoiId;
     use crate::nexus;
 
-    /// A Nexus robot at the origin, a neighbour's prediction sitting 0.1 m
-    /// to its right: moving right violates the collision constraint,
-    /// holding still does not.
+    /// A Nexus robot at the origin, a neighbour's prediction sitting 0.9 m
+    /// to its right, collision distance 0.8: moving right violates the
+    /// collision constraint, holding still and moving left do not.
     #[test]
     fn the_least_violating_candidate_is_applied() {
         let class = nexus::class();
@@ -134,23 +158,36 @@ mod tests {
             x0: &[0.0, 0.0, 0.0],
             neighbours: &neighbours,
         };
+        let accept = 1e-3;
         let right: Vec<f64> = [0.15, 0.0, 0.0].repeat(steps);
-        let choice = choose(&problem, &right, Some(&right));
+        let left: Vec<f64> = [-0.15, 0.0, 0.0].repeat(steps);
+        // A safe shifted solution is kept (Chapter 4), even when the
+        // iterate is as safe.
+        let choice = choose(&problem, &left, Some(&left), accept);
+        assert_eq!(choice.applied, Applied::Shifted);
+        assert_eq!(choice.inputs, left);
+        // A shifted solution into the neighbour gives way to the hold.
+        let choice = choose(&problem, &left, Some(&right), accept);
         assert_eq!(choice.applied, Applied::Hold);
         assert_eq!(choice.violation.max, 0.0);
         assert!(choice.inputs.iter().all(|&u| u == 0.0));
         assert!(choice.states.iter().all(|&x| x == 0.0));
-        // Away from the neighbour the iterate itself is kept, the first
-        // of equally good candidates.
-        let left: Vec<f64> = [-0.15, 0.0, 0.0].repeat(steps);
-        let choice = choose(&problem, &left, Some(&right));
+        // Nothing safe: the least violating. Starting 0.75 from the
+        // neighbour, holding violates by 0.05 and moving right by more;
+        // moving left is not offered, so the hold it is.
+        let close = [0.9 - 0.75, 0.0, 0.0];
+        let problem = Problem {
+            x0: &close,
+            ..problem
+        };
+        let choice = choose(&problem, &right, Some(&right), accept);
+        assert_eq!(choice.applied, Applied::Hold);
+        assert!((choice.violation.max - 0.05).abs() < 1e-9);
+        // The iterate when it is the least violating.
+        let choice = choose(&problem, &left, Some(&right), accept);
         assert_eq!(choice.applied, Applied::Unconverged);
-        assert_eq!(choice.inputs, left);
-        // Then the shifted solution before the hold.
-        let choice = choose(&problem, &right, Some(&left));
-        assert_eq!(choice.applied, Applied::Shifted);
         // A non-finite iterate is never chosen.
         let nan = vec![f64::NAN; right.len()];
-        assert_eq!(choose(&problem, &nan, None).applied, Applied::Hold);
+        assert_eq!(choose(&problem, &nan, None, accept).applied, Applied::Hold);
     }
 }
