@@ -52,8 +52,9 @@ use mitl::Time;
 
 use crate::avoidance::RoiObstacles;
 use crate::error::NavError;
+use crate::fallback::{self, Applied};
 use crate::ids::{RobotId, RoiId};
-use crate::nominal::{advance, predict, shift_inputs};
+use crate::nominal::{advance, shift_inputs};
 use crate::robot::Team;
 use crate::route::Route;
 use crate::trace::{Execution, Leg, RobotTrace, SolveStat};
@@ -174,6 +175,8 @@ struct Driver {
     nominal: Option<Vec<f64>>,
     /// The tube, if any.
     tube: Option<Tube>,
+    /// [`ExecutionSettings::accept_violation`].
+    accept_violation: f64,
     restart_from_plan: bool,
     /// The disturbance generator and buffer, if disturbed.
     noise: Option<(SplitMix64, Vec<f64>)>,
@@ -282,6 +285,7 @@ pub fn execute<M: Model, T: Transport>(
             RobotId(i),
             team.start(RobotId(i)),
             settings.tube.as_ref(),
+            settings.accept_violation,
         )?;
         drivers.push(Driver {
             cache: Cache::new(
@@ -300,6 +304,7 @@ pub fn execute<M: Model, T: Transport>(
             state: robot.initial.clone(),
             nominal: settings.tube.as_ref().map(|_| robot.initial.clone()),
             tube: settings.tube.clone(),
+            accept_violation: settings.accept_violation,
             restart_from_plan: false,
             noise: settings.disturbance.map(|d| {
                 let mut mix =
@@ -474,18 +479,35 @@ fn arrived<M: Model>(team: &Team<M>, id: RobotId, d: &Driver, k: usize, h: Time)
 
 /// The DFHOCP of robot `id` towards `to`; with a tube, solved for the
 /// nominal state, its boxes tightened ([`Tube::tighten`]: the position
-/// bounds of `W` are then shrunk by `𝔯_i + r`).
+/// bounds of `W` are then shrunk by `𝔯_i + r`). The position bounds are
+/// shrunk by `accept_violation` too: an accepted solve may violate them by
+/// as much, and the robot must stay in `W` (the collision and RoI margins
+/// of `marmot` include it likewise).
 fn leg_ocp<M: Model>(
     team: &Team<M>,
     id: RobotId,
     to: RoiId,
     tube: Option<&Tube>,
+    accept_violation: f64,
 ) -> Result<control::nmpc::Dfhocp, NavError> {
     let class = team.class_of(id);
-    match tube {
-        None => class.ocp(team.workspace(), to),
-        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &team.robot(id).name),
+    let ocp = match tube {
+        None => class.ocp(team.workspace(), to)?,
+        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &team.robot(id).name)?,
+    };
+    let mut data = ocp.data().clone();
+    if let Some(bounds) = &mut data.state_bounds {
+        for &c in &class.position {
+            bounds.lower[c] += accept_violation;
+            bounds.upper[c] -= accept_violation;
+        }
     }
+    Dfhocp::new(ocp.state_dim(), ocp.input_dim(), data).map_err(|e| NavError::Robot {
+        robot: team.robot(id).name.clone(),
+        what: format!(
+            "its DFHOCP with the workspace shrunk by accept_violation = {accept_violation}: {e}"
+        ),
+    })
 }
 
 /// Starts the leg from visit `d.visit` at period `k`, ending at once the
@@ -508,7 +530,7 @@ fn start_leg<M: Model>(
             d.leg = None;
             return Ok(());
         };
-        d.ocp = leg_ocp(team, id, to, d.tube.as_ref())?;
+        d.ocp = leg_ocp(team, id, to, d.tube.as_ref(), d.accept_violation)?;
         d.exempt = [from, to];
         d.wait_until = (from == to).then_some(planned);
         d.leg = Some(Leg {
@@ -601,30 +623,38 @@ fn step<M: Model, T: Transport>(
         WarmStart::Previous
     };
     let report = solve(&mut d.cache, &problem, warm);
-    let converged = report.status == SolveStatus::Converged
+    let solved = report.status == SolveStatus::Converged
         || (report.status == SolveStatus::MaxIterations
             && report.violation.max <= settings.accept_violation);
-    if converged {
+    let (applied, applied_violation) = if solved {
         d.plan.copy_from_slice(d.cache.inputs());
         d.cache.predicted_positions(&d.ocp, &mut d.predicted);
         d.cache.shift();
-    } else if k == 0 {
-        return Err(NavError::Infeasible {
-            robot: robot.name.clone(),
-            period: k,
-            status: format!("{:?}", report.status),
-        });
+        (Applied::Solution, report.violation.max)
     } else {
-        predict(
-            &class.model,
-            &d.ocp,
-            d.nominal.as_deref().unwrap_or(&d.state),
-            &d.plan,
-            t_k,
+        let choice = fallback::choose(
+            &problem,
+            d.cache.inputs(),
+            (k > 0).then_some(&d.plan[..]),
+            settings.accept_violation,
+        );
+        if !choice.violation.max.is_finite() {
+            return Err(NavError::Infeasible {
+                robot: robot.name.clone(),
+                period: k,
+                status: format!("{:?}", report.status),
+            });
+        }
+        d.plan.copy_from_slice(&choice.inputs);
+        positions_into(
+            &choice.states,
+            class.model.state_dim(),
+            &class.position,
             &mut d.predicted,
         );
-    }
-    d.restart_from_plan = !converged;
+        (choice.applied, choice.violation.max)
+    };
+    d.restart_from_plan = !solved;
     if let Some(leg) = &mut d.leg {
         let steps = class.horizon.steps;
         for j in (0..near.len()).filter(|&j| near[j]) {
@@ -645,10 +675,21 @@ fn step<M: Model, T: Transport>(
         iterations: report.inner_iterations,
         time: report.time,
         neighbours: near.iter().filter(|&&b| b).count(),
-        fallback: !converged,
+        applied,
         violation: report.violation,
+        applied_violation,
         work: report.work,
     })
+}
+
+/// The position components `position` of every state of `states` (rows
+/// of `n`), row after row into `out`.
+fn positions_into(states: &[f64], n: usize, position: &[usize], out: &mut [f64]) {
+    for (x, row) in states.chunks(n).zip(out.chunks_mut(position.len())) {
+        for (o, &c) in row.iter_mut().zip(position) {
+            *o = x[c];
+        }
+    }
 }
 
 /// One route per robot, starting at its start RoI, with one time per visit.
@@ -795,7 +836,7 @@ mod tests {
         assert!(exec
             .robots
             .iter()
-            .all(|r| r.solves.iter().all(|s| !s.fallback)));
+            .all(|r| r.solves.iter().all(|s| !s.fallback())));
     }
 
     #[test]
