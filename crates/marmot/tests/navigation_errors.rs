@@ -182,13 +182,14 @@ fn tube_keys_are_validated() {
         at,
         "tube: radius = -0.1",
     );
-    // The thesis robots take body-frame inputs: δ̃ / k does not apply.
+    // The thesis robots take body-frame inputs: their radius δ̃ / (k − L)
+    // needs k > L = 0.15 √2 (4.13).
     refused(
         "tube body frame",
         "\n[thesis]\n",
-        "\n[execution]\ndisturbance = { bound = 0.01 }\ntube = { gain = 2 }\n\n[thesis]\n",
+        "\n[execution]\ndisturbance = { bound = 0.01 }\ntube = { gain = 0.2 }\n\n[thesis]\n",
         at,
-        "no `radius` given",
+        "(4.13)",
     );
 }
 

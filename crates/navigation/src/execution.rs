@@ -52,13 +52,13 @@ use mitl::Time;
 
 use crate::avoidance::RoiObstacles;
 use crate::error::NavError;
-use crate::ids::{RobotId, RoiId};
+use crate::ids::{ClassId, RobotId, RoiId};
 use crate::nominal::{advance, predict, shift_inputs};
 use crate::robot::Team;
 use crate::route::Route;
 use crate::trace::{Execution, Leg, RobotTrace, SolveStat};
 use crate::transition::exact_period;
-use crate::tube::{advance_tube, Tube};
+use crate::tube::{advance_tube, check_team, radius_of, Tube};
 use crate::workspace::distance;
 
 /// Settings of an execution.
@@ -88,10 +88,12 @@ pub struct ExecutionSettings {
     /// An additive bounded disturbance on the simulated plants (default
     /// `None`: the nominal plants).
     pub disturbance: Option<BoundedDisturbance>,
-    /// The tube of Chapter 4 (default `None`): the DFHOCP is solved from
-    /// the nominal state with tightened constraints and the plant gets the
-    /// feedback `κ` (see [`crate::tube`]). One tube for every robot.
-    pub tube: Option<Tube>,
+    /// The tubes of Chapter 4, one per class in [`ClassId`] order, or
+    /// none (default: empty): a robot of a class with a tube has its
+    /// DFHOCP solved from the nominal state with tightened constraints and
+    /// its plant gets the feedback `κ` (see [`crate::tube`], checked by
+    /// [`crate::tube::check_team`]).
+    pub tubes: Vec<Option<Tube>>,
     /// The online solver's settings, if not the class's (a real-time
     /// iteration budget: a solve that exhausts it falls back).
     pub solver: Option<SolverSettings>,
@@ -110,9 +112,14 @@ impl ExecutionSettings {
             max_bytes: 256 << 20,
             accept_violation: 1e-3,
             disturbance: None,
-            tube: None,
+            tubes: Vec::new(),
             solver: None,
         }
+    }
+
+    /// The tube of `class`, if any.
+    pub fn tube_of(&self, class: ClassId) -> Option<&Tube> {
+        self.tubes.get(class.0).and_then(Option::as_ref)
     }
 }
 
@@ -122,7 +129,7 @@ impl ExecutionSettings {
 /// robot's index (reproducible). Without a tube the DFHOCP is solved from
 /// the measured (disturbed) state and nothing is guaranteed under a
 /// disturbance: the option measures robustness. With
-/// [`ExecutionSettings::tube`] the constraints hold for the real states as
+/// [`ExecutionSettings::tubes`] the constraints hold for the real states as
 /// long as `‖x − x̄‖` stays within the tube's radius, which the design
 /// guarantees for a disturbance within its bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -237,31 +244,14 @@ pub fn execute<M: Model, T: Transport>(
         });
     }
     let exact_h = exact_period(h)?;
-    if let Some(tube) = &settings.tube {
-        for r in team.robot_ids() {
-            let c = team.class_of(r);
-            let name = &team.robot(r).name;
-            tube.check(c.model.state_dim(), c.model.input_dim(), name)?;
-            let (_, dt, _) = crate::tube::substep(&c.ocp(ws, team.start(r))?, samples);
-            if tube.gain() * dt > 1.0 {
-                return Err(NavError::Robot {
-                    robot: name.clone(),
-                    what: format!(
-                        "its tube gain {} times the integration step {dt} s exceeds 1: κ, re-evaluated at every step, would overshoot",
-                        tube.gain()
-                    ),
-                });
-            }
-        }
-    }
-    let tube_radius = settings.tube.as_ref().map_or(0.0, |t| t.radius);
+    check_team(team, settings)?;
     let obstacles: Vec<RoiObstacles> = team
         .robot_ids()
         .map(|r| {
             let c = team.class_of(r);
             RoiObstacles::new(
                 ws,
-                c.radius + tube_radius,
+                c.radius + radius_of(team, settings, r),
                 c.horizon.steps,
                 settings.roi_margin,
                 settings.roi_reach,
@@ -277,12 +267,8 @@ pub fn execute<M: Model, T: Transport>(
             let c = team.class_of(RobotId(j));
             c.position_of(&robots[j].initial).repeat(steps + 1)
         };
-        let ocp = leg_ocp(
-            team,
-            RobotId(i),
-            team.start(RobotId(i)),
-            settings.tube.as_ref(),
-        )?;
+        let tube = settings.tube_of(robot.class).cloned();
+        let ocp = leg_ocp(team, RobotId(i), team.start(RobotId(i)), tube.as_ref())?;
         drivers.push(Driver {
             cache: Cache::new(
                 &ocp,
@@ -298,8 +284,8 @@ pub fn execute<M: Model, T: Transport>(
             predicted: held(i),
             received: (0..robots.len()).map(held).collect(),
             state: robot.initial.clone(),
-            nominal: settings.tube.as_ref().map(|_| robot.initial.clone()),
-            tube: settings.tube.clone(),
+            nominal: tube.as_ref().map(|_| robot.initial.clone()),
+            tube,
             restart_from_plan: false,
             noise: settings.disturbance.map(|d| {
                 let mut mix =
@@ -328,9 +314,9 @@ pub fn execute<M: Model, T: Transport>(
                 v.push(0.0);
                 v
             }),
-            nominal_positions: d.nominal.as_ref().map_or_else(Vec::new, |x| {
+            nominal_states: d.nominal.as_ref().map_or_else(Vec::new, |x| {
                 let mut v = Vec::with_capacity(settings.periods * samples + 1);
-                v.push(first.position_of(x));
+                v.push(x.clone());
                 v
             }),
         })
@@ -377,7 +363,7 @@ pub fn execute<M: Model, T: Transport>(
                 let mut observe = |x: &[f64], xb: &[f64]| {
                     trace.states.push(x.to_vec());
                     trace.deviation.push(distance(x, xb));
-                    trace.nominal_positions.push(class.position_of(xb));
+                    trace.nominal_states.push(xb.to_vec());
                 };
                 match noise {
                     None => advance_tube(
@@ -484,7 +470,7 @@ fn leg_ocp<M: Model>(
     let class = team.class_of(id);
     match tube {
         None => class.ocp(team.workspace(), to),
-        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &team.robot(id).name),
+        Some(tube) => tube.tighten(&class.ocp(team.workspace(), to)?, &class.name),
     }
 }
 
@@ -551,7 +537,6 @@ fn step<M: Model, T: Transport>(
     // position the nominal one.
     let x0: &[f64] = d.nominal.as_deref().unwrap_or(&d.state);
     let own = class.position_of(x0);
-    let tube_radius = d.tube.as_ref().map_or(0.0, |t| t.radius);
     // N_i(t_k) (7.3).
     let near: Vec<bool> = positions
         .iter()
@@ -566,11 +551,14 @@ fn step<M: Model, T: Transport>(
         }
     }
     let ws = team.workspace();
-    // (7.8c), with a tube tightened by both radii (the same tube for all).
+    // (7.8c), tightened by both robots' own tube radii.
     let min_distance = |j: usize| {
         let collision = class.radius + team.class_of(RobotId(j)).radius + settings.margin;
-        tighten_pair(f64::INFINITY, collision, tube_radius, tube_radius)
-            .map_or(f64::INFINITY, |p| p.collision)
+        let (ri, rj) = (
+            radius_of(team, settings, id),
+            radius_of(team, settings, RobotId(j)),
+        );
+        tighten_pair(f64::INFINITY, collision, ri, rj).map_or(f64::INFINITY, |p| p.collision)
     };
     let neighbours: Vec<Neighbour<'_>> = d
         .received
@@ -709,9 +697,9 @@ fn check_bytes<M: Model>(
             let c = team.class_of(r);
             let n = c.model.state_dim() as u64;
             let m = c.model.input_dim() as u64;
-            let tube = if settings.tube.is_some() {
-                // The deviation and the nominal position.
-                8 + 8 * c.position.len() as u64 + 24
+            let tube = if settings.tube_of(team.robot(r).class).is_some() {
+                // The deviation and the nominal state.
+                8 + 8 * n + 24
             } else {
                 0
             };
@@ -903,7 +891,7 @@ mod tests {
         let routes = [go(0, 1, 20), go(1, 0, 20)];
         let s = ExecutionSettings {
             disturbance: Some(BoundedDisturbance { bound, seed: 7 }),
-            tube: tube.map(|k| Tube::integrator(k, 3, bound).expect("valid")),
+            tubes: vec![tube.map(|k| Tube::integrator(k, 3, bound).expect("valid"))],
             ..ExecutionSettings::new(300)
         };
         let exec = execute(&team, &routes, &mut InProcess::new(2), &s).expect("runs");
@@ -917,12 +905,12 @@ mod tests {
         let radius = bound * 3f64.sqrt() / 2.0;
         for r in &exec.robots {
             assert_eq!(r.deviation.len(), exec.times.len());
-            assert_eq!(r.nominal_positions.len(), exec.times.len());
+            assert_eq!(r.nominal_states.len(), exec.times.len());
             let worst = r.deviation.iter().copied().fold(0.0, f64::max);
             assert!(worst > 0.0 && worst <= radius, "{worst} > {radius}");
-            // The nominal positions and the real states agree with it.
-            for ((x, p), dev) in r.states.iter().zip(&r.nominal_positions).zip(&r.deviation) {
-                assert!(distance(&x[..2], p) <= dev + 1e-12);
+            // The nominal and the real states agree with it.
+            for ((x, xb), dev) in r.states.iter().zip(&r.nominal_states).zip(&r.deviation) {
+                assert!((distance(x, xb) - dev).abs() <= 1e-12);
             }
         }
         // The real states: no collision, no RoI intrusion, and the recorded
@@ -980,22 +968,57 @@ mod tests {
         let routes = [go(0, 1, 20), go(1, 0, 20)];
         let run = |tube| {
             let s = ExecutionSettings {
-                tube: Some(tube),
+                tubes: vec![Some(tube)],
                 ..ExecutionSettings::new(2)
             };
             execute(&team, &routes, &mut InProcess::new(2), &s)
         };
         // |κ| ≤ 0.2 > 0.15: no input left for the nominal.
         let wide = Tube::integrator(2.0, 3, 0.2 / 3f64.sqrt()).expect("valid");
-        assert!(matches!(run(wide), Err(NavError::Robot { .. })));
+        assert!(matches!(run(wide), Err(NavError::Class { .. })));
         // k · dt = 100 · 0.02 > 1.
         let stiff = Tube::integrator(100.0, 3, 0.01).expect("valid");
-        assert!(matches!(run(stiff), Err(NavError::Robot { .. })));
+        assert!(matches!(run(stiff), Err(NavError::Class { .. })));
         // A second-order feedback on a first-order model.
         let wrong = Tube {
-            feedback: control::tube::TubeFeedback::PositionVelocity { gain: 1.0 },
+            feedback: crate::tube::Feedback::Direct(
+                control::tube::TubeFeedback::PositionVelocity { gain: 1.0 },
+            ),
             radius: 0.01,
         };
-        assert!(matches!(run(wrong), Err(NavError::Robot { .. })));
+        assert!(matches!(run(wrong), Err(NavError::Class { .. })));
+        // A tube wider than the start RoI leaves for the ball (0.5 − 0.4).
+        let fat = Tube::integrator(0.5, 3, 0.15 * 0.5 / 3f64.sqrt()).expect("valid");
+        assert!(matches!(run(fat), Err(NavError::Robot { robot, .. }) if robot == "1"));
+    }
+
+    #[test]
+    fn the_body_frame_tube_bounds_the_deviation_of_the_nexus() {
+        // ẋ = R(θ) u + w with the rotated feedback: ‖x − x̄‖ ≤ δ̃ / (k − L),
+        // L = 0.15 √2; the robots turn (ω ≠ 0 from the disturbance on θ).
+        let bound = 0.03;
+        let team = pair(row(vec![]), [[-1.2, 0.05, 0.3], [1.2, -0.05, -0.2]]);
+        let tube = Tube::body_frame(4.0, &team.classes()[0].input_bounds, bound).expect("k > L");
+        let radius = bound * 3f64.sqrt() / (4.0 - 0.15 * 2f64.sqrt());
+        assert!((tube.radius - radius).abs() < 1e-15);
+        let s = ExecutionSettings {
+            disturbance: Some(BoundedDisturbance { bound, seed: 7 }),
+            tubes: vec![Some(tube)],
+            ..ExecutionSettings::new(300)
+        };
+        let routes = [go(0, 1, 20), go(1, 0, 20)];
+        let exec = execute(&team, &routes, &mut InProcess::new(2), &s).expect("runs");
+        for r in &exec.robots {
+            let worst = r
+                .states
+                .iter()
+                .zip(&r.nominal_states)
+                .map(|(x, xb)| distance(x, xb))
+                .fold(0.0, f64::max);
+            assert!(worst > 0.0 && worst <= radius, "{worst} > {radius}");
+        }
+        let report =
+            verify(&team, &exec, &[None, None], &VerifySettings::default()).expect("checks");
+        assert!(report.passed(), "{:?}", report.failures);
     }
 }

@@ -66,5 +66,5 @@ pub use trace::{Execution, Leg, RobotTrace, SolveStat};
 pub use transition::{
     exact_period, simulate_transition, transition_time, TransitionRun, TransitionSettings,
 };
-pub use tube::Tube;
+pub use tube::{Feedback, Tube};
 pub use workspace::{distance, Roi, Workspace};

@@ -51,7 +51,7 @@ pub(crate) fn advance<M: Model>(
     mut w: Option<Noise<'_>>,
     mut observe: impl FnMut(&[f64]),
 ) {
-    let (samples, dt, steps) = crate::tube::substep(ocp, samples);
+    let (samples, dt, steps) = crate::tube::substep(&ocp.data().horizon, samples);
     for j in 0..samples {
         if let Some((w, draw)) = &mut w {
             draw(w);

@@ -64,13 +64,13 @@ pub struct RobotTrace {
     pub solves: Vec<SolveStat>,
     /// The legs driven, in order.
     pub legs: Vec<Leg>,
-    /// With a tube ([`crate::ExecutionSettings::tube`]): `‖x − x̄‖`, the
+    /// With a tube ([`crate::ExecutionSettings::tubes`]): `‖x − x̄‖`, the
     /// real state's deviation from the nominal one, at every output sample
     /// (as `states`); empty without.
     pub deviation: Vec<f64>,
-    /// With a tube: the nominal positions `p̄` at every output sample;
-    /// empty without.
-    pub nominal_positions: Vec<Vec<f64>>,
+    /// With a tube: the nominal state `x̄` at every output sample; empty
+    /// without.
+    pub nominal_states: Vec<Vec<f64>>,
 }
 
 /// The execution of all plans together.

@@ -11,6 +11,7 @@
 //! | `timeline-<robot>.svg` | the observed word's atoms and the `F[a,b]` windows of `φ_i` (and `φ̄_i`) |
 //! | `trajectories.csv` | time, each robot's position and input |
 //! | `distances.csv` | time, each pair's clearance `‖x_i − x_j‖ − 𝔯_i − 𝔯_j`, their minimum |
+//! | `tube.csv` | with a tube: time, each tubed robot's real state `x` and nominal state `x̄` |
 //!
 //! The maps are drawn only for a planar workspace.
 
@@ -91,6 +92,7 @@ fn files_of<M: Model>(
     }
     files.push(traces::trajectories(team, execution));
     files.extend(traces::distances(team, execution));
+    files.extend(traces::tube(team, execution));
     Ok(files)
 }
 

@@ -7,12 +7,12 @@
 //! [workspace]    # lower, upper: the box W
 //! [[rois]]       # name, centre, radius, labels (for every robot), unsafe
 //! [[classes]]    # name, model (as tube-nmpc's [model]), position, radius, rest,
-//!                # input, velocity, sampling, horizon, substeps, q, r, p, integral
+//!                # input, velocity, sampling, horizon, substeps, q, r, p, integral, tube
 //! [[robots]]     # name, class, start (a RoI) | position | initial, sensing, labels, formula
 //! [random]       # instead of [[rois]] and [[robots]]: a random workspace and team
 //! [transitions]  # time_limit (Algorithm 2)
 //! [planning]     # dwell, replan_rounds (Algorithm 3)
-//! [execution]    # duration, samples_per_period, margin
+//! [execution]    # duration, samples_per_period, margin, disturbance, tube (default of [[classes]] tube)
 //! [thesis]       # transition_times as printed, compared in the summary
 //! ```
 //!
@@ -86,6 +86,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         &outcome,
         &timings,
         settings.pipeline.semantics,
+        &settings.execution.tubes,
     );
     if options.write_files {
         report.files =

@@ -102,6 +102,8 @@ pub(super) struct RawClass {
     /// Multiply `Q` and `R` by `h` (the rectangle rule for (7.8a)).
     #[serde(default)]
     pub(super) integral: bool,
+    /// This class's tube in the execution (instead of `[execution] tube`).
+    pub(super) tube: Option<Spanned<RawTube>>,
 }
 
 fn one() -> usize {
@@ -188,13 +190,15 @@ pub(super) struct RawExecution {
     pub(super) margin: Option<f64>,
     /// A bounded additive disturbance on the simulated plants.
     pub(super) disturbance: Option<RawDisturbance>,
-    /// The tube of Chapter 4 on the execution.
+    /// The tube of Chapter 4 for every class without its own.
     pub(super) tube: Option<RawTube>,
 }
 
-/// `{ gain, radius }`: the tube feedback `κ = −k (x − x̄)` (or (D.8) for
-/// second-order classes) and the tube radius (default `δ̃ / k` for the
-/// world-frame omnidirectional robot, `ẋ = u`).
+/// `{ gain, radius }`: the tube feedback `κ = −k (x − x̄)` (rotated into
+/// the body frame for the body-frame omnidirectional robot, (D.8) for
+/// second-order classes) and the tube radius (derived for the
+/// omnidirectional robot: `δ̃ / k` for `ẋ = u`, `δ̃ / (k − L)` for
+/// `ẋ = R(θ) u`).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawTube {

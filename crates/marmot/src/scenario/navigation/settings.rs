@@ -9,7 +9,8 @@ use dynamics::Model;
 use mitl::{Formula, Time};
 use navigation::pipeline::PipelineSettings;
 use navigation::{
-    BoundedDisturbance, ExecutionSettings, NavError, Route, TransitionSettings, Tube,
+    BoundedDisturbance, ExecutionSettings, Feedback, NavError, RobotClass, Route,
+    TransitionSettings, Tube,
 };
 
 use super::build::Built;
@@ -101,12 +102,11 @@ impl Settings {
                     seed: d.seed,
                 });
             }
-            if let Some(t) = &x.tube {
-                let tube = tube(built, t, x.disturbance.as_ref().map(|d| d.bound))
-                    .map_err(|what| source.error_at(e.span(), format!("tube: {what}")))?;
-                execution.tube = Some(tube);
-            }
         }
+        let bound = execution.disturbance.map(|d| d.bound);
+        execution.tubes = tubes(source, raw, built, bound)?;
+        navigation::tube::check_team(&built.team, &execution)
+            .map_err(|e| built.spans.locate(source, &e))?;
         let mut pipeline = PipelineSettings {
             semantics: options.semantics.unwrap_or(raw.semantics.into()),
             ..PipelineSettings::default()
@@ -227,51 +227,92 @@ fn reach(built: &Built) -> Option<f64> {
     Some(reach)
 }
 
-/// The tube of `[execution] tube = { gain, radius }`: `κ = −k (x − x̄)`
-/// (4.12) when every class has as many inputs as states, (D.8) when every
-/// class has twice as many states (`[x; v]`). The radius, if not given, is
-/// `δ̃ / k` with `δ̃ = bound √n` ([`Tube::integrator`]), which holds for
-/// `ẋ = u` only: every class must then be the world-frame omnidirectional
-/// robot.
-fn tube(built: &Built, raw: &RawTube, bound: Option<f64>) -> Result<Tube, String> {
+/// The tube of every class: its own `[[classes]] tube`, else
+/// `[execution] tube`, else none; each error located at the table that
+/// gave the tube.
+fn tubes(
+    source: &Source,
+    raw: &RawScenario,
+    built: &Built,
+    bound: Option<f64>,
+) -> Result<Vec<Option<Tube>>, Located> {
+    let default = raw
+        .execution
+        .as_ref()
+        .and_then(|e| e.get_ref().tube.as_ref().map(|t| (t, e.span())));
+    let mut out = Vec::with_capacity(built.team.classes().len());
+    for (class, entry) in built.team.classes().iter().zip(&raw.classes) {
+        let given = entry
+            .get_ref()
+            .tube
+            .as_ref()
+            .map(|t| (t.get_ref(), t.span()));
+        let Some((t, span)) = given.or(default.clone()) else {
+            out.push(None);
+            continue;
+        };
+        let tube = tube(class, t, bound.unwrap_or(0.0))
+            .map_err(|what| source.error_at(span, format!("class {}: tube: {what}", class.name)))?;
+        out.push(Some(tube));
+    }
+    Ok(if out.iter().all(Option::is_none) {
+        Vec::new()
+    } else {
+        out
+    })
+}
+
+/// The tube `{ gain, radius }` of `class` under a disturbance of `bound`
+/// per component. The feedback follows the model: for the
+/// omnidirectional robot, (4.12) on `ẋ = u` ([`Tube::integrator`],
+/// `r = δ̃ / k`) or rotated into the body frame on `ẋ = R(θ) u`
+/// ([`Tube::body_frame`], `r = δ̃ / (k − L)`), where a given `radius`
+/// may only be larger than the derived one; for any other model
+/// `Proportional` (4.12) with one input per state or `PositionVelocity`
+/// (D.8) with two states per input, and `radius` required.
+fn tube(class: &RobotClass<Plant>, raw: &RawTube, bound: f64) -> Result<Tube, String> {
     let k = raw.gain;
     if !(k.is_finite() && k > 0.0) {
         return Err(format!("gain = {k}: a positive number"));
     }
-    let classes = built.team.classes();
-    let dims: Vec<(usize, usize)> = classes
-        .iter()
-        .map(|c| (c.model.state_dim(), c.model.input_dim()))
-        .collect();
-    let feedback = if dims.iter().all(|&(n, m)| n == m) && dims.windows(2).all(|w| w[0] == w[1]) {
-        TubeFeedback::Proportional {
-            gain: k,
-            directions: vec![1.0; dims[0].0],
+    if let Some(r) = raw.radius.filter(|r| !(r.is_finite() && *r >= 0.0)) {
+        return Err(format!("radius = {r}: a non-negative distance"));
+    }
+    let (n, m) = (class.model.state_dim(), class.model.input_dim());
+    let derived = match class.model {
+        Plant::Omnidirectional(Omnidirectional { body_frame: false }) => {
+            Tube::integrator(k, n, bound)
         }
-    } else if dims.iter().all(|&(n, m)| n == 2 * m) {
-        TubeFeedback::PositionVelocity { gain: k }
-    } else {
-        return Err("the classes need one state per input (first order, all of one size) or two (second order)".into());
-    };
-    let radius = match raw.radius {
-        Some(r) if r.is_finite() && r >= 0.0 => r,
-        Some(r) => return Err(format!("radius = {r}: a non-negative distance")),
-        None => {
-            let integrator = classes.iter().all(|c| {
-                matches!(
-                    c.model,
-                    Plant::Omnidirectional(Omnidirectional { body_frame: false })
-                )
+        Plant::Omnidirectional(Omnidirectional { body_frame: true }) => {
+            Tube::body_frame(k, &class.input_bounds, bound)
+        }
+        _ => {
+            let feedback = if n == m {
+                TubeFeedback::Proportional {
+                    gain: k,
+                    directions: vec![1.0; n],
+                }
+            } else if n == 2 * m {
+                TubeFeedback::PositionVelocity { gain: k }
+            } else {
+                return Err(format!("the model has {n} states and {m} inputs: a tube needs one state per input (first order) or two (second order)"));
+            };
+            let radius = raw.radius.ok_or("give `radius`: Marmot derives it only for the omnidirectional model (docs/navigation.md, Tube)")?;
+            return Ok(Tube {
+                feedback: Feedback::Direct(feedback),
+                radius,
             });
-            if !integrator {
-                return Err("no `radius` given, and δ̃ / k is only known for `ẋ = u` (the omnidirectional model with `body_frame = false`)".into());
-            }
-            Tube::integrator(k, dims[0].0, bound.unwrap_or(0.0))
-                .map_err(|e| e.to_string())?
-                .radius
         }
-    };
-    Ok(Tube { feedback, radius })
+    }
+    .map_err(|e| e.to_string())?;
+    match raw.radius {
+        Some(r) if r < derived.radius => Err(format!(
+            "radius = {r} is below the bound {} that gain {k} guarantees for this model under the disturbance (docs/navigation.md, Tube)",
+            derived.radius
+        )),
+        Some(radius) => Ok(Tube { radius, ..derived }),
+        None => Ok(derived),
+    }
 }
 
 /// The online solver's real-time budget: 5 inner iterations per outer

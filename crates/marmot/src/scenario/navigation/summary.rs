@@ -7,11 +7,12 @@ use std::fmt::Write as _;
 use std::time::Duration;
 
 use dynamics::models::Plant;
+use dynamics::Model;
 use navigation::algorithm3::Treatment;
 use navigation::pipeline::Outcome;
 use navigation::synthesis::PlanStatus;
 use navigation::verify::Failure as CheckFailure;
-use navigation::{Entry, RobotId, RoiId, Route, Team, TransitionTable};
+use navigation::{Entry, RobotId, RoiId, Route, Team, TransitionTable, Tube};
 use serde_json::{json, Value};
 
 use super::build::Built;
@@ -26,8 +27,10 @@ pub(super) fn report(
     outcome: &Outcome,
     timings: &Timings,
     semantics: mitl::Semantics,
+    tubes: &[Option<Tube>],
 ) -> Report {
     let team = &built.team;
+    let tube = tube_json(team, outcome, tubes);
     let solves = SolveStats::of(outcome, built.h.to_f64());
     let thesis = thesis_json(raw, built, outcome);
     let clearances = unsafe_clearance(team, outcome);
@@ -45,6 +48,7 @@ pub(super) fn report(
         "executed_runs": runs_json(team, outcome),
         "verification": verification_json(team, outcome, &clearances),
         "solver": solves.json(),
+        "tube": tube,
         "timing": json!({
             "tables_s": timings.tables.as_secs_f64(),
             "planning_s": outcome.plans.iter().map(|p| p.time.as_secs_f64()).sum::<f64>(),
@@ -61,6 +65,7 @@ pub(super) fn report(
             timings,
             thesis: &summary["thesis_transition_times"],
             clearances: &clearances,
+            tube: &summary["tube"],
         },
     );
     Report {
@@ -448,6 +453,7 @@ struct Seen<'a> {
     timings: &'a Timings,
     thesis: &'a Value,
     clearances: &'a [Clearance],
+    tube: &'a Value,
 }
 
 fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) -> String {
@@ -550,6 +556,17 @@ fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) ->
             c.2
         );
     }
+    for r in seen.tube.as_array().into_iter().flatten() {
+        let _ = writeln!(
+            out,
+            "  tube: {} (class {}, k = {}, r = {:.4} m): max |x - nominal| {:.4} m",
+            r["robot"].as_str().unwrap_or(""),
+            r["class"].as_str().unwrap_or(""),
+            r["gain"],
+            r["radius"].as_f64().unwrap_or(f64::NAN),
+            r["max_deviation"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
     let _ = writeln!(
         out,
         "  online DFHOCP solves: {}, median {:.2} ms, p99 {:.2} ms, max {:.2} ms (h = {:.0} ms), {} fallback(s)",
@@ -571,4 +588,32 @@ fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) ->
         "figures and traces: add --out DIR (workspace.svg, inputs-*.svg, timeline-*.svg, CSV)"
     );
     out
+}
+
+/// Per robot of a class with a tube: its class, gain, radius and the
+/// largest `‖x − x̄‖` of the final execution; `null` without tubes.
+fn tube_json<M: Model>(team: &Team<M>, outcome: &Outcome, tubes: &[Option<Tube>]) -> Value {
+    if tubes.is_empty() {
+        return Value::Null;
+    }
+    let rows: Vec<Value> = team
+        .robot_ids()
+        .filter_map(|id| {
+            let class = team.robot(id).class;
+            let tube = tubes.get(class.0)?.as_ref()?;
+            let worst = outcome
+                .execution()
+                .robots
+                .get(id.0)
+                .map_or(0.0, |t| t.deviation.iter().copied().fold(0.0, f64::max));
+            Some(json!({
+                "robot": team.robot(id).name,
+                "class": team.classes()[class.0].name,
+                "gain": tube.gain(),
+                "radius": tube.radius,
+                "max_deviation": worst,
+            }))
+        })
+        .collect();
+    Value::Array(rows)
 }

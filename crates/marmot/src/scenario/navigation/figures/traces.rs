@@ -2,7 +2,9 @@
 //! execution (the data of Figs. 7.5-7.16): `trajectories.csv` with each
 //! robot's position and the input it applied, `distances.csv` with every
 //! pair's clearance `‖x_i − x_j‖ − 𝔯_i − 𝔯_j` (negative: the balls meet)
-//! and the smallest of them, so that the closest approach can be read off.
+//! and the smallest of them, so that the closest approach can be read off;
+//! with a tube, `tube.csv` with the real and the nominal state of every
+//! robot that has one (Chapter 4: `‖x − x̄‖` stays within the radius).
 
 use dynamics::Model;
 use navigation::{distance, Execution, RobotId, Team};
@@ -107,4 +109,44 @@ fn input<M: Model>(team: &Team<M>, execution: &Execution, id: RobotId, s: usize)
         Some(u) if u.len() == m => u.clone(),
         _ => vec![f64::NAN; m],
     }
+}
+
+/// `tube.csv`: `t`, then per robot with a tube `<robot>_state1…` (the real
+/// state `x`) and `<robot>_nominal1…` (the nominal `x̄`), all state
+/// components; `None` when no robot has a tube.
+pub(super) fn tube<M: Model>(team: &Team<M>, execution: &Execution) -> Option<OutputFile> {
+    let tubed: Vec<RobotId> = team
+        .robot_ids()
+        .filter(|id| {
+            execution
+                .robots
+                .get(id.0)
+                .is_some_and(|t| !t.nominal_states.is_empty())
+        })
+        .collect();
+    if tubed.is_empty() {
+        return None;
+    }
+    let mut header = vec!["t".to_string()];
+    for &id in &tubed {
+        let (name, n) = (&team.robot(id).name, team.class_of(id).model.state_dim());
+        header.extend((1..=n).map(|k| format!("{name}_state{k}")));
+        header.extend((1..=n).map(|k| format!("{name}_nominal{k}")));
+    }
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let rows = (0..execution.times.len()).map(|s| {
+        let mut row = vec![execution.times[s]];
+        for &id in &tubed {
+            let trace = &execution.robots[id.0];
+            let n = team.class_of(id).model.state_dim();
+            for states in [&trace.states, &trace.nominal_states] {
+                match states.get(s) {
+                    Some(x) => row.extend(x),
+                    None => row.extend(std::iter::repeat_n(f64::NAN, n)),
+                }
+            }
+        }
+        row
+    });
+    Some(OutputFile::csv("tube.csv", &header, rows))
 }
