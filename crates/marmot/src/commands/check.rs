@@ -46,6 +46,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
             args.semantics
         ),
         files,
+        animation: None,
     })
 }
 

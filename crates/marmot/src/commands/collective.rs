@@ -38,5 +38,6 @@ pub fn run(args: &CollectiveArgs) -> anyhow::Result<Report> {
         summary: json!({"agents": raw.keys().collect::<Vec<_>>(), "collective_word": word}),
         text,
         files: Vec::new(),
+        animation: None,
     })
 }

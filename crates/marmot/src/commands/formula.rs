@@ -36,5 +36,6 @@ pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
         summary,
         text,
         files: Vec::new(),
+        animation: None,
     })
 }

@@ -55,6 +55,7 @@ pub fn run(args: &TranslateArgs) -> anyhow::Result<Report> {
             contents: text.clone(),
         }],
         text,
+        animation: None,
     })
 }
 

@@ -1,9 +1,12 @@
 //! The one report module every command goes through: a concise text summary
-//! or JSON on standard output, and with `--out DIR` a `summary.json` plus the
-//! command's other files (traces as CSV, figures as SVG).
+//! or JSON on standard output, and with `--out DIR` a `summary.json`, the
+//! command's other files (traces as CSV, figures as SVG) and `index.html`,
+//! all of it on one page ([`page`], `docs/report.md`).
 
+pub mod animation;
 pub mod csv;
 pub mod figure;
+pub mod page;
 pub mod plane;
 pub mod word_timeline;
 
@@ -12,6 +15,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use serde_json::Value;
 
+use animation::Animation;
 use figure::{Figure, FigureError, Timeline};
 
 /// How results are printed on standard output.
@@ -100,6 +104,8 @@ pub struct Report {
     pub text: String,
     /// Further files for `--out`.
     pub files: Vec<OutputFile>,
+    /// The run in the plane, animated on `index.html` (kinds that move robots).
+    pub animation: Option<Animation>,
 }
 
 impl Report {
@@ -120,7 +126,13 @@ impl Report {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create output directory {}", dir.display()))?;
         let summary = serde_json::to_string_pretty(&self.summary)? + "\n";
-        let all = std::iter::once((Path::new("summary.json"), summary.as_str())).chain(
+        let index = page::page(self);
+        let all = [
+            (Path::new("summary.json"), summary.as_str()),
+            (Path::new("index.html"), index.as_str()),
+        ]
+        .into_iter()
+        .chain(
             self.files
                 .iter()
                 .map(|f| (f.name.as_path(), f.contents.as_str())),
@@ -182,6 +194,7 @@ mod tests {
                 OutputFile::svg("figures/x.svg", &figure).expect("draws"),
                 OutputFile::csv("traces/x.csv", &["t", "x"], [vec![0.0, 1.0]]),
             ],
+            animation: None,
         };
         let dir = std::env::temp_dir().join(format!("marmot-report-{}", std::process::id()));
         report.write(&dir).expect("writes");
@@ -189,6 +202,7 @@ mod tests {
         assert!(read("figures/x.svg").starts_with("<svg"));
         assert_eq!(read("traces/x.csv"), "t,x\n0,1\n");
         assert_eq!(read("summary.json"), "{}\n");
+        assert!(read("index.html").contains("<figcaption><a href=\"figures/x.svg\">"));
         std::fs::remove_dir_all(&dir).expect("cleaned up");
     }
 }

@@ -69,8 +69,9 @@ pub enum Mark {
 }
 
 /// The `k`-th colour of the shared palette without its grey, which the
-/// regions use.
-fn agent_colour(k: usize) -> RGBColor {
+/// regions use: robot `k`'s colour on every map and in the report's
+/// animation.
+pub(super) fn agent_colour(k: usize) -> RGBColor {
     let colours: Vec<RGBColor> = PALETTE.into_iter().filter(|&c| c != GREY).collect();
     colours[k % colours.len()]
 }

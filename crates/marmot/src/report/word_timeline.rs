@@ -17,7 +17,7 @@ use super::figure::Timeline;
 /// How many repetitions of a cycle are drawn at least.
 const PERIODS: u64 = 3;
 /// The most letters drawn: more would not be told apart on 900 px anyway.
-const MAX_LETTERS: usize = 1000;
+pub(super) const MAX_LETTERS: usize = 1000;
 
 /// The timeline of `word` with a row per atom of `formulas`.
 ///
@@ -58,8 +58,9 @@ pub fn word_timeline(title: &str, word: &TimedWord, formulas: &[&Formula]) -> Op
 }
 
 /// The letters drawn, and the time the drawing ends: a finite word's last
-/// letter, or the first letter of a lasso past the horizon.
-fn shown(word: &TimedWord, formulas: &[&Formula]) -> Option<(Vec<Letter>, Time)> {
+/// letter, or the first letter of a lasso past the horizon. The report
+/// page's word marks are these letters too.
+pub(super) fn shown(word: &TimedWord, formulas: &[&Formula]) -> Option<(Vec<Letter>, Time)> {
     let Some(cycle) = word.cycle() else {
         let end = word.prefix().last()?.time;
         return Some((word.prefix().to_vec(), end));

@@ -417,5 +417,6 @@ fn report(source: &Source, raw: &RawScenario, checks: &[Check], rows: &[Row<'_>]
         summary,
         text,
         files: Vec::new(),
+        animation: None,
     }
 }

@@ -144,6 +144,7 @@ pub(super) fn report(raw: &RawScenario, o: &Outcome<'_>) -> Report {
         text: text(o, method),
         summary,
         files: Vec::new(),
+        animation: None,
     }
 }
 

@@ -59,6 +59,7 @@ impl Outcome<'_> {
             summary,
             text: self.text(closest),
             files: Vec::new(),
+            animation: None,
         }
     }
 

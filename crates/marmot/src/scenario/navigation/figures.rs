@@ -14,6 +14,7 @@
 //!
 //! The maps are drawn only for a planar workspace.
 
+mod animation;
 mod inputs;
 mod map;
 mod timeline;
@@ -25,6 +26,7 @@ use navigation::pipeline::Outcome;
 use navigation::timed_run::{observed_run, ObservedRun};
 use navigation::{Execution, Team};
 
+pub(super) use self::animation::animation;
 use self::timeline::Relaxed;
 use crate::report::figure::FigureError;
 use crate::report::OutputFile;

@@ -90,6 +90,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     if options.write_files {
         report.files =
             figures::files(&built.team, &outcome).map_err(|e| source.error(e.to_string()))?;
+        report.animation = figures::animation(&built.team, &outcome);
     }
     Ok(report)
 }

@@ -68,6 +68,7 @@ pub(super) fn report(
         summary,
         text,
         files: Vec::new(),
+        animation: None,
     }
 }
 

@@ -58,6 +58,7 @@ pub fn report(
         summary,
         text: text + &stats_text(stats, elapsed),
         files: Vec::new(),
+        animation: None,
     }
 }
 

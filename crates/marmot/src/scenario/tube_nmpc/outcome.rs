@@ -136,6 +136,7 @@ impl<'a> Outcome<'a> {
             summary,
             text: self.text(),
             files: Vec::new(),
+            animation: None,
         }
     }
 

@@ -1,0 +1,272 @@
+//! A run in the plane as the report page animates it: the robots' positions
+//! at a bounded number of instants, with their balls (body radius) or tubes
+//! (the ball of radius `r` around the nominal state, (4.11)), predicted
+//! trajectories where the run records them, the regions, and the links
+//! between neighbours; and below it the timed words (Def. 2.10) the
+//! formulas were checked on, one mark per letter, with their verdicts.
+//!
+//! The data go into the page as JSON; the page's script draws them. A kind
+//! builds an [`Animation`] with [`Animation::sampled`], which asks for at
+//! most [`MAX_FRAMES`] frames whatever the length of the run.
+
+use mitl::{Formula, TimedWord};
+use serde::Serialize;
+
+use super::plane::agent_colour;
+use super::word_timeline;
+
+/// The most frames an animation holds: a few per second of playback over
+/// a minute is plenty, and it bounds the page's size on long runs.
+pub const MAX_FRAMES: usize = 400;
+
+/// A run in the plane, downsampled.
+#[derive(Clone, Debug, Serialize)]
+pub struct Animation {
+    /// The shown part of the plane: `[[x0, x1], [y0, y1]]`.
+    pub view: [[f64; 2]; 2],
+    /// Drawn under the robots.
+    pub regions: Vec<Region>,
+    /// One per robot, in the order of the frames' entries.
+    pub robots: Vec<Robot>,
+    /// In time order; at most [`MAX_FRAMES`].
+    pub frames: Vec<Frame>,
+    /// How many samples the run had (frames were picked among them).
+    pub samples: usize,
+    /// The timed words checked, with their verdicts.
+    pub words: Vec<Word>,
+}
+
+/// A region: a disc (a RoI, (7.1)) or a box (a workspace, a state set).
+#[derive(Clone, Debug, Serialize)]
+pub struct Region {
+    /// Written at its centre; empty for none.
+    pub name: String,
+    /// The shape.
+    pub shape: Shape,
+    /// A region to avoid (drawn in the danger fill).
+    pub unsafe_region: bool,
+}
+
+/// The shape of a [`Region`].
+#[derive(Clone, Debug, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shape {
+    /// `{p : ‖p − centre‖ ≤ radius}`.
+    Disc {
+        /// The centre.
+        centre: [f64; 2],
+        /// The radius.
+        radius: f64,
+    },
+    /// `[lo, hi]`, outlined only.
+    Box {
+        /// The lower corner.
+        lo: [f64; 2],
+        /// The upper corner.
+        hi: [f64; 2],
+    },
+}
+
+/// What is drawn around each robot's position.
+#[derive(Clone, Debug, Serialize)]
+pub struct Robot {
+    /// Its name, shown in the legend.
+    pub name: String,
+    /// Its colour as `#rrggbb`: the colour of its track on the maps.
+    pub colour: String,
+    /// Its body's radius (the ball around its position); 0 for a point.
+    pub radius: f64,
+    /// The tube's radius around the nominal position, when it has one.
+    pub tube: Option<f64>,
+    /// Its target, marked with an ×.
+    pub target: Option<[f64; 2]>,
+}
+
+impl Robot {
+    /// Robot `k` of a team, coloured as on the maps.
+    pub fn new(k: usize, name: impl Into<String>, radius: f64) -> Robot {
+        let c = agent_colour(k);
+        Robot {
+            name: name.into(),
+            colour: format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2),
+            radius,
+            tube: None,
+            target: None,
+        }
+    }
+}
+
+/// The team at one instant.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Frame {
+    /// The time.
+    pub t: f64,
+    /// Each robot's position.
+    pub positions: Vec<[f64; 2]>,
+    /// Each robot's nominal position (the tube's centre); empty without tubes.
+    pub nominal: Vec<[f64; 2]>,
+    /// Each robot's predicted trajectory; empty when the run records none.
+    pub predicted: Vec<Vec<[f64; 2]>>,
+    /// Pairs of robots linked as neighbours at this instant.
+    pub links: Vec<[usize; 2]>,
+}
+
+/// A timed word with the verdict of a formula on it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Word {
+    /// Whose word: a robot's name, or the word's.
+    pub name: String,
+    /// The formula, as written.
+    pub formula: String,
+    /// Its verdict on the word (`satisfied`, `violated`, `inconclusive`...).
+    pub verdict: String,
+    /// The letters shown, in time order: one mark each.
+    pub letters: Vec<WordLetter>,
+    /// The end of the shown span.
+    pub end: f64,
+    /// Letters past the first [`word_timeline::MAX_LETTERS`] were left out.
+    pub truncated: bool,
+}
+
+/// One position of a timed word.
+#[derive(Clone, Debug, Serialize)]
+pub struct WordLetter {
+    /// `τ(l)`.
+    pub t: f64,
+    /// `σ(l)`: the propositions that hold.
+    pub props: Vec<String>,
+}
+
+impl Word {
+    /// The letters of `word` that the timeline figure of `formula` shows
+    /// ([`word_timeline::shown`]); `None` when it shows none.
+    pub fn new(name: &str, word: &TimedWord, formula: &Formula, verdict: &str) -> Option<Word> {
+        let (letters, end) = word_timeline::shown(word, &[formula])?;
+        Some(Word {
+            name: name.to_string(),
+            formula: formula.to_string(),
+            verdict: verdict.to_string(),
+            letters: letters
+                .iter()
+                .take(word_timeline::MAX_LETTERS)
+                .map(|l| WordLetter {
+                    t: l.time.to_f64(),
+                    props: l.props.iter().cloned().collect(),
+                })
+                .collect(),
+            end: end.to_f64(),
+            truncated: letters.len() > word_timeline::MAX_LETTERS,
+        })
+    }
+}
+
+impl Animation {
+    /// An animation of a run of `samples` samples, asking `frame` only for
+    /// the at most [`MAX_FRAMES`] samples shown: evenly spaced, the first
+    /// and the last among them.
+    pub fn sampled(
+        view: [[f64; 2]; 2],
+        regions: Vec<Region>,
+        robots: Vec<Robot>,
+        samples: usize,
+        frame: impl FnMut(usize) -> Frame,
+    ) -> Animation {
+        Animation {
+            view,
+            regions,
+            robots,
+            frames: picked(samples).map(frame).collect(),
+            samples,
+            words: Vec::new(),
+        }
+    }
+
+    /// The animation as JSON that can sit inside a `<script>` element
+    /// (`</` written `<\/`).
+    pub fn to_script_json(&self) -> String {
+        serde_json::to_string(self)
+            .unwrap_or_else(|_| "null".into())
+            .replace("</", "<\\/")
+    }
+}
+
+/// The sample indices shown of `samples`: all when at most [`MAX_FRAMES`],
+/// else [`MAX_FRAMES`] evenly spaced from the first to the last.
+fn picked(samples: usize) -> impl Iterator<Item = usize> {
+    let shown = samples.min(MAX_FRAMES);
+    (0..shown).map(move |k| {
+        if shown < 2 {
+            k
+        } else {
+            (k * (samples - 1) + (shown - 1) / 2) / (shown - 1)
+        }
+    })
+}
+
+/// The pairs `(i, j)`, `i < j`, of `positions` within `reach(i)` of each other
+/// (Def. 3.1's sensing: either robot sensing the other links them).
+pub fn links_within(positions: &[[f64; 2]], reach: impl Fn(usize) -> f64) -> Vec<[usize; 2]> {
+    let mut out = Vec::new();
+    for i in 0..positions.len() {
+        for j in i + 1..positions.len() {
+            let d = (positions[i][0] - positions[j][0]).hypot(positions[i][1] - positions[j][1]);
+            if d <= reach(i).max(reach(j)) {
+                out.push([i, j]);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_runs_are_cut_to_the_frame_limit_keeping_both_ends() {
+        let shown: Vec<usize> = picked(100_000).collect();
+        assert_eq!(shown.len(), MAX_FRAMES);
+        assert_eq!((shown[0], *shown.last().expect("frames")), (0, 99_999));
+        assert!(shown.windows(2).all(|w| w[0] < w[1]), "increasing");
+        assert_eq!(picked(3).collect::<Vec<_>>(), [0, 1, 2]);
+        assert_eq!(picked(0).count(), 0);
+    }
+
+    #[test]
+    fn only_the_picked_samples_are_asked_for() {
+        let mut asked = 0;
+        let a = Animation::sampled([[0.0, 1.0]; 2], Vec::new(), Vec::new(), 10_000, |k| {
+            asked += 1;
+            Frame {
+                t: k as f64,
+                ..Frame::default()
+            }
+        });
+        assert_eq!(asked, MAX_FRAMES);
+        assert_eq!(a.frames.last().map(|f| f.t), Some(9_999.0));
+    }
+
+    #[test]
+    fn neighbours_are_linked_within_the_larger_sensing_radius() {
+        let p = [[0.0, 0.0], [1.0, 0.0], [5.0, 0.0]];
+        assert_eq!(links_within(&p, |_| 1.5), [[0, 1]]);
+        assert_eq!(
+            links_within(&p, |i| if i == 2 { 4.5 } else { 0.5 }),
+            [[1, 2]]
+        );
+    }
+
+    #[test]
+    fn script_json_cannot_close_its_element() {
+        let mut a = Animation::sampled([[0.0, 1.0]; 2], Vec::new(), Vec::new(), 0, |_| {
+            Frame::default()
+        });
+        a.robots.push(Robot::new(0, "</script><b>", 0.1));
+        let json = a.to_script_json();
+        assert!(
+            !json.contains("</") && json.contains("<\\/script>"),
+            "{json}"
+        );
+        assert_eq!(a.robots[0].colour, "#1f77b4");
+    }
+}

@@ -1,0 +1,137 @@
+// The report's animation: draws the run embedded as JSON in #animation-data
+// (see report/animation.rs for its shape) with a time slider and play/pause.
+(function () {
+  'use strict';
+  const data = document.getElementById('animation-data');
+  if (!data) return;
+  const A = JSON.parse(data.textContent);
+  if (!A || A.frames.length === 0) return;
+  const NS = 'http://www.w3.org/2000/svg';
+  const node = (tag, attrs, parent) => {
+    const e = document.createElementNS(NS, tag);
+    for (const k in attrs) e.setAttribute(k, attrs[k]);
+    if (parent) parent.appendChild(e);
+    return e;
+  };
+  const html = (tag, attrs, parent) => {
+    const e = document.createElement(tag);
+    for (const k in attrs) e.setAttribute(k, attrs[k]);
+    if (parent) parent.appendChild(e);
+    return e;
+  };
+  const [[x0, x1], [y0, y1]] = A.view;
+  const size = Math.max(x1 - x0, y1 - y0);
+  const flip = (y) => y0 + y1 - y;
+  const pts = (list) => list.map((p) => p[0] + ',' + flip(p[1])).join(' ');
+  const player = document.getElementById('player');
+
+  const controls = html('div', { class: 'controls' }, player);
+  const play = html('button', { id: 'play', type: 'button' }, controls);
+  play.textContent = 'Play';
+  const slider = html('input', { id: 'slider', type: 'range', min: 0, max: A.frames.length - 1, value: 0, step: 1 }, controls);
+  const clock = html('span', { class: 'time', id: 'time' }, controls);
+
+  // One unit is as long on both axes: the view box is in the plane's units.
+  const map = node('svg', { class: 'map', id: 'map', viewBox: [x0, y0, x1 - x0, y1 - y0].join(' '), preserveAspectRatio: 'xMidYMid meet' }, player);
+  const thin = { 'vector-effect': 'non-scaling-stroke' };
+  for (const r of A.regions) {
+    const fill = r.unsafe_region ? '#f4bebe' : '#d7d7d7';
+    let cx, cy;
+    if (r.shape.disc) {
+      const d = r.shape.disc;
+      [cx, cy] = [d.centre[0], flip(d.centre[1])];
+      node('circle', Object.assign({ cx, cy, r: d.radius, fill, stroke: '#6e6e6e', 'stroke-width': 1 }, thin), map);
+    } else {
+      const b = r.shape.box;
+      node('rect', Object.assign({ x: b.lo[0], y: flip(b.hi[1]), width: b.hi[0] - b.lo[0], height: b.hi[1] - b.lo[1], fill: 'none', stroke: '#888', 'stroke-width': 1 }, thin), map);
+      [cx, cy] = [(b.lo[0] + b.hi[0]) / 2, flip((b.lo[1] + b.hi[1]) / 2)];
+    }
+    if (r.name) {
+      const t = node('text', { x: cx, y: cy, 'font-size': size * 0.025, 'text-anchor': 'middle', 'dominant-baseline': 'middle', fill: '#333' }, map);
+      t.textContent = r.name;
+    }
+  }
+  const layer = () => node('g', {}, map);
+  const [trails, links, tubes, balls, predicted, marks] = [layer(), layer(), layer(), layer(), layer(), layer()];
+  const cross = size * 0.012;
+  const robots = A.robots.map((r) => {
+    if (r.target) {
+      const [tx, ty] = [r.target[0], flip(r.target[1])];
+      node('path', Object.assign({ d: `M${tx - cross},${ty - cross}L${tx + cross},${ty + cross}M${tx - cross},${ty + cross}L${tx + cross},${ty - cross}`, stroke: r.colour, 'stroke-width': 3 }, thin), marks);
+    }
+    return {
+      trail: node('polyline', Object.assign({ fill: 'none', stroke: r.colour, 'stroke-width': 2 }, thin), trails),
+      tube: r.tube ? node('circle', Object.assign({ r: r.tube, fill: 'none', stroke: r.colour, 'stroke-width': 1.5, 'stroke-dasharray': '4 3' }, thin), tubes) : null,
+      ball: r.radius > 0 ? node('circle', Object.assign({ r: r.radius, fill: r.colour, 'fill-opacity': 0.2, stroke: r.colour, 'stroke-width': 1.5 }, thin), balls) : null,
+      predicted: node('polyline', Object.assign({ fill: 'none', stroke: r.colour, 'stroke-width': 1, 'stroke-dasharray': '2 2' }, thin), predicted),
+      mark: node('circle', Object.assign({ r: size * 0.012, fill: r.colour, stroke: '#fff', 'stroke-width': 1, class: 'robot' }, thin), marks),
+    };
+  });
+  const legend = html('div', { class: 'legend' }, player);
+  for (const r of A.robots) {
+    const item = html('span', {}, legend);
+    html('span', { class: 'swatch', style: 'background:' + r.colour }, item);
+    item.appendChild(document.createTextNode(r.name + (r.tube ? ' (dashed: tube)' : '')));
+  }
+
+  // The timed words: one row each, one mark per letter, a cursor at the time.
+  const words = A.words || [];
+  const t0 = A.frames[0].t;
+  const t1 = Math.max(A.frames[A.frames.length - 1].t, ...words.map((w) => w.end));
+  const W = 1000, left = 10, right = 990, row = 46;
+  const tx = (t) => left + (t1 > t0 ? (t - t0) / (t1 - t0) : 0) * (right - left);
+  let cursor = null;
+  if (words.length > 0) {
+    const strip = node('svg', { class: 'words', id: 'words', viewBox: `0 0 ${W} ${row * words.length + 20}` }, player);
+    words.forEach((w, i) => {
+      const y = row * i + 34;
+      const label = node('text', { x: left, y: y - 14, 'font-size': 13, fill: '#222' }, strip);
+      label.textContent = `${w.name}: ${w.formula} — ${w.verdict}` + (w.truncated ? ' (first letters only)' : '');
+      node('line', { x1: tx(t0), x2: tx(w.end), y1: y, y2: y, stroke: '#999' }, strip);
+      for (const l of w.letters) {
+        const m = node('line', { x1: tx(l.t), x2: tx(l.t), y1: y - 6, y2: y + 6, stroke: l.props.length ? '#1f77b4' : '#999', 'stroke-width': 2 }, strip);
+        node('title', {}, m).textContent = `t = ${l.t}: {${l.props.join(', ')}}`;
+      }
+    });
+    cursor = node('line', { y1: 0, y2: row * words.length + 20, stroke: '#d62728', 'stroke-width': 1.5 }, strip);
+  }
+
+  function show(k) {
+    const f = A.frames[k];
+    clock.textContent = 't = ' + f.t.toFixed(2) + ' s';
+    robots.forEach((r, i) => {
+      const p = f.positions[i];
+      if (!p) return;
+      const [x, y] = [p[0], flip(p[1])];
+      r.mark.setAttribute('cx', x);
+      r.mark.setAttribute('cy', y);
+      if (r.ball) { r.ball.setAttribute('cx', x); r.ball.setAttribute('cy', y); }
+      const c = f.nominal[i];
+      if (r.tube && c) { r.tube.setAttribute('cx', c[0]); r.tube.setAttribute('cy', flip(c[1])); }
+      r.predicted.setAttribute('points', f.predicted[i] ? pts(f.predicted[i]) : '');
+      r.trail.setAttribute('points', pts(A.frames.slice(0, k + 1).map((g) => g.positions[i]).filter(Boolean)));
+    });
+    links.replaceChildren();
+    for (const [i, j] of f.links) {
+      const [p, q] = [f.positions[i], f.positions[j]];
+      node('line', Object.assign({ x1: p[0], y1: flip(p[1]), x2: q[0], y2: flip(q[1]), stroke: '#555', 'stroke-width': 1, 'stroke-opacity': 0.6 }, thin), links);
+    }
+    if (cursor) { cursor.setAttribute('x1', tx(f.t)); cursor.setAttribute('x2', tx(f.t)); }
+  }
+
+  let timer = null;
+  const stop = () => { clearInterval(timer); timer = null; play.textContent = 'Play'; };
+  play.addEventListener('click', () => {
+    if (timer) { stop(); return; }
+    if (+slider.value >= A.frames.length - 1) slider.value = 0;
+    play.textContent = 'Pause';
+    timer = setInterval(() => {
+      const k = +slider.value + 1;
+      if (k >= A.frames.length) { stop(); return; }
+      slider.value = k;
+      show(k);
+    }, 50);
+  });
+  slider.addEventListener('input', () => { stop(); show(+slider.value); });
+  show(0);
+})();
