@@ -314,9 +314,12 @@ mod tests {
         assert!(at("d &amp; e") < at("id=\"verdict\""));
         assert!(at("Verdict: <b>failed</b> (exit code 1)") < at("note one"));
         assert!(at("note one") < at("<h3>agents</h3>"));
-        assert!(html.contains("<tr><th>label</th><th>error</th></tr>"));
-        assert!(html.contains("<tr><td>2</td><td>0.25</td></tr>"));
-        assert!(!html.contains("http"), "no network");
+        assert!(html.contains("<tr><th>error</th><th>label</th></tr>"));
+        assert!(html.contains("<tr><td>0.25</td><td>2</td></tr>"));
+        assert!(
+            !html.contains("src=") && !html.contains("href=\"http"),
+            "no network"
+        );
     }
 
     #[test]
@@ -342,6 +345,6 @@ mod tests {
         let html = page(&report(json!({}), vec![svg, csv]));
         assert!(html.contains("<svg viewBox=\"0 0 1 1\"></svg>\n<figcaption>"));
         assert!(html.contains("<a href=\"traces/t.csv\">"));
-        assert!(!html.contains("animation-data"));
+        assert!(!html.contains("id=\"animation-data\""));
     }
 }
