@@ -1,0 +1,419 @@
+//! `index.html` in a real browser: Debian's Chromium, headless, driven over
+//! the DevTools protocol on loopback. The test writes the Section 7.4
+//! report, loads the page, requires no console error or uncaught
+//! exception, moves the time slider to its end with the keyboard as a user
+//! would, and takes a screenshot of the map. It then checks
+//!
+//! * each robot's marker, in its colour of the maps, where the trajectory
+//!   CSV (not the page's data) puts the robot at the last sample, mapped
+//!   through the map's on-screen box at one scale on both axes;
+//! * the screenshot against a golden one, both averaged over coarse cells
+//!   so that fonts and anti-aliasing do not matter
+//!   (`tests/golden/report-ch7-map.png`; `MARMOT_UPDATE_GOLDEN=1` rewrites it).
+//!
+//! Without Chromium the test is skipped with the reason printed; under
+//! `CI=true` it fails instead (`.ci/run` installs Chromium).
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use base64::Engine;
+use serde_json::{json, Value};
+use tungstenite::{Message, WebSocket};
+
+use common::{marmot, scratch, stderr};
+
+/// Every wait on the browser ends after this.
+const TIMEOUT: Duration = Duration::from_secs(60);
+/// The golden comparison's cells per side: coarse enough that text does not count.
+const CELLS: (usize, usize) = (32, 24);
+/// The largest mean difference of a cell's channel from the golden one, out of 255.
+const MEAN_TOLERANCE: f64 = 6.0;
+/// The largest difference of any one cell's channel.
+const CELL_TOLERANCE: f64 = 60.0;
+/// Robots 1-3's colours on the maps: the first three of Tableau's palette.
+const ROBOT_COLOURS: [[u8; 3]; 3] = [[31, 119, 180], [255, 127, 14], [44, 160, 44]];
+
+#[test]
+fn the_report_renders_and_animates_in_chromium() {
+    let Some(chromium) = chromium() else {
+        let reason = "no `chromium` on PATH (apt-get install -y chromium)";
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "{reason}: required under CI=true"
+        );
+        eprintln!("skipped: {reason}");
+        return;
+    };
+    let dir = scratch("report-browser");
+    let out = dir.join("out");
+    let o = marmot(&["run", "--out", &out.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let last = last_positions(&out.join("trajectories.csv"));
+
+    let browser = Browser::start(&chromium, &dir.join("profile"));
+    let mut page = browser.page();
+    let url = format!("file://{}", out.join("index.html").display());
+    page.call("Page.navigate", json!({ "url": url }));
+    page.wait_for("Page.loadEventFired");
+
+    let time_before = page.eval("document.getElementById('time').textContent");
+    page.eval("document.getElementById('slider').focus(); true");
+    for kind in ["keyDown", "keyUp"] {
+        page.call(
+            "Input.dispatchKeyEvent",
+            json!({"type": kind, "key": "End", "code": "End", "windowsVirtualKeyCode": 35}),
+        );
+    }
+    let time_after = page.eval("document.getElementById('time').textContent");
+    let t_end = last.0;
+    assert_ne!(time_before, time_after, "the slider moved");
+    assert_eq!(
+        time_after.as_str(),
+        Some(format!("t = {t_end:.2} s").as_str())
+    );
+
+    let map = page.eval(
+        "(() => { const m = document.getElementById('map'); m.scrollIntoView(); \
+         const r = m.getBoundingClientRect(); const v = m.viewBox.baseVal; \
+         return [r.left + scrollX, r.top + scrollY, r.width, r.height, v.x, v.y, v.width, v.height]; })()",
+    );
+    let m: Vec<f64> = map
+        .as_array()
+        .expect("the map's box")
+        .iter()
+        .map(|v| v.as_f64().expect("number"))
+        .collect();
+    let shot = page.call(
+        "Page.captureScreenshot",
+        json!({"format": "png", "captureBeyondViewport": true,
+               "clip": {"x": m[0], "y": m[1], "width": m[2], "height": m[3], "scale": 1}}),
+    );
+    let png = base64::engine::general_purpose::STANDARD
+        .decode(shot["data"].as_str().expect("screenshot data"))
+        .expect("base64");
+    std::fs::write(dir.join("map.png"), &png).expect("keep the screenshot");
+    let image = Image::decode(&png);
+    page.assert_no_errors();
+
+    // One scale on both axes, centred: preserveAspectRatio="xMidYMid meet".
+    let (w, h, vx, vy, vw, vh) = (m[2], m[3], m[4], m[5], m[6], m[7]);
+    let scale = (w / vw).min(h / vh);
+    let (ox, oy) = ((w - vw * scale) / 2.0, (h - vh * scale) / 2.0);
+    for (k, &(x, y)) in last.1.iter().enumerate() {
+        let px = ox + (x - vx) * scale;
+        let py = oy + (vy + vh - y) * scale;
+        let seen = image.pixel(px as usize, py as usize);
+        let want = ROBOT_COLOURS[k];
+        let far = seen
+            .iter()
+            .zip(want)
+            .any(|(&s, w)| (f64::from(s) - f64::from(w)).abs() > 30.0);
+        assert!(
+            !far,
+            "robot {} at ({x:.3}, {y:.3}) -> pixel ({px:.0}, {py:.0}) is {seen:?}, not {want:?}",
+            k + 1
+        );
+    }
+    compare_with_golden(&image.cells(CELLS), &dir);
+}
+
+/// `chromium` on `PATH`.
+fn chromium() -> Option<PathBuf> {
+    std::env::split_paths(&std::env::var_os("PATH")?)
+        .map(|d| d.join("chromium"))
+        .find(|p| p.is_file())
+}
+
+/// The last row of `trajectories.csv`: the time and each robot's `(x1, x2)`.
+fn last_positions(csv: &Path) -> (f64, Vec<(f64, f64)>) {
+    let text = std::fs::read_to_string(csv).expect("trajectories.csv");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let row: Vec<f64> = lines
+        .last()
+        .expect("a sample")
+        .split(',')
+        .map(|v| v.parse().expect("number"))
+        .collect();
+    let column = |name: &str| {
+        let i = header.iter().position(|h| *h == name).expect(name);
+        row[i]
+    };
+    let robots = (1..=3)
+        .map(|r| {
+            (
+                column(&format!("robot{r}_x1")),
+                column(&format!("robot{r}_x2")),
+            )
+        })
+        .collect();
+    (row[0], robots)
+}
+
+fn compare_with_golden(cells: &[[f64; 3]], dir: &Path) {
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/report-ch7-map.png");
+    let as_png = |cells: &[[f64; 3]]| {
+        let bytes: Vec<u8> = cells
+            .iter()
+            .flat_map(|c| c.map(|v| v.round() as u8))
+            .collect();
+        encode(&bytes, CELLS)
+    };
+    if std::env::var("MARMOT_UPDATE_GOLDEN").as_deref() == Ok("1") {
+        std::fs::write(&golden, as_png(cells)).expect("write the golden screenshot");
+        return;
+    }
+    let want = Image::decode(&std::fs::read(&golden).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (MARMOT_UPDATE_GOLDEN=1 writes it)",
+            golden.display()
+        )
+    }));
+    assert_eq!((want.width, want.height), CELLS, "golden cells");
+    let diffs: Vec<f64> = cells
+        .iter()
+        .enumerate()
+        .flat_map(|(i, c)| {
+            let g = want.pixel(i % CELLS.0, i / CELLS.0);
+            (0..3).map(move |ch| (c[ch] - f64::from(g[ch])).abs())
+        })
+        .collect();
+    let mean = diffs.iter().sum::<f64>() / diffs.len() as f64;
+    let worst = diffs.iter().copied().fold(0.0, f64::max);
+    std::fs::write(dir.join("map-cells.png"), as_png(cells)).expect("keep the cells");
+    assert!(
+        mean <= MEAN_TOLERANCE && worst <= CELL_TOLERANCE,
+        "the map differs from {}: mean {mean:.1}, worst cell {worst:.1} (this run's cells: {})",
+        golden.display(),
+        dir.join("map-cells.png").display()
+    );
+}
+
+fn encode(rgb: &[u8], (w, h): (usize, usize)) -> Vec<u8> {
+    let mut out = Vec::new();
+    {
+        let mut e = png::Encoder::new(&mut out, w as u32, h as u32);
+        e.set_color(png::ColorType::Rgb);
+        e.set_depth(png::BitDepth::Eight);
+        let mut writer = e.write_header().expect("png header");
+        writer.write_image_data(rgb).expect("png data");
+    }
+    out
+}
+
+/// An RGB image.
+struct Image {
+    width: usize,
+    height: usize,
+    rgb: Vec<u8>,
+}
+
+impl Image {
+    fn decode(bytes: &[u8]) -> Image {
+        let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+        decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+        let mut reader = decoder.read_info().expect("png");
+        let mut buf = vec![0; reader.output_buffer_size().expect("png size")];
+        let info = reader.next_frame(&mut buf).expect("png frame");
+        let channels = info.color_type.samples();
+        let rgb = buf[..info.buffer_size()]
+            .chunks(channels)
+            .flat_map(|p| [p[0], p[1 % channels], p[2 % channels]])
+            .collect();
+        Image {
+            width: info.width as usize,
+            height: info.height as usize,
+            rgb,
+        }
+    }
+
+    fn pixel(&self, x: usize, y: usize) -> [u8; 3] {
+        let i = 3 * (y.min(self.height - 1) * self.width + x.min(self.width - 1));
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+
+    /// The mean colour of each of `nx × ny` cells, row by row.
+    fn cells(&self, (nx, ny): (usize, usize)) -> Vec<[f64; 3]> {
+        let mut out = Vec::with_capacity(nx * ny);
+        for cy in 0..ny {
+            for cx in 0..nx {
+                let (xs, ys) = (
+                    cx * self.width / nx..(cx + 1) * self.width / nx,
+                    cy * self.height / ny..(cy + 1) * self.height / ny,
+                );
+                let mut sum = [0.0; 3];
+                let n = (xs.len() * ys.len()).max(1) as f64;
+                for y in ys {
+                    for x in xs.clone() {
+                        let p = self.pixel(x, y);
+                        (0..3).for_each(|c| sum[c] += f64::from(p[c]));
+                    }
+                }
+                out.push(sum.map(|s| s / n));
+            }
+        }
+        out
+    }
+}
+
+/// A headless Chromium this test started; killed when dropped.
+struct Browser {
+    child: Child,
+    endpoint: String,
+}
+
+impl Browser {
+    fn start(chromium: &Path, profile: &Path) -> Browser {
+        let mut child = Command::new(chromium)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--hide-scrollbars",
+                "--window-size=1200,1000",
+                "--remote-debugging-address=127.0.0.1",
+                "--remote-debugging-port=0",
+            ])
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .arg("about:blank")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("chromium starts");
+        let stderr = child.stderr.take().expect("stderr");
+        let (send, receive) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                if let Some(url) = line.strip_prefix("DevTools listening on ") {
+                    let _ = send.send(url.trim().to_string());
+                }
+            }
+        });
+        let endpoint = match receive.recv_timeout(TIMEOUT) {
+            Ok(url) => url,
+            Err(e) => {
+                let _ = child.kill();
+                panic!("chromium printed no DevTools address within {TIMEOUT:?}: {e}");
+            }
+        };
+        Browser { child, endpoint }
+    }
+
+    /// A new tab, attached to.
+    fn page(&self) -> Page {
+        let rest = self.endpoint.strip_prefix("ws://").expect("ws:// address");
+        let host = rest.split('/').next().expect("host:port");
+        let stream = TcpStream::connect(host).expect("connect to chromium");
+        stream.set_read_timeout(Some(TIMEOUT)).expect("timeout");
+        let (socket, _) = tungstenite::client(self.endpoint.as_str(), stream).expect("websocket");
+        let mut page = Page {
+            socket,
+            next: 0,
+            session: None,
+            errors: Vec::new(),
+        };
+        let target = page.call("Target.createTarget", json!({"url": "about:blank"}));
+        let attached = page.call(
+            "Target.attachToTarget",
+            json!({"targetId": target["targetId"], "flatten": true}),
+        );
+        page.session = Some(attached["sessionId"].as_str().expect("session").into());
+        for domain in ["Page.enable", "Runtime.enable", "Log.enable"] {
+            page.call(domain, json!({}));
+        }
+        page
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A tab, spoken to over the DevTools protocol.
+struct Page {
+    socket: WebSocket<TcpStream>,
+    next: u64,
+    session: Option<String>,
+    /// Console errors and uncaught exceptions seen so far.
+    errors: Vec<String>,
+}
+
+impl Page {
+    /// Sends `method` and waits for its result, noting errors on the way.
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        self.next += 1;
+        let id = self.next;
+        let mut message = json!({"id": id, "method": method, "params": params});
+        if let Some(s) = &self.session {
+            message["sessionId"] = json!(s);
+        }
+        self.socket
+            .send(Message::text(message.to_string()))
+            .expect("send");
+        let started = Instant::now();
+        loop {
+            let reply = self.receive(started);
+            if reply["id"] == json!(id) {
+                assert!(reply.get("error").is_none(), "{method}: {reply}");
+                return reply["result"].clone();
+            }
+        }
+    }
+
+    /// Waits for the event `method`.
+    fn wait_for(&mut self, method: &str) {
+        let started = Instant::now();
+        while self.receive(started)["method"] != json!(method) {}
+    }
+
+    /// The value of a JavaScript expression.
+    fn eval(&mut self, expression: &str) -> Value {
+        let r = self.call(
+            "Runtime.evaluate",
+            json!({"expression": expression, "returnByValue": true}),
+        );
+        assert!(r.get("exceptionDetails").is_none(), "{expression}: {r}");
+        r["result"]["value"].clone()
+    }
+
+    fn receive(&mut self, started: Instant) -> Value {
+        assert!(started.elapsed() < TIMEOUT, "no answer within {TIMEOUT:?}");
+        let text = match self.socket.read().expect("read from chromium") {
+            Message::Text(t) => t.to_string(),
+            _ => return Value::Null,
+        };
+        let v: Value = serde_json::from_str(&text).expect("DevTools JSON");
+        let p = &v["params"];
+        match v["method"].as_str() {
+            Some("Runtime.exceptionThrown") => self.errors.push(p["exceptionDetails"].to_string()),
+            Some("Runtime.consoleAPICalled") if p["type"] == "error" => {
+                self.errors.push(p["args"].to_string())
+            }
+            Some("Log.entryAdded") if p["entry"]["level"] == "error" => {
+                self.errors.push(p["entry"].to_string())
+            }
+            _ => {}
+        }
+        v
+    }
+
+    fn assert_no_errors(&self) {
+        assert!(self.errors.is_empty(), "console errors: {:?}", self.errors);
+    }
+}
