@@ -17,6 +17,7 @@ use serde_json::Value;
 
 use animation::Animation;
 use figure::{Figure, FigureError, Timeline};
+use plane::Plane;
 
 /// How results are printed on standard output.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -66,6 +67,14 @@ impl OutputFile {
         Ok(OutputFile {
             name: name.into(),
             contents: figure.to_svg()?,
+        })
+    }
+
+    /// A map of the plane, rendered now like [`OutputFile::svg`].
+    pub fn plane(name: impl Into<PathBuf>, plane: &Plane) -> Result<OutputFile, FigureError> {
+        Ok(OutputFile {
+            name: name.into(),
+            contents: plane.to_svg()?,
         })
     }
 

@@ -9,6 +9,7 @@ use control::tube::Region;
 
 use super::outcome::Outcome;
 use crate::report::figure::{Band, Figure, FigureError, Level, Panel, Series};
+use crate::report::plane::{Mark, Plane, Track};
 use crate::report::OutputFile;
 
 /// Figures are drawn for at most this many agents.
@@ -28,12 +29,12 @@ impl Outcome<'_> {
                 format!("figures/fig4.2-errors-agent-{label}.svg"),
                 &self.error_figure(i),
             )?);
-            files.push(OutputFile::svg(
+            files.push(OutputFile::plane(
                 format!("figures/fig4.3-tube-agent-{label}.svg"),
                 &self.tube_figure(i),
             )?);
         }
-        files.push(OutputFile::svg(
+        files.push(OutputFile::plane(
             "figures/fig4.8-workspace.svg",
             &self.workspace_figure(),
         )?);
@@ -107,8 +108,8 @@ impl Outcome<'_> {
 
     /// The trajectory in the plane of the first two position components,
     /// with the tube's boundary: the nominal offset by `±r` along its normal
-    /// (Figs. 4.3, 4.5, 4.7).
-    fn tube_figure(&self, i: usize) -> Figure {
+    /// (Figs. 4.3, 4.5, 4.7), at one scale on both axes.
+    fn tube_figure(&self, i: usize) -> Plane {
         let s = self.scenario;
         let a = &self.trace.agents[i];
         let r = s.design(i).radius;
@@ -116,73 +117,94 @@ impl Outcome<'_> {
         let real: Vec<(f64, f64)> = a.states.iter().map(|x| (x[c0], x[c1])).collect();
         let nominal: Vec<(f64, f64)> = a.nominal.iter().map(|x| (x[c0], x[c1])).collect();
         let (left, right) = offsets(&nominal, r);
-        Figure {
-            title: format!("Agent {}: real and nominal trajectory with the tube of radius {r:.4} (cf. Fig. 4.3)", s.roster.labels[i]),
-            x_label: format!("x_{}", c0 + 1),
-            panels: vec![Panel {
-                title: String::new(),
-                y_label: format!("x_{}", c1 + 1),
-                series: vec![
-                    Series { label: "real x".into(), points: real },
-                    Series { label: "nominal x̄".into(), points: nominal },
-                    Series { label: "target".into(), points: circle(&s.roster.targets[i], c0, c1, 0.05) },
-                ],
-                bands: vec![Band { label: "tube boundary".into(), lower: left, upper: right }],
-                levels: Vec::new(),
-            }],
+        let target = circle(&s.roster.targets[i], c0, c1, 0.05);
+        let view = view(
+            [&real, &nominal, &left, &right, &target]
+                .into_iter()
+                .flatten(),
+            None,
+        );
+        let track = |label: &str, colour, mark, points| Track {
+            label: label.into(),
+            colour,
+            mark,
+            points,
+        };
+        Plane {
+            title: format!(
+                "Agent {}: real and nominal trajectory with the tube of radius {r:.4} (cf. Fig. 4.3)",
+                s.roster.labels[i]
+            ),
+            view,
+            tracks: vec![
+                track("tube boundary", 2, Mark::Line, left),
+                track("", 2, Mark::Line, right),
+                track("nominal x̄", 1, Mark::Line, nominal),
+                track("real x", 0, Mark::Line, real),
+                track("target", 3, Mark::Line, target),
+            ],
+            ..Plane::default()
         }
     }
 
-    /// All agents in the workspace with their bodies at start and target (Fig. 4.8).
-    fn workspace_figure(&self) -> Figure {
+    /// All agents in the workspace `W` with their bodies at start and
+    /// target (Fig. 4.8), at one scale on both axes: an agent's path, start
+    /// and target in its colour.
+    fn workspace_figure(&self) -> Plane {
         let s = self.scenario;
         let (c0, c1) = plane(&s.roster.position);
-        let mut series = Vec::new();
+        let mut tracks = Vec::new();
         for (i, a) in self.trace.agents.iter().enumerate() {
-            series.push(Series {
-                label: format!("agent {}", s.roster.labels[i]),
-                points: a.states.iter().map(|x| (x[c0], x[c1])).collect(),
-            });
-        }
-        for (i, a) in self.trace.agents.iter().enumerate() {
+            let label = &s.roster.labels[i];
             let body = s.roster.bodies[i].unwrap_or(0.05);
-            series.push(Series {
-                label: format!("agent {} target", s.roster.labels[i]),
-                points: circle(&s.roster.targets[i], c0, c1, body),
-            });
+            let track = |label: String, mark, points| Track {
+                label,
+                colour: i,
+                mark,
+                points,
+            };
+            let target = &s.roster.targets[i];
+            tracks.push(track(
+                format!("agent {label}"),
+                Mark::Line,
+                a.states.iter().map(|x| (x[c0], x[c1])).collect(),
+            ));
             if let Some(x0) = a.states.first() {
-                series.push(Series {
-                    label: format!("agent {} start", s.roster.labels[i]),
-                    points: circle(x0, c0, c1, body),
-                });
+                tracks.push(track(String::new(), Mark::Line, circle(x0, c0, c1, body)));
+                tracks.push(track(
+                    format!("agent {label} start"),
+                    Mark::Dots,
+                    vec![(x0[c0], x0[c1])],
+                ));
             }
+            tracks.push(track(
+                String::new(),
+                Mark::Line,
+                circle(target, c0, c1, body),
+            ));
+            tracks.push(track(
+                format!("agent {label} target"),
+                Mark::Cross,
+                vec![(target[c0], target[c1])],
+            ));
         }
-        let b = &s.sets.state;
-        let frame = if b.dim() > c1.max(c0) {
-            vec![
-                (b.lo[c0], b.lo[c1]),
-                (b.hi[c0], b.lo[c1]),
-                (b.hi[c0], b.hi[c1]),
-                (b.lo[c0], b.hi[c1]),
-                (b.lo[c0], b.lo[c1]),
-            ]
-        } else {
-            Vec::new()
-        };
-        series.push(Series {
-            label: "workspace W".into(),
-            points: frame,
-        });
-        Figure {
-            title: "The agents in the workspace (cf. Fig. 4.8)".into(),
-            x_label: format!("x_{}", c0 + 1),
-            panels: vec![Panel {
-                title: String::new(),
-                y_label: format!("x_{}", c1 + 1),
-                series,
-                ..Panel::default()
-            }],
+        let frame = self.workspace_box();
+        Plane {
+            title: "The agents in the workspace W (cf. Fig. 4.8)".into(),
+            view: view(tracks.iter().flat_map(|t| &t.points), frame),
+            grid: frame.into_iter().collect(),
+            tracks,
+            ..Plane::default()
         }
+    }
+
+    /// The state set `W` in the plane `(c0, c1)`, when finite there.
+    pub(super) fn workspace_box(&self) -> Option<(Point, Point)> {
+        let b = &self.scenario.sets.state;
+        let (c0, c1) = plane(&self.scenario.roster.position);
+        (b.dim() > c0.max(c1))
+            .then(|| ((b.lo[c0], b.lo[c1]), (b.hi[c0], b.hi[c1])))
+            .filter(|(lo, hi)| [lo.0, lo.1, hi.0, hi.1].iter().all(|v| v.is_finite()))
     }
 
     /// Distances between neighbours, with the sensing radius (connectivity) and the collision distance (Fig. 4.9).
@@ -377,7 +399,7 @@ impl Outcome<'_> {
 }
 
 /// The two state components drawn as the plane.
-fn plane(position: &[usize]) -> (usize, usize) {
+pub(super) fn plane(position: &[usize]) -> (usize, usize) {
     match position {
         [a, b, ..] => (*a, *b),
         [a] => (*a, *a),
@@ -397,6 +419,29 @@ fn circle(x: &[f64], c0: usize, c1: usize, r: f64) -> Vec<(f64, f64)> {
 
 /// A point of the plane.
 type Point = (f64, f64);
+
+/// The part of the plane shown: the box around `points` and `frame`, with
+/// a twentieth of its size around it.
+pub(super) fn view<'a>(
+    points: impl Iterator<Item = &'a Point>,
+    frame: Option<(Point, Point)>,
+) -> (Point, Point) {
+    let corners = frame.into_iter().flat_map(|(lo, hi)| [lo, hi]);
+    let all = points
+        .copied()
+        .chain(corners)
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for p in all {
+        lo = (lo.0.min(p.0), lo.1.min(p.1));
+        hi = (hi.0.max(p.0), hi.1.max(p.1));
+    }
+    let pad = ((hi.0 - lo.0).max(hi.1 - lo.1) / 20.0).max(1e-3);
+    ((lo.0 - pad, hi.0 + pad), (lo.1 - pad, hi.1 + pad))
+}
 
 /// The curves at distance `r` left and right of a polyline (its tube's boundary).
 fn offsets(points: &[Point], r: f64) -> (Vec<Point>, Vec<Point>) {

@@ -19,6 +19,7 @@
 //! coupling constraints); [`run`] runs Algorithm 1 and reports the
 //! `outcome` with its `figures`.
 
+mod animation;
 mod build;
 mod design;
 mod figures;
@@ -97,6 +98,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let mut report = outcome.report(raw.description.as_deref());
     if options.write_files {
         report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;
+        report.animation = Some(outcome.animation());
     }
     Ok(report)
 }
