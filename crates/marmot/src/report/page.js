@@ -43,7 +43,7 @@
       node('circle', Object.assign({ cx, cy, r: d.radius, fill, stroke: '#6e6e6e', 'stroke-width': 1 }, thin), map);
     } else {
       const b = r.shape.box;
-      node('rect', Object.assign({ x: b.lo[0], y: flip(b.hi[1]), width: b.hi[0] - b.lo[0], height: b.hi[1] - b.lo[1], fill: 'none', stroke: '#888', 'stroke-width': 1 }, thin), map);
+      node('rect', Object.assign({ x: b.lo[0], y: flip(b.hi[1]), width: b.hi[0] - b.lo[0], height: b.hi[1] - b.lo[1], fill: r.name ? fill : 'none', 'fill-opacity': 0.8, stroke: '#888', 'stroke-width': 1 }, thin), map);
       [cx, cy] = [(b.lo[0] + b.hi[0]) / 2, flip((b.lo[1] + b.hi[1]) / 2)];
     }
     if (r.name) {

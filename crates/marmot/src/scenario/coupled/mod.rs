@@ -33,6 +33,7 @@
 //! 2 for invalid files (located), for a state limit that stops the search
 //! (satisfiability then undecided) and for internal errors.
 
+mod animation;
 mod build;
 mod figures;
 mod raw;
@@ -127,6 +128,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let mut report = summary::report(&raw, &outcome);
     if options.write_files {
         report.files = figures::files(&outcome).map_err(|e| source.error(e.to_string()))?;
+        report.animation = animation::animation(&outcome);
     }
     Ok(report)
 }
