@@ -22,6 +22,7 @@
 //! file positions for errors in `spans`); [`run`] simulates and verifies it,
 //! then reports the `outcome` with its `figures`.
 
+mod animation;
 mod build;
 mod figures;
 mod graph;
@@ -94,6 +95,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let mut report = outcome.report(raw.description.as_deref());
     if options.write_files && !trace.times.is_empty() {
         report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;
+        report.animation = outcome.animation();
     }
     Ok(report)
 }
