@@ -13,6 +13,10 @@
 //!
 //! Without Chromium the test is skipped with the reason printed; under
 //! `CI=true` it fails instead (`.ci/run` installs Chromium).
+//!
+//! Without a browser, every command and a quick scenario of every kind is
+//! checked to write a page with its verdict, every SVG it wrote inline,
+//! and, for kinds that move robots, an animation of at most 400 frames.
 
 mod common;
 
@@ -27,7 +31,7 @@ use base64::Engine;
 use serde_json::{json, Value};
 use tungstenite::{Message, WebSocket};
 
-use common::{marmot, scratch, stderr};
+use common::{marmot, scratch, stderr, write};
 
 /// Every wait on the browser ends after this.
 const TIMEOUT: Duration = Duration::from_secs(60);
@@ -122,6 +126,141 @@ fn the_report_renders_and_animates_in_chromium() {
         );
     }
     compare_with_golden(&image.cells(CELLS), &dir);
+}
+
+/// What `DIR/index.html` must show after a command that exited with `code`.
+fn check_page(out: &Path, code: i32, animated: Option<usize>) {
+    let html = std::fs::read_to_string(out.join("index.html")).expect("index.html");
+    let word = match code {
+        0 => "passed",
+        1 => "failed",
+        _ => "inconclusive",
+    };
+    let verdict = format!("Verdict: <b>{word}</b> (exit code {code})");
+    assert!(html.contains(&verdict), "{}: no `{verdict}`", out.display());
+    assert!(
+        !html.contains("src=") && !html.contains("href=\"http"),
+        "self-contained"
+    );
+    for svg in files_under(out).filter(|p| p.extension().is_some_and(|e| e == "svg")) {
+        let text = std::fs::read_to_string(&svg).expect("svg");
+        assert!(html.contains(text.trim_end()), "{} inline", svg.display());
+    }
+    let data = html
+        .split("<script type=\"application/json\" id=\"animation-data\">")
+        .nth(1);
+    match (animated, data) {
+        (None, None) => {}
+        (Some(robots), Some(rest)) => {
+            let json = rest.split("</script>").next().expect("closed");
+            let a: Value = serde_json::from_str(json).expect("animation JSON");
+            let frames = a["frames"].as_array().expect("frames");
+            assert!(
+                !frames.is_empty() && frames.len() <= 400,
+                "{}",
+                frames.len()
+            );
+            assert_eq!(a["robots"].as_array().map(Vec::len), Some(robots));
+            assert!(frames
+                .iter()
+                .all(|f| f["positions"].as_array().map(Vec::len) == Some(robots)));
+        }
+        (want, got) => panic!(
+            "{}: animation wanted {want:?}, found {}",
+            out.display(),
+            got.is_some()
+        ),
+    }
+}
+
+fn files_under(dir: &Path) -> impl Iterator<Item = PathBuf> {
+    let mut stack = vec![dir.to_path_buf()];
+    let mut files = Vec::new();
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d)
+            .expect("dir")
+            .map(|e| e.expect("entry").path())
+        {
+            if e.is_dir() {
+                stack.push(e);
+            } else {
+                files.push(e);
+            }
+        }
+    }
+    files.into_iter()
+}
+
+#[test]
+fn every_kind_and_command_writes_its_page() {
+    let dir = scratch("report-pages");
+    let word = write(
+        &dir,
+        "w.json",
+        r#"{"prefix": [{"props": ["a"], "time": 0}, {"props": ["b"], "time": 1.5}, {"time": 3}]}"#,
+    );
+    let words = write(
+        &dir,
+        "words.json",
+        r#"{"a1": {"cycle": [{"props": ["green"], "time": 0}, {"time": 1}], "period": 2}}"#,
+    );
+    let runs: [(&str, Vec<&str>, Option<usize>); 9] = [
+        (
+            "monitor",
+            vec!["run", "scenarios/thesis/ex2.1-wts-runs.toml"],
+            None,
+        ),
+        (
+            "timed-plan",
+            vec!["run", "scenarios/thesis/ex5.1-timed-plan.toml"],
+            None,
+        ),
+        (
+            "formation",
+            vec!["run", "scenarios/thesis/ch3-formation.toml"],
+            Some(4),
+        ),
+        (
+            "tube-nmpc",
+            vec!["run", "scenarios/thesis/ch4-tube-nmpc.toml"],
+            Some(3),
+        ),
+        (
+            "coupled",
+            vec!["run", "scenarios/thesis/ch6-five-agents.toml"],
+            Some(5),
+        ),
+        (
+            "check",
+            vec!["check", "--formula", "a U[0,2] b", "--word", &word],
+            None,
+        ),
+        (
+            "check-no",
+            vec!["check", "--formula", "G[0,2] a", "--word", &word],
+            None,
+        ),
+        ("formula", vec!["formula", "G[0,2] a"], None),
+        (
+            "translate",
+            vec!["translate", "--formula", "F[0,2] a"],
+            None,
+        ),
+    ];
+    for (name, args, animated) in runs.iter().chain(&[(
+        "collective",
+        vec!["collective", "--words", words.as_str()],
+        None,
+    )]) {
+        let out = dir.join(name);
+        let out_arg = out.display().to_string();
+        let mut all = args.clone();
+        all.extend(["--out", &out_arg]);
+        let o = marmot(&all);
+        let code = o.status.code().expect("exit code");
+        assert!(code != 2, "{name}: {}", stderr(&o));
+        check_page(&out, code, *animated);
+    }
 }
 
 /// `chromium` on `PATH`.
