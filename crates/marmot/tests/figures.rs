@@ -1,5 +1,6 @@
 //! The figures `--out DIR` receives: the monitor kind's timelines, one per
-//! word or run checked, and `marmot check`'s `word.svg`.
+//! word or run checked, `marmot check`'s `word.svg`, and the tube-nmpc
+//! workspace map at one scale on both axes.
 
 mod common;
 
@@ -82,4 +83,51 @@ fn check_writes_the_word_timeline() {
         text.contains("a U[0,2] b") && text.contains("finite word"),
         "{text}"
     );
+}
+
+/// The `points` of every `<polyline>` of `svg` with at least `min` points.
+fn polylines(svg: &str, min: usize) -> Vec<Vec<(f64, f64)>> {
+    svg.split("<polyline")
+        .skip(1)
+        .filter_map(|p| p.split("points=\"").nth(1)?.split('"').next())
+        .map(|points| {
+            points
+                .split_whitespace()
+                .filter_map(|xy| {
+                    let (x, y) = xy.split_once(',')?;
+                    Some((x.parse().ok()?, y.parse().ok()?))
+                })
+                .collect::<Vec<(f64, f64)>>()
+        })
+        .filter(|p| p.len() >= min)
+        .collect()
+}
+
+#[test]
+fn the_tube_nmpc_workspace_draws_bodies_as_circles() {
+    // Fig. 4.8: the ball of each agent's body at start and target, drawn as
+    // closed polylines; at one scale on both axes they are as wide as high.
+    let (_, out) = run_into("figures-ch4", "scenarios/thesis/ch4-tube-nmpc.toml");
+    let text = svg(&out.join("figures/fig4.8-workspace.svg"));
+    let circles: Vec<_> = polylines(&text, 40)
+        .into_iter()
+        .filter(|p| p.first() == p.last())
+        .collect();
+    assert_eq!(circles.len(), 6, "start and target of three agents");
+    for c in &circles {
+        let extent = |f: fn(&(f64, f64)) -> f64| {
+            let v = c.iter().map(f);
+            v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
+        };
+        let (w, h) = (extent(|p| p.0), extent(|p| p.1));
+        assert!(w > 20.0 && (w - h).abs() <= 2.0, "{w} × {h} px");
+    }
+    // One colour per agent: its path, its start and target share it.
+    let colours: std::collections::BTreeSet<&str> = text
+        .split("<polyline")
+        .skip(1)
+        .filter_map(|p| p.split("stroke=\"").nth(1)?.split('"').next())
+        .filter(|c| *c != "#000000" && *c != "#C8C8C8")
+        .collect();
+    assert_eq!(colours.len(), 3, "{colours:?}");
 }
