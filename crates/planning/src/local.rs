@@ -28,6 +28,7 @@ use crate::budget::{
     alloc_bytes, label_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
 };
 use crate::scale::{ticks, TickScale};
+use crate::state_index::StateIndex;
 use crate::system::LabelledSystem;
 
 /// The reachable product of a labelled system with a TBA (Def. 5.4), with
@@ -41,10 +42,10 @@ pub(crate) struct Explored<S> {
     pub labels: Vec<BTreeSet<String>>,
     /// The system state index and TBA location of each product state.
     pub origin: Vec<(u32, LocId)>,
-    /// Per product transition, parallel to `graph.succ`: the index of the
-    /// system's successor (in the order of [`LabelledSystem::successors`])
-    /// and of the TBA edge.
-    pub moves: Vec<Vec<(u32, u32)>>,
+    /// Per product transition, in the order of `graph.succ` flattened
+    /// (state by state, arc by arc): the index of the system's successor
+    /// (in the order of [`LabelledSystem::successors`]) and of the TBA edge.
+    pub moves: Vec<(u32, u32)>,
 }
 
 impl<S> Explored<S> {
@@ -150,83 +151,79 @@ pub(crate) fn explore<Y: LabelledSystem>(
     let ticked = Ticked::new(tba, scale.get());
     let cap = ticks(&tba.largest_constant(), scale) + 1;
     let mut systems = Systems::new();
-    let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
-    let mut keys: Vec<Box<[u64]>> = Vec::new();
+    // A state's key: system state, TBA location, clock ticks.
+    let mut keys = StateIndex::new(2 + tba.clocks().len());
     let mut graph = Graph::default();
-    // The bytes owned by the stored keys (two copies each) and arc lists.
+    // The bytes owned by the arc lists.
     let mut heap = 0usize;
-    let key_bytes = 2 * alloc_bytes(vec_bytes::<u64>(2 + tba.clocks().len()));
     let mut fanout = 1;
     let start = vec![0u64; tba.clocks().len()];
     for pi in system.initial() {
         let pi = systems.intern(system, tba, pi);
         for &s in tba.initial() {
-            let id = intern(&mut ids, &mut keys, key(pi, s, &start));
+            let id = keys.intern(&key(pi, s, &start));
             graph.initial.push(id);
         }
     }
     let mut moves = Vec::new();
     let mut next = 0;
+    // Scratch buffers reused for every state: its clocks, the clocks after
+    // an edge, a successor's key, its arcs and their origins.
+    let (mut clocks, mut fired, mut target) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut arc_buf, mut origin_buf) = (Vec::new(), Vec::new());
     while next < keys.len() {
-        let (pi, loc) = (keys[next][0] as u32, LocId(keys[next][1] as u32));
-        let clocks = keys[next][2..].to_vec();
+        let here = keys.key(next as u32);
+        let (pi, loc) = (here[0] as u32, LocId(here[1] as u32));
+        clocks.clear();
+        clocks.extend_from_slice(&here[2..]);
         systems.expand(system, tba, pi, scale);
         let letter = systems.letters[pi as usize];
         let successors = systems.successors[pi as usize]
             .as_deref()
             .unwrap_or_default();
-        let (mut arcs, mut origins) = (Vec::new(), Vec::new());
-        let mut target = Vec::with_capacity(start.len() + 2);
+        arc_buf.clear();
+        origin_buf.clear();
         for edge in &ticked.by_source[loc.index()] {
-            // The clocks after the edge depend on the duration only, not on
-            // the successor: computed once per run of equal durations.
-            let mut after: Option<(u64, Option<Vec<u64>>)> = None;
+            // Whether the edge is enabled, and the clocks after it, do not
+            // depend on the successor: fired once, then each successor's
+            // duration elapses on a copy.
+            if !ticked.fire_into(loc, edge, letter, &clocks, &mut fired) {
+                continue;
+            }
             for (k, &(to, delay)) in successors.iter().enumerate() {
-                if after.as_ref().is_none_or(|(d, _)| *d != delay) {
-                    let v = ticked.step(loc, edge, letter, &clocks, (delay, cap));
-                    after = Some((delay, v));
-                }
-                let Some((_, Some(v))) = &after else {
-                    continue;
-                };
                 target.clear();
                 target.extend([u64::from(to), u64::from(edge.target.0)]);
-                target.extend_from_slice(v);
-                let to = match ids.get(&target[..]) {
-                    Some(&id) => id,
-                    None => intern(&mut ids, &mut keys, target.as_slice().into()),
-                };
-                arcs.push(Arc {
+                target.extend_from_slice(&fired);
+                ticked.elapse(edge.target, &mut target[2..], (delay, cap));
+                let to = keys.intern(&target);
+                arc_buf.push(Arc {
                     to,
                     delay,
                     marks: edge.marks,
                 });
-                origins.push((k as u32, edge.index as u32));
+                origin_buf.push((k as u32, edge.index as u32));
             }
         }
+        let arcs = arc_buf.to_vec();
         if keys.len() > budget.max_states {
             return Err(Exceeded::States(budget.max_states));
         }
         fanout = fanout.max(arcs.len());
-        heap += alloc_bytes(vec_bytes::<Arc>(arcs.capacity()))
-            + alloc_bytes(vec_bytes::<(u32, u32)>(origins.capacity()));
+        heap += alloc_bytes(vec_bytes::<Arc>(arcs.capacity()));
         graph.succ.push(arcs);
-        moves.push(origins);
+        moves.extend_from_slice(&origin_buf);
         next += 1;
         // What is stored, the origins to come, and the growth of the next
         // expansion (at most `fanout` new states, one arc list).
-        let held = table_bytes::<Box<[u64]>, u32>(ids.capacity())
-            + vec_bytes::<Box<[u64]>>(keys.capacity())
-            + keys.len() * key_bytes
+        let held = keys.bytes()
             + vec_bytes::<Vec<Arc>>(graph.succ.capacity())
-            + vec_bytes::<Vec<(u32, u32)>>(moves.capacity())
+            + vec_bytes::<(u32, u32)>(moves.capacity())
             + vec_bytes::<(u32, LocId)>(keys.len())
             + heap
             + systems.bytes(fanout);
-        let growth = table_growth::<Box<[u64]>, u32>(ids.len(), ids.capacity(), fanout)
-            + vec_growth::<Box<[u64]>>(keys.len(), keys.capacity(), fanout)
+        let growth = keys.growth(fanout)
             + vec_growth::<Vec<Arc>>(graph.succ.len(), graph.succ.capacity(), 1)
-            + vec_growth::<Vec<(u32, u32)>>(moves.len(), moves.capacity(), 1);
+            + vec_growth::<(u32, u32)>(moves.len(), moves.capacity(), fanout);
         if held + growth > budget.max_bytes {
             return Err(Exceeded::Bytes {
                 limit: budget.max_bytes,
@@ -237,9 +234,11 @@ pub(crate) fn explore<Y: LabelledSystem>(
             tick(next);
         }
     }
-    let origin = keys
-        .iter()
-        .map(|k| (k[0] as u32, LocId(k[1] as u32)))
+    let origin = (0..keys.len() as u32)
+        .map(|v| {
+            let k = keys.key(v);
+            (k[0] as u32, LocId(k[1] as u32))
+        })
         .collect();
     Ok(Explored {
         graph,
@@ -294,13 +293,16 @@ impl LocalProduct {
             .iter()
             .map(|&(s, loc)| (explored.states[s as usize], loc))
             .collect();
+        let mut flat = explored.moves.iter();
         let moves = explored
-            .moves
+            .graph
+            .succ
             .iter()
             .zip(&explored.origin)
             .map(|(arcs, &(s, _))| {
                 let outgoing = wts.outgoing_indices(explored.states[s as usize]);
-                arcs.iter()
+                flat.by_ref()
+                    .take(arcs.len())
                     .map(|&(k, edge)| MoveOrigin {
                         transition: outgoing[k as usize],
                         edge: edge as usize,
@@ -392,4 +394,119 @@ pub(crate) fn intern(
     ids.insert(k.clone(), id);
     keys.push(k);
     id
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::{BTreeMap, VecDeque};
+
+    use mitl::{parse, translate, Semantics, Time};
+
+    use super::*;
+
+    /// The product built the plain way, independently of [`explore`]: every
+    /// (edge, successor) pair stepped by [`Ticked::step`], keys in a B-tree,
+    /// states numbered breadth-first.
+    fn reference(wts: &Wts, tba: &Tba, scale: TickScale) -> Graph {
+        let ticked = Ticked::new(tba, scale.get());
+        let cap = ticks(&tba.largest_constant(), scale) + 1;
+        let mut ids: BTreeMap<(StateId, LocId, Vec<u64>), u32> = BTreeMap::new();
+        let mut queue = VecDeque::new();
+        let mut graph = Graph::default();
+        let mut number = |key: (StateId, LocId, Vec<u64>), queue: &mut VecDeque<_>| {
+            let next = ids.len() as u32;
+            *ids.entry(key.clone()).or_insert_with(|| {
+                queue.push_back(key);
+                next
+            })
+        };
+        for &pi in wts.initial() {
+            for &s in tba.initial() {
+                let id = number((pi, s, vec![0; tba.clocks().len()]), &mut queue);
+                graph.initial.push(id);
+            }
+        }
+        while let Some((pi, loc, clocks)) = queue.pop_front() {
+            let letter = atom_mask(tba, wts.label(pi));
+            let mut arcs = Vec::new();
+            for edge in &ticked.by_source[loc.index()] {
+                for t in wts.outgoing(pi) {
+                    let delay = ticks(&t.weight, scale);
+                    if let Some(v) = ticked.step(loc, edge, letter, &clocks, (delay, cap)) {
+                        let to = number((t.to, edge.target, v), &mut queue);
+                        arcs.push(Arc {
+                            to,
+                            delay,
+                            marks: edge.marks,
+                        });
+                    }
+                }
+            }
+            graph.succ.push(arcs);
+        }
+        graph
+    }
+
+    /// A random WTS of 1-5 states labelled from `{p, q}`, weights in halves.
+    fn random_wts(next: &mut impl FnMut(u64) -> u64) -> Wts {
+        let n = 1 + next(5) as usize;
+        let name = |k: usize| format!("s{k}");
+        let states = (0..n)
+            .map(|k| {
+                let mut label = BTreeSet::new();
+                for atom in ["p", "q"] {
+                    if next(2) == 1 {
+                        label.insert(atom.to_string());
+                    }
+                }
+                (name(k), label)
+            })
+            .collect();
+        let transitions = (0..1 + next(3 * n as u64))
+            .map(|_| {
+                let weight = Time::from_fraction(1 + next(6), 2).expect("time");
+                (
+                    name(next(n as u64) as usize),
+                    None,
+                    name(next(n as u64) as usize),
+                    weight,
+                )
+            })
+            .collect();
+        Wts::new(states, &[name(0)], transitions).expect("wts")
+    }
+
+    #[test]
+    fn explores_the_same_product_as_stepping_every_pair() {
+        let formulas = [
+            "G[0,4] !q && F[0,5] p && F[0,3] q",
+            "G (p -> F[1,3] q)",
+            "F[2,4] p && G F q",
+            "p U[1,2] q",
+        ];
+        let tbas: Vec<Tba> = formulas
+            .iter()
+            .map(|f| translate(&parse(f).expect("formula"), Semantics::Weak).expect("tba"))
+            .collect();
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let scale = TickScale::new(2).expect("scale");
+        for _ in 0..60 {
+            let wts = random_wts(&mut next);
+            for tba in &tbas {
+                let explored =
+                    explore(&mut &wts, tba, scale, Budget::default(), &mut |_| {}).expect("small");
+                let expected = reference(&wts, tba, scale);
+                assert_eq!(explored.graph.initial, expected.initial);
+                assert_eq!(explored.graph.succ, expected.succ);
+                let arcs: usize = explored.graph.succ.iter().map(Vec::len).sum();
+                assert_eq!(explored.moves.len(), arcs);
+            }
+        }
+    }
 }
