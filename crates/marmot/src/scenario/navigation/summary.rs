@@ -73,6 +73,7 @@ pub(super) fn report(
         summary,
         text,
         files: Vec::new(),
+        animation: None,
     }
 }
 

@@ -19,6 +19,7 @@
 //! coupling constraints); [`run`] runs Algorithm 1 and reports the
 //! `outcome` with its `figures`.
 
+mod animation;
 mod build;
 mod design;
 mod figures;
@@ -163,6 +164,7 @@ impl Opened {
         let mut report = outcome.report(self.raw.description.as_deref());
         if write_files {
             report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;
+            report.animation = Some(outcome.animation());
         }
         Ok(report)
     }
