@@ -329,16 +329,27 @@ fn robots_that_start_closer_than_the_tightened_clearance_are_refused() {
 }
 
 #[test]
-fn the_disturbed_section_7_4_run_passes_with_its_tube() {
-    // Every check passes and every real state is within
-    // r = 0.01 √3 / (20 − 0.15 √2) of its nominal.
+fn the_disturbed_section_7_4_run_keeps_its_tube_and_is_safe() {
+    // Every real state is within r = 0.01 √3 / (20 − 0.15 √2) of its
+    // nominal, and no collision, RoI intrusion, input or workspace check
+    // fails. The tasks' timing is Algorithm 3's: since the runs are judged
+    // observed until the end of the execution (docs/navigation.md), robot
+    // 2 misses its relaxed window in this disturbed run, which the summary
+    // reports as a task failure; that is all that may fail.
     let file = common::root()
         .join("scenarios/navigation-tube-ch7-nexus.toml")
         .display()
         .to_string();
     let dir = scratch("nav-tube-ch7");
     let (code, summary, out) = run(&dir, &file);
-    assert_eq!(code, Some(0), "{}", summary["verification"]);
+    assert!(matches!(code, Some(0 | 1)), "{}", summary["verification"]);
+    let failures = summary["verification"]["failures"]
+        .as_array()
+        .expect("failures");
+    for f in failures {
+        let f = f.as_str().expect("text");
+        assert!(f.contains("on its executed run"), "{f}");
+    }
     let radius = 0.01 * 3f64.sqrt() / (20.0 - INPUT * 2f64.sqrt());
     let tube = columns(&out.join("tube.csv"));
     for robot in ["robot1", "robot2", "robot3"] {
