@@ -92,6 +92,10 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         report.files =
             figures::files(&built.team, &outcome).map_err(|e| source.error(e.to_string()))?;
         report.animation = figures::animation(&built.team, &outcome);
+    } else {
+        report.text.push_str(
+            "\nfigures and traces: add --out DIR (index.html, workspace.svg, inputs-*.svg, timeline-*.svg, CSV)",
+        );
     }
     Ok(report)
 }

@@ -574,7 +574,7 @@ fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) ->
         solves.count, solves.median, solves.p99, solves.max, solves.h, solves.fallbacks
     );
     if outcome.passed() {
-        let _ = writeln!(
+        let _ = write!(
             out,
             "all checks passed (no collision, RoI avoided, inputs in bounds, every task satisfied)"
         );
@@ -582,12 +582,8 @@ fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) ->
         for f in &outcome.verification.failures {
             let _ = writeln!(out, "  FAILED: {f}");
         }
-        let _ = writeln!(out, "the run FAILED");
+        let _ = write!(out, "the run FAILED");
     }
-    let _ = write!(
-        out,
-        "figures and traces: add --out DIR (workspace.svg, inputs-*.svg, timeline-*.svg, CSV)"
-    );
     out
 }
 
