@@ -6,8 +6,7 @@
 
 mod common;
 
-use std::collections::BTreeMap;
-
+use common::navigation::{columns, letters, rois};
 use common::{marmot, scratch, stderr, write};
 use serde_json::{json, Value};
 
@@ -45,21 +44,6 @@ unsafe_rois = 1
     )
 }
 
-fn columns(text: &str) -> BTreeMap<String, Vec<f64>> {
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let mut cols: BTreeMap<String, Vec<f64>> =
-        header.iter().map(|h| (h.to_string(), Vec::new())).collect();
-    for line in lines {
-        for (h, v) in header.iter().zip(line.split(',')) {
-            cols.get_mut(*h)
-                .expect("column")
-                .push(v.parse().unwrap_or(f64::NAN));
-        }
-    }
-    cols
-}
-
 #[test]
 fn satisfying_executed_runs_are_satisfying_for_the_monitor() {
     let mut judged = 0;
@@ -82,22 +66,7 @@ fn satisfying_executed_runs_are_satisfying_for_the_monitor() {
         );
         let s: Value = serde_json::from_str(&common::stdout(&o)).expect("json");
         let cols = columns(&std::fs::read_to_string(out.join("trajectories.csv")).expect("csv"));
-        let rois: Vec<(String, [f64; 2], f64)> = s["workspace"]["rois"]
-            .as_array()
-            .expect("rois")
-            .iter()
-            .map(|r| {
-                let c = [
-                    r["centre"][0].as_f64().expect("x"),
-                    r["centre"][1].as_f64().expect("y"),
-                ];
-                (
-                    r["name"].as_str().expect("name").to_string(),
-                    c,
-                    r["radius"].as_f64().expect("r"),
-                )
-            })
-            .collect();
+        let rois = rois(&s);
         let t = &cols["t"];
         let names: Vec<String> = s["executed_runs"]
             .as_array()
@@ -121,23 +90,7 @@ fn satisfying_executed_runs_are_satisfying_for_the_monitor() {
             }
             let robot = run["robot"].as_str().expect("robot");
             let radius = run["radius"].as_f64().expect("radius");
-            let (x, y) = (&cols[&format!("{robot}_x1")], &cols[&format!("{robot}_x2")]);
-            let mut letters = Vec::new();
-            let mut before: Option<usize> = None;
-            for k in 0..t.len() {
-                let instant = (t[k] / H).round();
-                if (t[k] / H - instant).abs() > 1e-6 {
-                    continue;
-                }
-                let here = rois.iter().position(|(_, c, p)| {
-                    ((x[k] - c[0]).powi(2) + (y[k] - c[1]).powi(2)).sqrt() + radius < *p
-                });
-                if let Some(z) = here.filter(|_| here != before) {
-                    let props = run["labels"][&rois[z].0].clone();
-                    letters.push(json!({ "props": props, "time": format!("{}/10", instant) }));
-                }
-                before = here;
-            }
+            let letters = letters(run, &rois, &cols, radius, 1.0 / H);
             let word = write(
                 &dir,
                 &format!("{robot}.json"),

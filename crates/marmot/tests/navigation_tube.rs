@@ -12,7 +12,7 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use common::{bad, marmot, scratch, stderr, stdout, write};
+use common::{bad, marmot, navigation, scratch, stderr, stdout, write};
 use serde_json::{json, Value};
 
 const SCENARIO: &str = "scenarios/navigation-tube.toml";
@@ -50,19 +50,7 @@ fn variant(dir: &Path, edits: &[(&str, &str)]) -> String {
 
 /// The CSV's columns by header.
 fn columns(path: &Path) -> BTreeMap<String, Vec<f64>> {
-    let text = std::fs::read_to_string(path).expect("csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let mut cols: BTreeMap<String, Vec<f64>> =
-        header.iter().map(|h| (h.to_string(), Vec::new())).collect();
-    for line in lines {
-        for (h, v) in header.iter().zip(line.split(',')) {
-            cols.get_mut(*h)
-                .expect("column")
-                .push(v.parse().unwrap_or(f64::NAN));
-        }
-    }
-    cols
+    navigation::columns(&std::fs::read_to_string(path).expect("csv"))
 }
 
 /// Runs `file` with `--out DIR/out`; the exit code, the JSON summary and
@@ -150,44 +138,12 @@ fn the_tube_keeps_the_real_states_within_their_radii_and_the_run_safe() {
     // (c) Each robot's timed run (Def. 7.1: an event when the whole real ball
     // enters a RoI, at the sampling instants), re-derived here, satisfies its
     // formula for `marmot check`.
-    let rois: Vec<(String, [f64; 2], f64)> = summary["workspace"]["rois"]
-        .as_array()
-        .expect("rois")
-        .iter()
-        .map(|r| {
-            let c = [
-                r["centre"][0].as_f64().expect("x"),
-                r["centre"][1].as_f64().expect("y"),
-            ];
-            (
-                r["name"].as_str().expect("name").into(),
-                c,
-                r["radius"].as_f64().expect("r"),
-            )
-        })
-        .collect();
-    let t = &traj["t"];
+    let rois = navigation::rois(&summary);
     let runs = summary["executed_runs"].as_array().expect("runs");
     assert_eq!(runs.len(), 2);
     for run in runs {
         let robot = run["robot"].as_str().expect("robot");
-        let (x, y) = (&traj[&format!("{robot}_x1")], &traj[&format!("{robot}_x2")]);
-        let mut letters = Vec::new();
-        let mut before: Option<usize> = None;
-        for k in 0..t.len() {
-            let instant = (t[k] / H).round();
-            if (t[k] / H - instant).abs() > 1e-6 {
-                continue;
-            }
-            let here = rois
-                .iter()
-                .position(|(_, c, p)| (x[k] - c[0]).hypot(y[k] - c[1]) + BALL < *p);
-            if let Some(z) = here.filter(|_| here != before) {
-                let props = run["labels"][&rois[z].0].clone();
-                letters.push(json!({ "props": props, "time": format!("{instant}/10") }));
-            }
-            before = here;
-        }
+        let letters = navigation::letters(run, &rois, &traj, BALL, 1.0 / H);
         assert!(letters.len() >= 2, "{robot} made no visit: {letters:?}");
         let word = write(
             &dir,

@@ -2,6 +2,8 @@
 //! repository root, with scratch directories for files the test writes.
 #![allow(dead_code)]
 
+pub mod navigation;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
