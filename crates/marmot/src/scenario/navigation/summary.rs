@@ -12,7 +12,7 @@ use navigation::algorithm3::Treatment;
 use navigation::pipeline::Outcome;
 use navigation::synthesis::PlanStatus;
 use navigation::verify::Failure as CheckFailure;
-use navigation::{Entry, RobotId, RoiId, Route, Team, TransitionTable, Tube};
+use navigation::{Applied, Entry, RobotId, RoiId, Route, Team, TransitionTable, Tube};
 use serde_json::{json, Value};
 
 use super::build::Built;
@@ -395,6 +395,11 @@ struct SolveStats {
     p99: f64,
     max: f64,
     fallbacks: usize,
+    /// Fallbacks that applied the shifted solution, a hold, the solver's
+    /// unconverged iterate (`navigation::fallback`).
+    applied: [usize; 3],
+    /// The largest violation of what was applied, over all solves.
+    worst_applied: f64,
     max_iterations: usize,
     h: f64,
 }
@@ -420,6 +425,9 @@ impl SolveStats {
             p99: at(0.99),
             max: ms.last().copied().unwrap_or(0.0),
             fallbacks: solves().filter(|s| s.fallback()).count(),
+            applied: [Applied::Shifted, Applied::Hold, Applied::Unconverged]
+                .map(|a| solves().filter(|s| s.applied == a).count()),
+            worst_applied: solves().map(|s| s.applied_violation).fold(0.0, f64::max),
             max_iterations: solves().map(|s| s.iterations).max().unwrap_or(0),
             h: h * 1e3,
         }
@@ -430,6 +438,10 @@ impl SolveStats {
             "solves": self.count, "median_ms": self.median, "p99_ms": self.p99, "max_ms": self.max,
             "h_ms": self.h, "max_under_h_over_10": self.max < self.h / 10.0,
             "fallbacks": self.fallbacks, "max_iterations": self.max_iterations,
+            "applied": {
+                "shifted": self.applied[0], "hold": self.applied[1], "unconverged": self.applied[2],
+            },
+            "worst_applied_violation": self.worst_applied,
         })
     }
 }
@@ -573,6 +585,14 @@ fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) ->
         "  online DFHOCP solves: {}, median {:.2} ms, p99 {:.2} ms, max {:.2} ms (h = {:.0} ms), {} fallback(s)",
         solves.count, solves.median, solves.p99, solves.max, solves.h, solves.fallbacks
     );
+    if solves.fallbacks > 0 {
+        let [shifted, hold, unconverged] = solves.applied;
+        let _ = writeln!(
+            out,
+            "  fallbacks applied: {shifted} shifted solution(s), {hold} hold(s), {unconverged} unconverged iterate(s); worst applied violation {:.1e}",
+            solves.worst_applied
+        );
+    }
     if outcome.passed() {
         let _ = write!(
             out,
