@@ -616,9 +616,13 @@ fn step<M: Model, T: Transport>(
         WarmStart::Previous
     };
     let report = solve(&mut d.cache, &problem, warm);
-    let solved = report.status == SolveStatus::Converged
-        || (report.status == SolveStatus::MaxIterations
-            && report.violation.max <= settings.accept_violation);
+    let accepted = |r: &control::nmpc::SolveReport| {
+        r.status == SolveStatus::Converged
+            || (r.status == SolveStatus::MaxIterations
+                && r.violation.max <= settings.accept_violation)
+    };
+    let solved = accepted(&report);
+    let mut retry_time = std::time::Duration::ZERO;
     let (applied, applied_violation) = if solved {
         d.plan.copy_from_slice(d.cache.inputs());
         d.cache.predicted_positions(&d.ocp, &mut d.predicted);
@@ -638,16 +642,30 @@ fn step<M: Model, T: Transport>(
                 status: format!("{:?}", report.status),
             });
         }
-        d.plan.copy_from_slice(&choice.inputs);
-        positions_into(
-            &choice.states,
-            class.model.state_dim(),
-            &class.position,
-            &mut d.predicted,
-        );
-        (choice.applied, choice.violation.max)
+        let mut retried = None;
+        if choice.violation.max > settings.accept_violation {
+            let hold = vec![0.0; d.plan.len()];
+            let again = solve(&mut d.cache, &problem, WarmStart::Inputs(&hold));
+            retry_time = again.time;
+            retried = accepted(&again).then_some(again.violation.max);
+        }
+        if let Some(violation) = retried {
+            d.plan.copy_from_slice(d.cache.inputs());
+            d.cache.predicted_positions(&d.ocp, &mut d.predicted);
+            d.cache.shift();
+            (Applied::Retried, violation)
+        } else {
+            d.plan.copy_from_slice(&choice.inputs);
+            positions_into(
+                &choice.states,
+                class.model.state_dim(),
+                &class.position,
+                &mut d.predicted,
+            );
+            (choice.applied, choice.violation.max)
+        }
     };
-    d.restart_from_plan = !solved;
+    d.restart_from_plan = applied != Applied::Solution && applied != Applied::Retried;
     if let Some(leg) = &mut d.leg {
         let steps = class.horizon.steps;
         for j in (0..near.len()).filter(|&j| near[j]) {
@@ -666,7 +684,7 @@ fn step<M: Model, T: Transport>(
         period: k,
         status: report.status,
         iterations: report.inner_iterations,
-        time: report.time,
+        time: report.time + retry_time,
         neighbours: near.iter().filter(|&&b| b).count(),
         applied,
         violation: report.violation,

@@ -20,10 +20,13 @@
 //!    `accept_violation`. For the velocity-controlled robots of (7.1) with
 //!    `ẋ = J(x) u` the robot stops where it is; for other models the check
 //!    says what zero input does;
-//! 3. else the least violating of the solver's last iterate
+//! 3. else the execution solves once more, warm-started from the hold, and
+//!    applies that solution if it is accepted ([`Applied::Retried`]; its
+//!    time is added to the solve's);
+//! 4. else the least violating of the solver's last iterate
 //!    ([`Applied::Unconverged`]), the shifted solution and the hold.
 //!
-//! Ties in 3 go to the earlier candidate. A robot that holds is a static
+//! Ties in 4 go to the earlier candidate. A robot that holds is a static
 //! obstacle the lower-priority robots see at once (its prediction is
 //! published before they solve), and at `k = 0` holding agrees with what
 //! every higher-priority robot assumed (the initial position held), so
@@ -45,6 +48,9 @@ pub enum Applied {
     Shifted,
     /// Every input zero.
     Hold,
+    /// Nothing above was safe, and a second solve, warm-started from the
+    /// hold, converged (or stopped within `accept_violation`).
+    Retried,
 }
 
 /// The candidate applied, its check, and the states it predicts.

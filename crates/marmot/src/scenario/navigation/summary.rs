@@ -395,9 +395,10 @@ struct SolveStats {
     p99: f64,
     max: f64,
     fallbacks: usize,
-    /// Fallbacks that applied the shifted solution, a hold, the solver's
-    /// unconverged iterate (`navigation::fallback`).
-    applied: [usize; 3],
+    /// Fallbacks that applied the shifted solution, a hold, a second
+    /// solve from the hold, the solver's unconverged iterate
+    /// (`navigation::fallback`).
+    applied: [usize; 4],
     /// The largest violation of what was applied, over all solves.
     worst_applied: f64,
     max_iterations: usize,
@@ -425,8 +426,13 @@ impl SolveStats {
             p99: at(0.99),
             max: ms.last().copied().unwrap_or(0.0),
             fallbacks: solves().filter(|s| s.fallback()).count(),
-            applied: [Applied::Shifted, Applied::Hold, Applied::Unconverged]
-                .map(|a| solves().filter(|s| s.applied == a).count()),
+            applied: [
+                Applied::Shifted,
+                Applied::Hold,
+                Applied::Retried,
+                Applied::Unconverged,
+            ]
+            .map(|a| solves().filter(|s| s.applied == a).count()),
             worst_applied: solves().map(|s| s.applied_violation).fold(0.0, f64::max),
             max_iterations: solves().map(|s| s.iterations).max().unwrap_or(0),
             h: h * 1e3,
@@ -439,7 +445,8 @@ impl SolveStats {
             "h_ms": self.h, "max_under_h_over_10": self.max < self.h / 10.0,
             "fallbacks": self.fallbacks, "max_iterations": self.max_iterations,
             "applied": {
-                "shifted": self.applied[0], "hold": self.applied[1], "unconverged": self.applied[2],
+                "shifted": self.applied[0], "hold": self.applied[1], "retried": self.applied[2],
+                "unconverged": self.applied[3],
             },
             "worst_applied_violation": self.worst_applied,
         })
@@ -586,10 +593,10 @@ fn text(raw: &RawScenario, built: &Built, outcome: &Outcome, seen: &Seen<'_>) ->
         solves.count, solves.median, solves.p99, solves.max, solves.h, solves.fallbacks
     );
     if solves.fallbacks > 0 {
-        let [shifted, hold, unconverged] = solves.applied;
+        let [shifted, hold, retried, unconverged] = solves.applied;
         let _ = writeln!(
             out,
-            "  fallbacks applied: {shifted} shifted solution(s), {hold} hold(s), {unconverged} unconverged iterate(s); worst applied violation {:.1e}",
+            "  fallbacks applied: {shifted} shifted solution(s), {hold} hold(s), {retried} re-solve(s) from the hold, {unconverged} unconverged iterate(s); worst applied violation {:.1e}",
             solves.worst_applied
         );
     }
