@@ -54,7 +54,7 @@ use crate::avoidance::RoiObstacles;
 use crate::error::NavError;
 use crate::fallback::{self, Applied};
 use crate::ids::{ClassId, RobotId, RoiId};
-use crate::nominal::{advance, shift_inputs};
+use crate::nominal::{advance, shift_inputs, Noise};
 use crate::robot::Team;
 use crate::route::Route;
 use crate::trace::{Execution, Leg, RobotTrace, SolveStat};
@@ -363,67 +363,46 @@ pub fn execute<M: Model, T: Transport>(
             let u = d.plan[..m].to_vec();
             let trace = &mut traces[i];
             let bound = settings.disturbance.map_or(0.0, |w| w.bound);
-            let noise = d.noise.as_mut().map(|(rng, w)| (w.as_mut_slice(), rng));
-            let draw = |w: &mut [f64], rng: &mut SplitMix64| {
-                for wi in w.iter_mut() {
-                    *wi = rng.uniform(-bound, bound);
-                }
-            };
+            let mut draw = d.noise.as_mut().map(|(rng, w)| {
+                let refill = move |w: &mut [f64]| {
+                    for wi in w.iter_mut() {
+                        *wi = rng.uniform(-bound, bound);
+                    }
+                };
+                (w.as_mut_slice(), refill)
+            });
+            let noise = draw
+                .as_mut()
+                .map(|(w, refill)| -> Noise<'_> { (&mut **w, refill) });
             if let (Some(nominal), Some(tube)) = (&mut d.nominal, &d.tube) {
                 let mut observe = |x: &[f64], xb: &[f64]| {
                     trace.states.push(x.to_vec());
                     trace.deviation.push(distance(x, xb));
                     trace.nominal_states.push(xb.to_vec());
                 };
-                match noise {
-                    None => advance_tube(
-                        &class.model,
-                        &d.ocp,
-                        &tube.feedback,
-                        t_k,
-                        &mut d.state,
-                        nominal,
-                        &u,
-                        samples,
-                        None,
-                        &mut observe,
-                    ),
-                    Some((w, rng)) => advance_tube(
-                        &class.model,
-                        &d.ocp,
-                        &tube.feedback,
-                        t_k,
-                        &mut d.state,
-                        nominal,
-                        &u,
-                        samples,
-                        Some((w, &mut |w: &mut [f64]| draw(w, rng))),
-                        &mut observe,
-                    ),
-                }
+                advance_tube(
+                    &class.model,
+                    &d.ocp,
+                    &tube.feedback,
+                    t_k,
+                    &mut d.state,
+                    nominal,
+                    &u,
+                    samples,
+                    noise,
+                    &mut observe,
+                );
             } else {
-                match noise {
-                    None => advance(
-                        &class.model,
-                        &d.ocp,
-                        t_k,
-                        &mut d.state,
-                        &u,
-                        samples,
-                        None,
-                        |x| trace.states.push(x.to_vec()),
-                    ),
-                    Some((w, rng)) => advance(
-                        &class.model,
-                        &d.ocp,
-                        t_k,
-                        &mut d.state,
-                        &u,
-                        samples,
-                        Some((w, &mut |w: &mut [f64]| draw(w, rng))),
-                        |x| trace.states.push(x.to_vec()),
-                    ),
-                }
+                advance(
+                    &class.model,
+                    &d.ocp,
+                    t_k,
+                    &mut d.state,
+                    &u,
+                    samples,
+                    noise,
+                    |x| trace.states.push(x.to_vec()),
+                );
             }
             trace.inputs.push(u);
             shift_inputs(&mut d.plan, m);
