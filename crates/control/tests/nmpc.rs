@@ -554,3 +554,46 @@ fn a_model_not_finite_at_the_target_is_an_error_naming_the_point() {
         .expect_err("a non-finite model is refused");
     assert!(matches!(err, NmpcError::NonFinite { .. }), "{err:?}");
 }
+
+/// A neighbour trajectory of `K + 1 < N + 1` rows constrains the instants
+/// `1..=K` only: truncated to its first instant, the neighbours of the
+/// moving-neighbours problem keep their distance at `k = 1` and no longer
+/// at every later instant, which the whole trajectories' check then finds.
+#[test]
+fn a_short_neighbour_trajectory_constrains_the_instants_it_covers() {
+    let ocp = vehicle_ocp(VEHICLE_STEPS);
+    let mut preds: [Vec<f64>; 3] = Default::default();
+    let t0 = 1.5;
+    vehicle_predictions(t0, VEHICLE_STEPS, &mut preds);
+    let whole = vehicle_neighbours(&preds);
+    let first: Vec<Neighbour<'_>> = whole
+        .iter()
+        .map(|nb| Neighbour {
+            positions: &nb.positions[..4],
+            ..*nb
+        })
+        .collect();
+    let x0 = [-2.2, 0.0, 1.4, 0.0];
+    let problem = |neighbours| Problem {
+        model: &VEHICLE,
+        ocp: &ocp,
+        t0,
+        x0: &x0,
+        neighbours,
+    };
+    let mut cache = Cache::new(&ocp, 3, settings(InnerSolver::ProjectedGaussNewton));
+    let report = solve(&mut cache, &problem(&first), WarmStart::Cold);
+    assert_eq!(report.status, SolveStatus::Converged, "{report:?}");
+    let x = &cache.states()[4..6];
+    for i in 0..3 {
+        let q = vehicle_neighbour_position(i, t0 + H);
+        let d = ((x[0] - q[0]).powi(2) + (x[1] - q[1]).powi(2)).sqrt();
+        assert!(d >= COLLISION - 1e-6, "neighbour {i} at k = 1: {d}");
+    }
+    let mut states = vec![0.0; cache.states().len()];
+    let later = violation::check(&problem(&whole), cache.inputs(), &mut states);
+    assert!(
+        later.max > 1e-3,
+        "the whole trajectories are not violated: {later:?}"
+    );
+}

@@ -287,24 +287,29 @@ fn robots_that_start_closer_than_the_tightened_clearance_are_refused() {
 #[test]
 fn the_disturbed_section_7_4_run_keeps_its_tube_and_is_safe() {
     // Every real state is within r = 0.01 √3 / (20 − 0.15 √2) of its
-    // nominal, and no collision, RoI intrusion, input or workspace check
-    // fails. The tasks' timing is Algorithm 3's: since the runs are judged
-    // observed until the end of the execution (docs/navigation.md), robot
-    // 2 misses its relaxed window in this disturbed run, which the summary
-    // reports as a task failure; that is all that may fail.
+    // nominal, the real balls (radius 0.4) never meet, and every check
+    // passes: the tasks as Algorithm 3 left them (re-planned or relaxed,
+    // each reported) hold on the executed runs.
     let file = common::root()
         .join("scenarios/navigation-tube-ch7-nexus.toml")
         .display()
         .to_string();
     let dir = scratch("nav-tube-ch7");
     let (code, summary, out) = run(&dir, &file);
-    assert!(matches!(code, Some(0 | 1)), "{}", summary["verification"]);
-    let failures = summary["verification"]["failures"]
-        .as_array()
-        .expect("failures");
-    for f in failures {
-        let f = f.as_str().expect("text");
-        assert!(f.contains("on its executed run"), "{f}");
+    assert_eq!(code, Some(0), "{}", summary["verification"]);
+    assert_eq!(summary["verification"]["failures"], json!([]));
+    let traj = columns(&out.join("trajectories.csv"));
+    let position = |r: &str, k: usize| (traj[&format!("{r}_x1")][k], traj[&format!("{r}_x2")][k]);
+    for (k, time) in traj["t"].iter().enumerate() {
+        for (a, b) in [
+            ("robot1", "robot2"),
+            ("robot1", "robot3"),
+            ("robot2", "robot3"),
+        ] {
+            let ((xa, ya), (xb, yb)) = (position(a, k), position(b, k));
+            let d = (xa - xb).hypot(ya - yb);
+            assert!(d > 0.8, "{a} and {b} meet at t = {time}: {d}");
+        }
     }
     let radius = 0.01 * 3f64.sqrt() / (20.0 - INPUT * 2f64.sqrt());
     let tube = columns(&out.join("tube.csv"));

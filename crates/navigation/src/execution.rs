@@ -21,13 +21,12 @@
 //!   and target ((7.8c), `avoidance.rs`), warm-started from its
 //!   previous solution; it applies `u_0` and publishes its predicted
 //!   positions.
-//! * Fallback (as Chapter 4): a solve that does not converge at `k > 0`
-//!   (infeasible, non-finite, or out of iterations with a constraint
-//!   violated by more than `accept_violation`: a feasible suboptimal
-//!   solution is applied, as real-time NMPC does) is replaced by the previous solution shifted, re-simulated from the
-//!   current state for publication, and counted; at `k = 0` there is
-//!   nothing to fall back on and the execution stops with
-//!   [`NavError::Infeasible`].
+//! * Fallback: a solve that neither converges nor runs out of iterations
+//!   within `accept_violation` (a feasible suboptimal solution is applied,
+//!   as real-time NMPC does) is replaced by the first safe candidate of
+//!   [`crate::fallback`] (the shifted previous solution of Chapter 4, the
+//!   hold, ...), re-simulated from the current state for publication, and
+//!   counted.
 //! * Then every robot's nominal model is integrated over `[t_k, t_{k+1}]`
 //!   (RK4 with at least the DFHOCP's substeps), recorded at
 //!   `samples_per_period` outputs.
@@ -35,8 +34,14 @@
 //!   `activity_tolerance` of its bound at some prediction instant of some
 //!   solve of the leg.
 //!
-//! Slots: the solver's neighbour list has one fixed slot per robot and per
-//! RoI, unconstrained when not a neighbour or not avoided, so the
+//! * Holds (`hold.rs`): every robot keeps its first step clear of the
+//!   zero-input step of each lower-priority neighbour, so that holding is
+//!   always a safe fallback; failed solves are judged without the
+//!   lower-priority predictions ([`crate::fallback`]).
+//!
+//! Slots: the solver's neighbour list has one fixed slot per robot, per
+//! RoI and per robot's hold, unconstrained when not a neighbour or not
+//! avoided, so the
 //! warm-started multipliers stay with their constraint from period to
 //! period.
 
@@ -53,6 +58,7 @@ use mitl::Time;
 use crate::avoidance::RoiObstacles;
 use crate::error::NavError;
 use crate::fallback::{self, Applied};
+use crate::hold::Holds;
 use crate::ids::{ClassId, RobotId, RoiId};
 use crate::nominal::{advance, shift_inputs, Noise};
 use crate::robot::Team;
@@ -281,7 +287,7 @@ pub fn execute<M: Model, T: Transport>(
         drivers.push(Driver {
             cache: Cache::new(
                 &ocp,
-                robots.len() + ws.rois().len(),
+                2 * robots.len() + ws.rois().len(),
                 settings.solver.unwrap_or(class.solver),
             ),
             ocp,
@@ -335,6 +341,12 @@ pub fn execute<M: Model, T: Transport>(
         transport.publish(i, 0, &d.predicted);
         start_leg(team, routes, RobotId(i), d, 0, exact_h, &mut traces[i])?;
     }
+    let mut holds = Holds::new(
+        drivers
+            .iter()
+            .enumerate()
+            .map(|(j, d)| (&d.ocp, team.class_of(RobotId(j)).position.len())),
+    );
     for k in 0..settings.periods {
         let t_k = k as f64 * h;
         let positions: Vec<Vec<f64>> = drivers
@@ -342,6 +354,10 @@ pub fn execute<M: Model, T: Transport>(
             .enumerate()
             .map(|(j, d)| team.class_of(RobotId(j)).position_of(&d.state))
             .collect();
+        for (j, d) in drivers.iter().enumerate() {
+            let x0 = d.nominal.as_deref().unwrap_or(&d.state);
+            holds.refresh(j, &team.class_of(RobotId(j)).model, &d.ocp, x0, t_k);
+        }
         for i in 0..drivers.len() {
             let stat = step(
                 team,
@@ -351,6 +367,7 @@ pub fn execute<M: Model, T: Transport>(
                 k,
                 t_k,
                 &positions,
+                &holds,
                 transport,
                 settings,
             )?;
@@ -532,6 +549,7 @@ fn step<M: Model, T: Transport>(
     k: usize,
     t_k: f64,
     positions: &[Vec<f64>],
+    holds: &Holds,
     transport: &T,
     settings: &ExecutionSettings,
 ) -> Result<SolveStat, NavError> {
@@ -566,26 +584,47 @@ fn step<M: Model, T: Transport>(
         );
         tighten_pair(f64::INFINITY, collision, ri, rj).map_or(f64::INFINITY, |p| p.collision)
     };
-    let neighbours: Vec<Neighbour<'_>> = d
-        .received
-        .iter()
-        .enumerate()
-        .map(|(j, positions)| Neighbour {
-            positions,
-            min_distance: near[j].then(|| min_distance(j)),
-            max_distance: None,
-        })
-        .chain(ws.roi_ids().map(|z| {
-            let avoided = !d.exempt.contains(&z) && obstacles.matters(z, &own);
-            obstacles.neighbour(z, avoided)
-        }))
-        .collect();
+    let lower = |j: usize| j > id.0 && near[j];
+    // The slots: one per robot for its latest prediction, one per RoI,
+    // one per robot for its hold (`hold.rs`), constrained for the
+    // lower-priority neighbours only.
+    let slots = |predictions: bool| -> Vec<Neighbour<'_>> {
+        d.received
+            .iter()
+            .enumerate()
+            .map(|(j, positions)| Neighbour {
+                positions,
+                min_distance: (near[j] && (predictions || !lower(j))).then(|| min_distance(j)),
+                max_distance: None,
+            })
+            .chain(ws.roi_ids().map(|z| {
+                let avoided = !d.exempt.contains(&z) && obstacles.matters(z, &own);
+                obstacles.neighbour(z, avoided)
+            }))
+            .chain((0..near.len()).map(|j| {
+                let held = holds.step(j).filter(|_| lower(j));
+                Neighbour {
+                    positions: held.unwrap_or(&d.received[j]),
+                    min_distance: held.map(|_| min_distance(j)),
+                    max_distance: None,
+                }
+            }))
+            .collect()
+    };
+    let neighbours = slots(true);
     let problem = Problem {
         model: &class.model,
         ocp: &d.ocp,
         t0: t_k,
         x0,
         neighbours: &neighbours,
+    };
+    // What protects the others: the fallback's candidates are judged
+    // without the lower-priority predictions (`hold.rs`).
+    let protective = slots(false);
+    let protecting = Problem {
+        neighbours: &protective,
+        ..problem
     };
     let warm = if k == 0 {
         WarmStart::Cold
@@ -608,8 +647,14 @@ fn step<M: Model, T: Transport>(
         d.cache.shift();
         (Applied::Solution, report.violation.max)
     } else {
+        let cut = fallback::first_instant(&protective, dim);
+        let first = Problem {
+            neighbours: &cut,
+            ..problem
+        };
         let choice = fallback::choose(
-            &problem,
+            &protecting,
+            &first,
             d.cache.inputs(),
             (k > 0).then_some(&d.plan[..]),
             settings.accept_violation,
@@ -624,7 +669,7 @@ fn step<M: Model, T: Transport>(
         let mut retried = None;
         if choice.violation.max > settings.accept_violation {
             let hold = vec![0.0; d.plan.len()];
-            let again = solve(&mut d.cache, &problem, WarmStart::Inputs(&hold));
+            let again = solve(&mut d.cache, &protecting, WarmStart::Inputs(&hold));
             retry_time = again.time;
             retried = accepted(&again).then_some(again.violation.max);
         }
@@ -649,10 +694,14 @@ fn step<M: Model, T: Transport>(
         let steps = class.horizon.steps;
         for j in (0..near.len()).filter(|&j| near[j]) {
             let bound = min_distance(j);
+            let held = holds.step(j).filter(|_| lower(j));
             let active = (1..=steps).any(|s| {
                 let p = &d.predicted[s * dim..(s + 1) * dim];
-                let q = &d.received[j][s * dim..(s + 1) * dim];
-                distance(p, q) - bound <= settings.activity_tolerance
+                let close = |q: &[f64]| {
+                    q.get(s * dim..(s + 1) * dim)
+                        .is_some_and(|q| distance(p, q) - bound <= settings.activity_tolerance)
+                };
+                close(&d.received[j]) || held.is_some_and(close)
             });
             if active {
                 leg.yielded_to.insert(RobotId(j));

@@ -40,6 +40,7 @@ pub mod fallback;
 mod fixture;
 #[cfg(test)]
 mod fixtures;
+mod hold;
 pub mod ids;
 pub mod nexus;
 mod nominal;

@@ -104,9 +104,14 @@ pub(crate) fn slots_per_stage(n: usize, capacity: usize) -> usize {
     2 * n + 2 * capacity + 1
 }
 
-/// The predicted position of a neighbour at instant `k`.
-pub(crate) fn neighbour_position<'a>(nb: &Neighbour<'a>, k: usize, dim: usize) -> &'a [f64] {
-    &nb.positions[k * dim..(k + 1) * dim]
+/// The predicted position of a neighbour at instant `k`, if its trajectory
+/// reaches that far.
+pub(crate) fn neighbour_position<'a>(
+    nb: &Neighbour<'a>,
+    k: usize,
+    dim: usize,
+) -> Option<&'a [f64]> {
+    nb.positions.get(k * dim..(k + 1) * dim)
 }
 
 /// `‖p(x) − q‖²` over the position components of `x`.
@@ -179,7 +184,9 @@ pub(crate) fn for_each<'a>(
     }
     let dim = ocp.data.position.len();
     for (i, nb) in neighbours.iter().enumerate() {
-        let q = neighbour_position(nb, k, dim);
+        let Some(q) = neighbour_position(nb, k, dim) else {
+            continue;
+        };
         let d2 = squared_distance(ocp, x, q);
         let slot = 2 * n + 2 * i;
         if let Some(dmin) = nb.min_distance {

@@ -263,11 +263,12 @@ fn check_weight(
 
 /// A neighbour's latest predicted trajectory and the distance constraints
 /// against it (4.16): collision `‖p − q_k‖ ≥ min_distance` and connectivity
-/// `‖p − q_k‖ ≤ max_distance`, imposed at the instants `k = 1, …, N`.
+/// `‖p − q_k‖ ≤ max_distance`, imposed at the instants `k = 1, …, K` that
+/// the trajectory covers (`K = N` for a whole prediction).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Neighbour<'a> {
-    /// Predicted positions at `k = 0, …, N`, row after row
-    /// (`(N + 1) × position.len()` numbers).
+    /// Predicted positions at `k = 0, …, K`, `1 ≤ K ≤ N`, row after row
+    /// (`(K + 1) × position.len()` numbers).
     pub positions: &'a [f64],
     /// Collision radius (sum of the two radii plus the tubes), if constrained.
     pub min_distance: Option<f64>,

@@ -302,11 +302,12 @@ impl Cache {
             self.inputs.len(),
             "nmpc: cache built for another DFHOCP"
         );
-        let expected = (ocp.data.horizon.steps + 1) * ocp.data.position.len();
+        let dim = ocp.data.position.len();
+        let rows = 2..=ocp.data.horizon.steps + 1;
         for nb in problem.neighbours {
-            assert_eq!(
-                nb.positions.len(),
-                expected,
+            assert!(
+                nb.positions.len() % dim.max(1) == 0
+                    && rows.contains(&(nb.positions.len() / dim.max(1))),
                 "nmpc: neighbour trajectory of the wrong length"
             );
         }

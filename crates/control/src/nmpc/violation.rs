@@ -98,7 +98,9 @@ pub fn check<M: Model>(problem: &Problem<'_, M>, inputs: &[f64], states: &mut [f
             }
         }
         for (i, nb) in problem.neighbours.iter().enumerate() {
-            let q = &nb.positions[k * dim..(k + 1) * dim];
+            let Some(q) = nb.positions.get(k * dim..(k + 1) * dim) else {
+                continue;
+            };
             let dist = d
                 .position
                 .iter()
