@@ -134,7 +134,24 @@ pub enum Push {
     Random,
     /// Random piecewise-constant vectors of norm ≤ δ̃, switching every 0.3 s.
     Switching,
+    /// `w = ±δ̃ a` along a fixed random axis `a`, the sign switching after
+    /// random dwell times in `[0.02, 1]` s (bang-bang).
+    BangBang,
+    /// `w = σ δ̃ e/‖e‖` with the sign `σ` switching at the worst time: `+`
+    /// while the push makes `‖e‖` grow, `−` from the instant it cannot (the
+    /// peak of `‖e‖`; App. D: `σ = sign(e·(v − v̄))`, which pumps the
+    /// oscillation of `e`), smoothed over a thin layer.
+    Peak,
 }
+
+/// Every kind, in the order of the tallies.
+pub const PUSHES: [Push; 5] = [
+    Push::Outward,
+    Push::Peak,
+    Push::BangBang,
+    Push::Switching,
+    Push::Random,
+];
 
 /// The nominal controller and disturbance parameters of one run.
 #[derive(Clone, Debug)]
@@ -143,8 +160,13 @@ pub struct Plan {
     freq: Vec<f64>,
     phase: Vec<f64>,
     start_direction: Vec<f64>,
+    /// The switching instants of [`Push::BangBang`], ascending.
+    switches: Vec<f64>,
     seed: u64,
 }
+
+/// The bang-bang switching instants of a plan cover this many seconds.
+const SWITCHES_SPAN: f64 = 60.0;
 
 impl Plan {
     /// Random parameters for states of dimension `n` (controlled part `m`).
@@ -157,11 +179,17 @@ impl Plan {
         let mut d: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
         let norm = d.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-9);
         d.iter_mut().for_each(|v| *v /= norm);
+        let mut switches = vec![rng.uniform(0.0, 1.0)];
+        while switches[switches.len() - 1] < SWITCHES_SPAN {
+            let last = switches[switches.len() - 1];
+            switches.push(last + rng.uniform(0.02, 1.0));
+        }
         Plan {
             waypoint,
             freq,
             phase,
             start_direction: d,
+            switches,
             seed: rng.next_u64(),
         }
     }
@@ -181,6 +209,21 @@ pub struct Run {
     pub max_input_excess: f64,
     /// How long the nominal stayed in its box.
     pub duration: f64,
+    /// A bound on `‖e(t)‖` between the outputs: over `[t_k, t_k+1]`,
+    /// `‖e‖` is Lipschitz with constant `D = max_k ‖ė(t_k)‖ + 2δ̃` (the
+    /// sampled rate plus one switch of `w`), so it stays below
+    /// `(‖e_k‖ + ‖e_k+1‖ + D (t_k+1 − t_k)) / 2`; the largest such value.
+    pub between_samples: f64,
+}
+
+/// The Lipschitz bound of [`Run::between_samples`] from the samples
+/// `(t, ‖e‖)` and the largest sampled rate `D` (`2δ̃` already added).
+pub fn between_samples(samples: &[(f64, f64)], rate: f64) -> f64 {
+    let first = samples.first().map_or(0.0, |s| s.1);
+    samples.windows(2).fold(first, |worst, w| {
+        let ((t0, a), (t1, b)) = (w[0], w[1]);
+        worst.max(0.5 * (a + b + rate * (t1 - t0)))
+    })
 }
 
 struct Joint<'a, 'b, M> {
@@ -226,23 +269,77 @@ impl<M: Model> Joint<'_, '_, M> {
         }
     }
 
+    /// The deviation the push acts along: `e` (App. D: `ζ₂ = e + (v − v̄)`
+    /// for [`Push::Outward`], `e` for [`Push::Peak`]).
+    fn push_direction(&self, push: Push, real: &[f64], nominal: &[f64]) -> Vec<f64> {
+        let r = self.lp.disturbed.clone();
+        r.clone()
+            .map(|i| {
+                let j = i - r.start;
+                let dev = real[j] - nominal[j];
+                if self.lp.directions.is_none() && push == Push::Outward {
+                    dev + (real[i] - nominal[i])
+                } else {
+                    dev
+                }
+            })
+            .collect()
+    }
+
+    /// `σ` of [`Push::Peak`] from the rate of `‖e‖` under the outward push:
+    /// `+1` while it is positive, `−1` when negative, smoothed over
+    /// `|rate| < 0.05 δ̃` (at the peak the rate slides along zero, where a
+    /// pure sign chatters the integrator); `+1` at `e = 0`.
+    fn peak_sign(&self, t: f64, real: &[f64], nominal: &[f64], e: &[f64]) -> f64 {
+        let size = norm(e);
+        if size < 1e-9 {
+            return 1.0;
+        }
+        let delta = self.lp.disturbance.0;
+        let rate = match &self.lp.directions {
+            // App. D: d‖e‖/dt = e·(v − v̄)/‖e‖.
+            None => {
+                let m = e.len();
+                (0..m)
+                    .map(|j| e[j] * (real[m + j] - nominal[m + j]))
+                    .sum::<f64>()
+                    / size
+            }
+            // First order: e·(f(x,u) − f(x̄,ū))/‖e‖ + δ̃.
+            Some(_) => {
+                let n = self.n;
+                let ubar = self.nominal_input(t, nominal);
+                let u: Vec<f64> = ubar
+                    .iter()
+                    .zip(self.kappa(real, nominal))
+                    .map(|(a, b)| a + b)
+                    .collect();
+                let (mut fr, mut fnom) = (vec![0.0; n], vec![0.0; n]);
+                self.lp.model.rhs(t, real, &u, &mut fr);
+                self.lp.model.rhs(t, nominal, &ubar, &mut fnom);
+                (0..n).map(|j| e[j] * (fr[j] - fnom[j])).sum::<f64>() / size + delta
+            }
+        };
+        (rate / (0.05 * delta)).clamp(-1.0, 1.0)
+    }
+
     fn disturbance(&self, t: f64, real: &[f64], nominal: &[f64]) -> Vec<f64> {
         let (bound, push) = self.lp.disturbance;
         let r = self.lp.disturbed.clone();
         let p = &self.lp.plan;
+        let mut sign = 1.0;
         let mut d: Vec<f64> = match push {
-            Push::Outward => r
-                .clone()
-                .map(|i| {
-                    let j = i - r.start;
-                    let dev = real[j] - nominal[j];
-                    if self.lp.directions.is_none() {
-                        dev + (real[i] - nominal[i])
-                    } else {
-                        dev
-                    }
-                })
-                .collect(),
+            Push::Outward => self.push_direction(push, real, nominal),
+            Push::Peak => {
+                let e = self.push_direction(push, real, nominal);
+                sign = self.peak_sign(t, real, nominal, &e);
+                e
+            }
+            Push::BangBang => {
+                let flips = p.switches.partition_point(|s| *s <= t);
+                sign = if flips.is_multiple_of(2) { 1.0 } else { -1.0 };
+                p.start_direction[..r.len()].to_vec()
+            }
             Push::Random => (0..r.len())
                 .map(|j| (p.freq[self.n + j] * t + p.phase[self.n + j]).sin())
                 .collect(),
@@ -254,10 +351,10 @@ impl<M: Model> Joint<'_, '_, M> {
         let norm = d.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm < 1e-12 {
             d = p.start_direction[..r.len()].to_vec();
-        } else if push == Push::Outward || norm > 1.0 {
+        } else if matches!(push, Push::Outward | Push::Peak | Push::BangBang) || norm > 1.0 {
             d.iter_mut().for_each(|v| *v /= norm);
         }
-        d.iter_mut().for_each(|v| *v *= bound);
+        d.iter_mut().for_each(|v| *v *= sign * bound);
         d
     }
 }
@@ -351,7 +448,9 @@ impl<M: Model> Loop<'_, M> {
         };
         let mut run = Run::default();
         let m = self.model.input_dim();
-        let observer = Joint { lp: self, n };
+        let mut observer = Joint { lp: self, n };
+        let (mut samples, mut rate) = (Vec::with_capacity(outputs.len()), 0.0_f64);
+        let mut dz = vec![0.0; 2 * n];
         let result = solver.integrate(&mut joint, 0.0, &z0, &outputs, |t, z| {
             let (nominal, real) = z.split_at(n);
             let dev: Vec<f64> = (0..n).map(|i| real[i] - nominal[i]).collect();
@@ -375,7 +474,16 @@ impl<M: Model> Loop<'_, M> {
                 .collect();
             run.max_input_excess = run.max_input_excess.max(excess(&u, real_input));
             run.duration = t;
+            observer.rhs(t, z, &mut dz);
+            let de: Vec<f64> = (0..n).map(|i| dz[n + i] - dz[i]).collect();
+            rate = rate.max(if self.directions.is_some() {
+                norm(&de)
+            } else {
+                norm(&de[..m])
+            });
+            samples.push((t, e));
         });
+        run.between_samples = between_samples(&samples, rate + 2.0 * self.disturbance.0);
         match result {
             Ok(_) | Err(IntegrationError::Inadmissible { .. }) => run,
             Err(e) => panic!("integration failed: {e:?}"),
