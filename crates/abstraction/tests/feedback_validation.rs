@@ -533,12 +533,12 @@ fn transitions_land_in_their_successor_with_bounded_input() {
 }
 
 /// The long run counted in docs/guarantees.md (`TRANSITION_RUNS`
-/// abstractions of 10 configurations each, default 200):
-/// `TRANSITION_RUNS=200 nice -n 19 cargo test -p abstraction --release --test feedback_validation -- --ignored --nocapture`.
+/// abstractions of 10 configurations each, default 1000):
+/// `TRANSITION_RUNS=1000 nice -n 19 cargo test -p abstraction --release --test feedback_validation -- --ignored --nocapture`.
 #[test]
-#[ignore = "long: TRANSITION_RUNS=200 nice -n 19 cargo test -p abstraction --release --test feedback_validation -- --ignored --nocapture"]
+#[ignore = "long: TRANSITION_RUNS=1000 nice -n 19 cargo test -p abstraction --release --test feedback_validation -- --ignored --nocapture"]
 fn transitions_land_in_their_successor_with_bounded_input_long() {
-    let abstractions = count_from_env("TRANSITION_RUNS", 200);
+    let abstractions = count_from_env("TRANSITION_RUNS", 1000);
     let tally = run(&seeds(0x0a62_7374_7261_6374, abstractions), 10);
     assert!(
         tally.simulations >= 10 * abstractions,

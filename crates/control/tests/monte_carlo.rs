@@ -12,7 +12,8 @@
 //!   zero at full strength (the force on both ends of each edge, clamped to
 //!   `D` per component);
 //! * `Peak`: the same push, its sign switched at the worst time: along the
-//!   error's rate, so it reverses exactly when an error peaks;
+//!   error's rate, so it reverses exactly when an error peaks (both signs
+//!   smoothed over `0.01`, see `Push::sign`);
 //! * `BangBang`: `±D` along a random axis per agent, the sign switching
 //!   after random dwell times in `[0.05, 1]` s;
 //! * `Switching`: random vectors in the box `[−D, D]⁶`, redrawn after random
@@ -127,11 +128,12 @@ impl Push {
                     for k in 0..3 {
                         force[l][k] += s * diff[k] / d;
                         force[m][k] -= s * diff[k] / d;
-                        // Orientation error q_l − q_m − q_des, rate from ω (≈ q̇).
-                        let eq = a[3 + k] - b[3 + k] - spec.q_des[k];
-                        let sq = self.sign(eq, a[9 + k] - b[9 + k]);
-                        force[l][3 + k] += sq;
-                        force[m][3 + k] -= sq;
+                        // Orientation error q_m − q_l − q_des of (3.11b) as
+                        // the verifier reads it; its rate from ω (≈ q̇).
+                        let eq = b[3 + k] - a[3 + k] - spec.q_des[k];
+                        let sq = self.sign(eq, b[9 + k] - a[9 + k]);
+                        force[m][3 + k] += sq;
+                        force[l][3 + k] -= sq;
                     }
                 }
                 // δ opposes the force it stands for: M v̇ = u − … − δ.
@@ -295,6 +297,19 @@ fn batch(seeds: &[u64], max_agents: usize, duration: f64) -> Worst {
     )
     .unwrap_or_else(|| panic!("an empty batch"));
     let sum = |f: fn(&Outcome) -> usize| outcomes.iter().map(f).sum::<usize>();
+    for kind in KINDS {
+        let of_kind = outcomes
+            .iter()
+            .zip(seeds)
+            .filter(|(o, _)| o.kind == kind)
+            .map(|(o, &s)| (o.margin, s, ""));
+        if let Some(w) = Worst::smallest(of_kind) {
+            eprintln!(
+                "  {kind:?}: min envelope margin {:.4} (seed {})",
+                w.value, w.seed
+            );
+        }
+    }
     eprintln!(
         "{} trials ({:?} = {:?}), {} agents in all, {} samples: {} envelope violations, {} velocity-envelope violations, min envelope margin {worst}",
         outcomes.len(),

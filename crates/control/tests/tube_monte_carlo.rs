@@ -258,5 +258,5 @@ fn the_tube_holds_under_random_and_outward_disturbances() {
 #[ignore = "long: TUBE_MC_RUNS=1000 nice -n 19 cargo test -p control --test tube_monte_carlo -- --ignored --nocapture"]
 fn the_tube_holds_in_a_larger_monte_carlo_run() {
     let runs = count_from_env("TUBE_MC_RUNS", 1000);
-    monte_carlo(&seeds(1_000_000, runs), 50);
+    monte_carlo(&seeds(1_000_000, runs), 100);
 }
