@@ -13,7 +13,7 @@ use std::time::Instant;
 use abstraction::synthesis::{explore_layers, ProductWts};
 use abstraction::{
     Abstraction, Boundedness, CellId, Cells, Consensus, Constants, Cuboid, Decomposition,
-    Discretization, Graph,
+    Discretization, Graph, MAX_GRID_CELLS,
 };
 
 /// The path of `n` agents with consensus (6.2), λ = 0.1, d_max = 0.25 and
@@ -25,7 +25,7 @@ fn path(n: usize, v_max: f64, dt: f64, lo: [f64; 2], hi: [f64; 2]) -> Abstractio
     let disc = Discretization::check(constants, 0.1, v_max, 0.25, dt).expect("(6.9)");
     let roi = Cuboid::new(lo.to_vec(), hi.to_vec()).expect("box");
     let s = Decomposition::new(n, 2, Vec::new()).expect("S");
-    let cells = Cells::compliant(roi, 0.25, &s).expect("cells");
+    let cells = Cells::compliant(roi, 0.25, &s, MAX_GRID_CELLS).expect("cells");
     Abstraction::new(Consensus::new(graph, 2), cells, disc).expect("abstraction")
 }
 

@@ -103,7 +103,8 @@ fn successors(c: &mut Criterion) {
     .expect("feasible");
     let roi = abstraction::Cuboid::new(vec![0.0, 0.0], vec![2.0, 2.0]).expect("box");
     let s = abstraction::Decomposition::new(5, 2, Vec::new()).expect("S");
-    let cells = abstraction::Cells::compliant(roi, 0.02, &s).expect("cells");
+    let cells =
+        abstraction::Cells::compliant(roi, 0.02, &s, abstraction::MAX_GRID_CELLS).expect("cells");
     let abs = Abstraction::new(sine, cells, disc).expect("abstraction");
     bench_abstraction(c, "sine coupling (6.6), RK4 reference", &abs);
 }

@@ -28,7 +28,8 @@ pub struct Cell {
     pub region: Option<usize>,
 }
 
-/// The most grid cells [`Cells::compliant`] builds.
+/// A safe default for the `max_cells` argument of [`Cells::compliant`]
+/// (about a gigabyte of cells on this machine).
 pub const MAX_GRID_CELLS: usize = 10_000_000;
 
 /// The compliant decomposition `Ŝ` with a grid index for point location.
@@ -52,11 +53,13 @@ impl Cells {
     ///
     /// # Errors
     /// `d_max` not positive, a decomposition of another dimension, or more
-    /// than [`MAX_GRID_CELLS`] grid cells.
+    /// than `max_cells` grid cells (counted before any is built; see
+    /// [`MAX_GRID_CELLS`]).
     pub fn compliant(
         roi: Cuboid,
         d_max: f64,
         decomposition: &Decomposition,
+        max_cells: usize,
     ) -> Result<Cells, AbstractionError> {
         crate::boundedness::positive("d_max", d_max)?;
         let n = roi.dim();
@@ -91,11 +94,11 @@ impl Cells {
         let total = counts
             .iter()
             .fold(1u128, |acc, &k| acc.saturating_mul(k as u128));
-        if total > MAX_GRID_CELLS as u128 {
+        if total > max_cells as u128 {
             return Err(AbstractionError::TooManyCells {
                 d_max,
                 cells: total,
-                limit: MAX_GRID_CELLS,
+                limit: max_cells,
             });
         }
         let side: Vec<f64> = widths
@@ -361,11 +364,28 @@ mod tests {
     }
 
     #[test]
+    fn the_grid_is_counted_against_max_cells_before_it_is_built() {
+        let s = Decomposition::new(1, 2, Vec::new()).expect("S");
+        // ceil(sqrt(2) / 0.5) = 3 parts per axis: 9 grid cells.
+        let grid = |limit| Cells::compliant(square([0.0, 0.0], [1.0, 1.0]), 0.5, &s, limit);
+        assert!(matches!(
+            grid(8),
+            Err(AbstractionError::TooManyCells {
+                cells: 9,
+                limit: 8,
+                ..
+            })
+        ));
+        assert_eq!(grid(9).expect("within the limit").grid_counts(), &[3, 3]);
+    }
+
+    #[test]
     fn grid_over_a_partly_covered_region_of_interest() {
         let services = BTreeMap::from([(0, BTreeSet::from(["goal".to_string()]))]);
         let goal = Region::new("goal", vec![0.3, 0.3], vec![0.7, 0.7], services).expect("region");
         let s = Decomposition::new(1, 2, vec![goal]).expect("S");
-        let cells = Cells::compliant(square([0.0, 0.0], [1.0, 1.0]), 0.5, &s).expect("cells");
+        let cells = Cells::compliant(square([0.0, 0.0], [1.0, 1.0]), 0.5, &s, MAX_GRID_CELLS)
+            .expect("cells");
         // ceil(1 · sqrt(2) / 0.5) = 3 parts per axis.
         assert_eq!(cells.grid_counts(), &[3, 3]);
         assert!(cells.diameter() <= 0.5);

@@ -184,7 +184,7 @@ pub enum AbstractionError {
         agents: usize,
     },
     /// The uniform grid would have too many cells.
-    #[error("a grid of diameter {d_max} over the region of interest has {cells} cells, more than the limit {limit} (a fixed limit, MAX_GRID_CELLS: raise d_max or shrink the region of interest)")]
+    #[error("a grid of diameter {d_max} over the region of interest has {cells} cells, more than the limit of {limit} grid cells (the `max_cells` of `Cells::compliant`; or raise d_max or shrink the region of interest)")]
     TooManyCells {
         /// The diameter.
         d_max: f64,

@@ -47,7 +47,7 @@ pub mod transition;
 pub mod wts;
 
 pub use boundedness::{Boundedness, Constants};
-pub use cells::{Cell, CellId, Cells};
+pub use cells::{Cell, CellId, Cells, MAX_GRID_CELLS};
 pub use coupling::{Consensus, Coupling};
 pub use cuboid::Cuboid;
 pub use decomposition::{Decomposition, Region};

@@ -316,7 +316,9 @@ impl<C: Coupling> AgentWts<'_, C> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Boundedness, Consensus, Constants, Cuboid, Decomposition, Graph, TimeStep};
+    use crate::{
+        Boundedness, Consensus, Constants, Cuboid, Decomposition, Graph, TimeStep, MAX_GRID_CELLS,
+    };
 
     fn two_agents(cell_diameter: f64) -> Result<Abstraction<Consensus>, AbstractionError> {
         let graph = Graph::path(2).expect("path");
@@ -327,7 +329,7 @@ mod tests {
         let side = 20.0 * d_max;
         let roi = Cuboid::new(vec![0.0, 0.0], vec![side, side]).expect("box");
         let s = Decomposition::new(2, 2, Vec::new())?;
-        let cells = Cells::compliant(roi, cell_diameter * d_max, &s)?;
+        let cells = Cells::compliant(roi, cell_diameter * d_max, &s, MAX_GRID_CELLS)?;
         Abstraction::new(Consensus::new(graph, 2), cells, disc)
     }
 

@@ -8,7 +8,7 @@ mod common;
 
 use abstraction::{
     input_bound, time_step_interval, Boundedness, CellId, Cells, Constants, Cuboid, Discretization,
-    Graph,
+    Graph, MAX_GRID_CELLS,
 };
 use dynamics::SplitMix64;
 use proptest::prelude::*;
@@ -30,7 +30,7 @@ proptest! {
         let s = common::random_decomposition(&mut rng, &roi, agents);
         let cells_per_axis = if dim == 3 { 4.0 } else { 8.0 };
         let d = roi.diameter() / cells_per_axis * rng.uniform(0.7, 1.3);
-        let cells = Cells::compliant(roi.clone(), d, &s).expect("cells");
+        let cells = Cells::compliant(roi.clone(), d, &s, MAX_GRID_CELLS).expect("cells");
         let volume: f64 = cells.iter().map(|(_, c)| c.bounds.volume()).sum();
         prop_assert!((volume - roi.volume()).abs() <= 1e-9 * roi.volume());
         let all: Vec<_> = cells.iter().collect();

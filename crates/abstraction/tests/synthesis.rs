@@ -13,7 +13,7 @@ use abstraction::synthesis::{
 };
 use abstraction::{
     Abstraction, Boundedness, CellId, Cells, Consensus, Constants, Cuboid, Decomposition,
-    Discretization, Graph, Region,
+    Discretization, Graph, Region, MAX_GRID_CELLS,
 };
 use common::consistency::assert_consistent;
 use mitl::{parse, Monitor, Semantics, Verdict};
@@ -51,7 +51,7 @@ fn pair_with(goal1: [[f64; 2]; 2], goal2: [[f64; 2]; 2]) -> Abstraction<Consensu
     ];
     let s = Decomposition::new(2, 2, regions).expect("S");
     let roi = Cuboid::new(vec![0.0, 0.0], vec![1.5, 1.5]).expect("box");
-    let cells = Cells::compliant(roi, 0.2, &s).expect("cells");
+    let cells = Cells::compliant(roi, 0.2, &s, MAX_GRID_CELLS).expect("cells");
     Abstraction::new(Consensus::new(graph, 2), cells, disc).expect("abstraction")
 }
 

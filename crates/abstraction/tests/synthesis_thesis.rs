@@ -11,7 +11,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use abstraction::synthesis::{self, CellRun, Horizon, Options, Problem};
 use abstraction::{
     Abstraction, Boundedness, Cells, Consensus, Constants, Cuboid, Decomposition, Discretization,
-    Graph, Region,
+    Graph, Region, MAX_GRID_CELLS,
 };
 use common::consistency::assert_consistent;
 use mitl::{parse, Monitor, Semantics, Verdict};
@@ -58,7 +58,7 @@ fn section_6_6() -> Abstraction<Consensus> {
     ];
     let s = Decomposition::new(5, 2, regions).expect("S");
     let roi = Cuboid::new(vec![-4.0, -7.0], vec![8.0, 7.0]).expect("box");
-    let cells = Cells::compliant(roi, 0.25, &s).expect("cells");
+    let cells = Cells::compliant(roi, 0.25, &s, MAX_GRID_CELLS).expect("cells");
     Abstraction::new(Consensus::new(graph, 2), cells, disc).expect("abstraction")
 }
 

@@ -24,6 +24,41 @@ fn variant(name: &str, path: &str, from: &str, to: &str) -> String {
     )
 }
 
+/// `path`'s text with each `(from, to)` applied once in turn (each `from` must occur).
+fn variants(name: &str, path: &str, edits: &[(&str, &str)]) -> String {
+    let t = edits.iter().fold(text(path), |t, (from, to)| {
+        assert!(t.contains(from), "{from}");
+        t.replacen(from, to, 1)
+    });
+    write(&scratch(&format!("hostile-{name}")), "scenario.toml", &t)
+}
+
+/// A limit `key` of `path`: exceeding it (the edits `over`) is refused
+/// naming `key` and its `default`; with the key raised in the file (the
+/// edits `over`, then `raise`, which also plants a deliberate error checked
+/// after the limit) the run passes the limit and stops at that later error,
+/// whose message contains `later`, so that the test stays short.
+struct Limit<'a> {
+    path: &'a str,
+    key: &'a str,
+    default: &'a str,
+    over: &'a [(&'a str, &'a str)],
+    raise: &'a [(&'a str, &'a str)],
+    later: &'a str,
+}
+
+impl Limit<'_> {
+    fn check(&self) {
+        let name = self.key.replace('.', "-");
+        let f = variants(&format!("{name}-over"), self.path, self.over);
+        refused(&f, 20, &[self.key, &format!("default {}", self.default)]);
+        let edits = [self.over, self.raise].concat();
+        let f = variants(&format!("{name}-raised"), self.path, &edits);
+        let err = refused(&f, 20, &[self.later]);
+        assert!(!err.contains(self.key), "{err}");
+    }
+}
+
 /// Runs `marmot run FILE` expecting exit 2 within `secs`, a message located
 /// at a line and column of FILE, containing every one of `needles`.
 fn refused(file: &str, secs: u64, needles: &[&str]) -> String {
@@ -275,4 +310,167 @@ fn translation_of_a_narrow_interval_under_mixed_polarity_ends_within_its_budget(
         "{:?}",
         started.elapsed()
     );
+}
+
+const NAVIGATION: &str = "scenarios/thesis/ch7-nexus.toml";
+const OUTSIDE_EDIT: (&str, &str) = ("position = [-2, 4]", "position = [-20, 4]");
+const OUTSIDE: &str = "outside the region of interest";
+
+#[test]
+fn coupled_limits_are_keys() {
+    // ceil(12 sqrt 2 / 0.25) x ceil(14 sqrt 2 / 0.25) = 68 x 80 = 5440 grid cells.
+    let over = [("\nd_max = 0.25", "\nd_max = 0.25\nmax_grid_cells = 5439")];
+    let f = variants("grid", COUPLED, &over);
+    refused(&f, 20, &["5440 cells", "limit of 5439"]);
+    Limit {
+        path: COUPLED,
+        key: "abstraction.max_grid_cells",
+        default: "10000000",
+        over: &over,
+        raise: &[
+            ("max_grid_cells = 5439", "max_grid_cells = 5440"),
+            OUTSIDE_EDIT,
+        ],
+        later: OUTSIDE,
+    }
+    .check();
+    for (key, from, to) in [
+        (
+            "product_steps",
+            "product_steps = 15",
+            "product_steps = 20000",
+        ),
+        ("selections", "selections = 10", "selections = 20000"),
+        (
+            "samples_per_step",
+            "samples_per_step = 8",
+            "samples_per_step = 20000",
+        ),
+    ] {
+        let raised = format!("{to}\nmax_{key} = 20000");
+        Limit {
+            path: COUPLED,
+            key: &format!("synthesis.max_{key}"),
+            default: "10000",
+            over: &[(from, to)],
+            raise: &[(to, &raised), OUTSIDE_EDIT],
+            later: OUTSIDE,
+        }
+        .check();
+    }
+}
+
+#[test]
+fn formation_limits_are_keys() {
+    Limit {
+        path: "scenarios/formation-random-10.toml",
+        key: "random_team.max_agents",
+        default: "10000",
+        over: &[("agents = 10", "agents = 20000")],
+        raise: &[
+            ("agents = 20000", "agents = 20000\nmax_agents = 20000"),
+            ("sensing = 4.0", "sensing = 0.5"),
+        ],
+        later: "2*radius + 2*gap < sensing",
+    }
+    .check();
+    Limit {
+        path: FORMATION,
+        key: "simulation.max_samples",
+        default: "1e7",
+        over: &[("duration = 10.0", "duration = 1e8")],
+        raise: &[
+            ("duration = 1e8", "duration = 1e8\nmax_samples = 1e10"),
+            ("rtol = 1e-6", "rtol = -1"),
+        ],
+        later: "simulation.rtol must be positive",
+    }
+    .check();
+}
+
+/// `[name]` with `body`, before the `[thesis]` table of the Ch. 7 file.
+fn table(name: &str, body: &str) -> (&'static str, String) {
+    ("\n[thesis]", format!("\n[{name}]\n{body}\n\n[thesis]"))
+}
+
+#[test]
+fn navigation_limits_are_keys() {
+    let unknown_start = ("start = \"R1\"", "start = \"R9\"");
+    Limit {
+        path: NAVIGATION,
+        key: "classes.max_horizon",
+        default: "1000",
+        over: &[("horizon = 20", "horizon = 2000")],
+        raise: &[
+            ("horizon = 2000", "horizon = 2000\nmax_horizon = 2000"),
+            unknown_start,
+        ],
+        later: "R9",
+    }
+    .check();
+    Limit {
+        path: NAVIGATION,
+        key: "classes.max_substeps",
+        default: "100",
+        over: &[("substeps = 2", "substeps = 200")],
+        raise: &[
+            ("substeps = 200", "substeps = 200\nmax_substeps = 200"),
+            unknown_start,
+        ],
+        later: "R9",
+    }
+    .check();
+    let (at, transitions) = table("transitions", "time_limit = 7200");
+    let (_, execution) = table("execution", "samples_per_period = 0");
+    Limit {
+        path: NAVIGATION,
+        key: "transitions.max_time_limit",
+        default: "3600",
+        over: &[(at, &transitions)],
+        raise: &[
+            (
+                "time_limit = 7200",
+                "time_limit = 7200\nmax_time_limit = 7200",
+            ),
+            (at, &execution),
+        ],
+        later: "samples_per_period = 0",
+    }
+    .check();
+    let (_, duration) = table("execution", "duration = 7200");
+    Limit {
+        path: NAVIGATION,
+        key: "execution.max_duration",
+        default: "3600",
+        over: &[(at, &duration)],
+        raise: &[(
+            "duration = 7200",
+            "duration = 7200\nmax_duration = 7200\nmargin = -1",
+        )],
+        later: "margin = -1",
+    }
+    .check();
+    let (_, samples) = table("execution", "samples_per_period = 200");
+    Limit {
+        path: NAVIGATION,
+        key: "execution.max_samples_per_period",
+        default: "100",
+        over: &[(at, &samples)],
+        raise: &[(
+            "samples_per_period = 200",
+            "samples_per_period = 200\nmax_samples_per_period = 200\nmargin = -1",
+        )],
+        later: "margin = -1",
+    }
+    .check();
+    // 1 class x 20 ordered pairs x 1500 periods = 30000 solves.
+    let (_, work) = table("transitions", "max_work = 29999");
+    let f = variants("work", NAVIGATION, &[(at, &work)]);
+    refused(&f, 20, &["30000 solves", "transitions.max_work raises it"]);
+    let (_, rounds) = table("planning", "replan_rounds = 30");
+    let f = variants("replan", NAVIGATION, &[(at, &rounds)]);
+    refused(&f, 20, &["planning.max_replan_rounds", "default 20"]);
+    let (_, lowered) = table("planning", "replan_rounds = 3\nmax_replan_rounds = 2");
+    let f = variants("replan-lowered", NAVIGATION, &[(at, &lowered)]);
+    refused(&f, 20, &["at most 2 (planning.max_replan_rounds"]);
 }

@@ -9,7 +9,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use abstraction::{
     time_step_interval, Abstraction, Boundedness, Cells, Consensus, Constants, Coupling, Cuboid,
-    Decomposition, Discretization, Graph, Region, TimeStep,
+    Decomposition, Discretization, Graph, Region, TimeStep, MAX_GRID_CELLS,
 };
 use dynamics::SplitMix64;
 
@@ -139,7 +139,7 @@ pub fn random_cells(
         } else {
             1.0
         };
-    Cells::compliant(roi, d, &s).expect("cells")
+    Cells::compliant(roi, d, &s, MAX_GRID_CELLS).expect("cells")
 }
 
 /// A random consensus abstraction (6.2) with the constants of Theorem 6.1.
@@ -186,6 +186,6 @@ pub fn thesis_abstraction_with(lambda: f64, v_max: f64) -> Abstraction<Consensus
         .expect("feasible");
     let roi = Cuboid::new(vec![-4.0, -7.0], vec![8.0, 7.0]).expect("box");
     let s = Decomposition::new(5, 2, Vec::new()).expect("empty S");
-    let cells = Cells::compliant(roi, 0.25, &s).expect("cells");
+    let cells = Cells::compliant(roi, 0.25, &s, MAX_GRID_CELLS).expect("cells");
     Abstraction::new(Consensus::new(graph, 2), cells, disc).expect("abstraction")
 }

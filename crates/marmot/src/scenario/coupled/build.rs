@@ -10,7 +10,7 @@ use abstraction::{
 };
 use mitl::Formula;
 
-use super::raw::{RawRegion, RawScenario};
+use super::raw::{RawRegion, RawScenario, MAX_PRODUCT_STEPS, MAX_SAMPLES_PER_STEP, MAX_SELECTIONS};
 use crate::input::formula_text::parse_formula_in;
 use crate::input::{Located, Source};
 
@@ -74,7 +74,7 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
         .map(|r| region(source, r, n, dim))
         .collect::<Result<Vec<_>, _>>()?;
     let s = decomposition(source, raw, n, dim, regions)?;
-    let cells = Cells::compliant(roi, a.d_max, &s).map_err(|e| match &e {
+    let cells = Cells::compliant(roi, a.d_max, &s, a.max_grid_cells).map_err(|e| match &e {
         abstraction::AbstractionError::RegionOutside { name, .. } => {
             let entry = raw.regions.iter().find(|r| &r.get_ref().name == name);
             at(
@@ -82,6 +82,10 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
                 format!("regions: {e}"),
             )
         }
+        abstraction::AbstractionError::TooManyCells { d_max, cells, limit } => at(
+            span.clone(),
+            format!("abstraction: a grid of diameter d_max = {d_max} over the region of interest has {cells} cells, more than the limit of {limit} (abstraction.max_grid_cells raises it; default {}; or raise d_max or shrink the region of interest)", abstraction::MAX_GRID_CELLS),
+        ),
         _ => fail(e),
     })?;
     let abstraction = Abstraction::new(Consensus::new(graph, dim), cells, disc).map_err(fail)?;
@@ -134,26 +138,29 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     })
 }
 
-/// The most `synthesis.product_steps`, `synthesis.selections` and
-/// `synthesis.samples_per_step` (each a loop of the run).
-pub(super) const MAX_PRODUCT_STEPS: usize = 10_000;
-/// See [`MAX_PRODUCT_STEPS`].
-pub(super) const MAX_SELECTIONS: usize = 10_000;
-/// See [`MAX_PRODUCT_STEPS`].
-pub(super) const MAX_SAMPLES_PER_STEP: usize = 10_000;
-
-/// The `[synthesis]` counts within their limits.
+/// The `[synthesis]` counts (each the length of a loop of the run) within
+/// their limits.
 fn check_synthesis(source: &Source, raw: &RawScenario) -> Result<(), Located> {
     let s = raw.synthesis.get_ref();
-    for (key, value, limit) in [
-        ("product_steps", s.product_steps, MAX_PRODUCT_STEPS),
-        ("selections", s.selections, MAX_SELECTIONS),
-        ("samples_per_step", s.samples_per_step, MAX_SAMPLES_PER_STEP),
+    for (key, value, limit, default) in [
+        (
+            "product_steps",
+            s.product_steps,
+            s.max_product_steps,
+            MAX_PRODUCT_STEPS,
+        ),
+        ("selections", s.selections, s.max_selections, MAX_SELECTIONS),
+        (
+            "samples_per_step",
+            s.samples_per_step,
+            s.max_samples_per_step,
+            MAX_SAMPLES_PER_STEP,
+        ),
     ] {
         if value > limit {
             return Err(source.error_at(
                 raw.synthesis.span(),
-                format!("synthesis.{key} = {value} exceeds the limit of {limit}"),
+                format!("synthesis.{key} = {value} exceeds the limit of {limit} (synthesis.max_{key} raises it; default {default})"),
             ));
         }
     }

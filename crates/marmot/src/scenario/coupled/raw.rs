@@ -57,6 +57,13 @@ pub(super) struct RawAbstraction {
     /// The region of interest, a box.
     pub(super) lo: Vec<f64>,
     pub(super) hi: Vec<f64>,
+    /// The most grid cells of `Ŝ` (Section 6.5.2), counted before building.
+    #[serde(default = "default_max_grid_cells")]
+    pub(super) max_grid_cells: usize,
+}
+
+fn default_max_grid_cells() -> usize {
+    abstraction::MAX_GRID_CELLS
 }
 
 fn default_margin() -> f64 {
@@ -85,6 +92,32 @@ pub(super) struct RawSynthesis {
     /// Output instants per step of the closed-loop simulation.
     #[serde(default = "default_samples")]
     pub(super) samples_per_step: usize,
+    /// The most `product_steps`.
+    #[serde(default = "default_max_product_steps")]
+    pub(super) max_product_steps: usize,
+    /// The most `selections`.
+    #[serde(default = "default_max_selections")]
+    pub(super) max_selections: usize,
+    /// The most `samples_per_step`.
+    #[serde(default = "default_max_samples_per_step")]
+    pub(super) max_samples_per_step: usize,
+}
+
+/// Default of `synthesis.max_product_steps`.
+pub(super) const MAX_PRODUCT_STEPS: usize = 10_000;
+/// Default of `synthesis.max_selections`.
+pub(super) const MAX_SELECTIONS: usize = 10_000;
+/// Default of `synthesis.max_samples_per_step`.
+pub(super) const MAX_SAMPLES_PER_STEP: usize = 10_000;
+
+fn default_max_product_steps() -> usize {
+    MAX_PRODUCT_STEPS
+}
+fn default_max_selections() -> usize {
+    MAX_SELECTIONS
+}
+fn default_max_samples_per_step() -> usize {
+    MAX_SAMPLES_PER_STEP
 }
 
 impl Default for RawSynthesis {
@@ -97,6 +130,9 @@ impl Default for RawSynthesis {
             product_steps: default_steps(),
             max_product_states: None,
             samples_per_step: default_samples(),
+            max_product_steps: MAX_PRODUCT_STEPS,
+            max_selections: MAX_SELECTIONS,
+            max_samples_per_step: MAX_SAMPLES_PER_STEP,
         }
     }
 }

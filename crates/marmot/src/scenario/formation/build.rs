@@ -8,7 +8,7 @@ use dynamics::{Dopri5, RigidBody, SplitMix64, Stepping};
 use toml::Spanned;
 
 use super::graph::{edge_specs, read_graph, sensing_note};
-use super::raw::{RawPlant, RawRho0, RawScenario, RawSimulation, RawStepping};
+use super::raw::{RawPlant, RawRho0, RawScenario, RawSimulation, RawStepping, MAX_SAMPLES};
 use super::spans::Spans;
 use super::team::read_team;
 use super::Scenario;
@@ -161,9 +161,6 @@ fn check_numbers(source: &Source, raw: &RawScenario) -> Result<(), Located> {
     Ok(())
 }
 
-/// The most output samples of a run (`duration × output_rate`).
-const MAX_SAMPLES: f64 = 1e7;
-
 /// The integrator and the output times `0, 1/rate, ...`, ending at `duration`.
 fn read_solver(
     source: &Source,
@@ -184,12 +181,22 @@ fn read_solver(
             format!("output_rate must be positive, got {rate}"),
         ));
     }
-    if duration * rate > MAX_SAMPLES {
+    if !(s.max_samples.is_finite() && s.max_samples >= 1.0) {
+        return Err(source.error_at(
+            simulation.span(),
+            format!(
+                "simulation.max_samples must be a finite number of at least 1, got {}",
+                s.max_samples
+            ),
+        ));
+    }
+    if duration * rate > s.max_samples {
         return Err(source.error_at(
             s.duration.span(),
             format!(
-                "duration {duration} x output_rate {rate} = {:e} samples exceeds the limit of {MAX_SAMPLES:e} (a fixed limit: shorten simulation.duration or lower simulation.output_rate)",
-                duration * rate
+                "duration {duration} x output_rate {rate} = {:e} samples exceeds the limit of {:e} (simulation.max_samples raises it; default {MAX_SAMPLES:e}; or shorten simulation.duration or lower simulation.output_rate)",
+                duration * rate,
+                s.max_samples
             ),
         ));
     }

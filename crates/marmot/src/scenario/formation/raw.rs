@@ -44,6 +44,16 @@ pub(super) struct RawSimulation {
     pub(super) pitch_margin: f64,
     #[serde(default = "default_bound")]
     pub(super) bound: f64,
+    /// The most output samples `duration × output_rate`.
+    #[serde(default = "default_max_samples")]
+    pub(super) max_samples: f64,
+}
+
+/// Default of `simulation.max_samples`.
+pub(super) const MAX_SAMPLES: f64 = 1e7;
+
+fn default_max_samples() -> f64 {
+    MAX_SAMPLES
 }
 
 fn default_rate() -> Spanned<f64> {
@@ -168,10 +178,20 @@ pub(super) struct RawRandomTeam {
     pub(super) gap: f64,
     #[serde(default)]
     pub(super) q_max: Angle,
+    /// The most `agents` (placement is quadratic in the team's size).
+    #[serde(default = "default_max_agents")]
+    pub(super) max_agents: usize,
 }
 
 fn default_gap() -> f64 {
     0.1
+}
+
+/// Default of `random_team.max_agents`.
+pub(super) const MAX_RANDOM_AGENTS: usize = 10_000;
+
+fn default_max_agents() -> usize {
+    MAX_RANDOM_AGENTS
 }
 
 #[derive(Deserialize)]

@@ -8,7 +8,7 @@ use control::formation::AgentInit;
 use dynamics::SplitMix64;
 use toml::Spanned;
 
-use super::raw::{RawEdge, RawRandomTeam, RawScenario, RawTeam};
+use super::raw::{RawEdge, RawRandomTeam, RawScenario, RawTeam, MAX_RANDOM_AGENTS};
 use super::spans::Spans;
 use crate::input::number::{self, Need};
 use crate::input::{Located, Source};
@@ -147,9 +147,6 @@ fn given_edge(e: &Spanned<RawEdge>) -> GivenEdge {
     }
 }
 
-/// The largest generated team (placement is quadratic in the team's size).
-const MAX_RANDOM_AGENTS: usize = 10_000;
-
 fn generated_team(
     source: &Source,
     r: &Spanned<RawRandomTeam>,
@@ -172,14 +169,18 @@ fn generated_team(
     ] {
         number::check(source, r.span(), &format!("random_team.{key}"), v, need)?;
     }
-    let sane = (2..=MAX_RANDOM_AGENTS).contains(&g.agents)
-        && g.radius > 0.0
-        && g.gap >= 0.0
-        && shape.d_col + 2.0 * g.gap < shape.d_con;
+    if g.agents > g.max_agents {
+        return Err(source.error_at(
+            r.span(),
+            format!("random_team: agents = {} exceeds the limit of {} (random_team.max_agents raises it; default {MAX_RANDOM_AGENTS})", g.agents, g.max_agents),
+        ));
+    }
+    let sane =
+        g.agents >= 2 && g.radius > 0.0 && g.gap >= 0.0 && shape.d_col + 2.0 * g.gap < shape.d_con;
     if !sane {
         return Err(source.error_at(
             r.span(),
-            format!("random_team: need 2 <= agents <= {MAX_RANDOM_AGENTS}, radius > 0, gap >= 0 and 2*radius + 2*gap < sensing"),
+            "random_team: need agents >= 2, radius > 0, gap >= 0 and 2*radius + 2*gap < sensing",
         ));
     }
     let team = random_team(&shape, &mut SplitMix64::new(g.seed))

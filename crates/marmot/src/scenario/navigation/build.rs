@@ -13,13 +13,12 @@ use nalgebra::{DMatrix, DVector};
 use navigation::{ClassId, NavError, Robot, RobotClass, Roi, Team, Workspace};
 use toml::Spanned;
 
-use super::raw::{RawClass, RawRobot, RawRoi, RawScenario, RawSet, RawWeight};
+use super::raw::{
+    RawClass, RawRobot, RawRoi, RawScenario, RawSet, RawWeight, MAX_HORIZON, MAX_SUBSTEPS,
+};
 use crate::input::formula_text::parse_formula_in;
 use crate::input::{Located, Source};
 use crate::scenario::tube_nmpc::model::{read_model, Order};
-
-/// The most prediction steps `N` a class may ask for.
-pub(super) const MAX_HORIZON: usize = 1_000;
 
 /// Where each item is written, for errors found after building.
 pub(super) struct Spans {
@@ -182,14 +181,17 @@ fn class(
         return Err(source.error_at(c.sampling.span(), "sampling: h must be positive"));
     }
     let steps = *c.horizon.get_ref();
-    if steps == 0 || steps > MAX_HORIZON {
+    if steps == 0 || steps > c.max_horizon {
         return Err(source.error_at(
             c.horizon.span(),
-            format!("horizon: N = {steps} steps; it must be between 1 and {MAX_HORIZON}"),
+            format!("horizon: N = {steps} steps; it must be between 1 and {} (classes.max_horizon raises it; default {MAX_HORIZON})", c.max_horizon),
         ));
     }
-    if c.substeps == 0 || c.substeps > 100 {
-        return Err(bad(format!("substeps = {}: between 1 and 100", c.substeps)));
+    if c.substeps == 0 || c.substeps > c.max_substeps {
+        return Err(bad(format!(
+            "substeps = {}: between 1 and {} (classes.max_substeps raises it; default {MAX_SUBSTEPS})",
+            c.substeps, c.max_substeps
+        )));
     }
     let scale = if c.integral { h } else { 1.0 };
     let weight = |w: &RawWeight, dim: usize, what: &str| match w {

@@ -94,8 +94,14 @@ pub(super) struct RawClass {
     pub(super) sampling: Spanned<TimeValue>,
     /// `N` (`T = N h`).
     pub(super) horizon: Spanned<usize>,
+    /// The most `horizon` steps.
+    #[serde(default = "default_max_horizon")]
+    pub(super) max_horizon: usize,
     #[serde(default = "one")]
     pub(super) substeps: usize,
+    /// The most `substeps`.
+    #[serde(default = "default_max_substeps")]
+    pub(super) max_substeps: usize,
     pub(super) q: RawWeight,
     pub(super) r: RawWeight,
     pub(super) p: Option<RawWeight>,
@@ -108,6 +114,24 @@ pub(super) struct RawClass {
 
 fn one() -> usize {
     1
+}
+
+/// Default of `classes.max_horizon`.
+pub(super) const MAX_HORIZON: usize = 1_000;
+/// Default of `classes.max_substeps`.
+pub(super) const MAX_SUBSTEPS: usize = 100;
+/// Default of `transitions.max_time_limit` and `execution.max_duration`, seconds.
+pub(super) const MAX_DURATION: f64 = 3600.0;
+/// Default of `execution.max_samples_per_period`.
+pub(super) const MAX_SAMPLES_PER_PERIOD: usize = 100;
+/// Default of `planning.max_replan_rounds`.
+pub(super) const MAX_REPLAN_ROUNDS: usize = 20;
+
+fn default_max_horizon() -> usize {
+    MAX_HORIZON
+}
+fn default_max_substeps() -> usize {
+    MAX_SUBSTEPS
 }
 
 /// One robot.
@@ -167,6 +191,11 @@ fn two() -> usize {
 pub(super) struct RawTransitions {
     /// Seconds a transition may take before the pair is refused.
     pub(super) time_limit: Option<f64>,
+    /// The most `time_limit`, seconds (default [`MAX_DURATION`]).
+    pub(super) max_time_limit: Option<f64>,
+    /// The most solves of the tables, `classes × Z (Z − 1) × periods`
+    /// (default `TransitionSettings::max_work`).
+    pub(super) max_work: Option<u64>,
 }
 
 /// Synthesis and Algorithm 3.
@@ -177,6 +206,8 @@ pub(super) struct RawPlanning {
     pub(super) dwell: Option<TimeValue>,
     /// Re-planning rounds of Algorithm 3 before relaxing.
     pub(super) replan_rounds: Option<usize>,
+    /// The most `replan_rounds` (default [`MAX_REPLAN_ROUNDS`]).
+    pub(super) max_replan_rounds: Option<usize>,
 }
 
 /// The online execution.
@@ -185,7 +216,13 @@ pub(super) struct RawPlanning {
 pub(super) struct RawExecution {
     /// Seconds to execute (default: long enough to decide the formulas).
     pub(super) duration: Option<f64>,
+    /// The longest execution, given or computed, seconds (default [`MAX_DURATION`]).
+    pub(super) max_duration: Option<f64>,
     pub(super) samples_per_period: Option<usize>,
+    /// The most `samples_per_period` (default [`MAX_SAMPLES_PER_PERIOD`]).
+    pub(super) max_samples_per_period: Option<usize>,
+    /// The most MiB of the execution's trace (default `ExecutionSettings::max_bytes`).
+    pub(super) max_trace_mb: Option<u64>,
     /// Added to `𝔯_i + 𝔯_j` in the collision constraints.
     pub(super) margin: Option<f64>,
     /// A bounded additive disturbance on the simulated plants.

@@ -2,6 +2,8 @@
 //! `[execution]` and the command line, and the keys that raise each
 //! library limit (for the advice on a limit's error).
 
+use std::ops::Range;
+
 use control::nmpc::SolverSettings;
 use control::tube::TubeFeedback;
 use dynamics::models::{Omnidirectional, Plant};
@@ -15,14 +17,12 @@ use navigation::{
 };
 
 use super::build::Built;
-use super::raw::{RawScenario, RawTube};
+use super::raw::{RawScenario, RawTube, MAX_DURATION, MAX_REPLAN_ROUNDS, MAX_SAMPLES_PER_PERIOD};
 use crate::input::{Located, Source};
 use crate::scenario::RunOptions;
 
 /// Default time limit of one transition (Algorithm 2), seconds.
 const TIME_LIMIT: f64 = 150.0;
-/// Default longest execution, seconds.
-const MAX_DURATION: f64 = 3600.0;
 /// The execution runs this much longer than the plans need (manoeuvres).
 const SLACK: f64 = 0.25;
 
@@ -34,6 +34,13 @@ pub(super) struct Settings {
     /// A fixed duration (`execution.duration`), periods.
     fixed_periods: Option<u64>,
     max_periods: u64,
+    spans: TableSpans,
+}
+
+/// Where the tables that hold limit keys are written, if they are.
+struct TableSpans {
+    transitions: Option<Range<usize>>,
+    execution: Option<Range<usize>>,
 }
 
 impl Settings {
@@ -45,13 +52,21 @@ impl Settings {
         options: RunOptions,
     ) -> Result<Settings, Located> {
         let h = built.h.to_f64();
-        let seconds = |value: Option<f64>, default: f64, what: &str, span| match value {
-            None => Ok(default),
-            Some(v) if v.is_finite() && v > 0.0 && v <= MAX_DURATION => Ok(v),
-            Some(v) => Err(source.error_at(
+        let seconds = |value: Option<f64>, limit: f64, what: &str, raise: &str, span| {
+            match value {
+            Some(v) if !(v.is_finite() && v > 0.0) => Err(source.error_at(
                 span,
-                format!("{what} = {v}: give a positive number of seconds, at most {MAX_DURATION}"),
+                format!("{what} = {v}: give a positive number of seconds"),
             )),
+            Some(v) if v > limit => Err(source.error_at(
+                span,
+                format!("{what} = {v} s exceeds the limit of {limit} s ({raise} raises it; default {MAX_DURATION})"),
+            )),
+            v => Ok(v),
+        }
+        };
+        let limit = |value: Option<f64>, what: &str, span| {
+            seconds(value, f64::MAX, what, what, span).map(|v| v.unwrap_or(MAX_DURATION))
         };
         let periods = |s: f64| (s / h).ceil() as u64;
         let reach = reach(built);
@@ -59,26 +74,49 @@ impl Settings {
             roi_reach: reach,
             ..TransitionSettings::default()
         };
-        if let Some(t) = &raw.transitions {
-            let limit = seconds(t.get_ref().time_limit, TIME_LIMIT, "time_limit", t.span())?;
-            transitions.max_periods = periods(limit);
-        } else {
-            transitions.max_periods = periods(TIME_LIMIT);
-        }
+        let time_limit = match &raw.transitions {
+            Some(t) => {
+                let x = t.get_ref();
+                if let Some(w) = x.max_work {
+                    transitions.max_work = w;
+                }
+                let max = limit(x.max_time_limit, "transitions.max_time_limit", t.span())?;
+                seconds(
+                    x.time_limit,
+                    max,
+                    "transitions.time_limit",
+                    "transitions.max_time_limit",
+                    t.span(),
+                )?
+            }
+            None => None,
+        };
+        transitions.max_periods = periods(time_limit.unwrap_or(TIME_LIMIT));
         let mut execution = ExecutionSettings::new(1);
         execution.roi_reach = reach;
         execution.solver = Some(online_solver());
         let mut fixed_periods = None;
+        let mut max_duration = MAX_DURATION;
         if let Some(e) = &raw.execution {
             let x = e.get_ref();
-            if let Some(d) = x.duration {
-                fixed_periods = Some(periods(seconds(Some(d), 0.0, "duration", e.span())?));
+            if let Some(mib) = x.max_trace_mb {
+                execution.max_bytes = mib.saturating_mul(1 << 20);
             }
+            max_duration = limit(x.max_duration, "execution.max_duration", e.span())?;
+            let duration = seconds(
+                x.duration,
+                max_duration,
+                "execution.duration",
+                "execution.max_duration",
+                e.span(),
+            )?;
+            fixed_periods = duration.map(periods);
             if let Some(s) = x.samples_per_period {
-                if !(1..=100).contains(&s) {
+                let max = x.max_samples_per_period.unwrap_or(MAX_SAMPLES_PER_PERIOD);
+                if !(1..=max).contains(&s) {
                     return Err(source.error_at(
                         e.span(),
-                        format!("samples_per_period = {s}: between 1 and 100"),
+                        format!("samples_per_period = {s}: between 1 and {max} (execution.max_samples_per_period raises it; default {MAX_SAMPLES_PER_PERIOD})"),
                     ));
                 }
                 execution.samples_per_period = s;
@@ -120,10 +158,12 @@ impl Settings {
                 pipeline.dwell = Some(d.0);
             }
             if let Some(r) = x.replan_rounds {
-                if r > 20 {
-                    return Err(
-                        source.error_at(p.span(), format!("replan_rounds = {r}: at most 20"))
-                    );
+                let max = x.max_replan_rounds.unwrap_or(MAX_REPLAN_ROUNDS);
+                if r > max {
+                    return Err(source.error_at(
+                        p.span(),
+                        format!("replan_rounds = {r}: at most {max} (planning.max_replan_rounds raises it; default {MAX_REPLAN_ROUNDS})"),
+                    ));
                 }
                 pipeline.replan_rounds = r;
             }
@@ -139,7 +179,11 @@ impl Settings {
             execution,
             pipeline,
             fixed_periods,
-            max_periods: periods(MAX_DURATION),
+            max_periods: periods(max_duration),
+            spans: TableSpans {
+                transitions: raw.transitions.as_ref().map(|t| t.span()),
+                execution: raw.execution.as_ref().map(|e| e.span()),
+            },
         })
     }
 
@@ -167,18 +211,21 @@ impl Settings {
     /// A library error, located where the file names its cause, with the
     /// key or option that raises a limit.
     pub(super) fn locate(&self, source: &Source, built: &Built, e: &NavError) -> Located {
-        let advice = match e {
+        let (advice, table) = match e {
             NavError::Limit { setting, .. } => match *setting {
-                "TransitionSettings::max_work" => " (fewer RoI, or a smaller [transitions] time_limit)",
-                "SynthesisSettings::max_states" => " (raise it with --max-states)",
-                "SynthesisSettings::max_bytes" => " (raise it with --max-memory MIB)",
-                "ExecutionSettings::max_bytes" => " (shorten [execution] duration or lower samples_per_period)",
-                "execution_periods::max_periods" => " (the plans need longer than an hour: give [execution] duration, or shorter deadlines)",
-                _ => "",
+                "TransitionSettings::max_work" => (" (transitions.max_work raises it; or fewer RoI, or a smaller [transitions] time_limit)", self.spans.transitions.clone()),
+                "SynthesisSettings::max_states" => (" (raise it with --max-states)", None),
+                "SynthesisSettings::max_bytes" => (" (raise it with --max-memory MIB)", None),
+                "ExecutionSettings::max_bytes" => (" (execution.max_trace_mb raises it; or shorten [execution] duration or lower samples_per_period)", self.spans.execution.clone()),
+                "execution_periods::max_periods" => (" (execution.max_duration raises it; or give [execution] duration, or shorter deadlines)", self.spans.execution.clone()),
+                _ => ("", None),
             },
-            _ => "",
+            _ => ("", None),
         };
-        let located = built.spans.locate(source, e);
+        let located = match table {
+            Some(span) => source.error_at(span, e.to_string()),
+            None => built.spans.locate(source, e),
+        };
         Located {
             message: format!("{}{advice}", located.message),
             ..located
