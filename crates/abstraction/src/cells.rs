@@ -302,6 +302,28 @@ impl Cells {
             .map(CellId)
     }
 
+    /// An upper bound on the number of cells [`Cells::within`] can return
+    /// for radius `r` at any point, computed without enumerating them: the
+    /// grid cells a box of side `2r` can meet, `Π_a min(k_a, ⌈2r/s_a⌉ + 1)`,
+    /// times the most cells of one grid cell, at most every cell.
+    pub fn ball_bound(&self, r: f64) -> usize {
+        let grid = self
+            .counts
+            .iter()
+            .zip(&self.side)
+            .fold(1u128, |acc, (&k, &s)| {
+                let across = (2.0 * r / s).ceil().clamp(0.0, k as f64 - 1.0) as u128 + 1;
+                acc.saturating_mul(across)
+            });
+        let pieces = self
+            .starts
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .max()
+            .unwrap_or(1) as u128;
+        grid.saturating_mul(pieces).min(self.cells.len() as u128) as usize
+    }
+
     /// The cells at distance less than `r` from `x`, that is the cells whose
     /// interior meets the open ball `B(x, r)`, ascending.
     pub fn within(&self, x: &[f64], r: f64) -> Vec<CellId> {
@@ -361,6 +383,25 @@ mod tests {
 
     fn square(lo: [f64; 2], hi: [f64; 2]) -> Cuboid {
         Cuboid::new(lo.to_vec(), hi.to_vec()).expect("box")
+    }
+
+    #[test]
+    fn the_ball_bound_bounds_every_ball() {
+        let services = BTreeMap::from([(0, BTreeSet::from(["goal".to_string()]))]);
+        let goal = Region::new("goal", vec![0.3, 0.3], vec![0.7, 0.7], services).expect("region");
+        let s = Decomposition::new(1, 2, vec![goal]).expect("S");
+        let cells = Cells::compliant(square([0.0, 0.0], [2.0, 2.0]), 0.2, &s, MAX_GRID_CELLS)
+            .expect("cells");
+        for r in [0.01, 0.1, 0.3, 1.0, 5.0] {
+            let bound = cells.ball_bound(r);
+            for i in 0..=20 {
+                for j in 0..=20 {
+                    let x = [i as f64 / 10.0, j as f64 / 10.0];
+                    assert!(cells.within(&x, r).len() <= bound, "r = {r} at {x:?}");
+                }
+            }
+        }
+        assert_eq!(cells.ball_bound(5.0), cells.iter().count());
     }
 
     #[test]

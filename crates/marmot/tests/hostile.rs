@@ -265,6 +265,32 @@ fn coupled_successors_are_counted_before_they_are_enumerated() {
 }
 
 #[test]
+fn coupled_large_v_max_ends_in_seconds_at_the_transition_limit() {
+    // v_max = 1e5 and its largest δt: one step reaches most of the 5440
+    // cells, so the selection searches are refused before they expand
+    // millions of states with thousands of transitions each.
+    let f = variants(
+        "v-max",
+        COUPLED,
+        &[("\nv_max = 1e4", "\nv_max = 1e5"), ("\ndt = 1e-4", "")],
+    );
+    refused(&f, 90, &["synthesis.max_transitions", "transitions"]);
+    let f = variants(
+        "v-max-lowered",
+        COUPLED,
+        &[(
+            "product_steps = 15",
+            "product_steps = 15\nmax_transitions = 1000",
+        )],
+    );
+    refused(
+        &f,
+        30,
+        &["more than 1000 transitions", "synthesis.max_transitions"],
+    );
+}
+
+#[test]
 fn coupled_synthesis_counts_have_limits() {
     let f = variant(
         "steps",

@@ -75,6 +75,17 @@ pub enum SynthesisError {
         /// The limit.
         limit: usize,
     },
+    /// A selection search enumerated more transitions than its limit
+    /// ([`Options::max_transitions`]).
+    #[error("the {what} enumerated more than {limit} transitions (the limit of transitions a search may enumerate) after {states} states")]
+    TooManyTransitions {
+        /// Which search.
+        what: String,
+        /// The limit.
+        limit: usize,
+        /// The states it had met.
+        states: usize,
+    },
     /// A product or search would outgrow the memory budget
     /// ([`Options::max_bytes`]).
     #[error("the {what} would exceed the memory budget of {limit} bytes ({} MiB) after {states} states", .limit >> 20)]
@@ -125,9 +136,16 @@ pub struct Options {
     /// The most bytes the product of a system with an automaton, or its
     /// search, may store (see `planning::budget`; default 4 GiB).
     pub max_bytes: usize,
+    /// The most transitions one selection search (Steps 2-3) may enumerate,
+    /// building its product and searching it: its time, when every state
+    /// has many successors (large `v_max`).
+    pub max_transitions: usize,
 }
 
 impl Options {
+    /// The default of [`Options::max_transitions`]: 100,000,000, seconds of work.
+    pub const DEFAULT_TRANSITIONS: usize = 100_000_000;
+
     /// The state and byte limits of the products with automata.
     fn budget(&self) -> Budget {
         Budget {
@@ -144,6 +162,7 @@ impl Default for Options {
             seed: 2019,
             max_states: 2_000_000,
             max_bytes: Budget::DEFAULT_BYTES,
+            max_transitions: Options::DEFAULT_TRANSITIONS,
         }
     }
 }
@@ -214,6 +233,7 @@ pub fn synthesize<C: Coupling>(
         initial: &problem.initial,
         automata: &automata,
         budget: options.budget(),
+        max_transitions: options.max_transitions,
     };
     let (selected, selections) = selection.select(options.selections, options.seed)?;
     let step3 = clock.elapsed();

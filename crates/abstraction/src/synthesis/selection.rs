@@ -70,6 +70,8 @@ pub(crate) struct Agents<'a, C: Coupling> {
     pub automata: &'a [Automaton],
     /// The state and byte limits of each agent's product and search.
     pub budget: Budget,
+    /// The most transitions one agent's search may enumerate.
+    pub max_transitions: usize,
 }
 
 impl<C: Coupling> Agents<'_, C> {
@@ -140,9 +142,29 @@ impl<C: Coupling> Agents<'_, C> {
             cells: neighbours.iter().map(|&j| &assumed[j]).collect(),
             horizon: Horizon::of(neighbours.iter().map(|&j| &assumed[j])),
             dt: exact(abs.discretization().dt)?,
+            work: Work {
+                transitions: 0,
+                states: 0,
+                limit: self.max_transitions,
+            },
         };
         let what = format!("product of agent {} with its automaton", i + 1);
-        let plan = self.automata[i].plan(&mut system, self.budget, &what)?;
+        let (budget, states_for_work) = self.search_budget();
+        let plan = self.automata[i].plan(&mut system, budget, &what);
+        let over = |states| SynthesisError::TooManyTransitions {
+            what: what.clone(),
+            limit: self.max_transitions,
+            states,
+        };
+        if system.work.exceeded() {
+            return Err(over(system.work.states));
+        }
+        let plan = match plan {
+            Err(SynthesisError::TooManyStates { limit, .. }) if Some(limit) == states_for_work => {
+                return Err(over(limit))
+            }
+            plan => plan?,
+        };
         let Some(found) = plan.run else {
             return Ok(None);
         };
@@ -152,6 +174,29 @@ impl<C: Coupling> Agents<'_, C> {
             cycle: path[found.cycle_start..].to_vec(),
         };
         Ok(Some((run, found.word)))
+    }
+}
+
+impl<C: Coupling> Agents<'_, C> {
+    /// The budget of one agent's search: its search (Dijkstra over lasso
+    /// states) expands each stored state with up to `D` transitions, `D`
+    /// the most cells one step can reach ([`crate::Cells::ball_bound`] of
+    /// the radius `λ v_max δt`, counted before any is enumerated), so at
+    /// most `max_transitions / D` states keep its work within
+    /// `max_transitions`. With that number when it is below `max_states`.
+    fn search_budget(&self) -> (Budget, Option<usize>) {
+        let abs = self.abstraction;
+        let degree = abs.cells().ball_bound(abs.discretization().radius()).max(1);
+        let states = (self.max_transitions / degree).max(1);
+        if states < self.budget.max_states {
+            let budget = Budget {
+                max_states: states,
+                ..self.budget
+            };
+            (budget, Some(states))
+        } else {
+            (self.budget, None)
+        }
     }
 }
 
@@ -166,6 +211,23 @@ struct Assumed<'a, C: Coupling> {
     cells: Vec<&'a CellRun>,
     horizon: Horizon,
     dt: Time,
+    work: Work,
+}
+
+/// The transitions a search has enumerated, against its limit: once over
+/// it, every state has no successors, so the search ends at once and its
+/// result is discarded.
+struct Work {
+    transitions: usize,
+    /// The states whose successors were asked for.
+    states: usize,
+    limit: usize,
+}
+
+impl Work {
+    fn exceeded(&self) -> bool {
+        self.transitions > self.limit
+    }
 }
 
 impl<C: Coupling> LabelledSystem for Assumed<'_, C> {
@@ -184,14 +246,19 @@ impl<C: Coupling> LabelledSystem for Assumed<'_, C> {
         &(l, k): &(CellId, usize),
         scale: TickScale,
     ) -> Vec<((CellId, usize), u64)> {
+        if self.work.exceeded() {
+            return Vec::new();
+        }
         let dt = step_ticks(self.dt, scale).expect("the automaton's scale covers δt");
         let neighbours: Vec<CellId> = self.cells.iter().map(|r| r.at(k)).collect();
         let phase = self.horizon.next(k);
-        self.abstraction
-            .successors(self.agent, l, &neighbours)
-            .into_iter()
-            .map(|to| ((to, phase), dt))
-            .collect()
+        let next = self.abstraction.successors(self.agent, l, &neighbours);
+        self.work.states += 1;
+        self.work.transitions = self.work.transitions.saturating_add(next.len());
+        if self.work.exceeded() {
+            return Vec::new();
+        }
+        next.into_iter().map(|to| ((to, phase), dt)).collect()
     }
 }
 

@@ -102,9 +102,14 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             .map_or(Options::default().max_bytes, |mib| {
                 mib.saturating_mul(1 << 20)
             }),
+        max_transitions: settings.max_transitions,
     };
-    let result = synthesis::synthesize(&problem, &search)
-        .map_err(|e| source.error(state_limit(e, settings.selections)))?;
+    let result = synthesis::synthesize(&problem, &search).map_err(|e| match e {
+        synthesis::SynthesisError::TooManyTransitions { .. } => {
+            source.error_at(raw.abstraction.span(), state_limit(e, settings.selections))
+        }
+        e => source.error(state_limit(e, settings.selections)),
+    })?;
     let samples = settings.samples_per_step.max(1);
     let closed_loop = match &result.runs {
         Some((runs, _)) => {
@@ -146,6 +151,9 @@ fn state_limit(e: synthesis::SynthesisError, selections: usize) -> String {
             String::new()
         };
         return format!("{undecided}{e}; {raise}");
+    }
+    if let synthesis::SynthesisError::TooManyTransitions { .. } = &e {
+        return format!("{e}; synthesis.max_transitions raises it (default {}), or a smaller v_max or d_max gives fewer successors per cell", Options::DEFAULT_TRANSITIONS);
     }
     let synthesis::SynthesisError::TooManyStates { what, limit } = &e else {
         return e.to_string();

@@ -101,6 +101,13 @@ pub(super) struct RawSynthesis {
     /// The most `samples_per_step`.
     #[serde(default = "default_max_samples_per_step")]
     pub(super) max_samples_per_step: usize,
+    /// The most transitions one selection search may enumerate.
+    #[serde(default = "default_max_transitions")]
+    pub(super) max_transitions: usize,
+}
+
+fn default_max_transitions() -> usize {
+    abstraction::synthesis::Options::DEFAULT_TRANSITIONS
 }
 
 /// Default of `synthesis.max_product_steps`.
@@ -133,6 +140,7 @@ impl Default for RawSynthesis {
             max_product_steps: MAX_PRODUCT_STEPS,
             max_selections: MAX_SELECTIONS,
             max_samples_per_step: MAX_SAMPLES_PER_STEP,
+            max_transitions: default_max_transitions(),
         }
     }
 }
