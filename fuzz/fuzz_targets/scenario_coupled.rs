@@ -4,24 +4,20 @@
 #![allow(dead_code, unused_imports, missing_docs, clippy::all)]
 
 use libfuzzer_sys::fuzz_target;
+use toml::Table;
 
-#[path = "../../crates/marmot/src/input/mod.rs"]
-mod input;
-#[path = "../../crates/marmot/src/report/mod.rs"]
-mod report;
-#[path = "../../crates/marmot/src/scenario/mod.rs"]
-mod scenario;
-#[path = "harness/mod.rs"]
-mod harness;
+include!("harness/modules.rs");
 
-const SEEDS: &[&str] = &[include_str!("../../scenarios/thesis/ch6-five-agents.toml")];
+const SEEDS: &[&str] = &[
+    include_str!("../../scenarios/thesis/ch6-five-agents.toml"),
+];
 
-fuzz_target!(|data: &[u8]| {
-    let Some(text) = harness::mutated(SEEDS, data) else { return };
-    let Ok(mut t) = toml::from_str::<toml::Table>(&text) else { return };
-    harness::cap(&mut t, "synthesis", "product_steps", 6.0);
-    harness::cap(&mut t, "synthesis", "max_product_states", 20_000.0);
-    harness::cap(&mut t, "synthesis", "selections", 3.0);
-    harness::cap(&mut t, "synthesis", "samples_per_step", 8.0);
-    harness::run(&toml::to_string(&t).expect("toml"), Some(20_000));
-});
+/// Shortens long but legal runs.
+fn shorten(t: &mut Table) {
+    harness::cap(t, "synthesis", "product_steps", 6.0);
+    harness::cap(t, "synthesis", "max_product_states", 20_000.0);
+    harness::cap(t, "synthesis", "selections", 3.0);
+    harness::cap(t, "synthesis", "samples_per_step", 8.0);
+}
+
+fuzz_target!(|data: &[u8]| harness::fuzz(SEEDS, data, shorten, Some(20_000)));

@@ -4,15 +4,9 @@
 #![allow(dead_code, unused_imports, missing_docs, clippy::all)]
 
 use libfuzzer_sys::fuzz_target;
+use toml::Table;
 
-#[path = "../../crates/marmot/src/input/mod.rs"]
-mod input;
-#[path = "../../crates/marmot/src/report/mod.rs"]
-mod report;
-#[path = "../../crates/marmot/src/scenario/mod.rs"]
-mod scenario;
-#[path = "harness/mod.rs"]
-mod harness;
+include!("harness/modules.rs");
 
 const SEEDS: &[&str] = &[
     include_str!("../../scenarios/thesis/ch4-tube-nmpc.toml"),
@@ -20,12 +14,12 @@ const SEEDS: &[&str] = &[
     include_str!("../../scenarios/thesis/appE-vehicle.toml"),
 ];
 
-fuzz_target!(|data: &[u8]| {
-    let Some(text) = harness::mutated(SEEDS, data) else { return };
-    let Ok(mut t) = toml::from_str::<toml::Table>(&text) else { return };
-    harness::cap_duration(&mut t, "sampling", 5.0, false);
-    harness::cap(&mut t, "simulation", "horizon", 12.0);
-    harness::cap(&mut t, "simulation", "substeps", 4.0);
-    harness::cap(&mut t, "simulation", "outputs_per_period", 20.0);
-    harness::run(&toml::to_string(&t).expect("toml"), None);
-});
+/// Shortens long but legal runs.
+fn shorten(t: &mut Table) {
+    harness::cap_duration(t, "sampling", 5.0, false);
+    harness::cap(t, "simulation", "horizon", 12.0);
+    harness::cap(t, "simulation", "substeps", 4.0);
+    harness::cap(t, "simulation", "outputs_per_period", 20.0);
+}
+
+fuzz_target!(|data: &[u8]| harness::fuzz(SEEDS, data, shorten, None));

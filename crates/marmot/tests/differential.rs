@@ -266,6 +266,24 @@ fn insert(text: &str, after: Option<&str>, line: &str) -> Mutation {
     }
 }
 
+/// A way to break a valid file: remove a key's line, set a key's value,
+/// or insert a line after another (`None`: after the `kind`).
+enum Edit {
+    Remove(&'static str),
+    Set(&'static str, &'static str),
+    Insert(Option<&'static str>, &'static str),
+}
+
+impl Edit {
+    fn apply(&self, text: &str) -> Mutation {
+        match *self {
+            Edit::Remove(key) => remove(text, key),
+            Edit::Set(key, value) => set(text, key, value),
+            Edit::Insert(after, line) => insert(text, after, line),
+        }
+    }
+}
+
 /// A broken copy known to fail the check today, in code outside this
 /// branch's boundaries: `(kind, mutation, what it does)`. Listed here and in
 /// the report, not silently skipped: the test still runs them (killed after
@@ -595,12 +613,14 @@ unsafe_rois = 1
     )
 }
 
+use Edit::{Insert, Remove, Set};
+
 fn differential(
     kind: &str,
     seed: u64,
     count: u64,
     generate: fn(&mut Rng, u64) -> String,
-    mutations: fn(&str) -> Vec<Mutation>,
+    edits: &[Edit],
 ) {
     let dir = scratch(&format!("differential-{kind}"));
     let mut rng = Rng(seed);
@@ -612,117 +632,144 @@ fn differential(
         first.get_or_insert(text);
     }
     let valid = first.expect("count > 0");
-    let mut broken = mutations(&valid);
-    broken.push(insert(&valid, None, "bogus_key = 1"));
+    let broken = edits
+        .iter()
+        .chain([&Edit::Insert(None, "bogus_key = 1")])
+        .map(|e| e.apply(&valid))
+        .collect();
     check_broken(&dir, kind, broken);
 }
 
 #[test]
 fn monitor_scenarios() {
-    differential("monitor", 1, 4, monitor, |v| {
-        vec![
-            remove(v, "formula"),
-            remove(v, "initial"),
-            set(v, "weight", "-1.0"),
-            set(v, "weight", "nan"),
-            set(v, "weight", "0.0"),
-            set(v, "formula", "\"F[3,1] green\""),
-            set(v, "semantics", "\"sometimes\""),
-            insert(v, Some("[wts.T]"), "colour = \"red\""),
-            insert(v, Some("[[checks]]"), "expected = \"satisfied\""),
-        ]
-    });
+    differential(
+        "monitor",
+        1,
+        4,
+        monitor,
+        &[
+            Remove("formula"),
+            Remove("initial"),
+            Set("weight", "-1.0"),
+            Set("weight", "nan"),
+            Set("weight", "0.0"),
+            Set("formula", "\"F[3,1] green\""),
+            Set("semantics", "\"sometimes\""),
+            Insert(Some("[wts.T]"), "colour = \"red\""),
+            Insert(Some("[[checks]]"), "expected = \"satisfied\""),
+        ],
+    );
 }
 
 #[test]
 fn timed_plan_scenarios() {
-    differential("timed-plan", 2, 4, timed_plan, |v| {
-        vec![
-            remove(v, "formula"),
-            remove(v, "initial"),
-            set(v, "weight", "-1.0"),
-            set(v, "weight", "nan"),
-            set(v, "weight", "0.0"),
-            set(v, "weight", "1e300"),
-            set(v, "formula", "\"G F[0,1e300] green\""),
-            insert(v, Some("[[agents]]"), "colour = \"red\""),
-            set(v, "semantics", "\"both\""),
-            insert(v, Some("kind = \"timed-plan\""), "beta = -1"),
-            insert(v, Some("kind = \"timed-plan\""), "max_states = 0"),
-        ]
-    });
+    differential(
+        "timed-plan",
+        2,
+        4,
+        timed_plan,
+        &[
+            Remove("formula"),
+            Remove("initial"),
+            Set("weight", "-1.0"),
+            Set("weight", "nan"),
+            Set("weight", "0.0"),
+            Set("weight", "1e300"),
+            Set("formula", "\"G F[0,1e300] green\""),
+            Insert(Some("[[agents]]"), "colour = \"red\""),
+            Set("semantics", "\"both\""),
+            Insert(Some("kind = \"timed-plan\""), "beta = -1"),
+            Insert(Some("kind = \"timed-plan\""), "max_states = 0"),
+        ],
+    );
 }
 
 #[test]
 fn formation_scenarios() {
-    differential("formation", 3, 3, formation, |v| {
-        vec![
-            remove(v, "d_des"),
-            remove(v, "gamma"),
-            set(v, "radius", "-0.5"),
-            set(v, "sensing", "nan"),
-            set(v, "duration", "0.0"),
-            set(v, "duration", "-1.0"),
-            set(v, "duration", "1e12"),
-            set(v, "output_rate", "0.0"),
-            set(v, "agents", "0"),
-            set(v, "gamma", "nan"),
-            insert(v, Some("[control]"), "kappa = 1.0"),
-        ]
-    });
+    differential(
+        "formation",
+        3,
+        3,
+        formation,
+        &[
+            Remove("d_des"),
+            Remove("gamma"),
+            Set("radius", "-0.5"),
+            Set("sensing", "nan"),
+            Set("duration", "0.0"),
+            Set("duration", "-1.0"),
+            Set("duration", "1e12"),
+            Set("output_rate", "0.0"),
+            Set("agents", "0"),
+            Set("gamma", "nan"),
+            Insert(Some("[control]"), "kappa = 1.0"),
+        ],
+    );
 }
 
 #[test]
 fn tube_nmpc_scenarios() {
-    differential("tube-nmpc", 4, 3, tube_nmpc, |v| {
-        vec![
-            remove(v, "sampling"),
-            remove(v, "target"),
-            set(v, "sampling", "0.0"),
-            set(v, "sampling", "-0.1"),
-            set(v, "sampling", "nan"),
-            set(v, "horizon", "1000000000"),
-            set(v, "duration", "1e12"),
-            set(v, "body_radius", "-1.0"),
-            set(v, "sensing", "nan"),
-            set(v, "disturbance_bound", "-0.3"),
-            insert(v, Some("[tube]"), "tube_width = 0.3"),
-        ]
-    });
+    differential(
+        "tube-nmpc",
+        4,
+        3,
+        tube_nmpc,
+        &[
+            Remove("sampling"),
+            Remove("target"),
+            Set("sampling", "0.0"),
+            Set("sampling", "-0.1"),
+            Set("sampling", "nan"),
+            Set("horizon", "1000000000"),
+            Set("duration", "1e12"),
+            Set("body_radius", "-1.0"),
+            Set("sensing", "nan"),
+            Set("disturbance_bound", "-0.3"),
+            Insert(Some("[tube]"), "tube_width = 0.3"),
+        ],
+    );
 }
 
 #[test]
 fn coupled_abstraction_scenarios() {
-    differential("coupled-abstraction", 5, 3, coupled, |v| {
-        vec![
-            remove(v, "d_max"),
-            remove(v, "formula"),
-            set(v, "d_max", "-0.5"),
-            set(v, "d_max", "nan"),
-            set(v, "dt", "0.0"),
-            set(v, "dt", "-1e-4"),
-            set(v, "lambda", "nan"),
-            set(v, "v_max", "-1e4"),
-            set(v, "samples_per_step", "0"),
-            insert(v, Some("[abstraction]"), "radius = 0.3"),
-        ]
-    });
+    differential(
+        "coupled-abstraction",
+        5,
+        3,
+        coupled,
+        &[
+            Remove("d_max"),
+            Remove("formula"),
+            Set("d_max", "-0.5"),
+            Set("d_max", "nan"),
+            Set("dt", "0.0"),
+            Set("dt", "-1e-4"),
+            Set("lambda", "nan"),
+            Set("v_max", "-1e4"),
+            Set("samples_per_step", "0"),
+            Insert(Some("[abstraction]"), "radius = 0.3"),
+        ],
+    );
 }
 
 #[test]
 fn navigation_scenarios() {
-    differential("navigation", 6, 3, navigation, |v| {
-        vec![
-            remove(v, "radius"),
-            remove(v, "sampling"),
-            set(v, "radius", "-0.2"),
-            set(v, "radius", "nan"),
-            set(v, "sampling", "0"),
-            set(v, "horizon", "1000000000"),
-            set(v, "sensing", "-1.0"),
-            set(v, "rois", "100000"),
-            set(v, "roi_radius", "[0.6, 0.45]"),
-            insert(v, Some("[random]"), "colour = \"red\""),
-        ]
-    });
+    differential(
+        "navigation",
+        6,
+        3,
+        navigation,
+        &[
+            Remove("radius"),
+            Remove("sampling"),
+            Set("radius", "-0.2"),
+            Set("radius", "nan"),
+            Set("sampling", "0"),
+            Set("horizon", "1000000000"),
+            Set("sensing", "-1.0"),
+            Set("rois", "100000"),
+            Set("roi_radius", "[0.6, 0.45]"),
+            Insert(Some("[random]"), "colour = \"red\""),
+        ],
+    );
 }

@@ -138,6 +138,7 @@ pub fn run(text: &str, max_states: Option<usize>) {
         semantics: None,
         write_files: true,
         max_states,
+        max_memory: Some(1024),
     };
     match scenario::run(&source, options) {
         Ok(report) => {
@@ -147,18 +148,51 @@ pub fn run(text: &str, max_states: Option<usize>) {
     }
 }
 
+/// The body of every scenario target: mutate one of `seeds` by `data`,
+/// `shorten` the parsed result, run it with `max_states`.
+pub fn fuzz(seeds: &[&str], data: &[u8], shorten: fn(&mut Table), max_states: Option<usize>) {
+    let Some(text) = mutated(seeds, data) else { return };
+    let Ok(mut t) = toml::from_str::<Table>(&text) else { return };
+    shorten(&mut t);
+    run(&toml::to_string(&t).expect("toml"), max_states);
+}
+
+/// Caps `key` (a number) of every table of the array `array`.
+pub fn cap_each(t: &mut Table, array: &str, key: &str, max: f64) {
+    if let Some(Value::Array(a)) = t.get_mut(array) {
+        for e in a.iter_mut() {
+            if let Value::Table(e) = e {
+                cap_in(e, key, max);
+            }
+        }
+    }
+}
+
+/// Sets `table.key` to `value` (creating the table), capping a larger value.
+pub fn set(t: &mut Table, table: &str, key: &str, value: f64) {
+    if let Value::Table(s) = t.entry(table).or_insert_with(|| Value::Table(Table::new())) {
+        s.entry(key).or_insert(Value::Float(value));
+        cap_in(s, key, value);
+    }
+}
+
 /// Caps `table.key` (a number) at `max`.
 pub fn cap(t: &mut Table, table: &str, key: &str, max: f64) {
     if let Some(Value::Table(s)) = t.get_mut(table) {
-        match s.get(key) {
-            Some(Value::Float(f)) if *f > max => {
-                s.insert(key.into(), Value::Float(max));
-            }
-            Some(Value::Integer(i)) if *i as f64 > max => {
-                s.insert(key.into(), Value::Integer(max as i64));
-            }
-            _ => {}
+        cap_in(s, key, max);
+    }
+}
+
+/// Caps `key` (a number) of `s` at `max`.
+fn cap_in(s: &mut Table, key: &str, max: f64) {
+    match s.get(key) {
+        Some(Value::Float(f)) if *f > max => {
+            s.insert(key.into(), Value::Float(max));
         }
+        Some(Value::Integer(i)) if *i as f64 > max => {
+            s.insert(key.into(), Value::Integer(max as i64));
+        }
+        _ => {}
     }
 }
 
