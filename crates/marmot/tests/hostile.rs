@@ -500,3 +500,25 @@ fn navigation_limits_are_keys() {
     let f = variants("replan-lowered", NAVIGATION, &[(at, &lowered)]);
     refused(&f, 20, &["at most 2 (planning.max_replan_rounds"]);
 }
+
+#[test]
+fn navigation_random_team_sizes_have_limits() {
+    const RANDOM: &str = "scenarios/navigation-random-10.toml";
+    // 10^8 robots once aborted on a 28 GB allocation.
+    let f = variant(
+        "random-robots",
+        RANDOM,
+        "\nrobots = 10",
+        "\nrobots = 100000000",
+    );
+    refused(&f, 20, &["random.max_robots", "default 10000"]);
+    let f = variant("random-rois", RANDOM, "\nrois = 10", "\nrois = 100000000");
+    refused(&f, 20, &["random.max_rois", "default 10000"]);
+    let f = variant(
+        "random-robots-lowered",
+        RANDOM,
+        "\nrobots = 10",
+        "\nrobots = 10\nmax_robots = 9",
+    );
+    refused(&f, 20, &["limit of 9 (random.max_robots"]);
+}

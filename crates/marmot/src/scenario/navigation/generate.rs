@@ -19,7 +19,7 @@ use std::ops::Range;
 use dynamics::random::SplitMix64;
 use toml::Spanned;
 
-use super::raw::{RawRandom, RawRobot, RawRoi};
+use super::raw::{RawRandom, RawRobot, RawRoi, MAX_RANDOM};
 use crate::input::{Located, Source};
 
 /// Draws per RoI or robot before giving up.
@@ -48,6 +48,17 @@ pub(super) fn generate(
     let g = random.get_ref();
     let span = random.span();
     let bad = |msg: String| source.error_at(span.clone(), format!("random: {msg}"));
+    for (key, value, limit) in [
+        ("robots", g.robots, g.max_robots),
+        ("rois", g.rois, g.max_rois),
+    ] {
+        let limit = limit.unwrap_or(MAX_RANDOM);
+        if value > limit {
+            return Err(bad(format!(
+                "{key} = {value} exceeds the limit of {limit} (random.max_{key} raises it; default {MAX_RANDOM})"
+            )));
+        }
+    }
     let [r_lo, r_hi] = g.roi_radius;
     if !(r_lo.is_finite() && r_hi.is_finite() && 0.0 < r_lo && r_lo <= r_hi) {
         return Err(bad(format!(

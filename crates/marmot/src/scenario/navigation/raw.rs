@@ -124,6 +124,9 @@ pub(super) const MAX_SUBSTEPS: usize = 100;
 pub(super) const MAX_DURATION: f64 = 3600.0;
 /// Default of `execution.max_samples_per_period`.
 pub(super) const MAX_SAMPLES_PER_PERIOD: usize = 100;
+/// Default of `random.max_robots` and `random.max_rois` (placement is
+/// quadratic in their number).
+pub(super) const MAX_RANDOM: usize = 10_000;
 /// Default of `planning.max_replan_rounds`.
 pub(super) const MAX_REPLAN_ROUNDS: usize = 20;
 
@@ -176,6 +179,10 @@ pub(super) struct RawRandom {
     /// RoI that are unsafe for every robot.
     #[serde(default)]
     pub(super) unsafe_rois: usize,
+    /// The most `robots` (default [`MAX_RANDOM`]).
+    pub(super) max_robots: Option<usize>,
+    /// The most `rois` (default [`MAX_RANDOM`]).
+    pub(super) max_rois: Option<usize>,
 }
 
 fn default_gap() -> f64 {
