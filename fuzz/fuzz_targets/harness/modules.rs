@@ -1,10 +1,11 @@
 // The `marmot` binary's modules a scenario target runs (it has no library),
-// included by every scenario target at its root.
-#[path = "../../crates/marmot/src/input/mod.rs"]
+// included by every scenario target at its root (paths are relative to
+// this file).
+#[path = "../../../crates/marmot/src/input/mod.rs"]
 mod input;
-#[path = "../../crates/marmot/src/report/mod.rs"]
+#[path = "../../../crates/marmot/src/report/mod.rs"]
 mod report;
-#[path = "../../crates/marmot/src/scenario/mod.rs"]
+#[path = "../../../crates/marmot/src/scenario/mod.rs"]
 mod scenario;
-#[path = "harness/mod.rs"]
+#[path = "mod.rs"]
 mod harness;
