@@ -53,11 +53,24 @@ verdict may be `inconclusive`. Times are numbers or exact strings like \"5/2\".
 A run is the name of a run in the WTS file's [runs] table, or inline: 's0 s1 (s2 s1)', the
 parenthesised tail repeating forever.
 
---batch reads JSON lines {\"formula\": \"...\", \"word\": {...}, \"semantics\": \"strict\"}
-(semantics optional) and writes one line per input: {\"verdict\": \"...\"} or {\"error\": \"...\"}.
+--batch reads JSON lines {\"id\": \"run-7\", \"formula\": \"...\", \"word\": {...}, \"semantics\": \"strict\"}
+(id and semantics optional) and writes one line per input, JSON by default:
+{\"id\": \"run-7\", \"verdict\": \"...\"} or {\"id\": ..., \"error\": \"line N: ...\"}; with --format text,
+`run-7: satisfied` (the line number when there is no id). It exits with the worst answer of its
+lines: 2 if a line is bad, else 1 if one is violated, else 3 if one is inconclusive, else 0.
+
+--log reads a timed word from a log, one letter per sample: a CSV file (a header row, a time
+column --time, default `t`, in seconds, read exactly and strictly increasing, numeric cells, NaN
+allowed) or an MCAP file's --topic (JSON messages, log time as the time, top-level numeric fields
+as the columns). Each --prop NAME=PREDICATE defines a proposition that holds at the samples where
+the predicate does: comparisons (< <= > >= == !=) of arithmetic expressions over the columns
+(+ - * / ^, abs, sqrt, min, max, exp, sin, cos, atan2, ...), joined by && and ||. Marmot's own
+traces (trajectories.csv, traces/*.csv, run.mcap) are such logs.
 
 Examples:
   marmot check --formula 'F[2,5] green' --word r1.json
+  marmot check -f 'F[10,25] home' --log out/ch7/trajectories.csv --prop 'home=robot1_x1 < -1'
+  marmot check -f 'G !fast' --log out/ch7/run.mcap --topic /trajectories --prop 'fast=abs(robot1_u1) > 0.15'
   marmot check --formula 'G[0,5] green' --wts ex2.1.toml --run 's0 (s1 s2 s1 s0)'
   marmot check --formula 'G (red -> G[0,2] !red)' --word w2.json --semantics strict --format json
   marmot check --batch lines.jsonl > verdicts.jsonl")]
@@ -170,12 +183,19 @@ pub struct DeployArgs {
 /// Output options shared by every command that produces results.
 #[derive(Args, Debug)]
 pub struct OutputArgs {
-    /// How to print results on standard output.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
+    /// How to print results on standard output [default: text; json for `check --batch`].
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
     /// Write summary.json and the command's other files into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+}
+
+impl OutputArgs {
+    /// `--format`, or text when absent.
+    pub fn format(&self) -> Format {
+        self.format.unwrap_or_default()
+    }
 }
 
 /// `marmot run`.
@@ -213,7 +233,7 @@ pub struct CollectiveArgs {
 
 /// `marmot check`.
 #[derive(Args, Debug)]
-#[command(group(clap::ArgGroup::new("input").required(true).args(["word", "wts", "batch"])))]
+#[command(group(clap::ArgGroup::new("input").required(true).args(["word", "wts", "batch", "log"])))]
 pub struct CheckArgs {
     /// The MITL formula.
     #[arg(
@@ -236,6 +256,22 @@ pub struct CheckArgs {
         help = "A run of the WTS: a name from its [runs] table, or inline like 's0 (s1 s2)'"
     )]
     pub run: Option<String>,
+    /// A log: CSV (a time column, numeric columns) or MCAP (`.mcap`, with --topic); use with --prop.
+    #[arg(long, value_name = "FILE", requires = "prop")]
+    pub log: Option<PathBuf>,
+    /// The log's time column (CSV), in seconds.
+    #[arg(long, value_name = "COLUMN", default_value = "t", requires = "log")]
+    pub time: String,
+    /// The MCAP topic whose JSON messages are the samples (log time = time).
+    #[arg(long, value_name = "TOPIC", requires = "log")]
+    pub topic: Option<String>,
+    /// A proposition of the formula as a predicate on a sample's numbers:
+    /// NAME=PREDICATE, e.g. 'near_goal=dist < 0.3' (repeat for each).
+    #[arg(long, value_name = "NAME=PREDICATE", requires = "log")]
+    pub prop: Vec<String>,
+    /// Refuse logs of more samples than this.
+    #[arg(long, value_name = "N", default_value_t = crate::input::log::DEFAULT_MAX_SAMPLES)]
+    pub max_samples: usize,
     /// JSON lines of {formula, word, semantics?} (`-` for standard input); writes JSON lines.
     #[arg(long, value_name = "FILE", conflicts_with = "out")]
     pub batch: Option<PathBuf>,

@@ -38,12 +38,12 @@ fn execute(cli: &Cli) -> anyhow::Result<u8> {
         }
         Command::Check(args) => match &args.batch {
             Some(path) => {
-                commands::batch::run(path, args.semantics)?;
-                return Ok(0);
+                let format = args.output.format.unwrap_or(report::Format::Json);
+                return Ok(commands::batch::run(path, args.semantics, format)?.exit_code());
             }
             None => (commands::check::run(args)?, &args.output),
         },
     };
-    report.emit(output.format, output.out.as_deref())?;
+    report.emit(output.format(), output.out.as_deref())?;
     Ok(report.answer.exit_code())
 }

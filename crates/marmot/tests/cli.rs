@@ -191,7 +191,7 @@ fn batch_answers_every_line_in_order() {
     ]
     .join("\n");
     let o = marmot_with_input(&["check", "--batch", "-"], Some(&lines));
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "bad lines: {}", stderr(&o));
     let out: Vec<serde_json::Value> = stdout(&o)
         .lines()
         .map(|l| serde_json::from_str(l).expect("JSON line"))
@@ -207,6 +207,72 @@ fn batch_answers_every_line_in_order() {
         .is_some_and(|e| e.contains("at least one letter")));
     assert!(out[4]["error"].is_string());
     assert_eq!(out[5]["verdict"], "satisfied");
+}
+
+const SAT: &str = r#""formula": "F p", "word": {"prefix": [{"props": ["p"], "time": 0}]}"#;
+const VIOLATED: &str =
+    r#""formula": "G p", "word": {"prefix": [{"time": 0}], "cycle": [{"time": 1}], "period": 1}"#;
+const OPEN: &str = r#""formula": "F[5,6] p", "word": {"prefix": [{"time": 0}]}"#;
+
+#[test]
+fn batch_exits_with_the_worst_answer_of_its_lines() {
+    let cases = [
+        (vec![SAT, SAT], 0),
+        (vec![SAT, OPEN], 3),
+        (vec![OPEN, VIOLATED, SAT], 1),
+        (
+            vec![VIOLATED, r#""formula": "(", "word": {"prefix": []}"#],
+            2,
+        ),
+    ];
+    for (lines, code) in cases {
+        let input: Vec<String> = lines.iter().map(|l| format!("{{{l}}}")).collect();
+        let o = marmot_with_input(&["check", "--batch", "-"], Some(&input.join("\n")));
+        assert_eq!(o.status.code(), Some(code), "{lines:?}: {}", stdout(&o));
+        assert_eq!(stdout(&o).lines().count(), lines.len());
+    }
+}
+
+#[test]
+fn batch_echoes_each_line_id_in_json_and_in_text() {
+    let input = [
+        format!(r#"{{"id": "run-7", {SAT}}}"#),
+        format!(r#"{{{VIOLATED}, "id": 42}}"#),
+        format!(r#"{{{OPEN}}}"#),
+        r#"{"id": "broken", "formula": "p"}"#.to_string(),
+    ]
+    .join("\n");
+    let o = marmot_with_input(&["check", "--batch", "-"], Some(&input));
+    let out: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON line"))
+        .collect();
+    assert_eq!(
+        out[0],
+        serde_json::json!({"id": "run-7", "verdict": "satisfied"})
+    );
+    assert_eq!(out[1], serde_json::json!({"id": 42, "verdict": "violated"}));
+    assert_eq!(out[2], serde_json::json!({"verdict": "inconclusive"}));
+    assert_eq!(out[3]["id"], "broken");
+    assert!(
+        out[3]["error"]
+            .as_str()
+            .is_some_and(|e| e.starts_with("line 4: missing field `word`")),
+        "{}",
+        out[3]
+    );
+    let o = marmot_with_input(&["check", "--batch", "-", "--format", "text"], Some(&input));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[..3],
+        ["run-7: satisfied", "42: violated", "line 3: inconclusive"]
+    );
+    assert!(
+        lines[3].starts_with("broken: error: line 4: missing field `word`"),
+        "{text}"
+    );
+    assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]

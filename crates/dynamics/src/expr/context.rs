@@ -36,6 +36,8 @@ pub(crate) struct Context {
     vectors: Vec<Vector>,
     time: bool,
     params: Vec<(String, f64)>,
+    /// Named inputs (a predicate's columns), laid out before the vectors.
+    names: Vec<String>,
 }
 
 impl Context {
@@ -72,12 +74,27 @@ impl Context {
             vectors,
             time,
             params: checked,
+            names: Vec::new(),
         })
+    }
+
+    /// A context whose inputs are `names`, in order, with `pi` and no time,
+    /// vectors or parameters: a name that is no identifier can never be
+    /// referred to, and of repeated names the first is used.
+    pub(crate) fn named<N: AsRef<str>>(names: &[N]) -> Context {
+        Context {
+            vectors: Vec::new(),
+            time: false,
+            params: Vec::new(),
+            names: names.iter().map(|n| n.as_ref().to_string()).collect(),
+        }
     }
 
     /// The number of input slots: every vector component, then `t` if allowed.
     pub(crate) fn inputs(&self) -> usize {
-        self.vectors.iter().map(|v| v.dim).sum::<usize>() + usize::from(self.time)
+        self.names.len()
+            + self.vectors.iter().map(|v| v.dim).sum::<usize>()
+            + usize::from(self.time)
     }
 
     /// The slot of `t`, if the context has it.
@@ -93,10 +110,13 @@ impl Context {
         if name == "pi" {
             return Ok(Symbol::Const(std::f64::consts::PI));
         }
+        if let Some(slot) = self.names.iter().position(|n| n == name) {
+            return Ok(Symbol::Input(slot));
+        }
         if let (Some(slot), "t") = (self.time_slot(), name) {
             return Ok(Symbol::Input(slot));
         }
-        let mut base = 0;
+        let mut base = self.names.len();
         for v in &self.vectors {
             if let Some(k) = component(name, v.prefix) {
                 return if (1..=v.dim).contains(&k) {
@@ -120,15 +140,16 @@ impl Context {
 
     /// The symbols of the context, e.g. `x1..x2, u1, t, pi, a`.
     pub(crate) fn allowed(&self) -> String {
-        let mut parts: Vec<String> = self
-            .vectors
-            .iter()
-            .filter(|v| v.dim > 0)
-            .map(|v| match v.dim {
-                1 => format!("{}1", v.prefix),
-                n => format!("{p}1..{p}{n}", p = v.prefix),
-            })
-            .collect();
+        let mut parts: Vec<String> = self.names.iter().filter(|n| is_name(n)).cloned().collect();
+        parts.extend(
+            self.vectors
+                .iter()
+                .filter(|v| v.dim > 0)
+                .map(|v| match v.dim {
+                    1 => format!("{}1", v.prefix),
+                    n => format!("{p}1..{p}{n}", p = v.prefix),
+                }),
+        );
         if self.time {
             parts.push("t".into());
         }

@@ -11,9 +11,70 @@ pub(crate) enum Tok {
     Ident(String),
     /// One of `+ - * / ^ ( ) ,`.
     Punct(char),
+    /// A comparison of a predicate: `< <= > >= == !=`.
+    Cmp(Comparison),
+    /// `&&`, in a predicate.
+    And,
+    /// `||`, in a predicate.
+    Or,
     /// The end of the expression.
     End,
 }
+
+/// A comparison between two expressions of a predicate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Comparison {
+    /// `<`
+    Less,
+    /// `<=`
+    LessEq,
+    /// `>`
+    Greater,
+    /// `>=`
+    GreaterEq,
+    /// `==`
+    Equal,
+    /// `!=`
+    NotEqual,
+}
+
+impl Comparison {
+    /// How it is written.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Comparison::Less => "<",
+            Comparison::LessEq => "<=",
+            Comparison::Greater => ">",
+            Comparison::GreaterEq => ">=",
+            Comparison::Equal => "==",
+            Comparison::NotEqual => "!=",
+        }
+    }
+
+    /// Whether `a op b` holds (IEEE: false for a NaN operand, except `!=`).
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Comparison::Less => a < b,
+            Comparison::LessEq => a <= b,
+            Comparison::Greater => a > b,
+            Comparison::GreaterEq => a >= b,
+            Comparison::Equal => a == b,
+            Comparison::NotEqual => a != b,
+        }
+    }
+}
+
+/// The two-character and one-character operators of predicates.
+const OPERATORS: [(&str, Tok); 8] = [
+    ("<=", Tok::Cmp(Comparison::LessEq)),
+    (">=", Tok::Cmp(Comparison::GreaterEq)),
+    ("==", Tok::Cmp(Comparison::Equal)),
+    ("!=", Tok::Cmp(Comparison::NotEqual)),
+    ("&&", Tok::And),
+    ("||", Tok::Or),
+    ("<", Tok::Cmp(Comparison::Less)),
+    (">", Tok::Cmp(Comparison::Greater)),
+];
 
 impl Tok {
     /// How an error message names the token.
@@ -22,6 +83,9 @@ impl Tok {
             Tok::Num(v) => format!("number `{v}`"),
             Tok::Ident(s) => format!("`{s}`"),
             Tok::Punct(c) => format!("`{c}`"),
+            Tok::Cmp(c) => format!("`{}`", c.symbol()),
+            Tok::And => "`&&`".to_string(),
+            Tok::Or => "`||`".to_string(),
             Tok::End => "end of expression".to_string(),
         }
     }
@@ -67,6 +131,16 @@ pub(crate) fn tokenize(src: &str) -> Result<Vec<Token>, (usize, ErrorKind)> {
                 column,
             });
             i += 1;
+        } else if let Some((text, tok)) = OPERATORS.iter().find(|(text, _)| {
+            text.chars()
+                .enumerate()
+                .all(|(k, o)| chars.get(i + k) == Some(&o))
+        }) {
+            tokens.push(Token {
+                tok: tok.clone(),
+                column,
+            });
+            i += text.len();
         } else {
             return Err((column, ErrorKind::UnexpectedChar(c)));
         }
@@ -145,6 +219,35 @@ mod tests {
         assert_eq!(
             toks("2.5E+4 3."),
             vec![Tok::Num(2.5e4), Tok::Num(3.0), Tok::End]
+        );
+    }
+
+    #[test]
+    fn predicate_operators() {
+        assert_eq!(
+            toks("a<=1&&b!=2||c>d"),
+            vec![
+                Tok::Ident("a".into()),
+                Tok::Cmp(Comparison::LessEq),
+                Tok::Num(1.0),
+                Tok::And,
+                Tok::Ident("b".into()),
+                Tok::Cmp(Comparison::NotEqual),
+                Tok::Num(2.0),
+                Tok::Or,
+                Tok::Ident("c".into()),
+                Tok::Cmp(Comparison::Greater),
+                Tok::Ident("d".into()),
+                Tok::End
+            ]
+        );
+        assert_eq!(
+            tokenize("a = 1").err(),
+            Some((3, ErrorKind::UnexpectedChar('=')))
+        );
+        assert_eq!(
+            tokenize("a & b").err(),
+            Some((3, ErrorKind::UnexpectedChar('&')))
         );
     }
 

@@ -1,4 +1,6 @@
-//! Models and disturbances written as expressions in scenario files, e.g.
+//! Models and disturbances written as expressions in scenario files, and
+//! predicates over named numbers ([`Predicate`], the propositions of
+//! `marmot check --log`), e.g.
 //! the Section 4.4 agent as
 //! `f = ["(0.1 - 0.1*exp(-x2))/(1 + exp(-x2)) + 0.25*x1^2 + 2*u1", "0.25*x1^2 + u2 + 0.1*u2^3"]`.
 //!
@@ -21,11 +23,14 @@ mod function;
 mod lexer;
 mod model;
 mod parser;
+mod predicate;
 mod tape;
 
 pub use disturbance::ExprDisturbance;
 pub use error::{ErrorKind, ExprError, ParameterProblem};
 pub use field::ExprField;
+pub use lexer::Comparison;
 pub use model::ExprModel;
 pub use parser::{MAX_DEPTH, MAX_NESTING};
+pub use predicate::Predicate;
 pub use tape::Tape;

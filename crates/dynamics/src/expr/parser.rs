@@ -10,14 +10,23 @@
 //! args    := (expr (',' expr)*)?
 //! ```
 //!
-//! So `-x^2 = -(x^2)` and `2^-1 = 0.5`, as in mathematics. The tree depth
+//! So `-x^2 = -(x^2)` and `2^-1 = 0.5`, as in mathematics. A predicate
+//! joins comparisons of such expressions, `&&` binding tighter than `||`:
+//!
+//! ```text
+//! pred    := conj ('||' conj)*
+//! conj    := cmp ('&&' cmp)*
+//! cmp     := expr ('<' | '<=' | '>' | '>=' | '==' | '!=') expr
+//! ```
+//!
+//!  The tree depth
 //! is limited to [`MAX_DEPTH`] and the nesting of parentheses, calls and
 //! signs to [`MAX_NESTING`], so that neither parsing nor compiling nor
 //! dropping a hostile input can exhaust the stack (of a 2 MiB test thread
 //! in a debug build).
 
 use super::error::ErrorKind;
-use super::lexer::{Tok, Token};
+use super::lexer::{Comparison, Tok, Token};
 
 /// The deepest parse tree accepted (a leaf has depth 1).
 pub const MAX_DEPTH: usize = 256;
@@ -57,6 +66,10 @@ pub(crate) enum Ast {
     },
 }
 
+/// A parsed predicate: a disjunction of conjunctions of comparisons.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Disjunction(pub(crate) Vec<Vec<(Comparison, Ast, Ast)>>);
+
 type Parsed = Result<(Ast, usize), (usize, ErrorKind)>;
 
 /// Parses a whole token list (ending with [`Tok::End`]).
@@ -70,6 +83,40 @@ pub(crate) fn parse(tokens: Vec<Token>) -> Result<Ast, (usize, ErrorKind)> {
     match p.peek() {
         Tok::End => Ok(ast),
         _ => Err(p.unexpected("an operator (+ - * / ^) or the end of the expression")),
+    }
+}
+
+/// Parses a whole token list as a predicate; at most [`MAX_DEPTH`]
+/// comparisons.
+pub(crate) fn parse_predicate(tokens: Vec<Token>) -> Result<Disjunction, (usize, ErrorKind)> {
+    let mut p = Parser {
+        tokens,
+        pos: 0,
+        level: 0,
+    };
+    let mut terms = vec![Vec::new()];
+    let mut comparisons = 0;
+    loop {
+        let (lhs, _) = p.expr()?;
+        let Tok::Cmp(op) = *p.peek() else {
+            return Err(p.unexpected("a comparison (< <= > >= == !=)"));
+        };
+        p.bump();
+        let (rhs, _) = p.expr()?;
+        comparisons += 1;
+        if comparisons > MAX_DEPTH {
+            return Err((p.column(), ErrorKind::TooDeep(MAX_DEPTH)));
+        }
+        if let Some(term) = terms.last_mut() {
+            term.push((op, lhs, rhs));
+        }
+        match p.peek() {
+            Tok::And => {}
+            Tok::Or => terms.push(Vec::new()),
+            Tok::End => return Ok(Disjunction(terms)),
+            _ => return Err(p.unexpected("an operator, `&&`, `||` or the end of the predicate")),
+        }
+        p.bump();
     }
 }
 

@@ -72,16 +72,36 @@ impl Tape {
     /// Parses and compiles `sources` in `ctx`; errors carry the index of
     /// the failing expression and the column of the offending token.
     pub(crate) fn compile<E: AsRef<str>>(ctx: &Context, sources: &[E]) -> Result<Tape, ExprError> {
+        let trees = sources
+            .iter()
+            .enumerate()
+            .map(|(index, src)| {
+                tokenize(src.as_ref())
+                    .and_then(parse)
+                    .map_err(|(column, kind)| ExprError::At {
+                        index,
+                        column,
+                        kind,
+                    })
+            })
+            .collect::<Result<Vec<Ast>, ExprError>>()?;
+        Tape::from_trees(ctx, trees.iter()).map_err(|(index, (column, kind))| ExprError::At {
+            index,
+            column,
+            kind,
+        })
+    }
+
+    /// Compiles parsed expressions; an error names the index of the tree
+    /// and the column in it.
+    pub(crate) fn from_trees<'a>(
+        ctx: &Context,
+        trees: impl IntoIterator<Item = &'a Ast>,
+    ) -> Result<Tape, (usize, (usize, ErrorKind))> {
         let mut c = Compiler::default();
-        let mut outputs = Vec::with_capacity(sources.len());
-        for (index, src) in sources.iter().enumerate() {
-            let at = |(column, kind)| ExprError::At {
-                index,
-                column,
-                kind,
-            };
-            let ast = tokenize(src.as_ref()).and_then(parse).map_err(at)?;
-            let val = c.lower(ctx, &ast).map_err(at)?;
+        let mut outputs = Vec::new();
+        for (index, ast) in trees.into_iter().enumerate() {
+            let val = c.lower(ctx, ast).map_err(|e| (index, e))?;
             outputs.push(match val {
                 Val::Const(v) => c.constant(v),
                 Val::At(loc) => loc,

@@ -1,11 +1,15 @@
-//! `marmot check`: one formula against one timed word or WTS run; with
-//! `--out DIR`, `word.svg` shows when each atom of the formula holds on it.
+//! `marmot check`: one formula against one timed word, WTS run, or log
+//! (CSV or MCAP, with propositions defined by predicates,
+//! [`crate::input::log`]); with `--out DIR`, `word.svg` shows when each
+//! atom of the formula holds on it.
 
 use mitl::{TimedWord, Verdict};
 use serde_json::json;
 
 use crate::cli::CheckArgs;
 use crate::input::formula_text::parse_formula;
+use crate::input::log::word::{word, Proposition};
+use crate::input::log::Log;
 use crate::input::word_file::{word_to_json, RawWord};
 use crate::input::wts_file::RawWts;
 use crate::input::Source;
@@ -51,6 +55,9 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
 }
 
 fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord)> {
+    if let Some(path) = &args.log {
+        return log_word(args, path);
+    }
     if let Some(path) = &args.word {
         let source = Source::read(path)?;
         let raw: RawWord = source.json_or_toml()?;
@@ -72,4 +79,33 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord)> {
         .and_then(|r| Ok(r.word(&wts)?))
         .map_err(|e| anyhow::anyhow!("--run `{run}`: {e}"))?;
     Ok((format!("run `{run}` of {}", source.name), word))
+}
+
+/// The timed word of the log at `path` under `--prop`.
+fn log_word(args: &CheckArgs, path: &std::path::Path) -> anyhow::Result<(String, TimedWord)> {
+    let name = path.display().to_string();
+    let is_mcap = path.extension().is_some_and(|e| e == "mcap");
+    let log = if is_mcap {
+        let Some(topic) = &args.topic else {
+            anyhow::bail!("{name}: an MCAP log needs --topic TOPIC");
+        };
+        let bytes = std::fs::read(path).map_err(|e| anyhow::anyhow!("{name}: cannot read: {e}"))?;
+        Log::from_mcap(&name, &bytes, topic, args.max_samples)?
+    } else {
+        if args.topic.is_some() {
+            anyhow::bail!("--topic is for MCAP logs (`.mcap`); {name} is read as CSV");
+        }
+        Log::from_csv(&Source::read(path)?, &args.time, args.max_samples)?
+    };
+    let props = args
+        .prop
+        .iter()
+        .map(|d| Proposition::parse(d, &log.columns).map_err(|e| anyhow::anyhow!("--prop {e}")))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let word = word(&log, &props).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let shown = match &args.topic {
+        Some(topic) => format!("{name} topic {topic}"),
+        None => name,
+    };
+    Ok((shown, word))
 }

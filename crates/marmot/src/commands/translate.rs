@@ -25,7 +25,7 @@ pub fn run(args: &TranslateArgs) -> anyhow::Result<Report> {
         AutomatonFormat::Dot => (dot::to_dot(&tba), "dot"),
         AutomatonFormat::Tck => (tck::to_tck(&tba, "mitl")?, "tck"),
     };
-    if args.output.format == Format::Text {
+    if args.output.format() == Format::Text {
         eprintln!(
             "{formula} ({} semantics): {} locations, {} edges, {} clocks, largest constant {}, {} acceptance sets",
             args.semantics,

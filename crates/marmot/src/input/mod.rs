@@ -4,6 +4,7 @@
 pub mod file_or;
 pub mod formula_text;
 pub mod location;
+pub mod log;
 pub mod number;
 pub mod run_spec;
 pub mod semantics_value;

@@ -6,8 +6,9 @@
 //! formulas were checked on, one mark per letter, with their verdicts.
 //!
 //! The data go into the page as JSON; the page's script draws them. A kind
-//! builds an [`Animation`] with [`Animation::sampled`], which asks for at
-//! most [`MAX_FRAMES`] frames whatever the length of the run.
+//! builds an [`Animation`] with [`Animation::sampled`], which shows at
+//! most [`MAX_FRAMES`] frames whatever the length of the run, and keeps
+//! every sample for the log (`run.mcap`, [`super::mcap`]).
 
 use mitl::{Formula, TimedWord};
 use serde::Serialize;
@@ -30,6 +31,9 @@ pub struct Animation {
     pub robots: Vec<Robot>,
     /// In time order; at most [`MAX_FRAMES`].
     pub frames: Vec<Frame>,
+    /// Every sample of the run, in time order: what `run.mcap` logs.
+    #[serde(skip)]
+    pub recorded: Vec<Frame>,
     /// How many samples the run had (frames were picked among them).
     pub samples: usize,
     /// The timed words checked, with their verdicts.
@@ -161,9 +165,9 @@ impl Word {
 }
 
 impl Animation {
-    /// An animation of a run of `samples` samples, asking `frame` only for
-    /// the at most [`MAX_FRAMES`] samples shown: evenly spaced, the first
-    /// and the last among them.
+    /// An animation of a run of `samples` samples, asking `frame` for each:
+    /// all are recorded, the at most [`MAX_FRAMES`] shown are evenly
+    /// spaced, the first and the last among them.
     pub fn sampled(
         view: [[f64; 2]; 2],
         regions: Vec<Region>,
@@ -171,11 +175,13 @@ impl Animation {
         samples: usize,
         frame: impl FnMut(usize) -> Frame,
     ) -> Animation {
+        let recorded: Vec<Frame> = (0..samples).map(frame).collect();
         Animation {
             view,
             regions,
             robots,
-            frames: picked(samples).map(frame).collect(),
+            frames: picked(samples).map(|k| recorded[k].clone()).collect(),
+            recorded,
             samples,
             words: Vec::new(),
         }
@@ -233,17 +239,16 @@ mod tests {
     }
 
     #[test]
-    fn only_the_picked_samples_are_asked_for() {
-        let mut asked = 0;
-        let a = Animation::sampled([[0.0, 1.0]; 2], Vec::new(), Vec::new(), 10_000, |k| {
-            asked += 1;
-            Frame {
-                t: k as f64,
-                ..Frame::default()
-            }
+    fn every_sample_is_recorded_and_the_picked_ones_shown() {
+        let a = Animation::sampled([[0.0, 1.0]; 2], Vec::new(), Vec::new(), 10_000, |k| Frame {
+            t: k as f64,
+            ..Frame::default()
         });
-        assert_eq!(asked, MAX_FRAMES);
+        assert_eq!(a.frames.len(), MAX_FRAMES);
         assert_eq!(a.frames.last().map(|f| f.t), Some(9_999.0));
+        let times: Vec<f64> = a.recorded.iter().map(|f| f.t).collect();
+        assert_eq!(times, (0..10_000).map(f64::from).collect::<Vec<_>>());
+        assert!(!a.to_script_json().contains("recorded"), "not on the page");
     }
 
     #[test]

@@ -1,11 +1,13 @@
 //! The one report module every command goes through: a concise text summary
 //! or JSON on standard output, and with `--out DIR` a `summary.json`, the
 //! command's other files (traces as CSV, figures as SVG) and `index.html`,
-//! all of it on one page ([`page`], `docs/report.md`).
+//! all of it on one page ([`page`], `docs/report.md`); for a run that moves
+//! robots, `run.mcap` too ([`mcap`]).
 
 pub mod animation;
 pub mod csv;
 pub mod figure;
+pub mod mcap;
 pub mod page;
 pub mod plane;
 pub mod word_timeline;
@@ -15,6 +17,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use serde_json::Value;
 
+use crate::input::log::Log;
 use animation::Animation;
 use figure::{Figure, FigureError, Timeline};
 use plane::Plane;
@@ -154,7 +157,32 @@ impl Report {
             std::fs::write(&path, contents)
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
+        if let Some(animation) = &self.animation {
+            let path = dir.join("run.mcap");
+            std::fs::write(&path, self.mcap(animation)?)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
         Ok(())
+    }
+
+    /// `run.mcap`: the animation's samples and every CSV trace timed by a
+    /// `t` column (the others are not time series).
+    fn mcap(&self, animation: &Animation) -> anyhow::Result<Vec<u8>> {
+        let mut logs = Vec::new();
+        for file in &self.files {
+            let name = file.name.to_string_lossy();
+            if let Some(stem) = name.strip_suffix(".csv") {
+                let source = crate::input::Source::embedded(&name, &file.contents);
+                if let Ok(log) = Log::from_csv(&source, "t", usize::MAX) {
+                    logs.push((stem.replace('\\', "/"), log));
+                }
+            }
+        }
+        let traces: Vec<mcap::Trace<'_>> = logs
+            .iter()
+            .map(|(name, log)| mcap::Trace { name, log })
+            .collect();
+        mcap::mcap(animation, &traces).context("run.mcap")
     }
 }
 

@@ -263,6 +263,9 @@ fn figures(html: &mut String, report: &Report) {
         html.push_str("</section>\n");
     }
     html.push_str("<section id=\"files\">\n<h2>Files</h2>\n<ul>\n<li><a href=\"summary.json\">summary.json</a></li>\n");
+    if report.animation.is_some() {
+        html.push_str("<li><a href=\"run.mcap\">run.mcap</a> (for Foxglove)</li>\n");
+    }
     for f in others {
         let name = escape(&f.name.display().to_string());
         let _ = writeln!(html, "<li><a href=\"{name}\">{name}</a></li>");

@@ -1,0 +1,347 @@
+//! `run.mcap` read back by an independent reader: the `mcap` package from
+//! PyPI with `mcap-protobuf-support`, in a virtual environment this test
+//! creates (`python3 -m venv`, under the target directory, kept between
+//! runs). Its channels, schema names, message counts and log times are
+//! checked against the CSV traces of the same run, and the decoded poses
+//! and plot messages against the CSV values.
+//!
+//! Without `python3 -m venv` or the packages, the test is skipped with a
+//! message; under `CI=true` it fails instead (`.ci/run` installs
+//! python3-venv).
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use common::run_into;
+use serde_json::Value;
+
+/// The longest the virtual environment's set-up may take.
+const SETUP: Duration = Duration::from_secs(300);
+
+/// The longest the reader may take on the files.
+const READ: Duration = Duration::from_secs(120);
+
+/// Summarises each MCAP file named on the command line as JSON: per topic,
+/// its schema, encodings, message count, first and last log time, and the
+/// decoded messages' numbers (poses as `[x, y]`, JSON messages as objects).
+const READER: &str = r#"
+import json, sys
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+factory = DecoderFactory()
+out = {}
+for path in sys.argv[1:]:
+    topics = {}
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        decoders = {}
+        for schema, channel, message in reader.iter_messages(log_time_order=True):
+            t = topics.setdefault(channel.topic, {
+                "schema": schema.name if schema else None,
+                "schema_encoding": schema.encoding if schema else None,
+                "encoding": channel.message_encoding,
+                "count": 0, "first": message.log_time, "last": message.log_time,
+                "values": [],
+            })
+            t["count"] += 1
+            t["last"] = message.log_time
+            if channel.message_encoding == "json":
+                t["values"].append(json.loads(message.data))
+                continue
+            if channel.id not in decoders:
+                decoders[channel.id] = factory.decoder_for(channel.message_encoding, schema)
+            m = decoders[channel.id](message.data)
+            if schema.name == "foxglove.PoseInFrame":
+                t["values"].append([m.pose.position.x, m.pose.position.y])
+            elif schema.name == "foxglove.FrameTransforms":
+                t["values"].append(len(m.transforms))
+            elif schema.name == "foxglove.SceneUpdate":
+                t["values"].append(sorted(e.id for e in m.entities))
+            elif schema.name == "foxglove.PosesInFrame":
+                t["values"].append(len(m.poses))
+        stats = reader.get_summary().statistics
+        out[path] = {"topics": topics, "message_count": stats.message_count}
+print(json.dumps(out))
+"#;
+
+#[test]
+fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
+    let Some(python) = venv() else {
+        return;
+    };
+    let runs = [
+        (
+            "mcap-ch7",
+            "scenarios/thesis/ch7-nexus.toml",
+            "trajectories.csv",
+        ),
+        ("mcap-ch4", "scenarios/thesis/ch4-tube-nmpc.toml", ""),
+        ("mcap-ch3", "scenarios/thesis/ch3-formation.toml", ""),
+        ("mcap-ch6", "scenarios/thesis/ch6-five-agents.toml", ""),
+    ];
+    let dirs: Vec<PathBuf> = runs
+        .iter()
+        .map(|(name, scenario, _)| run_into(name, scenario).1)
+        .collect();
+    let files: Vec<String> = dirs
+        .iter()
+        .map(|d| d.join("run.mcap").display().to_string())
+        .collect();
+    let mut args = vec!["-c".to_string(), READER.to_string()];
+    args.extend(files.iter().cloned());
+    let o = bounded(Command::new(&python).args(&args), READ).expect("the reader starts");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let read: Value = serde_json::from_slice(&o.stdout).expect("the reader prints JSON");
+    for ((dir, file), (_, scenario, trajectories)) in dirs.iter().zip(&files).zip(&runs) {
+        let summary = &read[file.as_str()];
+        let topics = summary["topics"].as_object().expect("topics");
+        let total: u64 = topics
+            .values()
+            .map(|t| t["count"].as_u64().unwrap_or(0))
+            .sum();
+        assert_eq!(summary["message_count"].as_u64(), Some(total), "{scenario}");
+        check_frames(scenario, topics);
+        let traces = csv_traces(dir);
+        assert!(!traces.is_empty(), "{scenario}: no CSV trace");
+        for (name, csv) in &traces {
+            let topic = topics.get(&format!("/{name}"));
+            let series = csv.rows.windows(2).all(|w| w[0][0] < w[1][0]);
+            match topic {
+                Some(topic) if series => check_trace(scenario, name, csv, topic),
+                None if !series => {}
+                _ => panic!("{scenario}: /{name} is logged iff its `t` increases ({series})"),
+            }
+        }
+        let series = traces
+            .values()
+            .filter(|c| c.rows.windows(2).all(|w| w[0][0] < w[1][0]));
+        assert!(series.count() > 0, "{scenario}: no time series");
+        if !trajectories.is_empty() {
+            check_poses(
+                scenario,
+                &traces[trajectories.trim_end_matches(".csv")],
+                topics,
+            );
+        }
+    }
+}
+
+/// The per-sample topics: the published Foxglove schemas, protobuf, one
+/// message per sample on each, at the same log times.
+fn check_frames(scenario: &str, topics: &serde_json::Map<String, Value>) {
+    let tf = &topics["/tf"];
+    assert_eq!(tf["schema"], "foxglove.FrameTransforms", "{scenario}");
+    assert_eq!(tf["schema_encoding"], "protobuf", "{scenario}");
+    assert_eq!(tf["encoding"], "protobuf", "{scenario}");
+    let robots = tf["values"][0].as_u64().expect("transforms");
+    assert!(robots >= 2, "{scenario}: {robots} robots");
+    let poses: Vec<&Value> = topics
+        .iter()
+        .filter(|(name, _)| name.ends_with("/pose"))
+        .map(|(_, t)| t)
+        .collect();
+    assert_eq!(
+        poses.len() as u64,
+        robots,
+        "{scenario}: one pose topic per robot"
+    );
+    for t in poses.iter().copied().chain([&topics["/scene/robots"]]) {
+        for key in ["count", "first", "last"] {
+            assert_eq!(t[key], tf[key], "{scenario}: {key}");
+        }
+    }
+    assert_eq!(poses[0]["schema"], "foxglove.PoseInFrame");
+    let scene = &topics["/scene/robots"];
+    assert_eq!(scene["schema"], "foxglove.SceneUpdate");
+    let ids = scene["values"][0].as_array().expect("entities");
+    assert_eq!(
+        ids.len() as u64,
+        robots + 1,
+        "{scenario}: robots and links: {ids:?}"
+    );
+    assert!(tf["first"].as_u64() < tf["last"].as_u64(), "{scenario}");
+}
+
+/// A CSV trace's plot topic: JSON with a JSON Schema, one message per row at
+/// log time `t`, every column a field with the row's value.
+fn check_trace(scenario: &str, name: &str, csv: &Csv, topic: &Value) {
+    let what = format!("{scenario}: /{name}");
+    assert_eq!(topic["encoding"], "json", "{what}");
+    assert_eq!(topic["schema_encoding"], "jsonschema", "{what}");
+    assert_eq!(
+        topic["schema"],
+        format!("marmot.{}", name.replace('/', ".")),
+        "{what}"
+    );
+    assert_eq!(
+        topic["count"].as_u64(),
+        Some(csv.rows.len() as u64),
+        "{what}"
+    );
+    let ns = |row: &[f64]| (row[0] * 1e9).round();
+    let first = topic["first"].as_f64().expect("first");
+    let last = topic["last"].as_f64().expect("last");
+    assert!(
+        (first - ns(&csv.rows[0])).abs() <= 1.0,
+        "{what}: first {first}"
+    );
+    let end = ns(csv.rows.last().expect("rows"));
+    assert!((last - end).abs() <= 1.0, "{what}: last {last}");
+    let values = topic["values"].as_array().expect("values");
+    for (row, message) in csv.rows.iter().zip(values) {
+        for (column, &value) in csv.header.iter().zip(row) {
+            let logged = &message[column];
+            if value.is_finite() {
+                assert_eq!(logged.as_f64(), Some(value), "{what}: {column}");
+            } else {
+                assert!(logged.is_null(), "{what}: {column} = {logged}");
+            }
+        }
+    }
+}
+
+/// Each robot's logged pose is its position in `trajectories.csv`.
+fn check_poses(scenario: &str, csv: &Csv, topics: &serde_json::Map<String, Value>) {
+    let robots: Vec<&str> = csv
+        .header
+        .iter()
+        .filter_map(|c| c.strip_suffix("_x1"))
+        .collect();
+    assert!(!robots.is_empty(), "{scenario}");
+    for robot in robots {
+        let column = |c: String| csv.header.iter().position(|h| *h == c).expect("column");
+        let (x, y) = (column(format!("{robot}_x1")), column(format!("{robot}_x2")));
+        let logged = topics[&format!("/{robot}/pose")]["values"]
+            .as_array()
+            .expect("poses");
+        assert_eq!(logged.len(), csv.rows.len(), "{scenario}: {robot}");
+        for (row, pose) in csv.rows.iter().zip(logged) {
+            assert_eq!(pose[0].as_f64(), Some(row[x]), "{scenario}: {robot} x");
+            assert_eq!(pose[1].as_f64(), Some(row[y]), "{scenario}: {robot} y");
+        }
+    }
+}
+
+/// A CSV trace, parsed here on its own (split at commas, `f64` cells).
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+/// Every `*.csv` under `dir` whose first column is `t`, by path without
+/// `.csv` (a time series when `t` increases strictly).
+fn csv_traces(dir: &Path) -> BTreeMap<String, Csv> {
+    let mut out = BTreeMap::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(d) = pending.pop() {
+        for entry in std::fs::read_dir(&d).expect("read dir") {
+            let path = entry.expect("entry").path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if path.extension().is_some_and(|e| e == "csv") {
+                let text = std::fs::read_to_string(&path).expect("read csv");
+                let mut lines = text.lines();
+                let header: Vec<String> = lines
+                    .next()
+                    .unwrap_or_default()
+                    .split(',')
+                    .map(String::from)
+                    .collect();
+                if header.first().map(String::as_str) != Some("t") {
+                    continue;
+                }
+                let rows = lines
+                    .map(|l| l.split(',').map(|c| c.parse().expect("number")).collect())
+                    .collect();
+                let rel = path
+                    .strip_prefix(dir)
+                    .expect("under dir")
+                    .with_extension("");
+                let name = rel.to_string_lossy().replace('\\', "/");
+                out.insert(name, Csv { header, rows });
+            }
+        }
+    }
+    out
+}
+
+/// The virtual environment's python with `mcap` and
+/// `mcap-protobuf-support`, made when missing; `None` (skip) when it cannot
+/// be made outside CI.
+fn venv() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap-venv");
+    let python = dir.join("bin").join("python");
+    let ready = dir.join("ready");
+    if ready.exists() {
+        return Some(python);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let packages = [
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "mcap",
+        "mcap-protobuf-support",
+    ];
+    let mut make = Command::new("python3");
+    make.args(["-m", "venv"]).arg(&dir);
+    let mut install = Command::new(&python);
+    install.args(packages);
+    for step in [&mut make, &mut install] {
+        let failed = match bounded(step, SETUP) {
+            Ok(o) if o.status.success() => None,
+            Ok(o) => Some(String::from_utf8_lossy(&o.stderr).into_owned()),
+            Err(e) => Some(e),
+        };
+        if let Some(why) = failed {
+            let reason = format!("cannot set up the MCAP reader ({step:?}): {why}");
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "{reason}: required under CI=true (apt-get install -y python3-venv)"
+            );
+            eprintln!("skipped: {reason}");
+            return None;
+        }
+    }
+    std::fs::write(&ready, "").expect("mark the environment ready");
+    Some(python)
+}
+
+/// Runs `command` with its output in files (so that no pipe fills up),
+/// killing it past `limit`; `Err` when it cannot start.
+fn bounded(command: &mut Command, limit: Duration) -> Result<Output, String> {
+    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap-output");
+    std::fs::create_dir_all(&dir).expect("output dir");
+    let (out, err) = (dir.join(format!("{k}.out")), dir.join(format!("{k}.err")));
+    let file = |p: &Path| std::fs::File::create(p).expect("output file");
+    let mut child = command
+        .stdin(Stdio::null())
+        .stdout(file(&out))
+        .stderr(file(&err))
+        .spawn()
+        .map_err(|e| e.to_string())?;
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            panic!("{command:?} still running after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    Ok(Output {
+        status,
+        stdout: std::fs::read(&out).expect("stdout"),
+        stderr: std::fs::read(&err).expect("stderr"),
+    })
+}
