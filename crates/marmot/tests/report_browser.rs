@@ -126,7 +126,45 @@ fn the_report_renders_and_animates_in_chromium() {
         );
     }
     compare_with_golden(&image.cells(CELLS), &dir);
+
+    // Each robot's predicted trajectory is drawn: at a mid-run instant, a
+    // dashed polyline of the DFHOCP's N + 1 = 21 positions per robot.
+    page.eval("(() => { const s = document.getElementById('slider'); \
+               s.value = Math.floor(s.max / 3); s.dispatchEvent(new Event('input')); return true; })()");
+    let predicted = page.eval(PREDICTED);
+    assert_eq!(
+        predicted,
+        json!([21, 21, 21]),
+        "predicted trajectories drawn"
+    );
+
+    // With tubes, each robot's tube around its nominal position.
+    let tubed = dir.join("tube");
+    let o = marmot(&[
+        "run",
+        "scenarios/navigation-tube.toml",
+        "--out",
+        &tubed.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let url = format!("file://{}", tubed.join("index.html").display());
+    page.call("Page.navigate", json!({ "url": url }));
+    page.wait_for("Page.loadEventFired");
+    let tubes = page.eval(
+        "[...document.querySelectorAll('#map circle[stroke-dasharray=\"4 3\"]')] \
+         .map(c => [Number(c.getAttribute('r')), Number(c.getAttribute('cx'))]) \
+         .filter(([r, x]) => r > 0 && Number.isFinite(x)).length",
+    );
+    assert_eq!(tubes, json!(2), "a tube per robot");
+    assert_eq!(page.eval(PREDICTED), json!([21, 21]));
+    page.assert_no_errors();
 }
+
+/// The number of points of each robot's predicted trajectory on the map
+/// (dashed `2 2` polylines with points).
+const PREDICTED: &str =
+    "[...document.querySelectorAll('#map polyline[stroke-dasharray=\"2 2\"]')] \
+    .map(p => p.points.numberOfItems).filter(n => n > 0)";
 
 /// What `DIR/index.html` must show after a command that exited with `code`.
 fn check_page(out: &Path, code: i32, animated: Option<usize>) {

@@ -33,9 +33,9 @@ import json, sys
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
-factory = DecoderFactory()
 out = {}
 for path in sys.argv[1:]:
+    factory = DecoderFactory()  # it caches message classes by schema id, per file
     topics = {}
     with open(path, "rb") as f:
         reader = make_reader(f)
@@ -122,6 +122,13 @@ fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
             .filter(|c| c.rows.windows(2).all(|w| w[0][0] < w[1][0]));
         assert!(series.count() > 0, "{scenario}: no time series");
         if !trajectories.is_empty() {
+            // Navigation records what each robot predicted at every sampling
+            // instant: every sample carries the DFHOCP's N + 1 = 21 positions.
+            let predicted = &topics["/robot1/predicted"];
+            assert_eq!(predicted["schema"], "foxglove.PosesInFrame");
+            assert_eq!(predicted["count"], topics["/tf"]["count"], "{scenario}");
+            let sizes = predicted["values"].as_array().expect("poses");
+            assert!(sizes.iter().all(|n| n == 21), "{scenario}");
             check_poses(
                 scenario,
                 &traces[trajectories.trim_end_matches(".csv")],

@@ -329,6 +329,7 @@ pub fn execute<M: Model, T: Transport>(
                 v.push(x.clone());
                 v
             }),
+            predicted: Vec::with_capacity(settings.periods),
         })
         .collect();
     for (i, d) in drivers.iter_mut().enumerate() {
@@ -355,6 +356,7 @@ pub fn execute<M: Model, T: Transport>(
                 settings,
             )?;
             transport.publish(i, k, &drivers[i].predicted);
+            traces[i].predicted.push(drivers[i].predicted.clone());
             traces[i].solves.push(stat);
         }
         for (i, d) in drivers.iter_mut().enumerate() {

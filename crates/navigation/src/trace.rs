@@ -81,6 +81,10 @@ pub struct RobotTrace {
     /// With a tube: the nominal state `x̄` at every output sample; empty
     /// without.
     pub nominal_states: Vec<Vec<f64>>,
+    /// The trajectory the robot published at each sampling instant `t_k`,
+    /// after its solve (Sec. 7.3.3): its positions at the `N + 1`
+    /// prediction instants of the DFHOCP (7.8), flattened; one per period.
+    pub predicted: Vec<Vec<f64>>,
 }
 
 /// The execution of all plans together.

@@ -91,7 +91,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     if options.write_files {
         report.files =
             figures::files(&built.team, &outcome).map_err(|e| source.error(e.to_string()))?;
-        report.animation = figures::animation(&built.team, &outcome);
+        report.animation = figures::animation(&built.team, &outcome, &settings.execution.tubes);
     } else {
         report.text.push_str(
             "\nfigures and traces: add --out DIR (index.html, workspace.svg, inputs-*.svg, timeline-*.svg, CSV)",
