@@ -20,6 +20,9 @@ Examples:
   marmot check --formula 'G (req -> F[0,5] grant)' --word trace.json
   marmot formula 'p U[1,3/2) q' --nnf")]
 pub struct Cli {
+    /// No progress lines and no hints on standard error (errors still go there).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
@@ -31,7 +34,8 @@ pub enum Command {
     /// Run a scenario file: read it, dispatch on its `kind`, write results (the main job).
     #[command(after_help = "\
 A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are errors; relative
-paths inside it are resolved against the file's directory. Known kinds: monitor, formation,\ntimed-plan, tube-nmpc, coupled-abstraction.
+paths inside it are resolved against the file's directory. Known kinds: monitor, formation,
+timed-plan, tube-nmpc, coupled-abstraction, navigation (`marmot new KIND` writes a template).
 
 Examples:
   marmot run                                       # embedded default: thesis Section 7.4 (Ch. 7)
@@ -42,7 +46,8 @@ Examples:
   marmot run scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4  # tube-based NMPC (Chapter 4)
   marmot run scenarios/thesis/ch6-five-agents.toml  # coupled abstraction and synthesis (Chapter 6)
   marmot run scenarios/thesis/ch7-nexus.toml --out out/ch7  # plan, execute and check (Chapter 7)
-  marmot run my.toml --out results/               # results/summary.json")]
+  marmot run my.toml --out results/               # results/summary.json
+  marmot run --list                                # the shipped scenarios")]
     Run(RunArgs),
     /// Check an MITL formula against a timed word or a run of a WTS.
     #[command(after_help = "\
@@ -94,6 +99,12 @@ Examples:
   marmot collective --words plan-words.json
   marmot collective --words words.json --format json --out out/collective")]
     Collective(CollectiveArgs),
+    /// Write a commented template of a scenario kind, which `marmot run` accepts as it is.
+    #[command(after_help = "\
+Examples:
+  marmot new monitor > my.toml && marmot run my.toml
+  marmot new navigation --output robots.toml")]
+    New(NewArgs),
     /// Run one robot of a tube-nmpc team in this process, over Zenoh (docs/runtime.md).
     #[command(after_help = "\
 The agent loads the whole scenario, simulates its own plant and solves its own DFHOCP; it
@@ -115,6 +126,33 @@ traffic of the deployment under `deployment`. Agent logs and traces go to DIR/ag
 Examples:
   marmot deploy scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4-deployed")]
     Deploy(DeployArgs),
+}
+
+impl Command {
+    /// The command's name, as typed.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Command::Run(_) => "run",
+            Command::Check(_) => "check",
+            Command::Formula(_) => "formula",
+            Command::Translate(_) => "translate",
+            Command::Collective(_) => "collective",
+            Command::Agent(_) => "agent",
+            Command::New(_) => "new",
+            Command::Deploy(_) => "deploy",
+        }
+    }
+}
+
+/// `marmot new`.
+#[derive(Args, Debug)]
+pub struct NewArgs {
+    /// The scenario kind.
+    #[arg(value_parser = clap::builder::PossibleValuesParser::new(crate::scenario::KINDS))]
+    pub kind: String,
+    /// Write the template to this file (never over an existing one) instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 /// `marmot agent`.
@@ -176,6 +214,9 @@ pub struct OutputArgs {
     /// Write summary.json and the command's other files into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write the checked formulas, guarantees and constraint families as JUnit XML here.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
 }
 
 /// `marmot run`.
@@ -183,6 +224,10 @@ pub struct OutputArgs {
 pub struct RunArgs {
     /// The scenario file; the embedded default scenario when absent.
     pub scenario: Option<PathBuf>,
+    /// List the shipped scenarios (the embedded default and scenarios/ under the working
+    /// directory) with their names, and exit.
+    #[arg(long, conflicts_with = "scenario")]
+    pub list: bool,
     /// Evaluate every formula under this semantics, whatever the file says.
     #[arg(long, value_parser = parse_semantics)]
     pub semantics: Option<Semantics>,

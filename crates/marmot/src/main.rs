@@ -5,10 +5,12 @@
 mod cli;
 mod commands;
 mod input;
+mod progress;
 mod report;
 mod scenario;
 
 use std::process::ExitCode;
+use std::time::Instant;
 
 use clap::Parser;
 
@@ -26,8 +28,17 @@ fn main() -> ExitCode {
 }
 
 fn execute(cli: &Cli) -> anyhow::Result<u8> {
-    let (report, output) = match &cli.command {
-        Command::Run(args) => (commands::run::run(args)?, &args.output),
+    let started = Instant::now();
+    let (mut report, output) = match &cli.command {
+        Command::Run(args) if args.list => {
+            commands::run::list()?;
+            return Ok(0);
+        }
+        Command::Run(args) => (commands::run::run(args, cli.quiet)?, &args.output),
+        Command::New(args) => {
+            commands::new::run(args)?;
+            return Ok(0);
+        }
         Command::Formula(args) => (commands::formula::run(args)?, &args.output),
         Command::Translate(args) => (commands::translate::run(args)?, &args.output),
         Command::Collective(args) => (commands::collective::run(args)?, &args.output),
@@ -44,6 +55,14 @@ fn execute(cli: &Cli) -> anyhow::Result<u8> {
             None => (commands::check::run(args)?, &args.output),
         },
     };
+    let stamp = report::header::Stamp {
+        command: cli.command.name(),
+        wall: started.elapsed(),
+    };
+    report.stamp(stamp);
     report.emit(output.format, output.out.as_deref())?;
+    if let Some(path) = &output.junit {
+        report.write_junit(path, stamp)?;
+    }
     Ok(report.answer.exit_code())
 }

@@ -333,10 +333,11 @@ fn the_semantics_option_overrides_the_file() {
     let path = write(&dir, "scenario.toml", &two_agent_satisfiable());
     let o = marmot(&["run", &path, "--format", "json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(json(&o)["semantics"], "weak");
+    assert_eq!(json(&o)["semantics"], serde_json::json!(["weak"]));
+    common::schema::assert_matches_schema(&json(&o));
     let o = marmot(&["run", &path, "--format", "json", "--semantics", "strict"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(json(&o)["semantics"], "strict");
+    assert_eq!(json(&o)["semantics"], serde_json::json!(["strict"]));
 }
 
 /// The words of summary.json are in the word format of `marmot check

@@ -9,6 +9,8 @@ use crate::input::formula_text::parse_formula;
 use crate::input::word_file::{word_to_json, RawWord};
 use crate::input::wts_file::RawWts;
 use crate::input::Source;
+use crate::report::header::InputFile;
+use crate::report::junit::Case;
 use crate::report::word_timeline::word_timeline;
 use crate::report::{Answer, OutputFile, Report};
 
@@ -16,12 +18,11 @@ use crate::report::{Answer, OutputFile, Report};
 pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
     let text = args.formula.as_deref().unwrap_or_default();
     let formula = parse_formula(text).map_err(|e| anyhow::anyhow!("--formula: {e}"))?;
-    let (target, word) = target(args)?;
+    let (target, word, input) = target(args)?;
     let verdict = mitl::check(&formula, &word, args.semantics)?;
     let summary = json!({
         "verdict": verdict.name(),
         "formula": formula.to_string(),
-        "semantics": args.semantics.name(),
         "target": target,
         "word": word_to_json(&word),
     });
@@ -34,28 +35,35 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
             .collect(),
         None => Vec::new(),
     };
-    Ok(Report {
-        answer: match verdict {
-            Verdict::Satisfied => Answer::Positive,
-            Verdict::Violated => Answer::Negative,
-            Verdict::Inconclusive => Answer::Inconclusive,
-        },
-        summary,
-        text: format!(
-            "{verdict}: {formula} on {target} ({kind} word, {} semantics)",
-            args.semantics
-        ),
-        files,
-        animation: None,
-    })
+    let answer = match verdict {
+        Verdict::Satisfied => Answer::Positive,
+        Verdict::Violated => Answer::Negative,
+        Verdict::Inconclusive => Answer::Inconclusive,
+    };
+    let text = format!(
+        "{verdict}: {formula} on {target} ({kind} word, {} semantics)",
+        args.semantics
+    );
+    let mut report = Report::new(answer, summary, text);
+    report.files = files;
+    report.facts.inputs.push(input);
+    report.facts.use_semantics(args.semantics);
+    report.cases.push(Case::new(
+        "formulas",
+        format!("{formula} on {target} ({})", args.semantics),
+        (verdict != Verdict::Satisfied).then(|| format!("{verdict}: {formula} on {target}")),
+    ));
+    Ok(report)
 }
 
-fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord)> {
+/// The word checked, how to name it, and the file it came from.
+fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
     if let Some(path) = &args.word {
         let source = Source::read(path)?;
         let raw: RawWord = source.json_or_toml()?;
         let word = raw.build().map_err(|e| source.error(e))?;
-        return Ok((source.name, word));
+        let input = InputFile::new("word", &source.name, source.text.as_bytes());
+        return Ok((source.name, word, input));
     }
     let (Some(path), Some(run)) = (&args.wts, &args.run) else {
         anyhow::bail!("give --word FILE, or --wts FILE with --run RUN");
@@ -71,5 +79,6 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord)> {
         .timed_run(&prefix, &cycle)
         .and_then(|r| Ok(r.word(&wts)?))
         .map_err(|e| anyhow::anyhow!("--run `{run}`: {e}"))?;
-    Ok((format!("run `{run}` of {}", source.name), word))
+    let input = InputFile::new("wts", &source.name, source.text.as_bytes());
+    Ok((format!("run `{run}` of {}", source.name), word, input))
 }

@@ -10,6 +10,7 @@ use serde_json::json;
 use crate::cli::CollectiveArgs;
 use crate::input::word_file::{word_to_json, RawWord};
 use crate::input::Source;
+use crate::report::header::InputFile;
 use crate::report::{Answer, Report};
 
 /// Reads `{"agent": word, ...}`, composes the words in the file's order of
@@ -33,11 +34,12 @@ pub fn run(args: &CollectiveArgs) -> anyhow::Result<Report> {
         compose(&words).with_context(|| format!("{}: the words do not compose", source.name))?;
     let word = word_to_json(&collective);
     let text = serde_json::to_string_pretty(&word)? + "\n";
-    Ok(Report {
-        answer: Answer::Positive,
-        summary: json!({"agents": raw.keys().collect::<Vec<_>>(), "collective_word": word}),
-        text,
-        files: Vec::new(),
-        animation: None,
-    })
+    let summary = json!({"agents": raw.keys().collect::<Vec<_>>(), "collective_word": word});
+    let mut report = Report::new(Answer::Positive, summary, text);
+    report.facts.inputs.push(InputFile::new(
+        "words",
+        &source.name,
+        source.text.as_bytes(),
+    ));
+    Ok(report)
 }

@@ -21,6 +21,7 @@ use serde_json::json;
 use super::agent::{scenario_key, Part};
 use crate::cli::DeployArgs;
 use crate::input::Source;
+use crate::report::header::InputFile;
 use crate::report::Report;
 use crate::scenario::tube_nmpc::Opened;
 
@@ -142,6 +143,10 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
     let mut report = opened.report(&source, &trace, wall, args.output.out.is_some())?;
     report.summary["deployment"] = deployment_json(&args.scenario, &parts, &endpoints);
     report.text.push_str(&deployment_text(&parts));
+    report.facts.inputs.insert(
+        0,
+        InputFile::new("scenario", &source.name, source.text.as_bytes()),
+    );
     Ok(report)
 }
 

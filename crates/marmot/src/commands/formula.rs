@@ -31,11 +31,5 @@ pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
         text += &format!("nnf: {nnf}\n");
         summary["nnf"] = json!(nnf.to_string());
     }
-    Ok(Report {
-        answer: Answer::Positive,
-        summary,
-        text,
-        files: Vec::new(),
-        animation: None,
-    })
+    Ok(Report::new(Answer::Positive, summary, text))
 }

@@ -42,21 +42,17 @@ pub fn run(args: &TranslateArgs) -> anyhow::Result<Report> {
     };
     let summary = json!({
         "formula": formula.to_string(),
-        "semantics": args.semantics.name(),
         "to": extension,
         "stats": stats,
         "automaton": automaton,
     });
-    Ok(Report {
-        answer: Answer::Positive,
-        summary,
-        files: vec![OutputFile {
-            name: format!("automaton.{extension}").into(),
-            contents: text.clone(),
-        }],
-        text,
-        animation: None,
-    })
+    let mut report = Report::new(Answer::Positive, summary, text.clone());
+    report.files.push(OutputFile {
+        name: format!("automaton.{extension}").into(),
+        contents: text,
+    });
+    report.facts.use_semantics(args.semantics);
+    Ok(report)
 }
 
 /// Locations, edges, clocks, largest constant, acceptance sets.

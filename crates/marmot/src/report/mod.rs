@@ -6,6 +6,8 @@
 pub mod animation;
 pub mod csv;
 pub mod figure;
+pub mod header;
+pub mod junit;
 pub mod page;
 pub mod plane;
 pub mod word_timeline;
@@ -17,6 +19,8 @@ use serde_json::Value;
 
 use animation::Animation;
 use figure::{Figure, FigureError, Timeline};
+use header::{Facts, Stamp};
+use junit::Case;
 use plane::Plane;
 
 /// How results are printed on standard output.
@@ -115,9 +119,42 @@ pub struct Report {
     pub files: Vec<OutputFile>,
     /// The run in the plane, animated on `index.html` (kinds that move robots).
     pub animation: Option<Animation>,
+    /// What the summary's header says besides the answer.
+    pub facts: Facts,
+    /// The checked formulas, guarantees and constraint families, for `--junit`.
+    pub cases: Vec<Case>,
 }
 
 impl Report {
+    /// A report with no files, animation, facts or cases yet.
+    pub fn new(answer: Answer, summary: Value, text: String) -> Report {
+        Report {
+            answer,
+            summary,
+            text,
+            files: Vec::new(),
+            animation: None,
+            facts: Facts::default(),
+            cases: Vec::new(),
+        }
+    }
+
+    /// Puts the header in front of the summary ([`header::stamped`]).
+    pub fn stamp(&mut self, stamp: Stamp<'_>) {
+        self.summary = header::stamped(&self.summary, &self.facts, self.answer, stamp);
+    }
+
+    /// Writes the cases as JUnit XML ([`junit::junit`]) to `path`.
+    pub fn write_junit(&self, path: &Path, stamp: Stamp<'_>) -> anyhow::Result<()> {
+        let suite = self
+            .summary
+            .get("kind")
+            .and_then(Value::as_str)
+            .unwrap_or(stamp.command);
+        let xml = junit::junit(suite, &self.cases, stamp.wall);
+        std::fs::write(path, xml).with_context(|| format!("cannot write {}", path.display()))
+    }
+
     /// Prints the report and writes the output directory, if any.
     pub fn emit(&self, format: Format, out: Option<&Path>) -> anyhow::Result<()> {
         let printed = match format {
@@ -195,16 +232,11 @@ mod tests {
                 ..Panel::default()
             }],
         };
-        let report = Report {
-            answer: Answer::Positive,
-            summary: serde_json::json!({}),
-            text: String::new(),
-            files: vec![
-                OutputFile::svg("figures/x.svg", &figure).expect("draws"),
-                OutputFile::csv("traces/x.csv", &["t", "x"], [vec![0.0, 1.0]]),
-            ],
-            animation: None,
-        };
+        let mut report = Report::new(Answer::Positive, serde_json::json!({}), String::new());
+        report.files = vec![
+            OutputFile::svg("figures/x.svg", &figure).expect("draws"),
+            OutputFile::csv("traces/x.csv", &["t", "x"], [vec![0.0, 1.0]]),
+        ];
         let dir = std::env::temp_dir().join(format!("marmot-report-{}", std::process::id()));
         report.write(&dir).expect("writes");
         let read = |name: &str| std::fs::read_to_string(dir.join(name)).expect("written");

@@ -293,13 +293,9 @@ mod tests {
     use crate::report::OutputFile;
 
     fn report(summary: Value, files: Vec<OutputFile>) -> Report {
-        Report {
-            answer: Answer::Negative,
-            summary,
-            text: String::new(),
-            files,
-            animation: None,
-        }
+        let mut report = Report::new(Answer::Negative, summary, String::new());
+        report.files = files;
+        report
     }
 
     #[test]

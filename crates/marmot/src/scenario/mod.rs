@@ -24,6 +24,26 @@ pub const DEFAULT: (&str, &str) = (
     include_str!("../../../../scenarios/thesis/ch7-nexus.toml"),
 );
 
+/// A commented template per kind, written by `marmot new KIND`; each runs
+/// as it is (tests/tour.rs).
+pub const TEMPLATES: [(&str, &str); 6] = [
+    ("monitor", include_str!("../../templates/monitor.toml")),
+    ("formation", include_str!("../../templates/formation.toml")),
+    (
+        "timed-plan",
+        include_str!("../../templates/timed-plan.toml"),
+    ),
+    ("tube-nmpc", include_str!("../../templates/tube-nmpc.toml")),
+    (
+        "coupled-abstraction",
+        include_str!("../../templates/coupled-abstraction.toml"),
+    ),
+    (
+        "navigation",
+        include_str!("../../templates/navigation.toml"),
+    ),
+];
+
 /// The kinds this version of Marmot runs.
 pub const KINDS: &[&str] = &[
     "monitor",
@@ -46,6 +66,41 @@ pub struct RunOptions {
     pub max_states: Option<usize>,
     /// Overrides the memory budget of planning searches, in MiB.
     pub max_memory: Option<usize>,
+    /// No hints on standard error.
+    pub quiet: bool,
+}
+
+/// The options of `marmot run` that `kind` reads; any other one given is
+/// refused rather than silently ignored.
+fn options_of(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "formation" | "tube-nmpc" => &[],
+        "monitor" => &["--semantics"],
+        _ => &["--semantics", "--max-states", "--max-memory"],
+    }
+}
+
+fn refuse_ignored(source: &Source, kind: &str, options: RunOptions) -> Result<(), Located> {
+    let given = [
+        ("--semantics", options.semantics.is_some()),
+        ("--max-states", options.max_states.is_some()),
+        ("--max-memory", options.max_memory.is_some()),
+    ];
+    let takes = options_of(kind);
+    match given
+        .iter()
+        .find(|(name, set)| *set && !takes.contains(name))
+    {
+        None => Ok(()),
+        Some((name, _)) => Err(source.error(format!(
+            "option {name} does not apply to kind `{kind}` (it reads {})",
+            if takes.is_empty() {
+                "none of --semantics, --max-states, --max-memory".to_string()
+            } else {
+                takes.join(", ")
+            }
+        ))),
+    }
 }
 
 #[derive(Deserialize)]
@@ -62,6 +117,9 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             KINDS.join(", ")
         )));
     };
+    if KINDS.contains(&kind.get_ref().as_str()) {
+        refuse_ignored(source, kind.get_ref(), options)?;
+    }
     match kind.get_ref().as_str() {
         "monitor" => monitor::run(source, options),
         "formation" => formation::run(source, options),

@@ -37,6 +37,7 @@ use crate::input::formula_text::parse_formula_in;
 use crate::input::word_file::RawWord;
 use crate::input::wts_file::RawWts;
 use crate::input::{Located, Source};
+use crate::report::junit::Case;
 use crate::report::word_timeline::word_timeline;
 use crate::report::{Answer, OutputFile, Report};
 
@@ -396,7 +397,6 @@ fn report(source: &Source, raw: &RawScenario, checks: &[Check], rows: &[Row<'_>]
         .collect();
     let summary = json!({
         "kind": "monitor",
-        "scenario": source.name,
         "name": raw.name,
         "description": raw.description,
         "checks": verdicts,
@@ -408,15 +408,22 @@ fn report(source: &Source, raw: &RawScenario, checks: &[Check], rows: &[Row<'_>]
             "unexpected": unexpected,
         },
     });
-    Report {
-        answer: if unexpected == 0 {
-            Answer::Positive
-        } else {
-            Answer::Negative
-        },
-        summary,
-        text,
-        files: Vec::new(),
-        animation: None,
+    let answer = if unexpected == 0 {
+        Answer::Positive
+    } else {
+        Answer::Negative
+    };
+    let mut report = Report::new(answer, summary, text);
+    for r in rows {
+        report.facts.use_semantics(r.semantics);
+        let failure = r.expected.filter(|&e| e != r.verdict).map(|e| {
+            format!(
+                "{} on {}: {}, expected {e}",
+                r.check.formula, r.check.target, r.verdict
+            )
+        });
+        let name = format!("{} ({})", r.check.name, r.semantics.name());
+        report.cases.push(Case::new("formulas", name, failure));
     }
+    report
 }

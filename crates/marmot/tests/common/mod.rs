@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod navigation;
+pub mod schema;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -93,5 +94,7 @@ pub fn run_into(name: &str, scenario: &str) -> (serde_json::Value, PathBuf) {
         &out.display().to_string(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    (json(&o), out)
+    let summary = json(&o);
+    schema::assert_matches_schema(&summary);
+    (summary, out)
 }

@@ -8,6 +8,7 @@ use serde_json::{json, Value};
 use super::raw::RawScenario;
 use super::Outcome;
 use crate::input::word_file::word_to_json;
+use crate::report::junit::Case;
 use crate::report::{Answer, Report};
 
 /// Table 6.1 of the thesis: reachable states of `T_p` at steps 1..=15.
@@ -98,7 +99,6 @@ pub(super) fn report(raw: &RawScenario, o: &Outcome<'_>) -> Report {
         "kind": "coupled-abstraction",
         "name": raw.name,
         "description": raw.description,
-        "semantics": o.semantics.name(),
         "agents": agents,
         "edges": graph_edges(o),
         "data_notes": raw.notes,
@@ -135,17 +135,42 @@ pub(super) fn report(raw: &RawScenario, o: &Outcome<'_>) -> Report {
         "verification": verification,
         "wall_seconds": o.wall,
     });
-    Report {
-        answer: if s.runs.is_some() {
-            Answer::Positive
-        } else {
-            Answer::Negative
-        },
-        text: text(o, method),
-        summary,
-        files: Vec::new(),
-        animation: None,
+    let answer = if s.runs.is_some() {
+        Answer::Positive
+    } else {
+        Answer::Negative
+    };
+    let mut report = Report::new(answer, summary, text(o, method));
+    report.facts.use_semantics(o.semantics);
+    report
+        .facts
+        .seeds
+        .insert("synthesis.seed".into(), raw.synthesis.get_ref().seed);
+    report.cases = cases(o);
+    report
+}
+
+/// The synthesis (Algorithm 1's selections, then the centralised product)
+/// as one test case, and each agent's task on the closed loop as another.
+fn cases(o: &Outcome<'_>) -> Vec<Case> {
+    let found = o.synthesis.runs.is_some();
+    let mut cases = vec![Case::new(
+        "synthesis",
+        "a run for every agent",
+        (!found).then(|| "no selection and no centralised search found runs".to_string()),
+    )];
+    for (i, formula) in o.built.formulas.iter().enumerate() {
+        let failure = o
+            .closed_loop
+            .is_none()
+            .then(|| "not simulated: no runs".to_string());
+        cases.push(Case::new(
+            "tasks",
+            format!("agent {}: {formula}", i + 1),
+            failure,
+        ));
     }
+    cases
 }
 
 fn neighbours(o: &Outcome<'_>, i: usize) -> Vec<CellId> {

@@ -63,6 +63,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         .validate()
         .map_err(|errors| spans::invalid(source, &spans, &errors))?;
     let started = Instant::now();
+    crate::progress::stage("simulating the closed loop (3.12)");
     let result = simulate(
         &formation,
         &scenario.bodies,
@@ -77,6 +78,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         Err(e) => (e.trace.clone(), Some(e.to_string())),
     };
     let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
+    crate::progress::stage("verifying Theorem 3.1's envelopes");
     let check = verify(
         scenario.problem.graph.edges(),
         &scenario.problem.edges,
@@ -93,6 +95,15 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         wall,
     };
     let mut report = outcome.report(raw.description.as_deref());
+    if let Some(seed) = raw.plant.get_ref().seed {
+        report.facts.seeds.insert("plant.seed".into(), seed);
+    }
+    if let Some(team) = &raw.random_team {
+        report
+            .facts
+            .seeds
+            .insert("random_team.seed".into(), team.get_ref().seed);
+    }
     if options.write_files && !trace.times.is_empty() {
         report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;
         report.animation = outcome.animation();

@@ -10,6 +10,7 @@ use serde_json::{json, Value};
 
 use super::graph::edge_list_short;
 use super::Scenario;
+use crate::report::junit::Case;
 use crate::report::{Answer, Report};
 
 /// A finished (or stopped) run with its verification.
@@ -50,17 +51,43 @@ impl Outcome<'_> {
                 all.extend(more);
             }
         }
-        Report {
-            answer: if self.passed() {
-                Answer::Positive
-            } else {
-                Answer::Negative
-            },
-            summary,
-            text: self.text(closest),
-            files: Vec::new(),
-            animation: None,
-        }
+        let answer = if self.passed() {
+            Answer::Positive
+        } else {
+            Answer::Negative
+        };
+        let mut report = Report::new(answer, summary, self.text(closest));
+        report.cases = self.cases();
+        report
+    }
+
+    /// One test case per guarantee of Theorem 3.1 that [`Outcome::passed`]
+    /// requires ((3.10)-(3.11) envelopes, (3.8) collision and connectivity,
+    /// bounded signals), and one for the simulation reaching its end.
+    fn cases(&self) -> Vec<Case> {
+        let c = self.check;
+        let first = c.first_violation.as_deref().unwrap_or("-");
+        let counted =
+            |n: usize| (n > 0).then(|| format!("{n} violating sample(s); first: {first}"));
+        vec![
+            Case::new(
+                "envelopes",
+                "distance errors (3.10)",
+                counted(c.distance_violations),
+            ),
+            Case::new(
+                "envelopes",
+                "orientation errors (3.11)",
+                counted(c.orientation_violations),
+            ),
+            Case::new(
+                "constraints",
+                "collision and connectivity (3.8)",
+                counted(c.bound_violations),
+            ),
+            Case::new("constraints", "bounded signals", counted(c.unbounded)),
+            Case::new("simulation", "reached the end", self.stopped.clone()),
+        ]
     }
 
     /// What was simulated: the team, the graph, the constants, the plant.

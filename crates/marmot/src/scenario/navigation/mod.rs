@@ -57,12 +57,17 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let built = read_team(source, &raw)?;
     let settings = Settings::read(source, &raw, &built, options)?;
     let started = Instant::now();
+    crate::progress::stage("transition times (Algorithm 2)");
     let tables = transition_tables(&built.team, &settings.transitions)
         .map_err(|e| settings.locate(source, &built, &e))?;
     let tables_time = started.elapsed();
     let mut executions = Vec::new();
     let executor = |routes: &[Route]| -> Result<Execution, navigation::NavError> {
         let begun = Instant::now();
+        crate::progress::stage(&format!(
+            "plans done; execution {} of the team (Algorithm 3)",
+            executions.len() + 1
+        ));
         let formulas: Vec<&mitl::Formula> =
             built.team.robots().iter().map(|r| &r.formula).collect();
         let periods = settings.periods(routes, &formulas, built.h)?;
@@ -92,9 +97,9 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         report.files =
             figures::files(&built.team, &outcome).map_err(|e| source.error(e.to_string()))?;
         report.animation = figures::animation(&built.team, &outcome);
-    } else {
-        report.text.push_str(
-            "\nfigures and traces: add --out DIR (index.html, workspace.svg, inputs-*.svg, timeline-*.svg, CSV)",
+    } else if !options.quiet {
+        eprintln!(
+            "hint: figures and traces: add --out DIR (index.html, workspace.svg, inputs-*.svg, timeline-*.svg, CSV)"
         );
     }
     Ok(report)

@@ -18,6 +18,7 @@ use serde_json::{json, Value};
 use super::build::Built;
 use super::raw::RawScenario;
 use super::Timings;
+use crate::report::junit::Case;
 use crate::report::{Answer, Report};
 
 /// The report of a run.
@@ -39,7 +40,6 @@ pub(super) fn report(
         "name": raw.name,
         "description": raw.description,
         "status": if outcome.passed() { "passed" } else { "failed" },
-        "semantics": semantics.name(),
         "workspace": workspace_json(team),
         "transition_tables": outcome.tables.iter().map(|t| table_json(team, t)).collect::<Vec<_>>(),
         "thesis_transition_times": thesis,
@@ -68,13 +68,91 @@ pub(super) fn report(
             tube: &summary["tube"],
         },
     );
-    Report {
-        answer: answer(outcome),
-        summary,
-        text,
-        files: Vec::new(),
-        animation: None,
+    let mut report = Report::new(answer(outcome), summary, text);
+    report.facts.use_semantics(semantics);
+    if let Some(random) = &raw.random {
+        report
+            .facts
+            .seeds
+            .insert("random.seed".into(), random.get_ref().seed);
     }
+    let disturbance = raw
+        .execution
+        .as_ref()
+        .and_then(|e| e.get_ref().disturbance.as_ref());
+    if let Some(d) = disturbance {
+        report
+            .facts
+            .seeds
+            .insert("execution.disturbance.seed".into(), d.seed);
+    }
+    report.cases = cases(team, outcome);
+    report
+}
+
+/// Whether a failure belongs to a test case.
+type Pick<'a> = dyn Fn(&CheckFailure) -> bool + 'a;
+
+/// One test case per robot and check family (planned, task, RoI, inputs,
+/// workspace) and per pair of robots (collisions), failed by the failures
+/// the checks found there (Sec. 7.3's requirements).
+fn cases(team: &Team<Plant>, outcome: &Outcome) -> Vec<Case> {
+    let failures = &outcome.verification.failures;
+    let about = |pick: &Pick<'_>| -> Option<String> {
+        let found: Vec<String> = failures
+            .iter()
+            .filter(|f| pick(f))
+            .map(ToString::to_string)
+            .collect();
+        (!found.is_empty()).then(|| found.join("\n"))
+    };
+    let mut cases = Vec::new();
+    for r in &outcome.algorithm3.robots {
+        let name = robot_name(team, r.robot);
+        let unplanned = matches!(r.treatment, Treatment::Unplanned(_))
+            .then(|| format!("{name}: its task has no accepting run on its WTS"));
+        cases.push(Case::new("planning", name, unplanned));
+    }
+    for (i, robot) in team.robots().iter().enumerate() {
+        let id = RobotId(i);
+        let name = &robot.name;
+        let task = format!("{name}: {}", robot.formula);
+        let families: [(&str, String, &Pick<'_>); 4] = [
+            (
+                "tasks",
+                task,
+                &|f| matches!(f, CheckFailure::Formula { robot, .. } if *robot == id),
+            ),
+            (
+                "regions",
+                name.clone(),
+                &|f| matches!(f, CheckFailure::RoiIntrusion { robot, .. } if *robot == id),
+            ),
+            (
+                "inputs",
+                name.clone(),
+                &|f| matches!(f, CheckFailure::Input { robot, .. } if *robot == id),
+            ),
+            (
+                "workspace",
+                name.clone(),
+                &|f| matches!(f, CheckFailure::OutsideWorkspace { robot, .. } if *robot == id),
+            ),
+        ];
+        for (family, case, pick) in families {
+            cases.push(Case::new(family, case, about(pick)));
+        }
+    }
+    for p in &outcome.verification.pairs {
+        let (a, b) = (p.robot, p.other);
+        let name = format!("{} and {}", robot_name(team, a), robot_name(team, b));
+        let pick = |f: &CheckFailure| {
+            matches!(f, CheckFailure::Collision { robot, other, .. }
+                if (*robot, *other) == (a, b) || (*robot, *other) == (b, a))
+        };
+        cases.push(Case::new("collisions", name, about(&pick)));
+    }
+    cases
 }
 
 /// Exit 0 when every check passed; 3 when the only failures are formulas

@@ -11,6 +11,7 @@ use super::raw::RawScenario;
 use crate::input::word_file::word_to_json;
 use crate::input::Source;
 use crate::report::figure::FigureError;
+use crate::report::junit::Case;
 use crate::report::word_timeline::word_timeline;
 use crate::report::{Answer, OutputFile, Report};
 
@@ -26,11 +27,9 @@ pub fn report(
     let title = raw.name.clone().unwrap_or_else(|| source.name.clone());
     let mut summary = json!({
         "kind": "timed-plan",
-        "scenario": source.name,
         "name": raw.name,
         "description": raw.description,
         "notes": raw.notes,
-        "semantics": problem.semantics.name(),
         "agents": problem.agents.iter().map(|a| json!({"name": a.name, "formula": a.formula.to_string()})).collect::<Vec<_>>(),
         "team": problem.team.as_ref().map(ToString::to_string),
         "beta": beta.to_string(),
@@ -53,13 +52,28 @@ pub fn report(
         }
     };
     summary["stats"] = stats_json(problem, stats, elapsed);
-    Report {
-        answer,
-        summary,
-        text: text + &stats_text(stats, elapsed),
-        files: Vec::new(),
-        animation: None,
-    }
+    let mut report = Report::new(answer, summary, text + &stats_text(stats, elapsed));
+    report.facts.use_semantics(problem.semantics);
+    report.cases = cases(problem, outcome);
+    report
+}
+
+/// One test case per agent's task and one for the team's: all met by the
+/// plan (re-checked by the monitor), or all failed by its absence.
+fn cases(problem: &Problem, outcome: &Outcome) -> Vec<Case> {
+    let failure = match outcome {
+        Outcome::Satisfiable(..) => None,
+        Outcome::Unsatisfiable(..) => Some("no plan meets every task".to_string()),
+    };
+    let agents = problem
+        .agents
+        .iter()
+        .map(|a| format!("{}: {}", a.name, a.formula));
+    let team = problem.team.iter().map(|f| format!("team: {f}"));
+    agents
+        .chain(team)
+        .map(|name| Case::new("tasks", name, failure.clone()))
+        .collect()
 }
 
 fn plan_summary(summary: &mut Value, problem: &Problem, plan: &Plan) {

@@ -11,6 +11,7 @@ use serde_json::{json, Value};
 use super::model::Order;
 use super::raw::RawThesis;
 use super::Scenario;
+use crate::report::junit::Case;
 use crate::report::{Answer, Report};
 
 /// What the real trajectory of one agent did.
@@ -127,17 +128,36 @@ impl<'a> Outcome<'a> {
             "data_notes": self.notes,
             "targets_outside_state_set": s.targets_outside.iter().map(|&i| &s.roster.labels[i]).collect::<Vec<_>>(),
         });
-        Report {
-            answer: if self.passed() {
-                Answer::Positive
-            } else {
-                Answer::Negative
-            },
-            summary,
-            text: self.text(),
-            files: Vec::new(),
-            animation: None,
+        let answer = if self.passed() {
+            Answer::Positive
+        } else {
+            Answer::Negative
+        };
+        let mut report = Report::new(answer, summary, self.text());
+        report.cases = self.cases();
+        report
+    }
+
+    /// One test case per robot and constraint family of Problem 4.1 (state,
+    /// velocity and input sets, connectivity, collision) and its tube (4.14).
+    fn cases(&self) -> Vec<Case> {
+        let labels = &self.scenario.roster.labels;
+        let mut cases = Vec::new();
+        for (label, m) in labels.iter().zip(&self.metrics) {
+            let families = [
+                ("state set", m.state),
+                ("velocity set", m.velocity),
+                ("input set", m.input),
+                ("connectivity", m.connectivity),
+                ("collision", m.collision),
+                ("tube", m.tube),
+            ];
+            for (family, n) in families {
+                let failure = (n > 0).then(|| format!("robot {label}: {n} violating sample(s)"));
+                cases.push(Case::new(family, format!("robot {label}"), failure));
+            }
         }
+        cases
     }
 
     fn agent_json(&self, i: usize, m: &AgentMetrics) -> Value {

@@ -1,0 +1,344 @@
+//! For CI and scripts: every command's JSON starts with the common header and
+//! matches its kind's JSON Schema (docs/schemas/, checked by the `jsonschema`
+//! crate), and `--junit` writes one test case per check, read back here by
+//! an independent XML parser (`roxmltree`) and compared with summary.json.
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use common::schema::assert_matches_schema;
+use common::{json, marmot, root, scratch, stderr, write};
+use serde_json::Value;
+
+const HEADER: [&str; 10] = [
+    "format_version",
+    "marmot_version",
+    "command",
+    "kind",
+    "inputs",
+    "semantics",
+    "seeds",
+    "passed",
+    "exit_code",
+    "wall_time_s",
+];
+
+fn run_json(args: &[&str], code: i32) -> Value {
+    let o = marmot(args);
+    assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
+    json(&o)
+}
+
+fn assert_header(s: &Value, command: &str, code: i32) {
+    let keys: Vec<&str> = s
+        .as_object()
+        .expect("an object")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(keys[..HEADER.len()], HEADER, "the header comes first");
+    assert_eq!(s["command"], command);
+    assert_eq!(s["exit_code"], code);
+    assert_eq!(s["passed"], code == 0);
+    assert_eq!(s["marmot_version"], env!("CARGO_PKG_VERSION"));
+    assert_matches_schema(s);
+}
+
+/// sha256sum's answer for `path`, an independent implementation of the hash.
+fn sha256sum(path: &str) -> String {
+    let o = std::process::Command::new("sha256sum")
+        .arg(path)
+        .current_dir(root())
+        .output()
+        .expect("sha256sum runs");
+    String::from_utf8_lossy(&o.stdout)
+        .split_whitespace()
+        .next()
+        .expect("a digest")
+        .to_string()
+}
+
+#[test]
+fn every_command_writes_the_header_and_matches_its_schema() {
+    let ex21 = "scenarios/thesis/ex2.1-wts-runs.toml";
+    let s = run_json(&["run", ex21, "--format", "json"], 0);
+    assert_header(&s, "run", 0);
+    assert_eq!(s["kind"], "monitor");
+    assert_eq!(s["inputs"][0]["path"], ex21);
+    assert_eq!(s["inputs"][0]["sha256"], sha256sum(ex21));
+    assert_eq!(s["semantics"], serde_json::json!(["weak", "strict"]));
+
+    let plan = "scenarios/thesis/ex5.1-timed-plan.toml";
+    let s = run_json(&["run", plan, "--format", "json"], 0);
+    assert_header(&s, "run", 0);
+    assert_eq!(s["kind"], "timed-plan");
+
+    let word = "examples/w2.json";
+    let formula = "G (red -> G[0,2] !red)";
+    let s = run_json(
+        &["check", "-f", formula, "--word", word, "--format", "json"],
+        1,
+    );
+    assert_header(&s, "check", 1);
+    assert_eq!(s["inputs"][0]["role"], "word");
+    assert_eq!(s["inputs"][0]["sha256"], sha256sum(word));
+    let s = run_json(
+        &[
+            "check",
+            "-f",
+            "F[2,5] green",
+            "--wts",
+            "examples/ex2.1.toml",
+            "--run",
+            "r1",
+            "--format",
+            "json",
+        ],
+        0,
+    );
+    assert_header(&s, "check", 0);
+    assert_eq!(s["inputs"][0]["role"], "wts");
+    let s = run_json(
+        &[
+            "check",
+            "-f",
+            formula,
+            "--word",
+            "examples/trace.json",
+            "--format",
+            "json",
+        ],
+        3,
+    );
+    assert_header(&s, "check", 3);
+
+    let s = run_json(
+        &[
+            "translate",
+            "-f",
+            formula,
+            "--semantics",
+            "strict",
+            "--format",
+            "json",
+        ],
+        0,
+    );
+    assert_header(&s, "translate", 0);
+    assert_eq!(s["semantics"], serde_json::json!(["strict"]));
+    assert_eq!(s["inputs"], serde_json::json!([]));
+    let s = run_json(
+        &[
+            "collective",
+            "--words",
+            "examples/my-words.json",
+            "--format",
+            "json",
+        ],
+        0,
+    );
+    assert_header(&s, "collective", 0);
+    let s = run_json(&["formula", formula, "--nnf", "--format", "json"], 0);
+    assert_header(&s, "formula", 0);
+    assert_eq!(s["semantics"], serde_json::json!([]));
+}
+
+#[test]
+fn summary_json_on_disk_is_what_json_prints() {
+    let dir = scratch("summary-header");
+    let out = dir.join("out");
+    let o = marmot(&[
+        "run",
+        "scenarios/thesis/ex2.1-wts-runs.toml",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
+    let s: Value = serde_json::from_str(&text).expect("JSON");
+    assert_header(&s, "run", 0);
+    assert!(
+        text.trim_start().starts_with("{\n  \"format_version\": 1,"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_schema_rejects_a_summary_that_lost_a_header_key() {
+    let mut s = run_json(&["formula", "p U[1,2] q", "--format", "json"], 0);
+    s.as_object_mut().expect("object").remove("exit_code");
+    let caught = std::panic::catch_unwind(|| assert_matches_schema(&s));
+    assert!(caught.is_err(), "the schema must require exit_code");
+}
+
+/// The test cases of a JUnit file: `(class, name, failure message)`.
+fn junit_cases(path: &std::path::Path) -> Vec<(String, String, Option<String>)> {
+    let text = std::fs::read_to_string(path).expect("the JUnit file");
+    let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "testsuites");
+    let cases: Vec<_> = root
+        .descendants()
+        .filter(|n| n.has_tag_name("testcase"))
+        .map(|n| {
+            let failure = n
+                .children()
+                .find(|c| c.has_tag_name("failure"))
+                .map(|f| f.attribute("message").unwrap_or("").to_string());
+            (
+                n.attribute("classname").unwrap_or("").to_string(),
+                n.attribute("name").unwrap_or("").to_string(),
+                failure,
+            )
+        })
+        .collect();
+    let count = |attr: &str| -> usize {
+        root.attribute(attr)
+            .and_then(|v| v.parse().ok())
+            .expect("a count")
+    };
+    assert_eq!(count("tests"), cases.len());
+    assert_eq!(
+        count("failures"),
+        cases.iter().filter(|c| c.2.is_some()).count()
+    );
+    cases
+}
+
+/// A monitor scenario's verdict rows as JUnit expects them: one case per
+/// check and semantics, failed exactly when the verdict was not the expected one.
+fn expected_cases(summary: &Value) -> BTreeSet<(String, String, bool)> {
+    summary["checks"]
+        .as_array()
+        .expect("checks")
+        .iter()
+        .map(|c| {
+            let name = format!(
+                "{} ({})",
+                c["name"].as_str().expect("name"),
+                c["semantics"].as_str().expect("semantics")
+            );
+            ("formulas".to_string(), name, c["as_expected"] == false)
+        })
+        .collect()
+}
+
+#[test]
+fn junit_has_one_case_per_check_and_the_failures_of_summary_json() {
+    let dir = scratch("junit-monitor");
+    let passing = root().join("scenarios/thesis/ex2.1-wts-runs.toml");
+    let text = std::fs::read_to_string(&passing).expect("scenario");
+    let failing = text.replacen("expect = \"violated\"", "expect = \"satisfied\"", 1);
+    assert_ne!(failing, text);
+    let failing = write(&dir, "failing.toml", &failing);
+    for (scenario, code) in [(passing.display().to_string(), 0), (failing, 1)] {
+        let xml = dir.join(format!("junit-{code}.xml"));
+        let out = dir.join(format!("out-{code}"));
+        let o = marmot(&[
+            "run",
+            &scenario,
+            "--junit",
+            xml.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert_eq!(o.status.code(), Some(code), "{}", stderr(&o));
+        let summary: Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+        )
+        .expect("JSON");
+        let cases = junit_cases(&xml);
+        let got: BTreeSet<_> = cases
+            .iter()
+            .map(|(class, name, failure)| (class.clone(), name.clone(), failure.is_some()))
+            .collect();
+        assert_eq!(got.len(), cases.len(), "case names are unique");
+        assert_eq!(got, expected_cases(&summary));
+        let failed = cases.iter().filter(|c| c.2.is_some()).count();
+        assert_eq!(
+            failed,
+            summary["counts"]["unexpected"].as_u64().expect("count") as usize
+        );
+        assert_eq!(failed > 0, summary["passed"] == false);
+        for (_, _, failure) in &cases {
+            if let Some(message) = failure {
+                assert!(message.contains("expected satisfied"), "{message}");
+            }
+        }
+    }
+}
+
+#[test]
+fn junit_of_check_is_one_case_failed_by_a_violation() {
+    let dir = scratch("junit-check");
+    let xml = dir.join("check.xml");
+    let o = marmot(&[
+        "check",
+        "-f",
+        "G (red -> G[0,2] !red)",
+        "--word",
+        "examples/w2.json",
+        "--junit",
+        xml.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let cases = junit_cases(&xml);
+    assert_eq!(cases.len(), 1);
+    assert!(
+        cases[0]
+            .2
+            .as_deref()
+            .is_some_and(|m| m.starts_with("violated")),
+        "{cases:?}"
+    );
+}
+
+#[test]
+fn long_runs_report_progress_on_stderr_unless_quiet() {
+    let scenario = "scenarios/thesis/ch3-formation.toml";
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .args(["run", scenario])
+        .current_dir(root())
+        .env("MARMOT_PROGRESS_MS", "100")
+        .output()
+        .expect("marmot runs");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    let lines: Vec<&str> = err.lines().collect();
+    assert!(!lines.is_empty(), "no progress line");
+    let prefix = format!("marmot run {scenario}: ");
+    for line in &lines {
+        assert!(line.starts_with(&prefix) && line.ends_with(" s)"), "{line}");
+    }
+    assert!(err.contains("simulating the closed loop"), "{err}");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(!out.contains(&prefix), "progress stays off standard output");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .args(["run", scenario, "--quiet"])
+        .current_dir(root())
+        .env("MARMOT_PROGRESS_MS", "100")
+        .output()
+        .expect("marmot runs");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "--quiet prints nothing on stderr");
+}
+
+#[test]
+fn options_a_kind_ignores_are_refused() {
+    for (scenario, option, value) in [
+        (
+            "scenarios/thesis/ch3-formation.toml",
+            "--semantics",
+            "strict",
+        ),
+        ("scenarios/thesis/ch4-tube-nmpc.toml", "--max-states", "10"),
+        ("scenarios/thesis/ex2.1-wts-runs.toml", "--max-memory", "10"),
+    ] {
+        let err = common::bad(&["run", scenario, option, value]);
+        assert!(
+            err.contains(&format!("option {option} does not apply to kind")),
+            "{err}"
+        );
+    }
+}
