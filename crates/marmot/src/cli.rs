@@ -17,7 +17,7 @@ expected verdict not met), 2 bad input or usage, 3 inconclusive (a finite word t
 Examples:
   marmot run                                   # the embedded default scenario (thesis Section 7.4)
   marmot run scenarios/thesis/ex2.1-wts-runs.toml --out out/ex2.1
-  marmot check --formula 'G (req -> F[0,5] grant)' --word trace.json
+  marmot check --formula 'G (req -> F[0,5] grant)' --word examples/trace.json
   marmot formula 'p U[1,3/2) q' --nnf")]
 pub struct Cli {
     /// No progress lines and no hints on standard error (errors still go there).
@@ -46,7 +46,7 @@ Examples:
   marmot run scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4  # tube-based NMPC (Chapter 4)
   marmot run scenarios/thesis/ch6-five-agents.toml  # coupled abstraction and synthesis (Chapter 6)
   marmot run scenarios/thesis/ch7-nexus.toml --out out/ch7  # plan, execute and check (Chapter 7)
-  marmot run my.toml --out results/               # results/summary.json
+  marmot run examples/my.toml --out results/      # results/summary.json
   marmot run --list                                # the shipped scenarios")]
     Run(RunArgs),
     /// Check an MITL formula against a timed word or a run of a WTS.
@@ -55,17 +55,26 @@ A word file is JSON (or TOML): {\"prefix\": [{\"props\": [\"green\"], \"time\": 
 \"cycle\": [...], \"period\": 3}; without `cycle` and `period` the word is finite and the
 verdict may be `inconclusive`. Times are numbers or exact strings like \"5/2\".
 
+A WTS file (Def. 2.3; TOML, or JSON with the same keys) gives the labelled states, the
+initial states, the weighted transitions and, optionally, named runs:
+  initial = [\"s0\"]
+  states = { s0 = [\"green\"], s1 = [], s2 = [] }      # state = the propositions that hold
+  transitions = [
+      { from = \"s0\", to = \"s1\", weight = 1.0 },   # weights: numbers or exact \"3/2\"
+      { from = \"s1\", to = \"s0\", weight = 2.0 },   # optional: action = \"...\"
+  ]
+  runs.r1 = { cycle = [\"s0\", \"s1\"] }              # optional prefix = [...], then the cycle
 A run is the name of a run in the WTS file's [runs] table, or inline: 's0 s1 (s2 s1)', the
-parenthesised tail repeating forever.
+parenthesised tail repeating forever. examples/ex2.1.toml is the thesis's Example 2.1.
 
 --batch reads JSON lines {\"formula\": \"...\", \"word\": {...}, \"semantics\": \"strict\"}
 (semantics optional) and writes one line per input: {\"verdict\": \"...\"} or {\"error\": \"...\"}.
 
-Examples:
-  marmot check --formula 'F[2,5] green' --word r1.json
-  marmot check --formula 'G[0,5] green' --wts ex2.1.toml --run 's0 (s1 s2 s1 s0)'
-  marmot check --formula 'G (red -> G[0,2] !red)' --word w2.json --semantics strict --format json
-  marmot check --batch lines.jsonl > verdicts.jsonl")]
+Examples (the files are in examples/):
+  marmot check --formula 'F[2,5] green' --word examples/r1.json
+  marmot check --formula 'G[0,5] green' --wts examples/ex2.1.toml --run 's0 (s1 s2 s1 s0)'
+  marmot check --formula 'G (red -> G[0,2] !red)' --word examples/w2.json --semantics strict --format json
+  marmot check --batch examples/lines.jsonl > verdicts.jsonl")]
     Check(CheckArgs),
     /// Parse an MITL formula and print it canonically, in negation normal form, and its size.
     #[command(after_help = "\
@@ -96,8 +105,8 @@ common multiple of theirs; if any word is finite, the result is finite and ends 
 earliest last letter. With --format text the word is printed as JSON in the word format.
 
 Examples:
-  marmot collective --words plan-words.json
-  marmot collective --words words.json --format json --out out/collective")]
+  marmot collective --words examples/plan-words.json
+  marmot collective --words examples/words.json --format json --out out/collective")]
     Collective(CollectiveArgs),
     /// Write a commented template of a scenario kind, which `marmot run` accepts as it is.
     #[command(after_help = "\

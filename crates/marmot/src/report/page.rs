@@ -310,8 +310,9 @@ mod tests {
         assert!(at("d &amp; e") < at("id=\"verdict\""));
         assert!(at("Verdict: <b>failed</b> (exit code 1)") < at("note one"));
         assert!(at("note one") < at("<h3>agents</h3>"));
-        assert!(html.contains("<tr><th>error</th><th>label</th></tr>"));
-        assert!(html.contains("<tr><td>0.25</td><td>2</td></tr>"));
+        // Columns in the order the summary writes its keys (serde_json's preserve_order).
+        assert!(html.contains("<tr><th>label</th><th>error</th></tr>"));
+        assert!(html.contains("<tr><td>2</td><td>0.25</td></tr>"));
         assert!(
             !html.contains("src=") && !html.contains("href=\"http"),
             "no network"
