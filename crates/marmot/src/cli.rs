@@ -17,9 +17,12 @@ expected verdict not met), 2 bad input or usage, 3 inconclusive (a finite word t
 Examples:
   marmot run                                   # the embedded default scenario (thesis Section 7.4)
   marmot run scenarios/thesis/ex2.1-wts-runs.toml --out out/ex2.1
-  marmot check --formula 'G (req -> F[0,5] grant)' --word trace.json
+  marmot check --formula 'G (req -> F[0,5] grant)' --word examples/trace.json
   marmot formula 'p U[1,3/2) q' --nnf")]
 pub struct Cli {
+    /// No progress lines and no hints on standard error (errors still go there).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
@@ -31,7 +34,8 @@ pub enum Command {
     /// Run a scenario file: read it, dispatch on its `kind`, write results (the main job).
     #[command(after_help = "\
 A scenario is a TOML file with `kind = \"...\"` at the top. Unknown keys are errors; relative
-paths inside it are resolved against the file's directory. Known kinds: monitor, formation,\ntimed-plan, tube-nmpc, coupled-abstraction.
+paths inside it are resolved against the file's directory. Known kinds: monitor, formation,
+timed-plan, tube-nmpc, coupled-abstraction, navigation (`marmot new KIND` writes a template).
 
 Examples:
   marmot run                                       # embedded default: thesis Section 7.4 (Ch. 7)
@@ -42,7 +46,8 @@ Examples:
   marmot run scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4  # tube-based NMPC (Chapter 4)
   marmot run scenarios/thesis/ch6-five-agents.toml  # coupled abstraction and synthesis (Chapter 6)
   marmot run scenarios/thesis/ch7-nexus.toml --out out/ch7  # plan, execute and check (Chapter 7)
-  marmot run my.toml --out results/               # results/summary.json")]
+  marmot run examples/my.toml --out results/      # results/summary.json
+  marmot run --list                                # the shipped scenarios")]
     Run(RunArgs),
     /// Check an MITL formula against a timed word or a run of a WTS.
     #[command(after_help = "\
@@ -50,8 +55,17 @@ A word file is JSON (or TOML): {\"prefix\": [{\"props\": [\"green\"], \"time\": 
 \"cycle\": [...], \"period\": 3}; without `cycle` and `period` the word is finite and the
 verdict may be `inconclusive`. Times are numbers or exact strings like \"5/2\".
 
+A WTS file (Def. 2.3; TOML, or JSON with the same keys) gives the labelled states, the
+initial states, the weighted transitions and, optionally, named runs:
+  initial = [\"s0\"]
+  states = { s0 = [\"green\"], s1 = [], s2 = [] }      # state = the propositions that hold
+  transitions = [
+      { from = \"s0\", to = \"s1\", weight = 1.0 },   # weights: numbers or exact \"3/2\"
+      { from = \"s1\", to = \"s0\", weight = 2.0 },   # optional: action = \"...\"
+  ]
+  runs.r1 = { cycle = [\"s0\", \"s1\"] }              # optional prefix = [...], then the cycle
 A run is the name of a run in the WTS file's [runs] table, or inline: 's0 s1 (s2 s1)', the
-parenthesised tail repeating forever.
+parenthesised tail repeating forever. examples/ex2.1.toml is the thesis's Example 2.1.
 
 --batch reads JSON lines {\"id\": \"run-7\", \"formula\": \"...\", \"word\": {...}, \"semantics\": \"strict\"}
 (id and semantics optional) and writes one line per input, JSON by default:
@@ -67,13 +81,13 @@ the predicate does: comparisons (< <= > >= == !=) of arithmetic expressions over
 (+ - * / ^, abs, sqrt, min, max, exp, sin, cos, atan2, ...), joined by && and ||. Marmot's own
 traces (trajectories.csv, traces/*.csv, run.mcap) are such logs.
 
-Examples:
-  marmot check --formula 'F[2,5] green' --word r1.json
+Examples (the files are in examples/):
+  marmot check --formula 'F[2,5] green' --word examples/r1.json
   marmot check -f 'F[10,25] home' --log out/ch7/trajectories.csv --prop 'home=robot1_x1 < -1'
   marmot check -f 'G !fast' --log out/ch7/run.mcap --topic /trajectories --prop 'fast=abs(robot1_u1) > 0.15'
-  marmot check --formula 'G[0,5] green' --wts ex2.1.toml --run 's0 (s1 s2 s1 s0)'
-  marmot check --formula 'G (red -> G[0,2] !red)' --word w2.json --semantics strict --format json
-  marmot check --batch lines.jsonl > verdicts.jsonl")]
+  marmot check --formula 'G[0,5] green' --wts examples/ex2.1.toml --run 's0 (s1 s2 s1 s0)'
+  marmot check --formula 'G (red -> G[0,2] !red)' --word examples/w2.json --semantics strict --format json
+  marmot check --batch examples/lines.jsonl > verdicts.jsonl")]
     Check(CheckArgs),
     /// Parse an MITL formula and print it canonically, in negation normal form, and its size.
     #[command(after_help = "\
@@ -104,9 +118,15 @@ common multiple of theirs; if any word is finite, the result is finite and ends 
 earliest last letter. With --format text the word is printed as JSON in the word format.
 
 Examples:
-  marmot collective --words plan-words.json
-  marmot collective --words words.json --format json --out out/collective")]
+  marmot collective --words examples/plan-words.json
+  marmot collective --words examples/words.json --format json --out out/collective")]
     Collective(CollectiveArgs),
+    /// Write a commented template of a scenario kind, which `marmot run` accepts as it is.
+    #[command(after_help = "\
+Examples:
+  marmot new monitor > my.toml && marmot run my.toml
+  marmot new navigation --output robots.toml")]
+    New(NewArgs),
     /// Run one robot of a tube-nmpc team in this process, over Zenoh (docs/runtime.md).
     #[command(after_help = "\
 The agent loads the whole scenario, simulates its own plant and solves its own DFHOCP; it
@@ -128,6 +148,33 @@ traffic of the deployment under `deployment`. Agent logs and traces go to DIR/ag
 Examples:
   marmot deploy scenarios/thesis/ch4-tube-nmpc.toml --out out/ch4-deployed")]
     Deploy(DeployArgs),
+}
+
+impl Command {
+    /// The command's name, as typed.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Command::Run(_) => "run",
+            Command::Check(_) => "check",
+            Command::Formula(_) => "formula",
+            Command::Translate(_) => "translate",
+            Command::Collective(_) => "collective",
+            Command::Agent(_) => "agent",
+            Command::New(_) => "new",
+            Command::Deploy(_) => "deploy",
+        }
+    }
+}
+
+/// `marmot new`.
+#[derive(Args, Debug)]
+pub struct NewArgs {
+    /// The scenario kind.
+    #[arg(value_parser = clap::builder::PossibleValuesParser::new(crate::scenario::KINDS))]
+    pub kind: String,
+    /// Write the template to this file (never over an existing one) instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 /// `marmot agent`.
@@ -189,6 +236,9 @@ pub struct OutputArgs {
     /// Write summary.json and the command's other files into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write the checked formulas, guarantees and constraint families as JUnit XML here.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
 }
 
 impl OutputArgs {
@@ -203,6 +253,10 @@ impl OutputArgs {
 pub struct RunArgs {
     /// The scenario file; the embedded default scenario when absent.
     pub scenario: Option<PathBuf>,
+    /// List the shipped scenarios (the embedded default and scenarios/ under the working
+    /// directory) with their names, and exit.
+    #[arg(long, conflicts_with = "scenario")]
+    pub list: bool,
     /// Evaluate every formula under this semantics, whatever the file says.
     #[arg(long, value_parser = parse_semantics)]
     pub semantics: Option<Semantics>,
