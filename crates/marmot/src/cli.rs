@@ -83,8 +83,7 @@ traces (trajectories.csv, traces/*.csv, run.mcap) are such logs.
 
 Examples (the files are in examples/):
   marmot check --formula 'F[2,5] green' --word examples/r1.json
-  marmot check -f 'F[10,25] home' --log out/ch7/trajectories.csv --prop 'home=robot1_x1 < -1'
-  marmot check -f 'G !fast' --log out/ch7/run.mcap --topic /trajectories --prop 'fast=abs(robot1_u1) > 0.15'
+  marmot check -f 'F[10,25] home' --log examples/log.csv --prop 'home=robot1_x1 < -1'
   marmot check --formula 'G[0,5] green' --wts examples/ex2.1.toml --run 's0 (s1 s2 s1 s0)'
   marmot check --formula 'G (red -> G[0,2] !red)' --word examples/w2.json --semantics strict --format json
   marmot check --batch examples/lines.jsonl > verdicts.jsonl")]
