@@ -69,11 +69,9 @@ fn refused(file: &str, secs: u64, needles: &[&str]) -> String {
     assert_eq!(o.status.code(), Some(2), "{file}: {err}");
     assert!(!err.contains("panicked"), "{err}");
     assert!(
-        err.contains(&format!("{file}:"))
-            && err
-                .split(&format!("{file}:"))
-                .nth(1)
-                .is_some_and(|r| r.chars().next().is_some_and(|c| c.is_ascii_digit())),
+        err.split(&format!("{file}:"))
+            .skip(1)
+            .any(|r| r.chars().next().is_some_and(|c| c.is_ascii_digit())),
         "not located: {err}"
     );
     for n in needles {
