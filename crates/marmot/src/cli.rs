@@ -279,6 +279,10 @@ pub struct CollectiveArgs {
     /// The words: a JSON or TOML object mapping agent names to words.
     #[arg(long, value_name = "FILE")]
     pub words: PathBuf,
+    /// The most positions the collective word may have (prefix and one
+    /// cycle, the periods' least common multiple).
+    #[arg(long, value_name = "N", default_value_t = mitl::collective::MAX_POSITIONS)]
+    pub max_positions: usize,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
@@ -344,6 +348,10 @@ pub struct FormulaArgs {
     /// Also print the negation normal form.
     #[arg(long)]
     pub nnf: bool,
+    /// The largest negation normal form `--nnf` builds, in nodes (nested
+    /// `<->` double their operands).
+    #[arg(long, value_name = "NODES", default_value_t = 1_000_000)]
+    pub max_nnf_nodes: u64,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -8,13 +8,19 @@ mod common;
 use common::{bad, marmot, run_into, scratch, stderr, stdout, write};
 
 /// `B(x, 0.4)` inside the RoI of `centre` and radius 0.6 (Def. 7.1: the
-/// robot is in a RoI when its whole ball is), over robot1's columns.
-fn inside(name: &str, centre: [f64; 2], radius: f64) -> String {
+/// robot is in a RoI when its whole ball is), over the columns `[x, y]` of
+/// robot1's position.
+fn inside(name: &str, centre: [f64; 2], radius: f64, [x, y]: [&str; 2]) -> String {
     format!(
-        "{name}=sqrt((robot1_x1 - ({}))^2 + (robot1_x2 - ({}))^2) + 0.4 < {radius}",
+        "{name}=sqrt(({x} - ({}))^2 + ({y} - ({}))^2) + 0.4 < {radius}",
         centre[0], centre[1]
     )
 }
+
+/// robot1's position in `trajectories.csv` and the `/trajectories` topic.
+const TRACE: [&str; 2] = ["robot1_x1", "robot1_x2"];
+/// robot1's position in its `foxglove.PoseInFrame` topic (protobuf).
+const POSE: [&str; 2] = ["pose_position_x", "pose_position_y"];
 
 #[test]
 fn a_runs_own_trace_gives_the_verdict_the_run_reports() {
@@ -22,21 +28,27 @@ fn a_runs_own_trace_gives_the_verdict_the_run_reports() {
     let task = &summary["executed_runs"][0];
     assert_eq!(task["robot"], "robot1", "{task}");
     let formula = "G[0,120] !obs && F[10,25] mission13 && F[30,45] mission11";
-    let props = [
-        inside("mission11", [1.75, 0.4], 0.6),
-        inside("mission13", [-1.55, -0.45], 0.6),
-        inside("obs", [0.95, 1.45], 0.5),
-    ];
+    let props = |columns| {
+        [
+            inside("mission11", [1.75, 0.4], 0.6, columns),
+            inside("mission13", [-1.55, -0.45], 0.6, columns),
+            inside("obs", [0.95, 1.45], 0.5, columns),
+        ]
+    };
     let csv = out.join("trajectories.csv").display().to_string();
     let mcap = out.join("run.mcap").display().to_string();
     let logs = [
-        vec!["--log", &csv],
-        vec!["--log", &mcap, "--topic", "/trajectories"],
+        (vec!["--log", &csv], props(TRACE)),
+        (
+            vec!["--log", &mcap, "--topic", "/trajectories"],
+            props(TRACE),
+        ),
+        (vec!["--log", &mcap, "--topic", "/robot1/pose"], props(POSE)),
     ];
-    for log in &logs {
+    for (log, props) in &logs {
         let mut args = vec!["check", "-f", formula, "--format", "json"];
         args.extend(log.iter().copied());
-        for p in &props {
+        for p in props {
             args.extend(["--prop", p.as_str()]);
         }
         let o = marmot(&args);

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bad, json, marmot, marmot_with_input, scratch, stderr, stdout, write};
+use common::{bad, json, marmot, marmot_with_input, root, scratch, stderr, stdout, write};
 
 #[test]
 fn default_scenario_runs_and_meets_the_thesis_verdicts() {
@@ -385,8 +385,25 @@ fn exploding_normal_forms_are_refused() {
         .join(" <-> ");
     let e = bad(&["formula", &chain, "--nnf"]);
     assert!(e.contains("negation normal form would have"), "{e}");
+    assert!(e.contains("--max-nnf-nodes raises it"), "{e}");
+    let small = "(p <-> q) <-> r";
+    let e = bad(&["formula", small, "--nnf", "--max-nnf-nodes", "5"]);
+    assert!(e.contains("the limit is 5"), "{e}");
+    let o = marmot(&["formula", small, "--nnf", "--max-nnf-nodes", "100"]);
+    assert_eq!(o.status.code(), Some(0), "raised");
     let o = marmot(&["formula", &chain]);
     assert_eq!(o.status.code(), Some(0), "without --nnf the chain is fine");
+}
+
+#[test]
+fn the_collective_word_has_a_position_limit() {
+    let words = root().join("examples/plan-words.json");
+    let words = words.to_str().expect("utf-8");
+    let e = bad(&["collective", "--words", words, "--max-positions", "2"]);
+    assert!(e.contains("more than 2 positions"), "{e}");
+    assert!(e.contains("--max-positions raises the limit"), "{e}");
+    let o = marmot(&["collective", "--words", words]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
 #[test]

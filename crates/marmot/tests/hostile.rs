@@ -520,3 +520,20 @@ fn navigation_random_team_sizes_have_limits() {
     );
     refused(&f, 20, &["limit of 9 (random.max_robots"]);
 }
+
+/// A finite bound whose square overflows once failed at the first solve,
+/// without a location; it is refused at the class.
+#[test]
+fn navigation_input_bound_overflowing_the_cost_is_refused_at_its_class() {
+    let f = variant(
+        "huge-bound",
+        NAVIGATION,
+        "input = { bound = 0.15 }",
+        "input = { bound = 1e300 }",
+    );
+    refused(
+        &f,
+        20,
+        &["class nexus", "input bound", "(7.8a)", "too large"],
+    );
+}

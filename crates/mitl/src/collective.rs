@@ -21,7 +21,8 @@ use num_integer::Integer;
 use crate::time::{common_denominator, Time};
 use crate::word::{Letter, TimedWord, WordError};
 
-/// The most collective positions built before giving up.
+/// The most collective positions [`compose`] builds before giving up
+/// ([`compose_within`] takes another limit).
 pub const MAX_POSITIONS: usize = 10_000_000;
 
 /// Why words do not compose.
@@ -67,6 +68,18 @@ pub enum CollectiveError {
 /// assert_eq!(g.cycle().unwrap().letters().len(), 4); // 0, 2, 3, 4
 /// ```
 pub fn compose(words: &[TimedWord]) -> Result<TimedWord, CollectiveError> {
+    compose_within(words, MAX_POSITIONS)
+}
+
+/// [`compose`] with at most `max_positions` positions built, counted per
+/// unrolled word and for the merged word before it is built.
+///
+/// # Errors
+/// As [`compose`], with [`CollectiveError::TooLong`] naming `max_positions`.
+pub fn compose_within(
+    words: &[TimedWord],
+    max_positions: usize,
+) -> Result<TimedWord, CollectiveError> {
     let first = words.first().ok_or(CollectiveError::NoWords)?.start_time();
     for (index, w) in words.iter().enumerate() {
         let time = w.start_time();
@@ -76,14 +89,14 @@ pub fn compose(words: &[TimedWord]) -> Result<TimedWord, CollectiveError> {
     }
     match horizon(words)? {
         Horizon::Finite(end) => {
-            let letters = merge(words, &end, true)?;
+            let letters = merge(words, &end, true, max_positions)?;
             Ok(TimedWord::finite(letters)?)
         }
         Horizon::Lasso { start, period } => {
             let end = start
                 .checked_add(&period)
                 .ok_or(CollectiveError::Overflow)?;
-            let mut prefix = merge(words, &end, false)?;
+            let mut prefix = merge(words, &end, false, max_positions)?;
             let at = prefix.partition_point(|l| l.time < start);
             let cycle = prefix.split_off(at);
             Ok(TimedWord::lasso(prefix, cycle, period)?)
@@ -130,17 +143,22 @@ fn horizon(words: &[TimedWord]) -> Result<Horizon, CollectiveError> {
 
 /// The collective letters at every instant before `end` (or up to it when
 /// `inclusive`), each agent contributing its latest letter.
-fn merge(words: &[TimedWord], end: &Time, inclusive: bool) -> Result<Vec<Letter>, CollectiveError> {
+fn merge(
+    words: &[TimedWord],
+    end: &Time,
+    inclusive: bool,
+    max_positions: usize,
+) -> Result<Vec<Letter>, CollectiveError> {
     let before = |t: &Time| if inclusive { t <= end } else { t < end };
     let streams: Vec<Vec<Letter>> = words
         .iter()
-        .map(|w| letters_while(w, &before))
+        .map(|w| letters_while(w, &before, max_positions))
         .collect::<Result<_, _>>()?;
     let mut instants: Vec<Time> = streams.iter().flatten().map(|l| l.time).collect();
     instants.sort();
     instants.dedup();
-    if instants.len() > MAX_POSITIONS {
-        return Err(CollectiveError::TooLong(MAX_POSITIONS));
+    if instants.len() > max_positions {
+        return Err(CollectiveError::TooLong(max_positions));
     }
     let mut next = vec![0usize; streams.len()];
     let mut out = Vec::with_capacity(instants.len());
@@ -161,6 +179,7 @@ fn merge(words: &[TimedWord], end: &Time, inclusive: bool) -> Result<Vec<Letter>
 fn letters_while(
     word: &TimedWord,
     keep: &dyn Fn(&Time) -> bool,
+    max_positions: usize,
 ) -> Result<Vec<Letter>, CollectiveError> {
     let mut out: Vec<Letter> = word
         .prefix()
@@ -181,8 +200,8 @@ fn letters_while(
             if !keep(&time) {
                 return Ok(out);
             }
-            if out.len() >= MAX_POSITIONS {
-                return Err(CollectiveError::TooLong(MAX_POSITIONS));
+            if out.len() >= max_positions {
+                return Err(CollectiveError::TooLong(max_positions));
             }
             out.push(Letter {
                 props: letter.props.clone(),
@@ -263,5 +282,16 @@ mod tests {
             Err(CollectiveError::StartMismatch { index: 1, .. })
         ));
         assert_eq!(compose(&[]), Err(CollectiveError::NoWords));
+    }
+
+    /// The limit counts positions before they are built: the 7 letters of
+    /// the composed word above pass at 7 and are refused at 6.
+    #[test]
+    fn the_position_limit_is_the_callers() {
+        let a = TimedWord::lasso(vec![l(&["a0"], "0")], vec![l(&["a"], "1")], t("1")).expect("a");
+        let b = TimedWord::lasso(vec![], vec![l(&["b"], "0"), l(&[], "1/2")], t("3/2")).expect("b");
+        let words = [a, b];
+        assert!(compose_within(&words, 7).is_ok());
+        assert_eq!(compose_within(&words, 6), Err(CollectiveError::TooLong(6)));
     }
 }

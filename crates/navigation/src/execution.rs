@@ -782,29 +782,7 @@ fn check_bytes<M: Model>(
     settings: &ExecutionSettings,
     samples: usize,
 ) -> Result<(), NavError> {
-    let outputs = (settings.periods as u64)
-        .saturating_mul(samples as u64)
-        .saturating_add(1);
-    let per_robot: u64 = team
-        .robot_ids()
-        .map(|r| {
-            let c = team.class_of(r);
-            let n = c.model.state_dim() as u64;
-            let m = c.model.input_dim() as u64;
-            let tube = if settings.tube_of(team.robot(r).class).is_some() {
-                // The deviation and the nominal state.
-                8 + 8 * n + 24
-            } else {
-                0
-            };
-            let states = outputs.saturating_mul(8 * n + 24 + tube);
-            let inputs = (settings.periods as u64).saturating_mul(8 * m + 24);
-            let solves =
-                (settings.periods as u64).saturating_mul(std::mem::size_of::<SolveStat>() as u64);
-            states.saturating_add(inputs).saturating_add(solves)
-        })
-        .fold(0u64, u64::saturating_add);
-    let bytes = per_robot.saturating_add(outputs.saturating_mul(8));
+    let bytes = trace_bytes(team, settings, samples);
     if bytes > settings.max_bytes {
         return Err(NavError::Limit {
             what: format!(
@@ -817,6 +795,39 @@ fn check_bytes<M: Model>(
         });
     }
     Ok(())
+}
+
+/// The bytes the trace of [`execute`] holds, counted from the settings
+/// alone: per robot its states (and with a tube the deviation and nominal
+/// states) at every output sample, its input, solve record and published
+/// prediction (`N + 1` positions) per period; and the output times. Each
+/// `Vec` counts its elements and its 24-byte header.
+fn trace_bytes<M: Model>(team: &Team<M>, settings: &ExecutionSettings, samples: usize) -> u64 {
+    let periods = settings.periods as u64;
+    let outputs = periods.saturating_mul(samples as u64).saturating_add(1);
+    let per_robot = |r| {
+        let c = team.class_of(r);
+        let n = c.model.state_dim() as u64;
+        let m = c.model.input_dim() as u64;
+        let tube = if settings.tube_of(team.robot(r).class).is_some() {
+            // The deviation and the nominal state.
+            8 + 8 * n + 24
+        } else {
+            0
+        };
+        let states = outputs.saturating_mul(8 * n + 24 + tube);
+        let inputs = periods.saturating_mul(8 * m + 24);
+        let solves = periods.saturating_mul(std::mem::size_of::<SolveStat>() as u64);
+        let positions = (c.horizon.steps as u64 + 1).saturating_mul(c.position.len() as u64);
+        let predicted = periods.saturating_mul(positions.saturating_mul(8).saturating_add(24));
+        [states, inputs, solves, predicted]
+            .into_iter()
+            .fold(0u64, u64::saturating_add)
+    };
+    team.robot_ids()
+        .map(per_robot)
+        .fold(0u64, u64::saturating_add)
+        .saturating_add(outputs.saturating_mul(8))
 }
 
 #[cfg(test)]
@@ -840,6 +851,37 @@ mod tests {
         )
         .expect("runs");
         (team, exec)
+    }
+
+    /// The bytes a trace holds, counted from what it holds.
+    fn held(exec: &Execution) -> u64 {
+        let rows = |v: &[Vec<f64>]| v.iter().map(|x| 8 * x.len() as u64 + 24).sum::<u64>();
+        let robots: u64 = exec
+            .robots
+            .iter()
+            .map(|r| {
+                rows(&r.states)
+                    + rows(&r.inputs)
+                    + rows(&r.nominal_states)
+                    + rows(&r.predicted)
+                    + 8 * r.deviation.len() as u64
+                    + (r.solves.len() * std::mem::size_of::<SolveStat>()) as u64
+            })
+            .sum();
+        robots + 8 * exec.times.len() as u64
+    }
+
+    #[test]
+    fn the_byte_limit_counts_every_part_of_the_trace() {
+        let (team, exec) = swap(40);
+        let settings = ExecutionSettings::new(40);
+        let counted = trace_bytes(&team, &settings, exec.samples_per_period);
+        let held = held(&exec);
+        assert!(
+            held > 0 && counted >= held,
+            "counted {counted} < held {held}"
+        );
+        assert!(counted < 2 * held, "counted {counted} ≫ held {held}");
     }
 
     #[test]

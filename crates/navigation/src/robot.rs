@@ -11,7 +11,7 @@ use std::collections::BTreeSet;
 use control::nmpc::{Bounds, Dfhocp, DfhocpData, Horizon, SolverSettings};
 use dynamics::Model;
 use mitl::Formula;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use crate::error::NavError;
 use crate::ids::{ClassId, RobotId, RoiId};
@@ -296,7 +296,34 @@ fn check_class<M: Model>(class: &RobotClass<M>, ws: &Workspace) -> Result<(), Na
             class.rest
         ));
     }
-    class.ocp(ws, RoiId(0)).map(|_| ())
+    class.ocp(ws, RoiId(0))?;
+    finite_at_input_bounds(class).or_else(bad)
+}
+
+/// Checks the DFHOCP (7.8) stays in `f64` at the corners `lower` and
+/// `upper` of the input box: the model's step over one sampling period from
+/// the desired state, and the stage cost `‖x‖²_Q + ‖u‖²_R` (7.8a) there,
+/// are finite. A bound like `1e300` is finite, but its square is not, and
+/// the solver would fail on it at the first period.
+fn finite_at_input_bounds<M: Model>(class: &RobotClass<M>) -> Result<(), String> {
+    let substeps = class.horizon.substeps.max(1);
+    let h = class.horizon.step / substeps as f64;
+    for u in [&class.input_bounds.lower, &class.input_bounds.upper] {
+        let mut x = class.rest.clone();
+        for _ in 0..substeps {
+            dynamics::rk4_step(&class.model, 0.0, h, &mut x, u);
+        }
+        let xv = DVector::from_column_slice(&x);
+        let uv = DVector::from_column_slice(u);
+        let cost = (xv.transpose() * &class.q * &xv)[0] + (uv.transpose() * &class.r * &uv)[0];
+        if !(cost.is_finite() && x.iter().all(|v| v.is_finite())) {
+            return Err(format!(
+                "at the input bound u = {u:?} the model's step from the desired state or \
+                 the stage cost (7.8a) is not finite in f64: the input bounds are too large"
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn check_robot<M: Model>(

@@ -3,8 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use anyhow::Context;
-use mitl::collective::compose;
+use mitl::collective::{compose_within, CollectiveError};
 use serde_json::json;
 
 use crate::cli::CollectiveArgs;
@@ -30,8 +29,13 @@ pub fn run(args: &CollectiveArgs) -> anyhow::Result<Report> {
                 .map_err(|e| anyhow::anyhow!("{}: word of `{name}`: {e}", source.name))?,
         );
     }
-    let collective =
-        compose(&words).with_context(|| format!("{}: the words do not compose", source.name))?;
+    let collective = compose_within(&words, args.max_positions).map_err(|e| match e {
+        CollectiveError::TooLong(_) => anyhow::anyhow!(
+            "{}: the words do not compose: {e} (--max-positions raises the limit)",
+            source.name
+        ),
+        e => anyhow::Error::new(e).context(format!("{}: the words do not compose", source.name)),
+    })?;
     let word = word_to_json(&collective);
     let text = serde_json::to_string_pretty(&word)? + "\n";
     let summary = json!({"agents": raw.keys().collect::<Vec<_>>(), "collective_word": word});

@@ -6,9 +6,6 @@ use crate::cli::FormulaArgs;
 use crate::input::formula_text::parse_formula;
 use crate::report::{Answer, Report};
 
-/// The largest negation normal form `--nnf` builds (`↔` doubles its operands).
-const MAX_NNF_NODES: u64 = 1_000_000;
-
 /// Parses the formula and reports its canonical form, atoms and size, and
 /// with `--nnf` its negation normal form.
 pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
@@ -23,9 +20,10 @@ pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
     if args.nnf {
         let nodes = mitl::nnf_size(&formula);
         anyhow::ensure!(
-            nodes <= MAX_NNF_NODES,
+            nodes <= args.max_nnf_nodes,
             "formula: its negation normal form would have {nodes} nodes (nested `<->` double \
-             their operands); the limit is {MAX_NNF_NODES}"
+             their operands); the limit is {} (--max-nnf-nodes raises it)",
+            args.max_nnf_nodes
         );
         let nnf = mitl::nnf(&formula);
         text += &format!("nnf: {nnf}\n");

@@ -1,13 +1,16 @@
 //! Logs as an MCAP topic: the topic's messages, in log-time order, are the
 //! samples; a message's log time (nanoseconds) is its time, exactly; the
-//! top-level numeric fields of the first message are the columns (a field
-//! that is null or absent in a later message reads as NaN). Only JSON
-//! messages are read: Marmot's plot topics in `run.mcap`, and what a JSON
-//! logger writes.
+//! numeric fields of the first message, flattened ([`super::fields`]), are
+//! the columns (a field that is null or absent in a later message reads as
+//! NaN). JSON and protobuf messages are read: Marmot's plot topics and its
+//! Foxglove topics (poses, predicted trajectories) in `run.mcap`, and what
+//! JSON or Foxglove loggers write.
+
+use std::collections::HashMap;
 
 use mitl::Time;
-use serde_json::Value;
 
+use super::fields::Decoder;
 use super::Log;
 use crate::input::location::Located;
 
@@ -19,10 +22,10 @@ impl Log {
     /// errors), at most `max_samples` messages.
     ///
     /// # Errors
-    /// A file that is not MCAP, a topic absent or not JSON-encoded, a
-    /// message that is not a JSON object or has a non-numeric value in a
-    /// column, log times that do not increase, more than `max_samples`
-    /// messages.
+    /// A file that is not MCAP, a topic absent or neither JSON- nor
+    /// protobuf-encoded, a message that does not decode (or is not a JSON
+    /// object), two fields read as one column, log times that do not
+    /// increase, more than `max_samples` messages.
     pub fn from_mcap(
         file: &str,
         bytes: &[u8],
@@ -39,6 +42,7 @@ impl Log {
             rows: Vec::new(),
         };
         let mut topics = std::collections::BTreeSet::new();
+        let mut kept = None;
         for message in stream {
             let message = message.map_err(|e| error(format!("not MCAP: {e}")))?;
             if message.channel.topic != topic {
@@ -51,12 +55,12 @@ impl Log {
                     log.rows.len() + 1
                 ))
             };
-            if message.channel.message_encoding != "json" {
-                return Err(error(format!(
-                    "topic {topic} is `{}`-encoded; only JSON topics are read",
-                    message.channel.message_encoding
-                )));
-            }
+            // Made from the topic's first message, kept for the others.
+            let decoder = match kept.take() {
+                Some(d) => d,
+                None => decoder_of(&message.channel)
+                    .map_err(|e| error(format!("topic {topic}: {e}")))?,
+            };
             if log.rows.len() == max_samples {
                 return Err(at(format!(
                     "more than {max_samples} samples; raise the limit with --max-samples"
@@ -69,30 +73,20 @@ impl Log {
                     "log time {time} s does not increase (the message before is at {before} s)"
                 )));
             }
-            let value: Value =
-                serde_json::from_slice(&message.data).map_err(|e| at(format!("not JSON: {e}")))?;
-            let Value::Object(fields) = value else {
-                return Err(at("not a JSON object".into()));
-            };
+            let fields = decoder.fields(&message.data).map_err(at)?;
             if log.rows.is_empty() {
-                log.columns = fields
-                    .iter()
-                    .filter(|(_, v)| v.is_number() || v.is_null())
-                    .map(|(k, _)| k.clone())
-                    .collect();
+                log.columns = columns(&fields).map_err(at)?;
             }
+            let by_name: HashMap<&str, f64> =
+                fields.iter().map(|(n, v)| (n.as_str(), *v)).collect();
             let row = log
                 .columns
                 .iter()
-                .map(|c| match fields.get(c) {
-                    None | Some(Value::Null) => Ok(f64::NAN),
-                    Some(v) => v
-                        .as_f64()
-                        .ok_or_else(|| at(format!("field `{c}` is {v}, not a number"))),
-                })
-                .collect::<Result<Vec<f64>, Located>>()?;
+                .map(|c| by_name.get(c.as_str()).copied().unwrap_or(f64::NAN))
+                .collect();
             log.times.push(time);
             log.rows.push(row);
+            kept = Some(decoder);
         }
         if log.rows.is_empty() {
             let known: Vec<String> = topics.into_iter().collect();
@@ -103,4 +97,24 @@ impl Log {
         }
         Ok(log)
     }
+}
+
+/// The decoder of `channel`'s messages, from its encoding and schema.
+fn decoder_of(channel: &mcap::Channel) -> Result<Decoder, String> {
+    let schema = channel
+        .schema
+        .as_ref()
+        .map(|s| (s.name.as_str(), s.encoding.as_str(), s.data.as_ref()));
+    Decoder::new(&channel.message_encoding, schema)
+}
+
+/// The columns of a log: the first message's field names, each once.
+fn columns(fields: &[super::fields::Field]) -> Result<Vec<String>, String> {
+    let mut seen = std::collections::HashSet::new();
+    for (name, _) in fields {
+        if !seen.insert(name.as_str()) {
+            return Err(format!("two fields read as the column `{name}`"));
+        }
+    }
+    Ok(fields.iter().map(|(n, _)| n.clone()).collect())
 }

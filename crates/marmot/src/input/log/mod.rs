@@ -5,6 +5,7 @@
 //! (Def. 2.10).
 
 pub mod csv;
+pub mod fields;
 pub mod mcap;
 pub mod word;
 
