@@ -66,10 +66,12 @@ fn formulas() -> Vec<(String, String)> {
     out
 }
 
-/// One agent alone, three families: square grids with the recharge period
-/// growing with the side (the reachable part grows with both); a 20 x 20
-/// grid with growing periods (the clock's range grows); and the untimed
-/// task `G F meet1 && G !obs1` on large grids (thousands of regions).
+/// One agent alone, four families: square grids with the recharge period
+/// growing with the side (the reachable part grows with both), and 300 x 300
+/// with period 20; a 20 x 20 grid with growing periods (the clock's range
+/// grows); the untimed task `G F meet1 && G !obs1` on large grids (up to
+/// 90,000 regions); and `G F[0,100005] g` on a ring of 100,000 states (one
+/// long cycle).
 fn local_cases() -> Vec<Case> {
     let mut out = Vec::new();
     for (side, timed) in [
@@ -93,13 +95,29 @@ fn local_cases() -> Vec<Case> {
             timed: false,
         });
     }
-    for (side, timed) in [(10, true), (30, true), (60, false), (100, false)] {
+    for (side, timed) in [
+        (10, true),
+        (30, true),
+        (60, false),
+        (100, false),
+        (300, false),
+    ] {
         out.push(Case {
             name: format!("local {side}x{side} untimed"),
             problem: single(Grid::new(side, side), &format!("G F meet1 && {}", safe(1))),
             timed,
         });
     }
+    out.push(Case {
+        name: "local 300x300 T=20".into(),
+        problem: single(Grid::new(300, 300), &agent_task(1, 20)),
+        timed: false,
+    });
+    out.push(Case {
+        name: "ring 100000 T=100005".into(),
+        problem: fixtures::ring(100_000, 100_005),
+        timed: false,
+    });
     out
 }
 

@@ -21,16 +21,15 @@
 //! value, so on every cycle each agent completes a transition and time
 //! diverges: accepting lassos are non-Zeno.
 
-use mitl::graph::{Arc, Graph, StateMap};
+use mitl::graph::{Arc, Graph};
 use mitl::tba::automaton::{LocId, Tba};
 use mitl::tba::ticked::{atom_mask, Ticked};
 use mitl::wts::Wts;
 
-use crate::budget::{
-    alloc_bytes, graph_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
-};
-use crate::local::{intern, LocalProduct};
+use crate::budget::{alloc_bytes, graph_bytes, vec_bytes, vec_growth, Budget, Exceeded};
+use crate::local::LocalProduct;
 use crate::scale::{ticks, TickScale};
+use crate::state_index::StateIndex;
 
 /// The team's automaton, compiled to the problem's ticks.
 pub(crate) struct TeamAutomaton<'a> {
@@ -72,8 +71,10 @@ impl<'a> TeamAutomaton<'a> {
 pub struct GlobalProduct {
     /// States and steps, with durations `t_min` in ticks and acceptance marks.
     pub graph: Graph,
-    /// Each state's key: per agent `(q_i, transition, b_i)`, then the team's location and clocks.
-    keys: Vec<Box<[u64]>>,
+    /// Each state's key, `width` words one after another: per agent `(q_i,
+    /// transition, b_i)`, then the team's location and clocks.
+    keys: Vec<u64>,
+    width: usize,
     agents: usize,
 }
 
@@ -112,31 +113,34 @@ impl GlobalProduct {
             offsets,
             team_offset,
         };
-        let mut ids: StateMap<Box<[u64]>, u32> = StateMap::default();
-        let mut keys: Vec<Box<[u64]>> = Vec::new();
+        let width = explorer.width();
+        let mut keys = StateIndex::new(width);
         let mut graph = Graph::default();
         // The local products read throughout, and the bytes owned by the
-        // stored keys (two copies each) and arc lists.
+        // arc lists.
         let fixed: usize = locals.iter().map(|l| graph_bytes(&l.graph)).sum();
         let mut heap = 0usize;
         let mut fanout = 1;
         for k in explorer.initial() {
-            let id = intern(&mut ids, &mut keys, k);
+            let id = keys.intern(&k);
             if !graph.initial.contains(&id) {
                 graph.initial.push(id);
             }
         }
+        let (mut steps, mut here) = (Steps::default(), Vec::with_capacity(width));
         let mut next = 0;
         while next < keys.len() {
-            let mut arcs = Vec::new();
-            for (k, delay, marks) in explorer.successors(&keys[next]) {
-                let before = keys.len();
-                let key = alloc_bytes(vec_bytes::<u64>(k.len()));
-                let to = intern(&mut ids, &mut keys, k);
-                if keys.len() > before {
-                    heap += 2 * key;
-                }
-                arcs.push(Arc { to, delay, marks });
+            here.clear();
+            here.extend_from_slice(keys.key(next as u32));
+            explorer.successors(&here, &mut steps);
+            let mut arcs = Vec::with_capacity(steps.marks.len());
+            for (k, &marks) in steps.keys.chunks_exact(width).zip(&steps.marks) {
+                let to = keys.intern(k);
+                arcs.push(Arc {
+                    to,
+                    delay: steps.t_min,
+                    marks,
+                });
             }
             if keys.len() > budget.max_states {
                 return Err(Exceeded::States(budget.max_states));
@@ -147,13 +151,8 @@ impl GlobalProduct {
             next += 1;
             // What is stored, and the growth of the next expansion (at most
             // `fanout` new states, one arc list).
-            let held = fixed
-                + table_bytes::<Box<[u64]>, u32>(ids.capacity())
-                + vec_bytes::<Box<[u64]>>(keys.capacity())
-                + vec_bytes::<Vec<Arc>>(graph.succ.capacity())
-                + heap;
-            let growth = table_growth::<Box<[u64]>, u32>(ids.len(), ids.capacity(), fanout)
-                + vec_growth::<Box<[u64]>>(keys.len(), keys.capacity(), fanout)
+            let held = fixed + keys.bytes() + vec_bytes::<Vec<Arc>>(graph.succ.capacity()) + heap;
+            let growth = keys.growth(fanout)
                 + vec_growth::<Vec<Arc>>(graph.succ.len(), graph.succ.capacity(), 1);
             if held + growth > budget.max_bytes {
                 return Err(Exceeded::Bytes {
@@ -167,14 +166,20 @@ impl GlobalProduct {
         }
         Ok(GlobalProduct {
             graph,
-            keys,
+            keys: keys.into_words(),
+            width,
             agents: locals.len(),
         })
     }
 
+    /// State `v`'s key.
+    fn key(&self, v: u32) -> &[u64] {
+        &self.keys[v as usize * self.width..(v as usize + 1) * self.width]
+    }
+
     /// Agent `i`'s part of state `v`.
     pub fn agent(&self, v: u32, i: usize) -> AgentPart {
-        let k = &self.keys[v as usize];
+        let k = self.key(v);
         AgentPart {
             state: k[3 * i] as u32,
             arc: k[3 * i + 1] as usize,
@@ -189,13 +194,11 @@ impl GlobalProduct {
 
     /// The product over `graph`, whose vertex `b` is this product's state `states[b]`.
     pub(crate) fn with_states(&self, graph: Graph, states: &[u32]) -> GlobalProduct {
-        let keys = states
-            .iter()
-            .map(|&s| self.keys[s as usize].clone())
-            .collect();
+        let keys = states.iter().flat_map(|&s| self.key(s)).copied().collect();
         GlobalProduct {
             graph,
             keys,
+            width: self.width,
             agents: self.agents,
         }
     }
@@ -209,35 +212,56 @@ struct Explorer<'a, 'b> {
     team_offset: u32,
 }
 
+/// The steps from one global state, in buffers reused from state to state:
+/// the successors' keys one after another, the marks of each step, and
+/// their common duration `t_min`.
+#[derive(Default)]
+struct Steps {
+    keys: Vec<u64>,
+    marks: Vec<u64>,
+    t_min: u64,
+    /// The agents' parts of the successors before their choices.
+    base: Vec<u64>,
+    /// The live transitions of the arriving agents, one after another.
+    choices: Vec<u64>,
+    /// Per arriving agent: its index and the range of its choices.
+    arriving: Vec<(usize, std::ops::Range<usize>)>,
+    /// The choice of each arriving agent in the combination being written.
+    odometer: Vec<usize>,
+    /// The team's parts of the successors (location, clocks), one after another.
+    teams: Vec<u64>,
+    team_marks: Vec<u64>,
+    fired: Vec<u64>,
+}
+
 impl Explorer<'_, '_> {
-    /// The live transitions of agent `i` from local state `v`.
-    fn choices(&self, i: usize, v: u32) -> Vec<u64> {
+    /// The words of a state's key.
+    fn width(&self) -> usize {
+        3 * self.locals.len() + self.team.map_or(0, |t| 1 + t.tba.clocks().len())
+    }
+
+    /// Appends the live transitions of agent `i` from local state `v` to `out`.
+    fn push_choices(&self, i: usize, v: u32, out: &mut Vec<u64>) {
         let local = self.locals[i];
-        local.graph.succ[v as usize]
-            .iter()
-            .enumerate()
-            .filter(|(_, a)| local.is_live(a.to))
-            .map(|(k, _)| k as u64)
-            .collect()
+        let arcs = local.graph.succ[v as usize].iter().enumerate();
+        out.extend(
+            arcs.filter(|(_, a)| local.is_live(a.to))
+                .map(|(k, _)| k as u64),
+        );
     }
 
     /// Initial states: every live initial local state of every agent with
     /// each first transition, `b = 0`, the team in an initial location with
     /// clocks 0.
-    fn initial(&self) -> Vec<Box<[u64]>> {
+    fn initial(&self) -> Vec<Vec<u64>> {
         let mut partial: Vec<Vec<u64>> = vec![Vec::new()];
         for (i, local) in self.locals.iter().enumerate() {
-            let options: Vec<[u64; 3]> = local
-                .graph
-                .initial
-                .iter()
-                .filter(|&&v| local.is_live(v))
-                .flat_map(|&v| {
-                    self.choices(i, v)
-                        .into_iter()
-                        .map(move |a| [u64::from(v), a, 0])
-                })
-                .collect();
+            let mut options: Vec<[u64; 3]> = Vec::new();
+            for &v in local.graph.initial.iter().filter(|&&v| local.is_live(v)) {
+                let mut arcs = Vec::new();
+                self.push_choices(i, v, &mut arcs);
+                options.extend(arcs.into_iter().map(|a| [u64::from(v), a, 0]));
+            }
             partial = partial
                 .iter()
                 .flat_map(|p| options.iter().map(move |o| [p.as_slice(), o].concat()))
@@ -254,85 +278,99 @@ impl Explorer<'_, '_> {
         };
         partial
             .iter()
-            .flat_map(|p| {
-                team_starts
-                    .iter()
-                    .map(move |t| [p.as_slice(), t].concat().into_boxed_slice())
-            })
+            .flat_map(|p| team_starts.iter().map(move |t| [p.as_slice(), t].concat()))
             .collect()
     }
 
-    /// The steps from `key`: `(successor key, t_min in ticks, marks)`.
-    fn successors(&self, key: &[u64]) -> Vec<(Box<[u64]>, u64, u64)> {
+    /// The steps from `key` into `steps`: every combination of the arriving
+    /// agents' next transitions (the first agent's choice varying slowest),
+    /// each with every enabled team edge.
+    fn successors(&self, key: &[u64], steps: &mut Steps) {
         let n = self.locals.len();
-        let remaining = |i: usize| {
-            let local = self.locals[i];
-            local.graph.succ[key[3 * i] as usize][key[3 * i + 1] as usize].delay - key[3 * i + 2]
-        };
+        let arc =
+            |i: usize| self.locals[i].graph.succ[key[3 * i] as usize][key[3 * i + 1] as usize];
+        let remaining = |i: usize| arc(i).delay - key[3 * i + 2];
         let t_min = (0..n).map(remaining).min().unwrap_or(0);
+        steps.t_min = t_min;
+        steps.keys.clear();
+        steps.marks.clear();
+        steps.base.clear();
+        steps.base.extend_from_slice(&key[..3 * n]);
+        steps.choices.clear();
+        steps.arriving.clear();
         let mut agent_marks = 0u64;
-        let mut base: Vec<u64> = key[..3 * n].to_vec();
-        let mut arriving = Vec::new();
         for i in 0..n {
             if remaining(i) == t_min {
-                let local = self.locals[i];
-                let arc = local.graph.succ[key[3 * i] as usize][key[3 * i + 1] as usize];
-                agent_marks |= arc.marks << self.offsets[i];
-                base[3 * i] = u64::from(arc.to);
-                base[3 * i + 2] = 0;
-                arriving.push((i, self.choices(i, arc.to)));
+                let a = arc(i);
+                agent_marks |= a.marks << self.offsets[i];
+                steps.base[3 * i] = u64::from(a.to);
+                steps.base[3 * i + 2] = 0;
+                let start = steps.choices.len();
+                self.push_choices(i, a.to, &mut steps.choices);
+                steps.arriving.push((i, start..steps.choices.len()));
             } else {
-                base[3 * i + 2] += t_min;
+                steps.base[3 * i + 2] += t_min;
             }
         }
-        let mut agents: Vec<Vec<u64>> = vec![base];
-        for (i, options) in &arriving {
-            agents = agents
-                .iter()
-                .flat_map(|b| {
-                    options.iter().map(move |&a| {
-                        let mut c = b.clone();
-                        c[3 * i + 1] = a;
-                        c
-                    })
-                })
-                .collect();
+        if steps.arriving.iter().any(|(_, r)| r.is_empty()) {
+            return;
         }
-        let teams: Vec<(Vec<u64>, u64)> = match self.team {
-            None => vec![(Vec::new(), 0)],
-            Some(team) => self.team_steps(team, key, t_min),
-        };
-        let mut out = Vec::with_capacity(agents.len() * teams.len());
-        for a in &agents {
-            for (t, team_marks) in &teams {
-                let k: Box<[u64]> = a.iter().chain(t).copied().collect();
-                out.push((k, t_min, agent_marks | team_marks));
+        steps.teams.clear();
+        steps.team_marks.clear();
+        match self.team {
+            None => steps.team_marks.push(0),
+            Some(team) => self.team_steps(team, key, steps),
+        }
+        let team_width = self.width() - 3 * n;
+        steps.odometer.clear();
+        steps.odometer.resize(steps.arriving.len(), 0);
+        loop {
+            for (&(i, ref range), &k) in steps.arriving.iter().zip(&steps.odometer) {
+                steps.base[3 * i + 1] = steps.choices[range.start + k];
+            }
+            for (t, &marks) in steps.team_marks.iter().enumerate() {
+                steps.keys.extend_from_slice(&steps.base);
+                steps
+                    .keys
+                    .extend_from_slice(&steps.teams[t * team_width..(t + 1) * team_width]);
+                steps.marks.push(agent_marks | marks);
+            }
+            // The next combination, the last arriving agent's choice fastest.
+            let mut j = steps.odometer.len();
+            loop {
+                if j == 0 {
+                    return;
+                }
+                j -= 1;
+                steps.odometer[j] += 1;
+                if steps.odometer[j] < steps.arriving[j].1.len() {
+                    break;
+                }
+                steps.odometer[j] = 0;
             }
         }
-        out
     }
 
     /// The team edges enabled on the collective letter of `key`, each with
-    /// the team's next location and clocks (advanced by `t_min`) and marks.
-    fn team_steps(
-        &self,
-        team: &TeamAutomaton<'_>,
-        key: &[u64],
-        t_min: u64,
-    ) -> Vec<(Vec<u64>, u64)> {
+    /// the team's next location and clocks (advanced by `t_min`) appended to
+    /// `steps.teams` and its marks to `steps.team_marks`.
+    fn team_steps(&self, team: &TeamAutomaton<'_>, key: &[u64], steps: &mut Steps) {
         let n = self.locals.len();
         let letter = (0..n).fold(0, |m, i| m | team.letters[i][key[3 * i] as usize]);
         let loc = LocId(key[3 * n] as u32);
         let clocks = &key[3 * n + 1..];
-        team.ticked.by_source[loc.index()]
-            .iter()
-            .filter_map(|edge| {
-                let v = team
-                    .ticked
-                    .step(loc, edge, letter, clocks, (t_min, team.cap))?;
-                let next = [vec![u64::from(edge.target.0)], v].concat();
-                Some((next, edge.marks << self.team_offset))
-            })
-            .collect()
+        for edge in &team.ticked.by_source[loc.index()] {
+            if !team
+                .ticked
+                .fire_into(loc, edge, letter, clocks, &mut steps.fired)
+            {
+                continue;
+            }
+            team.ticked
+                .elapse(edge.target, &mut steps.fired, (steps.t_min, team.cap));
+            steps.teams.push(u64::from(edge.target.0));
+            steps.teams.extend_from_slice(&steps.fired);
+            steps.team_marks.push(edge.marks << self.team_offset);
+        }
     }
 }

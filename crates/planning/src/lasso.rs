@@ -19,9 +19,23 @@
 //! vertices, index): every closed walk has exactly one such vertex, and
 //! entering the walk there is cheapest, so cycle states at earlier vertices
 //! are pruned without losing the optimum. The search is A*: a cycle state's
-//! priority adds the longest distance to an arc of a set it still misses, a
-//! consistent lower bound (see `set_distances`). The work is proportional to the
-//! search states cheaper than the optimum.
+//! priority adds a consistent lower bound on the rest of its cycle, from two
+//! distances per acceptance set inside the components (`CycleBounds`): to
+//! an arc of each set it still misses and from there back to the anchor, and
+//! back to the anchor at all by the triangle inequality. The bound depends
+//! on the anchor, so an anchor whose cheapest conceivable lasso costs more
+//! than the optimum starts no cycle, and a cycle that strays from its way
+//! back is not expanded: on one cycle of `n` vertices (a ring) the bound is
+//! exact and the search expands `O(n)` states.
+//!
+//! # Work
+//! The work is proportional to the search states cheaper than the optimum
+//! (by cost plus bound), `O(A log V)` beyond them. No bound makes this
+//! linear in every graph: with every arc in the set and the initial vertex
+//! joined to all others by arcs of duration 0, the optimum is a
+//! minimum-weight cycle, for which no algorithm near-linear in the arcs is
+//! known (in weighted directed graphs it is as hard as all-pairs shortest
+//! paths); the search can then expand up to one cycle search per anchor.
 //!
 //! The prefix states need no search of their own: their costs are `den`
 //! times the shortest durations from the initial vertices, which the order
@@ -37,7 +51,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use mitl::graph::{accepting_components, tarjan, Graph, StateMap};
+use mitl::graph::{accepting_components, tarjan, Arc, Graph, StateMap};
 
 use crate::budget::{
     graph_bytes, table_bytes, table_growth, vec_bytes, vec_growth, Budget, Exceeded,
@@ -162,10 +176,12 @@ impl CycleTable {
 ///
 /// # Complexity
 /// `O(A log V)` for the `A` arcs (Tarjan's components, the shortest
-/// durations and the bounds, one pass each), plus `O(C log C)` for the `C`
-/// cycle states cheaper than the optimum; at most `|V|² · 2^k` of those for
-/// `k` acceptance sets, far fewer in practice. The state limit counts the
-/// prefix states settled and the cycle states stored.
+/// durations and `2k` passes for the bounds of `k` acceptance sets), plus
+/// `O(k · C log C)` for the `C` cycle states whose cost plus bound is below
+/// the optimum (and their arcs); at most `|V|² · 2^k` of those (see the
+/// module docs), `O(V)` on a ring and far fewer than `|V|²` in the
+/// benchmarks. The state limit counts the prefix states settled and the
+/// cycle states stored.
 pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Search {
     let comp = tarjan(graph);
     let accepting = accepting_components(graph, &comp, full);
@@ -173,20 +189,13 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Se
         return Search::Empty;
     }
     let prefix = shortest_paths(graph);
-    let to_sets = set_distances(graph, full);
+    let bounds = CycleBounds::new(graph, &comp, full);
     // The graph and the tables above, held throughout the search.
     let fixed = graph_bytes(graph)
-        + vec_bytes::<u64>(graph.num_vertices()) * (1 + to_sets.len())
+        + vec_bytes::<usize>(comp.len())
+        + bounds.bytes()
         + prefix.bytes()
         + vec_bytes::<bool>(accepting.len());
-    let estimate = |at: u32, mask: u64| -> Option<u128> {
-        to_sets
-            .iter()
-            .filter(|(set, _)| mask & set == 0)
-            .map(|(_, d)| d[at as usize])
-            .try_fold(0, |m: u64, d| (d != u64::MAX).then_some(m.max(d)))
-            .map(|d| beta.of(0, d))
-    };
     let mut cycles = CycleTable::default();
     let mut heap: BinaryHeap<Reverse<(u128, u128, Node)>> = BinaryHeap::new();
     // Prefix states are settled in the order of `prefix.settled`, merged
@@ -228,11 +237,11 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Se
             beta,
             |next, arc, step| {
                 let c = cost + step;
-                let Node::Cycle { at, mask, .. } = next else {
+                let Node::Cycle { at, mask, anchor } = next else {
                     return;
                 };
                 if cycles.cost(next).is_none_or(|old| c < old) {
-                    if let Some(h) = estimate(at, mask) {
+                    if let Some(h) = bounds.remaining(at, mask, anchor).map(|d| beta.of(0, d)) {
                         cycles.insert(next, c, (node, arc));
                         heap.push(Reverse((c + h, c, next)));
                     }
@@ -314,49 +323,117 @@ fn cycle_moves(
     }
 }
 
-/// For each acceptance set of `full`, its bit and the shortest duration from
-/// each vertex to the end of an arc meeting it (`u64::MAX`: never). The
-/// largest of these over the sets a cycle state still misses is a lower
-/// bound on the rest of its cycle, and a consistent one (each arc lowers it
-/// by at most its duration), so the search stays exact as an A* search.
-fn set_distances(graph: &Graph, full: u64) -> Vec<(u64, Vec<u64>)> {
-    let pred = predecessors(graph);
-    (0..64)
-        .map(|k| 1u64 << k)
-        .filter(|set| full & set != 0)
-        .map(|set| {
-            let mut dist = vec![u64::MAX; graph.num_vertices()];
-            let mut heap = BinaryHeap::new();
-            for (v, arcs) in graph.succ.iter().enumerate() {
-                if let Some(d) = arcs
-                    .iter()
-                    .filter(|a| a.marks & set != 0)
-                    .map(|a| a.delay)
-                    .min()
-                {
-                    dist[v] = d;
-                    heap.push(Reverse((d, v as u32)));
-                }
-            }
-            while let Some(Reverse((d, v))) = heap.pop() {
-                if d > dist[v as usize] {
-                    continue;
-                }
-                for &(u, delay) in pred.of(v) {
-                    let nd = d.saturating_add(delay);
-                    if nd < dist[u as usize] {
-                        dist[u as usize] = nd;
-                        heap.push(Reverse((nd, u)));
-                    }
-                }
-            }
-            (set, dist)
-        })
-        .collect()
+/// The distances of one acceptance set along the arcs inside components
+/// (the only arcs a cycle takes), `u64::MAX` where none.
+struct SetDistances {
+    /// The set's bit.
+    set: u64,
+    /// From each vertex to the end of an arc of the set in its component.
+    to: Vec<u64>,
+    /// From the end of an arc of the set in its component to each vertex.
+    from: Vec<u64>,
 }
 
-/// The arcs into each vertex, `(source, delay)`, in one array: those into
-/// `v` are `arcs[start[v]..start[v + 1]]`.
+/// Lower bounds on the rest of a cycle, from the distances of each
+/// acceptance set of `full` (two Dijkstra passes per set, `O(A log V)`).
+struct CycleBounds(Vec<SetDistances>);
+
+impl CycleBounds {
+    fn new(graph: &Graph, comp: &[usize], full: u64) -> CycleBounds {
+        let inside = |v: u32, a: &Arc| comp[a.to as usize] == comp[v as usize];
+        let pred = predecessors(graph, comp);
+        let sets = (0..64)
+            .map(|k| 1u64 << k)
+            .filter(|set| full & set != 0)
+            .map(|set| {
+                let meets = |v: u32, a: &Arc| a.marks & set != 0 && inside(v, a);
+                let tails = graph.succ.iter().zip(0..).filter_map(|(arcs, v)| {
+                    let d = arcs.iter().filter(|a| meets(v, a)).map(|a| a.delay).min()?;
+                    Some((v, d))
+                });
+                let to = nearest(graph.num_vertices(), tails, |v| pred.of(v).iter().copied());
+                let heads = graph.succ.iter().zip(0..).flat_map(|(arcs, v)| {
+                    arcs.iter().filter(move |a| meets(v, a)).map(|a| (a.to, 0))
+                });
+                let from = nearest(graph.num_vertices(), heads, |v| {
+                    graph.succ[v as usize]
+                        .iter()
+                        .filter(move |a| inside(v, a))
+                        .map(|a| (a.to, a.delay))
+                });
+                SetDistances { set, to, from }
+            })
+            .collect();
+        CycleBounds(sets)
+    }
+
+    /// A lower bound on the ticks that complete the cycle state `(at, mask,
+    /// anchor)` (`None`: no completion), the largest of, per set: through
+    /// an arc of the set still missing, then back to the anchor (`to[at] +
+    /// from[anchor]`), and back to the anchor at all, by the triangle
+    /// inequality (`from[anchor] − from[at]`, `to[at] − to[anchor]`).
+    /// Consistent (each arc lowers it by at most its duration: meeting a set
+    /// trades `to[at] ≤ delay` for `from[anchor] − from[head] = from[anchor]`),
+    /// so the search stays exact as an A* search.
+    fn remaining(&self, at: u32, mask: u64, anchor: u32) -> Option<u64> {
+        let (at, anchor) = (at as usize, anchor as usize);
+        self.0.iter().try_fold(0u64, |bound, s| {
+            let back = (s.from[anchor].saturating_sub(s.from[at]))
+                .max(s.to[at].saturating_sub(s.to[anchor]));
+            let through = if mask & s.set == 0 {
+                if s.to[at] == u64::MAX || s.from[anchor] == u64::MAX {
+                    return None;
+                }
+                s.to[at].saturating_add(s.from[anchor])
+            } else {
+                0
+            };
+            Some(bound.max(back).max(through))
+        })
+    }
+
+    /// The bytes of its arrays.
+    fn bytes(&self) -> usize {
+        self.0
+            .iter()
+            .map(|s| vec_bytes::<u64>(s.to.capacity()) + vec_bytes::<u64>(s.from.capacity()))
+            .sum()
+    }
+}
+
+/// The shortest durations from the `sources` (vertex, starting duration)
+/// over the arcs `next(v)` yields as (vertex, duration): Dijkstra's
+/// algorithm, `u64::MAX` where unreachable.
+fn nearest<I: IntoIterator<Item = (u32, u64)>>(
+    n: usize,
+    sources: impl Iterator<Item = (u32, u64)>,
+    next: impl Fn(u32) -> I,
+) -> Vec<u64> {
+    let mut dist = vec![u64::MAX; n];
+    let mut heap = BinaryHeap::new();
+    for (v, d) in sources {
+        if d < dist[v as usize] {
+            dist[v as usize] = d;
+            heap.push(Reverse((d, v)));
+        }
+    }
+    while let Some(Reverse((d, v))) = heap.pop() {
+        if d > dist[v as usize] {
+            continue;
+        }
+        for (u, delay) in next(v) {
+            let nd = d.saturating_add(delay);
+            if nd < dist[u as usize] {
+                dist[u as usize] = nd;
+                heap.push(Reverse((nd, u)));
+            }
+        }
+    }
+    dist
+}
+
+/// The arcs into each vertex from its own component, `(source, delay)`, in
+/// one array: those into `v` are `arcs[start[v]..start[v + 1]]`.
 struct Predecessors {
     start: Vec<usize>,
     arcs: Vec<(u32, u64)>,
@@ -368,12 +445,16 @@ impl Predecessors {
     }
 }
 
-/// The reverse of `graph`, by counting sort on the arcs' targets.
-fn predecessors(graph: &Graph) -> Predecessors {
+/// The reverse of the arcs inside `graph`'s components `comp`, by counting
+/// sort on the arcs' targets.
+fn predecessors(graph: &Graph, comp: &[usize]) -> Predecessors {
     let n = graph.num_vertices();
+    let inside = |v: usize, a: &Arc| comp[a.to as usize] == comp[v];
     let mut start = vec![0usize; n + 1];
-    for a in graph.succ.iter().flatten() {
-        start[a.to as usize + 1] += 1;
+    for (v, out) in graph.succ.iter().enumerate() {
+        for a in out.iter().filter(|a| inside(v, a)) {
+            start[a.to as usize + 1] += 1;
+        }
     }
     for v in 0..n {
         start[v + 1] += start[v];
@@ -381,7 +462,7 @@ fn predecessors(graph: &Graph) -> Predecessors {
     let mut fill = start.clone();
     let mut arcs = vec![(0u32, 0u64); start[n]];
     for (v, out) in graph.succ.iter().enumerate() {
-        for a in out {
+        for a in out.iter().filter(|a| inside(v, a)) {
             arcs[fill[a.to as usize]] = (v as u32, a.delay);
             fill[a.to as usize] += 1;
         }
@@ -636,10 +717,18 @@ mod tests {
 
     /// The search as one best-first search over prefix and cycle states in
     /// a single heap, every state in a hash map (the version before the
-    /// prefix states were settled by [`shortest_paths`]): the reference for
-    /// the very lasso chosen, ties included. Returns the lasso's arcs and
-    /// the states expanded.
-    fn one_heap_search(g: &Graph, full: u64, beta: Cost) -> Option<(Vec<(u32, usize)>, usize)> {
+    /// prefix states were settled by [`shortest_paths`]), with the bound
+    /// `remaining(at, mask, anchor)` on the rest of a cycle: with
+    /// [`CycleBounds::remaining`], the reference for the very lasso chosen,
+    /// ties included; with none (`Some(0)`), the search before A*, the
+    /// reference for the optimum. Returns the lasso's arcs, the states
+    /// expanded and the lasso's cost.
+    fn one_heap_search(
+        g: &Graph,
+        full: u64,
+        beta: Cost,
+        remaining: impl Fn(u32, u64, u32) -> Option<u64>,
+    ) -> Option<(Vec<(u32, usize)>, usize, u128)> {
         use std::collections::HashMap;
         let comp = tarjan(g);
         let accepting = accepting_components(g, &comp, full);
@@ -659,15 +748,9 @@ mod tests {
                 }
             }
         }
-        let to_sets = set_distances(g, full);
         let estimate = |node: Node| match node {
             Node::Prefix(_) => Some(0),
-            Node::Cycle { at, mask, .. } => to_sets
-                .iter()
-                .filter(|(set, _)| mask & set == 0)
-                .map(|(_, d)| d[at as usize])
-                .try_fold(0, |m: u64, d| (d != u64::MAX).then_some(m.max(d)))
-                .map(|d| beta.of(0, d)),
+            Node::Cycle { at, mask, anchor } => remaining(at, mask, anchor).map(|d| beta.of(0, d)),
         };
         let after = |w: u32, a: u32| (order[w as usize], w) >= (order[a as usize], a);
         let mut best: HashMap<Node, u128> = HashMap::new();
@@ -693,7 +776,7 @@ mod tests {
                         n = p;
                     }
                     arcs.reverse();
-                    return Some((arcs, expanded));
+                    return Some((arcs, expanded, cost));
                 }
             }
             let from = node_vertex(node);
@@ -742,6 +825,25 @@ mod tests {
         None
     }
 
+    /// Random graphs of up to `max_n` vertices with few distinct delays (0
+    /// included) and marks of 2 sets: many ties.
+    fn random_graph(next: &mut impl FnMut(u64) -> u64, max_n: u64) -> (Graph, Cost) {
+        let n = 1 + next(max_n) as usize;
+        let arcs: Vec<(u32, u32, u64, u64)> = (0..next(4 * n as u64 + 1))
+            .map(|_| {
+                let (a, b) = (next(n as u64) as u32, next(n as u64) as u32);
+                (a, b, next(3), next(4))
+            })
+            .collect();
+        let mut g = graph(n, &arcs);
+        g.initial = (0..1 + next(2)).map(|_| next(n as u64) as u32).collect();
+        let beta = Cost {
+            num: 1 + next(3),
+            den: 1 + next(3),
+        };
+        (g, beta)
+    }
+
     #[test]
     fn chooses_the_lasso_of_one_heap_search_ties_included() {
         let mut seed = 0x0DDB_1A5E_5BAD_5EEDu64;
@@ -752,34 +854,26 @@ mod tests {
             seed % m
         };
         let mut found = 0;
-        for _ in 0..400 {
-            let n = 1 + next(12) as usize;
-            // Few distinct delays (0 included) and marks: many ties.
-            let arcs: Vec<(u32, u32, u64, u64)> = (0..next(4 * n as u64 + 1))
-                .map(|_| {
-                    let (a, b) = (next(n as u64) as u32, next(n as u64) as u32);
-                    (a, b, next(3), next(4))
-                })
-                .collect();
-            let mut g = graph(n, &arcs);
-            g.initial = (0..1 + next(2)).map(|_| next(n as u64) as u32).collect();
-            let beta = Cost {
-                num: 1 + next(3),
-                den: 1 + next(3),
-            };
-            let reference = one_heap_search(&g, 0b11, beta);
+        for round in 0..600 {
+            let (g, beta) = random_graph(&mut next, if round < 400 { 12 } else { 40 });
+            let bounds = CycleBounds::new(&g, &tarjan(&g), 0b11);
+            let reference = one_heap_search(&g, 0b11, beta, |w, m, a| bounds.remaining(w, m, a));
+            let plain = one_heap_search(&g, 0b11, beta, |_, _, _| Some(0));
             match optimal_lasso(&g, 0b11, beta, states(100_000)) {
                 Search::Found(l, expanded) => {
                     let path: Vec<(u32, usize)> =
                         l.prefix.iter().chain(&l.cycle).copied().collect();
-                    assert_eq!(reference, Some((path, expanded)), "{arcs:?}");
+                    let cost = beta.of(l.prefix_ticks, l.cycle_ticks);
+                    assert_eq!(reference, Some((path, expanded, cost)), "{g:?}");
+                    assert_eq!(plain.map(|p| p.2), Some(cost), "{g:?}");
+                    check_lasso(&g, &l, 0b11);
                     found += 1;
                 }
-                Search::Empty => assert_eq!(reference, None, "{arcs:?}"),
+                Search::Empty => assert_eq!((reference, plain), (None, None), "{g:?}"),
                 Search::Exhausted(_) => panic!("tiny graph exhausted the search"),
             }
         }
-        assert!(found > 50, "only {found} graphs with a lasso");
+        assert!(found > 100, "only {found} graphs with a lasso");
     }
 
     /// The lasso is a real path: it starts initially, its arcs chain, the cycle closes and meets every set.

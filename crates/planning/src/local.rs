@@ -382,20 +382,6 @@ fn key(pi: u32, loc: LocId, clocks: &[u64]) -> Box<[u64]> {
         .collect()
 }
 
-pub(crate) fn intern(
-    ids: &mut StateMap<Box<[u64]>, u32>,
-    keys: &mut Vec<Box<[u64]>>,
-    k: Box<[u64]>,
-) -> u32 {
-    if let Some(&id) = ids.get(&k) {
-        return id;
-    }
-    let id = keys.len() as u32;
-    ids.insert(k.clone(), id);
-    keys.push(k);
-    id
-}
-
 #[cfg(test)]
 mod tests {
     use std::collections::{BTreeMap, VecDeque};

@@ -83,6 +83,11 @@ impl StateIndex {
         id
     }
 
+    /// The keys one after another, numbered as interned (the table dropped).
+    pub(crate) fn into_words(self) -> Vec<u64> {
+        self.words
+    }
+
     fn hash(&self, key: &[u64]) -> u64 {
         hash_words(&self.build, key)
     }
