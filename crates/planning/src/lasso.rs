@@ -113,59 +113,52 @@ enum Node {
 type CycleKey = (u32, u64, u32);
 
 /// The cycle search states stored, with their best cost and the move that
-/// reached them (few of the `|V|² · 2^k` are met, so in hash tables; the
+/// reached them, in one hash table (few of the `|V|² · 2^k` are met; the
 /// prefix states are [`ShortestPaths`]).
 #[derive(Default)]
-struct CycleTable {
-    cost: StateMap<CycleKey, u128>,
-    parent: StateMap<CycleKey, (Node, usize)>,
-}
+struct CycleTable(StateMap<CycleKey, (u128, (Node, usize))>);
 
 impl CycleTable {
     /// The cycle states stored.
     fn len(&self) -> usize {
-        self.cost.len()
+        self.0.len()
+    }
+
+    /// The best cost found for the cycle state `node` and the state and arc
+    /// it was reached from, if it was reached.
+    fn get(&self, node: Node) -> Option<(u128, (Node, usize))> {
+        match node {
+            Node::Prefix(_) => None,
+            Node::Cycle { at, mask, anchor } => self.0.get(&(at, mask, anchor)).copied(),
+        }
     }
 
     /// The best cost found for the cycle state `node`, if it was reached.
     fn cost(&self, node: Node) -> Option<u128> {
-        match node {
-            Node::Prefix(_) => None,
-            Node::Cycle { at, mask, anchor } => self.cost.get(&(at, mask, anchor)).copied(),
-        }
+        self.get(node).map(|(cost, _)| cost)
     }
 
     /// Records the cycle state `node` reached at `cost` by `parent` (its
     /// state and arc).
     fn insert(&mut self, node: Node, cost: u128, parent: (Node, usize)) {
         if let Node::Cycle { at, mask, anchor } = node {
-            self.cost.insert((at, mask, anchor), cost);
-            self.parent.insert((at, mask, anchor), parent);
+            self.0.insert((at, mask, anchor), (cost, parent));
         }
     }
 
     /// The state and arc the cycle state `node` was reached from.
     fn parent(&self, node: Node) -> Option<(Node, usize)> {
-        match node {
-            Node::Prefix(_) => None,
-            Node::Cycle { at, mask, anchor } => self.parent.get(&(at, mask, anchor)).copied(),
-        }
+        self.get(node).map(|(_, parent)| parent)
     }
 
-    /// The bytes of its tables.
+    /// The bytes of its table.
     fn bytes(&self) -> usize {
-        table_bytes::<CycleKey, u128>(self.cost.capacity())
-            + table_bytes::<CycleKey, (Node, usize)>(self.parent.capacity())
+        table_bytes::<CycleKey, (u128, (Node, usize))>(self.0.capacity())
     }
 
-    /// The growth of its tables when `more` states are added.
+    /// The growth of its table when `more` states are added.
     fn growth(&self, more: usize) -> usize {
-        table_growth::<CycleKey, u128>(self.cost.len(), self.cost.capacity(), more)
-            + table_growth::<CycleKey, (Node, usize)>(
-                self.parent.len(),
-                self.parent.capacity(),
-                more,
-            )
+        table_growth::<CycleKey, (u128, (Node, usize))>(self.0.len(), self.0.capacity(), more)
     }
 }
 
@@ -189,7 +182,7 @@ pub fn optimal_lasso(graph: &Graph, full: u64, beta: Cost, budget: Budget) -> Se
         return Search::Empty;
     }
     let prefix = shortest_paths(graph);
-    let bounds = CycleBounds::new(graph, &comp, full);
+    let bounds = CycleBounds::new(graph, &comp, &prefix.dist, full);
     // The graph and the tables above, held throughout the search.
     let fixed = graph_bytes(graph)
         + vec_bytes::<usize>(comp.len())
@@ -336,10 +329,30 @@ struct SetDistances {
 
 /// Lower bounds on the rest of a cycle, from the distances of each
 /// acceptance set of `full` (two Dijkstra passes per set, `O(A log V)`).
-struct CycleBounds(Vec<SetDistances>);
+/// With them, which anchors a cycle can return to at all: those entered by
+/// an arc from a vertex after them in the search's order, in their own
+/// component (a cycle from an anchor visits only vertices after it, see the
+/// module docs, so its last arc is one of those). On a ring only the vertex
+/// entered first qualifies: the others are entered from their predecessor.
+struct CycleBounds {
+    sets: Vec<SetDistances>,
+    closable: Vec<bool>,
+}
 
 impl CycleBounds {
-    fn new(graph: &Graph, comp: &[usize], full: u64) -> CycleBounds {
+    /// The bounds of `graph` with components `comp`, the search's order
+    /// given by the shortest durations `order`, for the sets of `full`.
+    fn new(graph: &Graph, comp: &[usize], order: &[u128], full: u64) -> CycleBounds {
+        let mut closable = vec![false; graph.num_vertices()];
+        for (arcs, w) in graph.succ.iter().zip(0u32..) {
+            for a in arcs
+                .iter()
+                .filter(|a| comp[a.to as usize] == comp[w as usize])
+            {
+                let to = a.to as usize;
+                closable[to] |= (order[w as usize], w) >= (order[to], a.to);
+            }
+        }
         let inside = |v: u32, a: &Arc| comp[a.to as usize] == comp[v as usize];
         let pred = predecessors(graph, comp);
         let sets = (0..64)
@@ -364,11 +377,12 @@ impl CycleBounds {
                 SetDistances { set, to, from }
             })
             .collect();
-        CycleBounds(sets)
+        CycleBounds { sets, closable }
     }
 
     /// A lower bound on the ticks that complete the cycle state `(at, mask,
-    /// anchor)` (`None`: no completion), the largest of, per set: through
+    /// anchor)` (`None`: no completion, or an anchor no cycle returns to),
+    /// the largest of, per set: through
     /// an arc of the set still missing, then back to the anchor (`to[at] +
     /// from[anchor]`), and back to the anchor at all, by the triangle
     /// inequality (`from[anchor] − from[at]`, `to[at] − to[anchor]`).
@@ -377,7 +391,10 @@ impl CycleBounds {
     /// so the search stays exact as an A* search.
     fn remaining(&self, at: u32, mask: u64, anchor: u32) -> Option<u64> {
         let (at, anchor) = (at as usize, anchor as usize);
-        self.0.iter().try_fold(0u64, |bound, s| {
+        if !self.closable[anchor] {
+            return None;
+        }
+        self.sets.iter().try_fold(0u64, |bound, s| {
             let back = (s.from[anchor].saturating_sub(s.from[at]))
                 .max(s.to[at].saturating_sub(s.to[anchor]));
             let through = if mask & s.set == 0 {
@@ -394,10 +411,10 @@ impl CycleBounds {
 
     /// The bytes of its arrays.
     fn bytes(&self) -> usize {
-        self.0
-            .iter()
-            .map(|s| vec_bytes::<u64>(s.to.capacity()) + vec_bytes::<u64>(s.from.capacity()))
-            .sum()
+        let sets = self.sets.iter();
+        sets.map(|s| vec_bytes::<u64>(s.to.capacity()) + vec_bytes::<u64>(s.from.capacity()))
+            .sum::<usize>()
+            + vec_bytes::<bool>(self.closable.capacity())
     }
 }
 
@@ -856,7 +873,7 @@ mod tests {
         let mut found = 0;
         for round in 0..600 {
             let (g, beta) = random_graph(&mut next, if round < 400 { 12 } else { 40 });
-            let bounds = CycleBounds::new(&g, &tarjan(&g), 0b11);
+            let bounds = CycleBounds::new(&g, &tarjan(&g), &shortest_paths(&g).dist, 0b11);
             let reference = one_heap_search(&g, 0b11, beta, |w, m, a| bounds.remaining(w, m, a));
             let plain = one_heap_search(&g, 0b11, beta, |_, _, _| Some(0));
             match optimal_lasso(&g, 0b11, beta, states(100_000)) {
