@@ -123,8 +123,8 @@ fn local_cases() -> Vec<Case> {
 
 /// `n` agents on one grid size, each recharging every `t` and avoiding
 /// obstacles, meeting in the centre infinitely often (`G F (meet1 && ...)`),
-/// or without a team task. `2x3 T=6 n=4 meet` is the first to stop at the
-/// state limit (in the lasso search).
+/// or without a team task. `2x2 T=4 n=7 no team` (over 500,000 global
+/// states) is large enough to measure the exploration rate.
 fn global_cases() -> Vec<Case> {
     let mut out = Vec::new();
     let mut case = |rows, cols, t, n, team: bool| {
@@ -147,7 +147,7 @@ fn global_cases() -> Vec<Case> {
     for n in 2..=4 {
         case(2, 3, 6, n, true);
     }
-    for n in 2..=6 {
+    for n in 2..=7 {
         case(2, 2, 4, n, false);
     }
     for n in 2..=3 {
