@@ -66,10 +66,12 @@ fn formulas() -> Vec<(String, String)> {
     out
 }
 
-/// One agent alone, three families: square grids with the recharge period
-/// growing with the side (the reachable part grows with both); a 20 x 20
-/// grid with growing periods (the clock's range grows); and the untimed
-/// task `G F meet1 && G !obs1` on large grids (thousands of regions).
+/// One agent alone, four families: square grids with the recharge period
+/// growing with the side (the reachable part grows with both), and 300 x 300
+/// with period 20; a 20 x 20 grid with growing periods (the clock's range
+/// grows); the untimed task `G F meet1 && G !obs1` on large grids (up to
+/// 90,000 regions); and `G F[0,100005] g` on a ring of 100,000 states (one
+/// long cycle).
 fn local_cases() -> Vec<Case> {
     let mut out = Vec::new();
     for (side, timed) in [
@@ -93,20 +95,36 @@ fn local_cases() -> Vec<Case> {
             timed: false,
         });
     }
-    for (side, timed) in [(10, true), (30, true), (60, false), (100, false)] {
+    for (side, timed) in [
+        (10, true),
+        (30, true),
+        (60, false),
+        (100, false),
+        (300, false),
+    ] {
         out.push(Case {
             name: format!("local {side}x{side} untimed"),
             problem: single(Grid::new(side, side), &format!("G F meet1 && {}", safe(1))),
             timed,
         });
     }
+    out.push(Case {
+        name: "local 300x300 T=20".into(),
+        problem: single(Grid::new(300, 300), &agent_task(1, 20)),
+        timed: false,
+    });
+    out.push(Case {
+        name: "ring 100000 T=100005".into(),
+        problem: fixtures::ring(100_000, 100_005),
+        timed: false,
+    });
     out
 }
 
 /// `n` agents on one grid size, each recharging every `t` and avoiding
 /// obstacles, meeting in the centre infinitely often (`G F (meet1 && ...)`),
-/// or without a team task. `2x3 T=6 n=4 meet` is the first to stop at the
-/// state limit (in the lasso search).
+/// or without a team task. `2x2 T=4 n=7 no team` (over 500,000 global
+/// states) is large enough to measure the exploration rate.
 fn global_cases() -> Vec<Case> {
     let mut out = Vec::new();
     let mut case = |rows, cols, t, n, team: bool| {
@@ -129,7 +147,7 @@ fn global_cases() -> Vec<Case> {
     for n in 2..=4 {
         case(2, 3, 6, n, true);
     }
-    for n in 2..=6 {
+    for n in 2..=7 {
         case(2, 2, 4, n, false);
     }
     for n in 2..=3 {
