@@ -1,16 +1,18 @@
-//! Solve times of the DFHOCP solver on the two benchmark problems of
+//! Solve times of the DFHOCP solver on the three benchmark problems of
 //! `docs/nmpc.md`, along a receding-horizon run, cold and warm started.
 //!
 //! (i) agent 1 of Section 4.4 (N = 25); (ii) the 4-state drag vehicle, N = 30,
-//! collision constraints with 3 neighbours. Each problem is run in closed
-//! loop (nominal model, the warm solution's first input applied); at every
-//! sampling instant the same instance is solved cold (`WarmStart::Cold`)
-//! and warm (shifted previous solution), each `REPS` times from the same
-//! state, keeping the minimum time. Both inner solvers are run (the
-//! measurement behind the default, see docs/nmpc.md). Prints a Markdown table
-//! and writes every instance of the default solver (data, costs, times,
-//! statuses) as JSON for `bench/nmpc/compare.sh`, which solves the same
-//! instances with CasADi/IPOPT.
+//! collision constraints with 3 moving neighbours; (iii) the same vehicle
+//! with an active connectivity bound to a slower leader. Each problem is run
+//! in closed loop (nominal model, the warm solution's first input applied);
+//! at every sampling instant the same instance is solved cold
+//! (`WarmStart::Cold`), warm (shifted previous solution) and cold without
+//! its distance constraints (the yardstick of the iterations), each `REPS`
+//! times from the same state, keeping the minimum time. Both inner solvers
+//! are run (the measurement behind the default, see docs/nmpc.md). Prints a
+//! Markdown table and writes every instance of the default solver (data,
+//! costs, times, statuses) as JSON for `bench/nmpc/compare.sh`, which solves
+//! the same instances with CasADi/IPOPT.
 //!
 //! `cargo bench -p control --bench nmpc -- [--out FILE]`
 
@@ -43,6 +45,10 @@ struct Instance {
     neighbours: Vec<Vec<f64>>,
     cold: Record,
     warm: Record,
+    /// The cold solve of the same instance without its distance
+    /// constraints (boxes and terminal set kept): the yardstick for
+    /// the iterations of cold solves with active distance constraints.
+    free: Record,
 }
 
 fn timed<M: Model>(cache: &mut Cache, problem: &Problem<'_, M>, start: WarmStart<'_>) -> Record {
@@ -92,6 +98,14 @@ fn run<M: Model>(
         };
         let mut cold_cache = Cache::new(ocp, capacity, settings);
         let cold = timed(&mut cold_cache, &problem, WarmStart::Cold);
+        let free = timed(
+            &mut Cache::new(ocp, capacity, settings),
+            &Problem {
+                neighbours: &[],
+                ..problem
+            },
+            WarmStart::Cold,
+        );
         let start = if s == 0 {
             WarmStart::Cold
         } else {
@@ -104,6 +118,7 @@ fn run<M: Model>(
             neighbours: preds.clone(),
             cold,
             warm: warm_record,
+            free,
         });
         let u0 = warm.inputs()[..ocp.input_dim()].to_vec();
         advance(model, t0, &mut x, &u0);
@@ -137,14 +152,32 @@ fn summary(name: &str, inner: InnerSolver, runs: &[Instance]) {
             .filter(|i| rec(i).status == SolveStatus::Converged)
             .count();
         println!(
-            "| {name} | {inner:?} | {label} | {} | {converged} | {:.3} | {:.3} | {:.3} | {:.0} |",
+            "| {name} | {inner:?} | {label} | {} | {converged} | {:.3} | {:.3} | {:.3} | {:.0} | {:.0} |",
             runs.len(),
             quantile(times.clone(), 0.5),
             quantile(times.clone(), 0.95),
             quantile(times, 1.0),
-            quantile(iters, 0.5),
+            quantile(iters.clone(), 0.5),
+            quantile(iters, 0.95),
         );
     }
+    let free: Vec<f64> = runs.iter().map(|i| i.free.iterations as f64).collect();
+    let ratios: Vec<f64> = runs
+        .iter()
+        .map(|i| i.cold.iterations as f64 / i.free.iterations.max(1) as f64)
+        .collect();
+    println!(
+        "| {name} | {inner:?} | cold without distance constraints | {} | | | | | {:.0} | {:.0} |",
+        runs.len(),
+        quantile(free.clone(), 0.5),
+        quantile(free, 0.95),
+    );
+    println!(
+        "|   | | cold iterations / without: median {:.2}, p95 {:.2}, max {:.2} |",
+        quantile(ratios.clone(), 0.5),
+        quantile(ratios.clone(), 0.95),
+        quantile(ratios, 1.0),
+    );
 }
 
 fn matrix(m: &nalgebra::DMatrix<f64>) -> String {
@@ -237,7 +270,7 @@ fn problem_json(
         .iter()
         .map(|i| {
             format!(
-                "{{\"t0\":{:?},\"x0\":{},\"neighbours\":[{}],\"cold\":{},\"warm\":{}}}",
+                "{{\"t0\":{:?},\"x0\":{},\"neighbours\":[{}],\"cold\":{},\"warm\":{},\"free\":{}}}",
                 i.t0,
                 list(&i.x0),
                 i.neighbours
@@ -246,7 +279,8 @@ fn problem_json(
                     .collect::<Vec<_>>()
                     .join(","),
                 record(&i.cold),
-                record(&i.warm)
+                record(&i.warm),
+                record(&i.free)
             )
         })
         .collect();
@@ -255,12 +289,14 @@ fn problem_json(
     s
 }
 
-/// Both benchmark runs with the given solver settings.
+/// The benchmark runs with the given solver settings: (i), (ii) and, if
+/// `leader`, (iii).
 fn runs(
     settings: SolverSettings,
     agent: &Dfhocp,
     vehicle: &Dfhocp,
-) -> (Vec<Instance>, Vec<Instance>) {
+    leader: bool,
+) -> Vec<Vec<Instance>> {
     let runs_i = run(
         settings,
         &Agent44,
@@ -295,7 +331,22 @@ fn runs(
                 .collect()
         },
     );
-    (runs_i, runs_ii)
+    if !leader {
+        return vec![runs_i, runs_ii];
+    }
+    let runs_iii = run(
+        settings,
+        &VEHICLE,
+        vehicle,
+        &VEHICLE_X0,
+        RUN_II,
+        |t0, preds| {
+            preds.resize(1, Vec::new());
+            leader_prediction(t0, VEHICLE_STEPS, &mut preds[0]);
+        },
+        |preds| vec![leader_neighbour(&preds[0])],
+    );
+    vec![runs_i, runs_ii, runs_iii]
 }
 
 fn main() {
@@ -307,25 +358,37 @@ fn main() {
         .cloned();
     let agent = agent_ocp(AGENT_STEPS);
     let vehicle = vehicle_ocp(VEHICLE_STEPS);
-    println!("| problem | inner solver | start | solves | converged | median ms | p95 ms | max ms | median inner iterations |");
-    println!("|---|---|---|---:|---:|---:|---:|---:|---:|");
+    println!("| problem | inner solver | start | solves | converged | median ms | p95 ms | max ms | median inner iterations | p95 inner iterations |");
+    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    let names = [
+        "(i) Section 4.4 agent, N = 25",
+        "(ii) 4 states, N = 30, 3 neighbours",
+        "(iii) 4 states, N = 30, connectivity to a leader",
+    ];
     let mut default_runs = None;
     for inner in [InnerSolver::ProjectedGaussNewton, InnerSolver::Panoc] {
         let settings = SolverSettings {
             inner_solver: inner,
             ..SolverSettings::default()
         };
-        let (runs_i, runs_ii) = runs(settings, &agent, &vehicle);
-        summary("(i) Section 4.4 agent, N = 25", inner, &runs_i);
-        summary("(ii) 4 states, N = 30, 3 neighbours", inner, &runs_ii);
+        // PANOC runs (i) and (ii), the measurement behind the default; on
+        // (iii) it exhausts its budget (docs/nmpc.md).
+        let all = runs(settings, &agent, &vehicle, inner != InnerSolver::Panoc);
+        for (name, runs) in names.iter().zip(&all) {
+            summary(name, inner, runs);
+        }
         if settings.inner_solver == SolverSettings::default().inner_solver {
-            default_runs = Some((runs_i, runs_ii));
+            default_runs = Some(all);
         }
     }
-    let (runs_i, runs_ii) = default_runs.expect("the default inner solver was run");
+    let Some([runs_i, runs_ii, runs_iii]) =
+        default_runs.and_then(|all| <[_; 3]>::try_from(all).ok())
+    else {
+        unreachable!("the default inner solver runs all three problems")
+    };
     if let Some(path) = out {
         let json = format!(
-            "{{\"problems\":[{},{}]}}",
+            "{{\"problems\":[{},{},{}]}}",
             problem_json(
                 "agent44",
                 "agent44",
@@ -341,6 +404,14 @@ fn main() {
                 Some(COLLISION),
                 None,
                 &runs_ii
+            ),
+            problem_json(
+                "vehicle_leader",
+                "drag_vehicle",
+                &vehicle,
+                None,
+                Some(CONNECTIVITY),
+                &runs_iii
             )
         );
         if let Some(dir) = std::path::Path::new(&path).parent() {

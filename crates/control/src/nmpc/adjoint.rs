@@ -14,7 +14,9 @@
 
 use dynamics::Model;
 
-use super::constraint::{self, add_gradient, add_weighted_gradient, weighted_deviation};
+use super::constraint::{
+    self, add_gradient, add_weighted_gradient, weighted_deviation, DistanceForm,
+};
 use super::discretisation::{PeriodJacobian, Rk4};
 use super::problem::Problem;
 
@@ -29,6 +31,8 @@ pub(crate) struct Penalty<'a> {
 #[derive(Debug, Clone)]
 pub(crate) struct Evaluator {
     pub(crate) capacity: usize,
+    /// How the distance constraints are written.
+    pub(crate) form: DistanceForm,
     rk4: Rk4<f64>,
     jacobian: PeriodJacobian,
     /// Predicted states `x_0, …, x_N`, row after row.
@@ -52,9 +56,16 @@ pub(crate) struct Evaluator {
 }
 
 impl Evaluator {
-    pub(crate) fn new(n: usize, m: usize, steps: usize, capacity: usize) -> Self {
+    pub(crate) fn new(
+        n: usize,
+        m: usize,
+        steps: usize,
+        capacity: usize,
+        form: DistanceForm,
+    ) -> Self {
         Self {
             capacity,
+            form,
             rk4: Rk4::new(n),
             jacobian: PeriodJacobian::new(n, m),
             x: vec![0.0; (steps + 1) * n],
@@ -172,6 +183,7 @@ impl Evaluator {
                     ocp,
                     problem.neighbours,
                     self.capacity,
+                    self.form,
                     k,
                     &self.x[k * n..(k + 1) * n],
                     |slot, _, g, _| {
@@ -208,6 +220,7 @@ impl Evaluator {
             ocp,
             problem.neighbours,
             self.capacity,
+            self.form,
             k,
             x,
             |slot, _, g, gradient| {

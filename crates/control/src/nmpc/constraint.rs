@@ -3,7 +3,8 @@
 //! gradients, and the names the solve status reports them by.
 //!
 //! Smooth forms: state box `lb − x_j`, `x_j − ub`; collision
-//! `d_min² − ‖p − q_k‖²`; connectivity `‖p − q_k‖² − d_max²`; terminal
+//! `d_min − ‖p − q_k‖` and connectivity `‖p − q_k‖ − d_max` (4.16), in
+//! length by default ([`DistanceForm`]); terminal
 //! `‖x_N − x_d‖²_P − level`. Multipliers live in fixed slots per instant
 //! (`2n` box slots, two per neighbour of capacity, one terminal slot) so that
 //! shifting a solution by one period shifts its multipliers with it.
@@ -88,13 +89,31 @@ impl fmt::Display for ConstraintId {
     }
 }
 
+/// How the augmented Lagrangian writes the distance constraints (4.16)
+/// (measured in `docs/nmpc.md`, "Active distance constraints").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DistanceForm {
+    /// In length: `d_min − ‖p − q‖ ≤ 0`, `‖p − q‖ − d_max ≤ 0`. Its
+    /// penalty is quadratic in the distance and its gradient has unit
+    /// length, wherever `p` is.
+    Length,
+    /// Squared: `d_min² − ‖p − q‖² ≤ 0`, `‖p − q‖² − d_max² ≤ 0` (the form
+    /// before issue 15). Its penalty is quartic in the distance, and the
+    /// collision gradient vanishes at the neighbour's centre.
+    Squared,
+}
+
 /// How the gradient of one constraint with respect to `x_k` looks.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Gradient<'a> {
     /// `sign · e_index`.
     Coordinate { index: usize, sign: f64 },
-    /// `sign · 2 (p − q)` on the position components.
-    Distance { q: &'a [f64], sign: f64 },
+    /// [`DistanceForm::Length`]: `sign · (p − q)/r` on the position
+    /// components, `r = ‖p − q‖` (at `r = 0`, where the distance has no
+    /// gradient, `sign` along the first position component).
+    Distance { q: &'a [f64], r: f64, sign: f64 },
+    /// [`DistanceForm::Squared`]: `sign · 2 (p − q)` on the position components.
+    SquaredDistance { q: &'a [f64], sign: f64 },
     /// `2 P (x − x_d)`.
     Terminal,
 }
@@ -143,6 +162,7 @@ pub(crate) fn for_each<'a>(
     ocp: &Dfhocp,
     neighbours: &[Neighbour<'a>],
     capacity: usize,
+    form: DistanceForm,
     k: usize,
     x: &[f64],
     mut visit: impl FnMut(usize, ConstraintId, f64, Gradient<'a>),
@@ -188,30 +208,32 @@ pub(crate) fn for_each<'a>(
             continue;
         };
         let d2 = squared_distance(ocp, x, q);
+        let r = d2.sqrt();
         let slot = 2 * n + 2 * i;
+        // `g` of the distance `r` to the bound `bound`, with `sign` +1 for
+        // an upper bound (connectivity), −1 for a lower one (collision).
+        let distance = |bound: f64, sign: f64| match form {
+            DistanceForm::Length => (sign * (r - bound), Gradient::Distance { q, r, sign }),
+            DistanceForm::Squared => (
+                sign * (d2 - bound * bound),
+                Gradient::SquaredDistance { q, sign },
+            ),
+        };
         if let Some(dmin) = nb.min_distance {
             let id = ConstraintId::Collision {
                 stage: k,
                 neighbour: i,
             };
-            visit(
-                slot,
-                id,
-                dmin * dmin - d2,
-                Gradient::Distance { q, sign: -1.0 },
-            );
+            let (g, gradient) = distance(dmin, -1.0);
+            visit(slot, id, g, gradient);
         }
         if let Some(dmax) = nb.max_distance {
             let id = ConstraintId::Connectivity {
                 stage: k,
                 neighbour: i,
             };
-            visit(
-                slot + 1,
-                id,
-                d2 - dmax * dmax,
-                Gradient::Distance { q, sign: 1.0 },
-            );
+            let (g, gradient) = distance(dmax, 1.0);
+            visit(slot + 1, id, g, gradient);
         }
     }
     if k == ocp.data.horizon.steps {
@@ -237,7 +259,17 @@ pub(crate) fn add_gradient(
 ) {
     match gradient {
         Gradient::Coordinate { index, sign } => out[index] += weight * sign,
-        Gradient::Distance { q, sign } => {
+        Gradient::Distance { q, r, sign } => {
+            let position = &ocp.data.position;
+            if r > 0.0 {
+                for (&i, &qi) in position.iter().zip(q) {
+                    out[i] += weight * sign * (x[i] - qi) / r;
+                }
+            } else if let Some(&i) = position.first() {
+                out[i] += weight * sign;
+            }
+        }
+        Gradient::SquaredDistance { q, sign } => {
             for (&i, &qi) in ocp.data.position.iter().zip(q) {
                 out[i] += weight * sign * 2.0 * (x[i] - qi);
             }
@@ -264,20 +296,37 @@ pub(crate) fn add_weighted_gradient(
     }
 }
 
-/// Adds the positive semidefinite part of `weight · ∇²g` to the row-major
-/// `n × n` matrix `out` (connectivity: `2 weight` on the position block;
-/// terminal: `2 weight P`; boxes and collisions contribute nothing PSD), for
-/// the generalised Gauss–Newton Hessian.
+/// Adds the positive semidefinite part of `weight · ∇²g` at `x` to the
+/// row-major `n × n` matrix `out` (connectivity: `weight (I − e eᵀ)/r` on
+/// the position block, `e = (p − q)/r`, or `2 weight I` in the squared
+/// form; terminal: `2 weight P`; boxes and collisions contribute nothing
+/// PSD), for the generalised Gauss–Newton Hessian.
 pub(crate) fn add_convex_curvature(
     ocp: &Dfhocp,
     gradient: Gradient<'_>,
     weight: f64,
+    x: &[f64],
     out: &mut [f64],
 ) {
     let n = ocp.n;
     match gradient {
         Gradient::Coordinate { .. } => {}
-        Gradient::Distance { sign, .. } => {
+        Gradient::Distance { q, r, sign } => {
+            if sign > 0.0 && r > 0.0 {
+                let position = &ocp.data.position;
+                for (a, (&i, &qi)) in position.iter().zip(q).enumerate() {
+                    for (&j, &qj) in position.iter().zip(q).skip(a) {
+                        let identity = if i == j { 1.0 } else { 0.0 };
+                        let v = weight * (identity - (x[i] - qi) * (x[j] - qj) / (r * r)) / r;
+                        out[i * n + j] += v;
+                        if i != j {
+                            out[j * n + i] += v;
+                        }
+                    }
+                }
+            }
+        }
+        Gradient::SquaredDistance { sign, .. } => {
             if sign > 0.0 {
                 for &i in &ocp.data.position {
                     out[i * n + i] += 2.0 * weight;

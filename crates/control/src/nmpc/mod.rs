@@ -64,7 +64,7 @@ pub mod solver;
 pub mod terminal;
 pub mod violation;
 
-pub use constraint::ConstraintId;
+pub use constraint::{ConstraintId, DistanceForm};
 pub use error::NmpcError;
 pub use problem::{Bounds, Dfhocp, DfhocpData, Horizon, Neighbour, Problem};
 pub use solver::{

@@ -226,6 +226,7 @@ impl RiccatiStep {
                 ocp,
                 problem.neighbours,
                 ev.capacity,
+                ev.form,
                 k,
                 x,
                 |slot, _, g, gradient| {
@@ -236,7 +237,7 @@ impl RiccatiStep {
                     grad.fill(0.0);
                     add_gradient(ocp, gradient, 1.0, x, grad);
                     if shifted > 0.0 {
-                        add_convex_curvature(ocp, gradient, penalty.rho * shifted, w);
+                        add_convex_curvature(ocp, gradient, penalty.rho * shifted, x, w);
                     }
                     count += 1;
                 },
@@ -617,6 +618,7 @@ fn solve_rows(l: &[f64], size: usize, stride: usize, x: &mut [f64], n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::nmpc::constraint::DistanceForm;
     use crate::nmpc::problem::{Bounds, Dfhocp, DfhocpData, Horizon, Neighbour};
     use dynamics::Scalar;
     use nalgebra::{DMatrix, DVector};
@@ -711,7 +713,7 @@ mod tests {
             neighbours: &[],
         };
         let u = inputs();
-        let mut ev = Evaluator::new(2, 2, STEPS, 0);
+        let mut ev = Evaluator::new(2, 2, STEPS, 0, DistanceForm::Length);
         let penalty = Penalty { y: None, rho: 0.0 };
         let mut g = vec![0.0; DIM];
         ev.value_and_gradient(&problem, &u, penalty, &mut g);
@@ -769,7 +771,7 @@ mod tests {
             x0: &[1.0, 0.4],
             neighbours: &neighbours,
         };
-        let mut ev = Evaluator::new(2, 2, STEPS, 1);
+        let mut ev = Evaluator::new(2, 2, STEPS, 1, DistanceForm::Length);
         let penalty = Penalty { y: None, rho: 30.0 };
         let mut g = vec![0.0; DIM];
         ev.value_and_gradient(&problem, &u, penalty, &mut g);
@@ -813,7 +815,7 @@ mod tests {
         let x0 = [1.0, 0.4];
         // The neighbour sits just off the path that the plain step predicts
         // without it, so that step runs into it.
-        let mut ev = Evaluator::new(2, 2, STEPS, 1);
+        let mut ev = Evaluator::new(2, 2, STEPS, 1, DistanceForm::Length);
         let mut riccati = RiccatiStep::new(2, 2, STEPS, 1);
         let alone = Problem {
             model: &Plant,
@@ -850,14 +852,16 @@ mod tests {
         let mut d = vec![0.0; DIM];
         riccati.direction(&ev, &problem, &u, penalty, &held, &mut d, 50);
 
-        // Terms: collision at k = 1..N, `s = d_min² − ‖p − q‖²`, `∇g = −2(p − q)`.
+        // Terms: collision at k = 1..N, `s = d_min − ‖p − q‖`, `∇g = −(p − q)/‖p − q‖`
+        // (the default distance form).
         let h = dense_cost_hessian(&ev, &ocp);
         let mut grad_cost = DVector::from_column_slice(&g);
         let mut terms = Vec::new();
         for k in 1..=STEPS {
             let (p, q) = (&ev.x[2 * k..2 * k + 2], &positions[2 * k..2 * k + 2]);
-            let s = D_MIN.powi(2) - (p[0] - q[0]).powi(2) - (p[1] - q[1]).powi(2);
-            let grad_g = DVector::from_vec(vec![-2.0 * (p[0] - q[0]), -2.0 * (p[1] - q[1])]);
+            let r = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            let s = D_MIN - r;
+            let grad_g = DVector::from_vec(vec![-(p[0] - q[0]) / r, -(p[1] - q[1]) / r]);
             let c = sensitivity(&ev, k).transpose() * grad_g;
             grad_cost -= &c * (rho * s.max(0.0));
             terms.push((s, c));

@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 use dynamics::Model;
 
 use super::adjoint::{Evaluator, Penalty};
-use super::constraint::{self, ConstraintId};
+use super::constraint::{self, ConstraintId, DistanceForm};
 use super::inner::{Objective, StageBox};
 use super::panoc::Panoc;
 use super::problem::{Dfhocp, Problem};
@@ -69,6 +69,8 @@ pub struct SolverSettings {
     pub initial_penalty: f64,
     /// Factor applied to `ρ` when the violation does not shrink enough.
     pub penalty_growth: f64,
+    /// How the distance constraints (4.16) enter the augmented Lagrangian.
+    pub distance_form: DistanceForm,
     /// Required shrink factor of the violation between outer iterations.
     pub sufficient_decrease: f64,
     /// Largest penalty; reaching it with a violation left means infeasible.
@@ -87,8 +89,9 @@ impl Default for SolverSettings {
             lbfgs_memory: 10,
             model_passes: 12,
             max_backtracks: 40,
-            initial_penalty: 100.0,
+            initial_penalty: 1000.0,
             penalty_growth: 10.0,
+            distance_form: DistanceForm::Length,
             sufficient_decrease: 0.25,
             max_penalty: 1e9,
         }
@@ -202,7 +205,7 @@ impl Cache {
             inputs,
             multipliers: vec![0.0; slots],
             states: vec![0.0; (steps + 1) * n],
-            evaluator: Evaluator::new(n, m, steps, max_neighbours),
+            evaluator: Evaluator::new(n, m, steps, max_neighbours, settings.distance_form),
             riccati: RiccatiStep::new(n, m, steps, max_neighbours),
             panoc: Panoc::new(steps * m, settings.lbfgs_memory.max(1)),
             newton: ProjectedNewton::new(
@@ -461,6 +464,7 @@ impl Cache {
                 ocp,
                 problem.neighbours,
                 self.capacity,
+                self.settings.distance_form,
                 k,
                 x,
                 |slot, _, g, _| values[slot] = g,

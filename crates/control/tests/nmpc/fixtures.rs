@@ -245,3 +245,30 @@ pub fn vehicle_neighbours(out: &[Vec<f64>; 3]) -> [Neighbour<'_>; 3] {
 pub fn advance<M: Model>(model: &M, t: f64, x: &mut [f64], u: &[f64]) {
     dynamics::rk4_step(model, t, H, x, u);
 }
+
+/// Connectivity distance of problem (iii).
+pub const CONNECTIVITY: f64 = 1.5;
+
+/// The leader of problem (iii) at absolute time `t`: it starts 1 m beside
+/// the vehicle and drives towards the vehicle's target at 0.5 m/s, slower
+/// than the vehicle wants to go, so that the connectivity bound is active.
+pub fn leader_position(t: f64) -> [f64; 2] {
+    [-4.0 + 0.5 * t, 1.0]
+}
+
+/// Fills the leader's trajectory of problem (iii) from `t0`.
+pub fn leader_prediction(t0: f64, steps: usize, out: &mut Vec<f64>) {
+    out.clear();
+    for k in 0..=steps {
+        out.extend_from_slice(&leader_position(t0 + k as f64 * H));
+    }
+}
+
+/// The connectivity constraint of problem (iii) to the leader.
+pub fn leader_neighbour(positions: &[f64]) -> Neighbour<'_> {
+    Neighbour {
+        positions,
+        min_distance: None,
+        max_distance: Some(CONNECTIVITY),
+    }
+}
