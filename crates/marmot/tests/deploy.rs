@@ -498,6 +498,8 @@ fn a_lossy_deployment_keeps_the_robots_apart_and_reports_every_fault() {
             assert_eq!(a["late_periods"].as_array().map(Vec::len), Some(0), "{a}");
         }
         assert_eq!(summary["deployment"]["injected"]["loss"], 0.3);
+        // The report's own check of Problem 4.1's constraints on the traces.
+        assert_eq!(summary["passed"], Value::Bool(true), "seed {seed}");
         if seed == 1 {
             let delayed_dir = scratch("deploy-lossy-delayed");
             let delayed = deploy(
