@@ -414,6 +414,29 @@ fn bad_input_is_refused_with_exit_2() {
     let out = marmot(&["agent", THESIS, "--robot", "1", "--start-timeout-s", "0.2"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("did not appear") && stderr(&out).contains("--start-timeout-s"));
+    // Injected faults out of range, for an agent and for a deployment.
+    for (flag, value, says) in [
+        ("--loss", "1.5", "not in [0, 1]"),
+        ("--delay-ms", "abc", "expected A..B"),
+        ("--delay-ms", "40..5", "not 0 <= a <= b"),
+    ] {
+        for args in [
+            vec!["agent", THESIS, "--robot", "1", flag, value],
+            vec!["deploy", THESIS, flag, value],
+        ] {
+            let out = marmot(&args);
+            assert_eq!(out.status.code(), Some(2), "{args:?}");
+            assert!(stderr(&out).contains(says), "{}", stderr(&out));
+        }
+    }
+    // A journal that is not one, located by line.
+    let dir = scratch("deploy-bad-journal");
+    let journal = dir.join("robot-1.journal");
+    std::fs::write(&journal, "{\"next_period\": 1}\nnot json\n").expect("journal");
+    let path = journal.to_str().expect("utf-8");
+    let out = marmot(&["agent", THESIS, "--robot", "1", "--checkpoint", path]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("line 1"), "{}", stderr(&out));
 }
 
 /// `marmot deploy` of Section 4.4 with `args` added, into `dir`; its summary.
