@@ -1,8 +1,8 @@
 //! Section 4.4 (with the collision distance of its scenario, bodies of
 //! radius 1 and tubes of 0.3: 2.6 between nominal positions) over an
 //! [`Unreliable`] transport: with up to 30 % of the predictions lost and
-//! delays of up to 1.5 periods (readers waiting 0.5 of one), no two robots come closer than their radii,
-//! no constraint of Problem 4.1 is broken; every overdue read is the one the
+//! delays of up to 1.5 periods (readers waiting 0.5 of one), no two robots
+//! come closer than their radii, no constraint of Problem 4.1 is broken; every overdue read is the one the
 //! losses imply and got the margin `2 v̄ Δt`; without faults the run is the
 //! fault-free one, bit for bit.
 
