@@ -192,12 +192,13 @@ fn tube_nmpc_target_outside_the_state_set_is_a_warning_naming_the_consequence() 
     )
     .expect("written");
     let o = marmot(&["run", &f2]);
-    let out = stdout(&o);
-    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{err}");
     assert!(
-        out.contains("warning: the targets of agents 2 lie outside the state set"),
-        "{out}"
+        err.contains("warning: the targets of agents 2 lie outside the state set"),
+        "{err}"
     );
+    assert!(!stdout(&o).contains("warning"), "{}", stdout(&o));
 }
 
 const COUPLED: &str = "scenarios/thesis/ch6-five-agents.toml";

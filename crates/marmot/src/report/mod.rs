@@ -126,6 +126,11 @@ pub struct Report {
     pub facts: Facts,
     /// The checked formulas, guarantees and constraint families, for `--junit`.
     pub cases: Vec<Case>,
+    /// Consequences of the data the user should know of (a target that
+    /// cannot be reached, a thesis inconsistency): `warning:` lines on
+    /// standard error, never in the text summary, so that the summary
+    /// stays the same to compare and the warnings reach a script's log.
+    pub warnings: Vec<String>,
 }
 
 impl Report {
@@ -139,6 +144,7 @@ impl Report {
             animation: None,
             facts: Facts::default(),
             cases: Vec::new(),
+            warnings: Vec::new(),
         }
     }
 
@@ -158,8 +164,12 @@ impl Report {
         std::fs::write(path, xml).with_context(|| format!("cannot write {}", path.display()))
     }
 
-    /// Prints the report and writes the output directory, if any.
+    /// Prints the warnings on standard error, the report on standard
+    /// output, and writes the output directory, if any.
     pub fn emit(&self, format: Format, out: Option<&Path>) -> anyhow::Result<()> {
+        for warning in &self.warnings {
+            eprintln!("warning: {warning}");
+        }
         let printed = match format {
             Format::Text => with_newline(&self.text),
             Format::Json => serde_json::to_string_pretty(&self.summary)? + "\n",

@@ -135,6 +135,7 @@ impl<'a> Outcome<'a> {
         };
         let mut report = Report::new(answer, summary, self.text());
         report.cases = self.cases();
+        report.warnings = self.warnings();
         report
     }
 
@@ -284,18 +285,24 @@ impl<'a> Outcome<'a> {
         } else {
             "  result: FAILED\n"
         };
-        if !s.targets_outside.is_empty() {
-            let labels: Vec<&str> = s
-                .targets_outside
-                .iter()
-                .map(|&i| s.roster.labels[i].as_str())
-                .collect();
-            out += &format!(
-                "  warning: the targets of agents {} lie outside the state set and cannot be reached (see the notes)\n",
-                labels.join(", ")
-            );
-        }
         out
+    }
+
+    /// The targets that cannot be reached (App. E's lies outside (E.3)).
+    fn warnings(&self) -> Vec<String> {
+        let s = self.scenario;
+        if s.targets_outside.is_empty() {
+            return Vec::new();
+        }
+        let labels: Vec<&str> = s
+            .targets_outside
+            .iter()
+            .map(|&i| s.roster.labels[i].as_str())
+            .collect();
+        vec![format!(
+            "the targets of agents {} lie outside the state set and cannot be reached: the result speaks of the constraints and the tube only (see the data notes)",
+            labels.join(", ")
+        )]
     }
 }
 
