@@ -1,56 +1,130 @@
-//! Simulation speed of the closed loop against the number of agents.
+//! Simulation speed and accuracy of the closed loop against the number of
+//! agents, explicit Dormand–Prince 5(4) against the linearly implicit
+//! ROS34PW2 with the tree-structured Jacobian (1 and 2 threads).
 //!
 //! For each N, a random feasible team on a random tree and random plants (the
 //! fixtures of the tests), simulated for `SIMULATED` seconds with
-//! rtol = 1e-6, atol = 1e-8, dense output at 10 Hz, and timed. Prints a
-//! Markdown table: simulated seconds per wall-clock second, steps, and the
-//! cost of one agent's law plus plant per right-hand-side evaluation.
+//! rtol = 1e-6, atol = 1e-8, dense output at 10 Hz, and timed once per
+//! integrator; Theorem 3.1's envelopes are verified on every trace. Prints a
+//! Markdown table. With `--accuracy`, a second table: the largest state error
+//! at the output samples of each integrator against Dormand–Prince at
+//! rtol = 1e-10, atol = 1e-12 (Section 3.6's team and random teams).
 //!
-//! `cargo bench -p control --bench formation` (add `-- 4 10` to pick sizes).
+//! `cargo bench -p control --bench formation` (add sizes, e.g. `-- 4 100`,
+//! `--no-explicit` to skip the slow explicit runs, `--accuracy`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use std::time::Instant;
 
+use control::formation::{Integrator, Problem, Trace};
+use dynamics::{Dopri5, RigidBody};
+
 const SIMULATED: f64 = 10.0;
 
 fn main() {
-    let sizes: Vec<usize> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect();
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let sizes: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
     let sizes = if sizes.is_empty() {
         vec![4, 10, 30, 100, 300, 1000]
     } else {
         sizes
     };
-    println!("| N | simulated s | wall s | simulated s / wall s | steps (rejected) | rhs evaluations | ns per agent per rhs |");
-    println!("|---:|---:|---:|---:|---:|---:|---:|");
-    for n in sizes {
-        row(n);
+    let explicit = !args.iter().any(|a| a == "--no-explicit");
+    println!("| N | integrator | wall s | simulated s / wall s | vs explicit | steps (rejected) | rhs evaluations | Jacobians | factorisations | envelope violations | min margin |");
+    println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for &n in &sizes {
+        speed(n, explicit);
+    }
+    if args.iter().any(|a| a == "--accuracy") {
+        accuracy();
     }
 }
 
-fn row(n: usize) {
-    let problem = common::random_problem(n, n as u64, 0.0);
+/// A random team of `n` agents and its plants.
+fn team(n: usize) -> (Problem, Vec<RigidBody>) {
+    (
+        common::random_problem(n, n as u64, 0.0),
+        common::bodies(n, 1000 + n as u64),
+    )
+}
+
+fn speed(n: usize, explicit: bool) {
+    let (problem, bodies) = team(n);
     let formation = problem
         .validate()
         .unwrap_or_else(|e| panic!("N = {n}: {e:?}"));
-    let bodies = common::bodies(n, 1000 + n as u64);
     let outputs = common::outputs(SIMULATED, 10.0);
-    let solver = common::solver();
-    let started = Instant::now();
-    let trace = common::run(&problem, &formation, &bodies, &solver, &outputs)
-        .unwrap_or_else(|e| panic!("N = {n}: {e}"));
-    let wall = started.elapsed().as_secs_f64();
-    let s = trace.stats;
-    let per_agent = wall * 1e9 / (s.rhs_evaluations as f64 * n as f64);
-    println!(
-        "| {n} | {SIMULATED} | {wall:.3} | {:.3} | {} ({}) | {} | {per_agent:.0} |",
-        SIMULATED / wall,
-        s.accepted,
-        s.rejected,
-        s.rhs_evaluations
-    );
+    let mut runs: Vec<(&str, Integrator)> = Vec::new();
+    if explicit {
+        runs.push(("Dormand–Prince 5(4)", common::solver().into()));
+    }
+    runs.push(("ROS34PW2, 1 thread", common::stiff_solver(1)));
+    runs.push(("ROS34PW2, 2 threads", common::stiff_solver(2)));
+    let mut baseline = None;
+    for (name, solver) in runs {
+        let started = Instant::now();
+        let trace = common::run(&problem, &formation, &bodies, solver, &outputs)
+            .unwrap_or_else(|e| panic!("N = {n}, {name}: {e}"));
+        let wall = started.elapsed().as_secs_f64();
+        let v = common::check(&problem, &formation, &trace);
+        let base = *baseline.get_or_insert(wall);
+        let s = trace.stats;
+        println!(
+            "| {n} | {name} | {wall:.3} | {:.3} | {:.1}× | {} ({}) | {} | {} | {} | {} | {:.3} |",
+            SIMULATED / wall,
+            base / wall,
+            s.accepted,
+            s.rejected,
+            s.rhs_evaluations,
+            s.jacobians,
+            s.factorizations,
+            v.envelope_violations(),
+            v.min_envelope_margin()
+        );
+    }
+}
+
+/// The largest absolute difference between two traces' states.
+fn max_error(a: &Trace, b: &Trace) -> f64 {
+    a.states
+        .iter()
+        .zip(&b.states)
+        .flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs()))
+        .fold(0.0, f64::max)
+}
+
+fn accuracy() {
+    println!();
+    println!("| team | max error Dormand–Prince 5(4) | max error ROS34PW2 |");
+    println!("|---|---:|---:|");
+    let reference = Dopri5 {
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..Dopri5::default()
+    };
+    let mut teams = vec![(
+        "Section 3.6".to_string(),
+        common::thesis_problem(),
+        common::bodies(4, 2019),
+    )];
+    for n in [10, 30, 100] {
+        let (problem, bodies) = team(n);
+        teams.push((format!("random, N = {n}"), problem, bodies));
+    }
+    let outputs = common::outputs(SIMULATED, 10.0);
+    for (name, problem, bodies) in teams {
+        let formation = problem
+            .validate()
+            .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let run = |solver: Integrator| {
+            common::run(&problem, &formation, &bodies, solver, &outputs)
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        };
+        let exact = run(reference.into());
+        let explicit = max_error(&run(common::solver().into()), &exact);
+        let implicit = max_error(&run(common::stiff_solver(2)), &exact);
+        println!("| {name} | {explicit:.1e} | {implicit:.1e} |");
+    }
 }

@@ -12,7 +12,7 @@ fn thesis_run() -> (Trace, Verification) {
     let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
     let bodies = common::bodies(4, 2019);
     let outputs = common::outputs(10.0, 20.0);
-    let trace = common::run(&problem, &formation, &bodies, &common::solver(), &outputs)
+    let trace = common::run(&problem, &formation, &bodies, common::solver(), &outputs)
         .unwrap_or_else(|e| panic!("{e}"));
     let v = common::check(&problem, &formation, &trace);
     (trace, v)
@@ -74,7 +74,7 @@ fn dense_and_exact_stepping_agree() {
             stepping,
             ..Dopri5::default()
         };
-        common::run(&problem, &formation, &bodies, &solver, &outputs)
+        common::run(&problem, &formation, &bodies, solver, &outputs)
             .unwrap_or_else(|e| panic!("{e}"))
     };
     let dense = run(dynamics::Stepping::Dense);

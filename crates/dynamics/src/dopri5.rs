@@ -18,7 +18,7 @@ pub enum Stepping {
 }
 
 /// Integrator settings. [`Dopri5::default`] gives `rtol = 1e-6`, `atol = 1e-9`.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dopri5 {
     /// Relative tolerance per component.
     pub rtol: f64,
@@ -60,6 +60,10 @@ pub struct Stats {
     pub smallest_step: f64,
     /// The largest accepted step.
     pub largest_step: f64,
+    /// Jacobian evaluations (implicit methods only).
+    pub jacobians: u64,
+    /// Matrix factorisations (implicit methods only).
+    pub factorizations: u64,
 }
 
 /// Why an integration stopped early.
@@ -223,7 +227,11 @@ impl Dopri5 {
             observe(outputs[next], &w.y);
             next += 1;
         }
-        let mut h = self.initial_step(&w.y, &w.k[0]);
+        let mut h = initial_step(
+            [self.rtol, self.atol, self.min_step, self.max_step],
+            &w.y,
+            &w.k[0],
+        );
         let mut last_rejected = false;
         while next < outputs.len() {
             if stats.accepted + stats.rejected >= self.max_steps {
@@ -286,22 +294,6 @@ impl Dopri5 {
         Ok(stats)
     }
 
-    /// A first step from the size of the state and of its derivative.
-    fn initial_step(&self, y: &[f64], f: &[f64]) -> f64 {
-        let (mut d0, mut d1) = (0.0, 0.0);
-        for (yi, fi) in y.iter().zip(f) {
-            let sc = self.atol + self.rtol * yi.abs();
-            d0 += (yi / sc).powi(2);
-            d1 += (fi / sc).powi(2);
-        }
-        let h = if d0 < 1e-10 || d1 < 1e-10 {
-            1e-6
-        } else {
-            0.01 * (d0 / d1).sqrt()
-        };
-        h.min(self.max_step).max(self.min_step)
-    }
-
     /// One trial step of size `h` from `(t, w.y)` with `w.k[0] = f(t, y)`:
     /// fills `w.k[1..7]` and `w.y_new`, returns the scaled error norm.
     fn trial<S: System>(&self, system: &mut S, t: f64, h: f64, w: &mut Work) -> f64 {
@@ -321,6 +313,27 @@ impl Dopri5 {
         }
         (sum / n.max(1) as f64).sqrt()
     }
+}
+
+/// A first step from the size of the state `y` and of its derivative `f`
+/// (Hairer, Nørsett and Wanner, II.4), within `[min_step, max_step]`.
+pub(crate) fn initial_step(
+    [rtol, atol, min_step, max_step]: [f64; 4],
+    y: &[f64],
+    f: &[f64],
+) -> f64 {
+    let (mut d0, mut d1) = (0.0, 0.0);
+    for (yi, fi) in y.iter().zip(f) {
+        let sc = atol + rtol * yi.abs();
+        d0 += (yi / sc).powi(2);
+        d1 += (fi / sc).powi(2);
+    }
+    let h = if d0 < 1e-10 || d1 < 1e-10 {
+        1e-6
+    } else {
+        0.01 * (d0 / d1).sqrt()
+    };
+    h.min(max_step).max(min_step)
 }
 
 /// Observes every output time in `(t, t_new]` of the step `[t, h, t_new]`

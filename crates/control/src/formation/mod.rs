@@ -10,6 +10,7 @@
 //! | [`law`] | (3.17) reference velocities, (3.22) the control law, per agent |
 //! | [`spec`] | the problem and its validation ((3.3), (3.13), Problem 3.1) |
 //! | [`closed_loop`] | sensing, the per-agent laws and the plant (3.1) as one ODE |
+//! | `jacobian` | its tree-structured Jacobian (Assumption 3.2) for the implicit integrator |
 //! | [`verify`](mod@verify) | Theorem 3.1 checked on a trace, independently of the controller |
 //! | [`generate`] | random feasible teams on random trees |
 
@@ -17,13 +18,15 @@ pub mod closed_loop;
 pub mod errors;
 pub mod generate;
 pub mod graph;
+mod jacobian;
 pub mod law;
+mod parallel;
 pub mod performance;
 pub mod spec;
 pub mod transform;
 pub mod verify;
 
-pub use closed_loop::{simulate, SimulationError, Trace};
+pub use closed_loop::{simulate, Integrator, SimulationError, Trace};
 pub use graph::{Graph, GraphError};
 pub use performance::ExpDecay;
 pub use spec::{AgentInit, EdgeSpec, Formation, Problem, Rho0, ValidationError, VelocitySpec};

@@ -483,6 +483,11 @@ impl Formation {
         &self.agents
     }
 
+    /// Agent `i`'s initial neighbours `N_i(0)` with the joining edges.
+    pub(super) fn neighbours_of(&self, i: usize) -> &[Incident] {
+        &self.neighbours[i]
+    }
+
     /// Agent `i`'s sensing at `state`: its neighbours' relative positions and orientations.
     fn sensed<'a>(
         &'a self,

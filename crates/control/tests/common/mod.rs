@@ -6,11 +6,11 @@ use std::f64::consts::PI;
 use control::formation::generate::{random_team, TeamShape};
 use control::formation::performance::{c_col, c_con};
 use control::formation::{
-    simulate, verify, AgentInit, EdgeSpec, Formation, Graph, Problem, Rho0, Trace, VelocitySpec,
-    Verification,
+    simulate, verify, AgentInit, EdgeSpec, Formation, Graph, Integrator, Problem, Rho0, Trace,
+    VelocitySpec, Verification,
 };
 use dynamics::rigid_body::{BodyRanges, STANDARD_GRAVITY};
-use dynamics::{Dopri5, RigidBody, SplitMix64};
+use dynamics::{Dopri5, RigidBody, Rosenbrock, SplitMix64};
 
 /// The edge parameters of Section 3.6 (`ρ^q_∞ = 0.1`: the thesis gives none).
 pub fn thesis_edge(q_des: [f64; 3]) -> EdgeSpec {
@@ -125,6 +125,18 @@ pub fn solver() -> Dopri5 {
     }
 }
 
+/// The linearly implicit integrator at the same tolerances, on `threads` threads.
+pub fn stiff_solver(threads: usize) -> Integrator {
+    Integrator::LinearlyImplicit {
+        solver: Rosenbrock {
+            rtol: 1e-6,
+            atol: 1e-8,
+            ..Rosenbrock::default()
+        },
+        threads,
+    }
+}
+
 /// Output times `0, 1/rate, 2/rate, …, duration`.
 pub fn outputs(duration: f64, rate: f64) -> Vec<f64> {
     (0..=(duration * rate).round() as usize)
@@ -137,7 +149,7 @@ pub fn run(
     problem: &Problem,
     formation: &Formation,
     bodies: &[RigidBody],
-    solver: &Dopri5,
+    solver: impl Into<Integrator>,
     outputs: &[f64],
 ) -> Result<Trace, String> {
     let x0 = problem.initial_state();

@@ -2,13 +2,15 @@
 //! specifications, the plant's bodies and the integrator, with errors located
 //! in the file.
 
-use control::formation::{Problem, Rho0, VelocitySpec};
+use control::formation::{Integrator, Problem, Rho0, VelocitySpec};
 use dynamics::rigid_body::{BodyRanges, Disturbance};
-use dynamics::{Dopri5, RigidBody, SplitMix64, Stepping};
+use dynamics::{Dopri5, RigidBody, Rosenbrock, SplitMix64, Stepping};
 use toml::Spanned;
 
 use super::graph::{edge_specs, read_graph, sensing_note};
-use super::raw::{RawPlant, RawRho0, RawScenario, RawSimulation, RawStepping, MAX_SAMPLES};
+use super::raw::{
+    RawIntegrator, RawPlant, RawRho0, RawScenario, RawSimulation, RawStepping, MAX_SAMPLES,
+};
 use super::spans::Spans;
 use super::team::read_team;
 use super::Scenario;
@@ -165,7 +167,7 @@ fn check_numbers(source: &Source, raw: &RawScenario) -> Result<(), Located> {
 fn read_solver(
     source: &Source,
     simulation: &Spanned<RawSimulation>,
-) -> Result<(Dopri5, Vec<f64>), Located> {
+) -> Result<(Integrator, Vec<f64>), Located> {
     let s = simulation.get_ref();
     let duration = *s.duration.get_ref();
     let rate = *s.output_rate.get_ref();
@@ -217,16 +219,31 @@ fn read_solver(
     if outputs.last().is_some_and(|&t| t < duration - 1e-12) {
         outputs.push(duration);
     }
-    let solver = Dopri5 {
-        rtol: s.rtol,
-        atol: s.atol,
-        min_step: s.min_step,
-        max_step: s.max_step.unwrap_or(f64::INFINITY),
-        stepping: match s.stepping {
-            RawStepping::Dense => Stepping::Dense,
-            RawStepping::Exact => Stepping::Exact,
+    let stepping = match s.stepping {
+        RawStepping::Dense => Stepping::Dense,
+        RawStepping::Exact => Stepping::Exact,
+    };
+    let max_step = s.max_step.unwrap_or(f64::INFINITY);
+    let solver = match s.integrator {
+        RawIntegrator::Dopri5 => Integrator::Explicit(Dopri5 {
+            rtol: s.rtol,
+            atol: s.atol,
+            min_step: s.min_step,
+            max_step,
+            stepping,
+            ..Dopri5::default()
+        }),
+        RawIntegrator::Rosenbrock => Integrator::LinearlyImplicit {
+            solver: Rosenbrock {
+                rtol: s.rtol,
+                atol: s.atol,
+                min_step: s.min_step,
+                max_step,
+                stepping,
+                ..Rosenbrock::default()
+            },
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
         },
-        ..Dopri5::default()
     };
     Ok((solver, outputs))
 }

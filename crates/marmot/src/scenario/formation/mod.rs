@@ -4,7 +4,7 @@
 //!
 //! ```toml
 //! kind = "formation"
-//! [simulation]                       # duration, output_rate, rtol, atol, ...
+//! [simulation]                       # duration, output_rate, rtol, atol, integrator, ...
 //! duration = 10.0
 //! [plant]                            # ranges drawn from `seed`, or explicit `bodies`
 //! seed = 2019
@@ -33,8 +33,8 @@ mod team;
 
 use std::time::Instant;
 
-use control::formation::{simulate, verify, Problem};
-use dynamics::{Dopri5, RigidBody};
+use control::formation::{simulate, verify, Integrator, Problem};
+use dynamics::RigidBody;
 
 use self::outcome::Outcome;
 use self::raw::RawScenario;
@@ -47,7 +47,7 @@ struct Scenario {
     name: String,
     problem: Problem,
     bodies: Vec<RigidBody>,
-    solver: Dopri5,
+    solver: Integrator,
     outputs: Vec<f64>,
     radii: Vec<f64>,
     bound: f64,
@@ -68,7 +68,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         &formation,
         &scenario.bodies,
         &scenario.problem.initial_state(),
-        &scenario.solver,
+        scenario.solver,
         &scenario.outputs,
         scenario.problem.pitch_margin,
     );

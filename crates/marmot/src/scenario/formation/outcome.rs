@@ -3,7 +3,7 @@
 
 use control::formation::graph::distance;
 use control::formation::verify::{EdgeCheck, Verification};
-use control::formation::{EdgeSpec, Formation, Trace};
+use control::formation::{EdgeSpec, Formation, Integrator, Trace};
 use dynamics::rigid_body::STATE_LEN;
 use dynamics::RigidBody;
 use serde_json::{json, Value};
@@ -155,14 +155,21 @@ impl Outcome<'_> {
     /// How the run went: the integrator's statistics and the time taken.
     fn run_json(&self) -> Value {
         let stats = self.trace.stats;
-        let solver = &self.scenario.solver;
+        let (method, rtol, atol, stepping) = match &self.scenario.solver {
+            Integrator::Explicit(s) => ("Dormand-Prince 5(4)", s.rtol, s.atol, s.stepping),
+            Integrator::LinearlyImplicit { solver: s, .. } => {
+                ("Rosenbrock-W ROS34PW2", s.rtol, s.atol, s.stepping)
+            }
+        };
         json!({
             "stopped": self.stopped,
             "integrator": {
-                "method": "Dormand-Prince 5(4)",
-                "rtol": solver.rtol,
-                "atol": solver.atol,
-                "stepping": format!("{:?}", solver.stepping).to_lowercase(),
+                "method": method,
+                "rtol": rtol,
+                "atol": atol,
+                "stepping": format!("{stepping:?}").to_lowercase(),
+                "jacobians": stats.jacobians,
+                "factorizations": stats.factorizations,
                 "accepted_steps": stats.accepted,
                 "rejected_steps": stats.rejected,
                 "rhs_evaluations": stats.rhs_evaluations,

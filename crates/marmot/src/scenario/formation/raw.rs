@@ -40,6 +40,8 @@ pub(super) struct RawSimulation {
     pub(super) max_step: Option<f64>,
     #[serde(default)]
     pub(super) stepping: RawStepping,
+    #[serde(default)]
+    pub(super) integrator: RawIntegrator,
     #[serde(default = "default_pitch_margin")]
     pub(super) pitch_margin: f64,
     #[serde(default = "default_bound")]
@@ -81,6 +83,17 @@ pub(super) enum RawStepping {
     #[default]
     Dense,
     Exact,
+}
+
+/// `simulation.integrator`: the explicit Dormand–Prince 5(4) (default: as
+/// fast at 10 to 100 agents and more accurate at the same tolerances, see
+/// `docs/benchmarks.md` "Formation control") or the linearly implicit ROS34PW2.
+#[derive(Clone, Copy, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum RawIntegrator {
+    #[default]
+    Dopri5,
+    Rosenbrock,
 }
 
 #[derive(Deserialize)]
