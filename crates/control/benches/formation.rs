@@ -11,7 +11,8 @@
 //! rtol = 1e-10, atol = 1e-12 (Section 3.6's team and random teams).
 //!
 //! `cargo bench -p control --bench formation` (add sizes, e.g. `-- 4 100`,
-//! `--no-explicit` to skip the slow explicit runs, `--accuracy`).
+//! `--no-explicit` to skip the slow explicit runs, `--accuracy`,
+//! `--jacobian-reuse=K` for a new Jacobian every K accepted steps, default 4).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -32,10 +33,19 @@ fn main() {
         sizes
     };
     let explicit = !args.iter().any(|a| a == "--no-explicit");
+    let reuse = args
+        .iter()
+        .find_map(|a| a.strip_prefix("--jacobian-reuse="))
+        .map(|k| {
+            k.parse()
+                .ok()
+                .filter(|&k| k > 0)
+                .unwrap_or_else(|| panic!("--jacobian-reuse={k}: a positive integer"))
+        });
     println!("| N | integrator | wall s | simulated s / wall s | vs explicit | steps (rejected) | rhs evaluations | Jacobians | factorisations | envelope violations | min margin |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in &sizes {
-        speed(n, explicit);
+        speed(n, explicit, reuse);
     }
     if args.iter().any(|a| a == "--accuracy") {
         accuracy();
@@ -50,7 +60,22 @@ fn team(n: usize) -> (Problem, Vec<RigidBody>) {
     )
 }
 
-fn speed(n: usize, explicit: bool) {
+/// The linearly implicit integrator of the tests on `threads` threads, with
+/// a new Jacobian every `reuse` accepted steps when given.
+fn stiff(threads: usize, reuse: Option<u32>) -> Integrator {
+    match common::stiff_solver(threads) {
+        Integrator::LinearlyImplicit {
+            mut solver,
+            threads,
+        } => {
+            solver.jacobian_reuse = reuse.unwrap_or(solver.jacobian_reuse);
+            Integrator::LinearlyImplicit { solver, threads }
+        }
+        explicit => explicit,
+    }
+}
+
+fn speed(n: usize, explicit: bool, reuse: Option<u32>) {
     let (problem, bodies) = team(n);
     let formation = problem
         .validate()
@@ -60,8 +85,8 @@ fn speed(n: usize, explicit: bool) {
     if explicit {
         runs.push(("Dormand–Prince 5(4)", common::solver().into()));
     }
-    runs.push(("ROS34PW2, 1 thread", common::stiff_solver(1)));
-    runs.push(("ROS34PW2, 2 threads", common::stiff_solver(2)));
+    runs.push(("ROS34PW2, 1 thread", stiff(1, reuse)));
+    runs.push(("ROS34PW2, 2 threads", stiff(2, reuse)));
     let mut baseline = None;
     for (name, solver) in runs {
         let started = Instant::now();

@@ -314,3 +314,41 @@ fn per_edge_and_per_agent_overrides() {
     let yaw = s["final_orientation_error"][1][2].as_f64().expect("e^q");
     assert!(yaw.abs() < 0.1, "{yaw}");
 }
+
+/// `simulation.integrator = "rosenbrock"` runs the linearly implicit method
+/// on the thesis team: the same verdict, and final distance errors within
+/// 1e-3 m of the default Dormand–Prince run; an unknown method is refused.
+#[test]
+fn the_linearly_implicit_integrator_agrees_with_dormand_prince() {
+    let run = |name: &str, path: &str| {
+        let o = marmot(&["run", path, "--format", "json"]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        json(&o)
+    };
+    let explicit = run("dopri5", &common::root().join(THESIS).to_string_lossy());
+    let path = variant(
+        "rosenbrock",
+        "atol = 1e-8",
+        "atol = 1e-8\nintegrator = \"rosenbrock\"",
+    );
+    let implicit = run("rosenbrock", &path);
+    let method = &implicit["integrator"];
+    assert_eq!(method["method"], "Rosenbrock-W ROS34PW2");
+    assert!(method["jacobians"].as_u64().expect("jacobians") > 0);
+    assert_eq!(explicit["integrator"]["jacobians"], 0);
+    assert_eq!(implicit["envelope_violations"], 0);
+    assert_eq!(implicit["samples"], explicit["samples"]);
+    let finals = |s: &serde_json::Value| -> Vec<f64> {
+        let e = s["final_distance_error"].as_array().expect("errors");
+        e.iter().map(|v| v.as_f64().expect("e^p")).collect()
+    };
+    for (a, b) in finals(&explicit).iter().zip(finals(&implicit)) {
+        assert!((a - b).abs() < 1e-3, "{a} vs {b}");
+    }
+    invalid(
+        "integrator",
+        "atol = 1e-8",
+        "atol = 1e-8\nintegrator = \"euler\"",
+        &["scenario.toml:", "unknown variant `euler`"],
+    );
+}
