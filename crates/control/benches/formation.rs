@@ -42,8 +42,8 @@ fn main() {
                 .filter(|&k| k > 0)
                 .unwrap_or_else(|| panic!("--jacobian-reuse={k}: a positive integer"))
         });
-    println!("| N | integrator | wall s | simulated s / wall s | vs explicit | steps (rejected) | rhs evaluations | Jacobians | factorisations | envelope violations | min margin |");
-    println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| N | integrator | wall s | simulated s / wall s | vs explicit | steps (rejected) | step min / max s | rhs evaluations | Jacobians | factorisations | envelope violations | min margin |");
+    println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in &sizes {
         speed(n, explicit, reuse);
     }
@@ -97,11 +97,13 @@ fn speed(n: usize, explicit: bool, reuse: Option<u32>) {
         let base = *baseline.get_or_insert(wall);
         let s = trace.stats;
         println!(
-            "| {n} | {name} | {wall:.3} | {:.3} | {:.1}× | {} ({}) | {} | {} | {} | {} | {:.3} |",
+            "| {n} | {name} | {wall:.3} | {:.3} | {:.1}× | {} ({}) | {:.1e} / {:.1e} | {} | {} | {} | {} | {:.3} |",
             SIMULATED / wall,
             base / wall,
             s.accepted,
             s.rejected,
+            s.smallest_step,
+            s.largest_step,
             s.rhs_evaluations,
             s.jacobians,
             s.factorizations,

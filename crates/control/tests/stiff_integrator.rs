@@ -99,13 +99,13 @@ fn random_teams() {
 }
 
 /// One thread and two give the same trajectory (the Jacobian's agents are
-/// independent of how they are split; 70 agents make two chunks).
+/// independent of how they are split; 401 agents make two chunks).
 #[test]
 fn threads_do_not_change_the_result() {
-    let problem = common::random_problem(70, 5, 0.0);
+    let problem = common::random_problem(401, 5, 0.0);
     let formation = problem.validate().unwrap_or_else(|e| panic!("{e:?}"));
-    let bodies = common::bodies(70, 55);
-    let outputs = common::outputs(0.5, 10.0);
+    let bodies = common::bodies(401, 55);
+    let outputs = common::outputs(0.02, 100.0);
     let run = |threads| {
         common::run(
             &problem,

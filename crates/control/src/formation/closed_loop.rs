@@ -24,7 +24,7 @@ pub enum Integrator {
     Explicit(Dopri5),
     /// Linearly implicit ROS34PW2 with the tree-structured Jacobian; the
     /// right-hand side and the Jacobian's blocks are evaluated on up to
-    /// `threads` threads (at least 32 agents each).
+    /// `threads` threads (at least 200 agents each).
     LinearlyImplicit {
         /// The integrator's settings.
         solver: Rosenbrock,

@@ -5,8 +5,11 @@
 use std::ops::Range;
 
 /// Fewer agents than this per thread are evaluated on fewer threads: a
-/// thread costs tens of microseconds to start, an agent a microsecond.
-pub(super) const AGENTS_PER_THREAD: usize = 32;
+/// thread costs tens of microseconds to start and join (far more on a
+/// loaded machine), an agent's law and plant about half a microsecond, so a
+/// thread gets at least about 100 µs of work (at N = 100 two threads of 50
+/// agents were measured 6× slower than one, see `docs/benchmarks.md`).
+pub(super) const AGENTS_PER_THREAD: usize = 200;
 
 /// Runs `work(agents, part)` over agents `0..n` split into up to `threads`
 /// contiguous ranges (at least [`AGENTS_PER_THREAD`] agents each), where
