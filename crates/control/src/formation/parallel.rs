@@ -25,7 +25,7 @@ pub(super) fn for_agents<T: Send>(
     start: impl Fn(usize) -> usize,
     work: impl Fn(Range<usize>, &mut [T]) + Sync,
 ) {
-    let threads = threads.min(n.div_ceil(AGENTS_PER_THREAD)).max(1);
+    let threads = threads.min(n / AGENTS_PER_THREAD).max(1);
     let per = n.div_ceil(threads).max(1);
     let mut parts = Vec::with_capacity(threads);
     let mut rest = &mut data[start(0)..];

@@ -85,9 +85,10 @@ pub(super) enum RawStepping {
     Exact,
 }
 
-/// `simulation.integrator`: the explicit Dormand–Prince 5(4) (default: as
-/// fast at 10 to 100 agents and more accurate at the same tolerances, see
-/// `docs/benchmarks.md` "Formation control") or the linearly implicit ROS34PW2.
+/// `simulation.integrator`: the explicit Dormand–Prince 5(4) (the default:
+/// earlier runs keep their results, and it is 1.3-4× more accurate at the
+/// same tolerances) or the linearly implicit ROS34PW2 (4-5× faster at 4-10
+/// agents, 1.3× at 100, 0.7× at 1000: `docs/benchmarks.md` "Formation control").
 #[derive(Clone, Copy, Default, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub(super) enum RawIntegrator {
