@@ -40,6 +40,8 @@ pub(super) struct RawSimulation {
     pub(super) max_step: Option<f64>,
     #[serde(default)]
     pub(super) stepping: RawStepping,
+    #[serde(default)]
+    pub(super) integrator: RawIntegrator,
     #[serde(default = "default_pitch_margin")]
     pub(super) pitch_margin: f64,
     #[serde(default = "default_bound")]
@@ -81,6 +83,18 @@ pub(super) enum RawStepping {
     #[default]
     Dense,
     Exact,
+}
+
+/// `simulation.integrator`: the explicit Dormand–Prince 5(4) (the default:
+/// earlier runs keep their results, and it is 1.3-4× more accurate at the
+/// same tolerances) or the linearly implicit ROS34PW2 (4-5× faster at 4-10
+/// agents, 1.3× at 100, 0.7× at 1000: `docs/benchmarks.md` "Formation control").
+#[derive(Clone, Copy, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum RawIntegrator {
+    #[default]
+    Dopri5,
+    Rosenbrock,
 }
 
 #[derive(Deserialize)]
