@@ -1,5 +1,6 @@
 //! `marmot formula`: parse, print canonically, and normalise.
 
+use mitl::Formula;
 use serde_json::json;
 
 use crate::cli::FormulaArgs;
@@ -21,15 +22,20 @@ pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
         "depth": formula.depth(),
     });
     if args.nnf {
-        let nodes = mitl::nnf_size(&formula);
-        anyhow::ensure!(
-            nodes <= MAX_NNF_NODES,
-            "formula: its negation normal form would have {nodes} nodes (nested `<->` double \
-             their operands); the limit is {MAX_NNF_NODES}"
-        );
-        let nnf = mitl::nnf(&formula);
+        let nnf = nnf(&formula)?;
         text += &format!("nnf: {nnf}\n");
         summary["nnf"] = json!(nnf.to_string());
     }
     Ok(Report::new(Answer::Positive, summary, text))
+}
+
+/// The negation normal form of `formula`, refused past [`MAX_NNF_NODES`] nodes.
+pub fn nnf(formula: &Formula) -> anyhow::Result<Formula> {
+    let nodes = mitl::nnf_size(formula);
+    anyhow::ensure!(
+        nodes <= MAX_NNF_NODES,
+        "formula: its negation normal form would have {nodes} nodes (nested `<->` double \
+         their operands); the limit is {MAX_NNF_NODES}"
+    );
+    Ok(mitl::nnf(formula))
 }

@@ -1,7 +1,7 @@
 //! `marmot run`: the main job.
 
 use crate::cli::RunArgs;
-use crate::input::Source;
+use crate::input::{Located, Source};
 use crate::progress::Progress;
 use crate::report::header::InputFile;
 use crate::report::Report;
@@ -22,8 +22,16 @@ pub fn run(args: &RunArgs, quiet: bool) -> anyhow::Result<Report> {
         quiet,
     };
     let progress = Progress::start(format!("marmot run {}", source.name), quiet);
-    let mut report = scenario::run(&source, options)?;
+    let report = run_source(&source, options)?;
     drop(progress);
+    Ok(report)
+}
+
+/// Runs the scenario `source` with `options`, its text recorded as the
+/// report's first input: what `marmot run` and the Python package's
+/// `marmot.run` both do.
+pub fn run_source(source: &Source, options: RunOptions) -> Result<Report, Located> {
+    let mut report = scenario::run(source, options)?;
     report.facts.inputs.insert(
         0,
         InputFile::new("scenario", &source.name, source.text.as_bytes()),

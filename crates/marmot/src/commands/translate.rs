@@ -56,7 +56,7 @@ pub fn run(args: &TranslateArgs) -> anyhow::Result<Report> {
 }
 
 /// Locations, edges, clocks, largest constant, acceptance sets.
-fn stats(tba: &Tba) -> Value {
+pub fn stats(tba: &Tba) -> Value {
     json!({
         "locations": tba.locations().len(),
         "edges": tba.edges().len(),

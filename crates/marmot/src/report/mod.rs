@@ -171,7 +171,9 @@ impl Report {
         Ok(())
     }
 
-    fn write(&self, dir: &Path) -> anyhow::Result<()> {
+    /// Writes `summary.json`, `index.html`, the other files and, for an
+    /// animated run, `run.mcap` into `dir` (what `--out DIR` writes).
+    pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create output directory {}", dir.display()))?;
         let summary = serde_json::to_string_pretty(&self.summary)? + "\n";
