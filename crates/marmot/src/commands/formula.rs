@@ -29,7 +29,7 @@ pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
     Ok(Report::new(Answer::Positive, summary, text))
 }
 
-/// The negation normal form of `formula`, refused past [`MAX_NNF_NODES`] nodes.
+/// The negation normal form of `formula`, refused past `MAX_NNF_NODES` nodes.
 pub fn nnf(formula: &Formula) -> anyhow::Result<Formula> {
     let nodes = mitl::nnf_size(formula);
     anyhow::ensure!(

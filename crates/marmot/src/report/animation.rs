@@ -128,7 +128,7 @@ pub struct Word {
     pub letters: Vec<WordLetter>,
     /// The end of the shown span.
     pub end: f64,
-    /// Letters past the first [`word_timeline::MAX_LETTERS`] were left out.
+    /// Letters past the first `word_timeline::MAX_LETTERS` were left out.
     pub truncated: bool,
 }
 
@@ -143,7 +143,7 @@ pub struct WordLetter {
 
 impl Word {
     /// The letters of `word` that the timeline figure of `formula` shows
-    /// ([`word_timeline::shown`]); `None` when it shows none.
+    /// (`word_timeline::shown`); `None` when it shows none.
     pub fn new(name: &str, word: &TimedWord, formula: &Formula, verdict: &str) -> Option<Word> {
         let (letters, end) = word_timeline::shown(word, &[formula])?;
         Some(Word {

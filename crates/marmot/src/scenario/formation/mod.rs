@@ -18,7 +18,7 @@
 //! ```
 //!
 //! The file is read into `raw` types, and `build` validates them into a
-//! [`Scenario`] (agents from `team`, edges and their constants from `graph`,
+//! `Scenario` (agents from `team`, edges and their constants from `graph`,
 //! file positions for errors in `spans`); [`run`] simulates and verifies it,
 //! then reports the `outcome` with its `figures`.
 
