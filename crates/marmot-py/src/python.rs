@@ -1,0 +1,271 @@
+//! The PyO3 bindings: the module `marmot._marmot`, re-exported by the
+//! package `marmot` (python/marmot/__init__.py, stubs in `__init__.pyi`).
+//!
+//! Python objects cross as JSON (Python's `json` module on one side,
+//! `serde_json` on the other), so a word or a scenario table is read exactly
+//! as the command line reads its files. Long runs release the interpreter.
+
+use std::path::PathBuf;
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use serde_json::Value;
+
+use crate::automaton::Automaton;
+use crate::monitor::{Checker, MAX_WORDS};
+use crate::scenario::{self, Scenario};
+use crate::{formula, word, Error};
+
+create_exception!(
+    marmot,
+    MarmotError,
+    PyValueError,
+    "Bad input: the message is the one `marmot` prints after `error: `, located where it can be."
+);
+
+fn raise(e: Error) -> PyErr {
+    MarmotError::new_err(e.0)
+}
+
+/// A Python object (dict, list, str, number, bool, None) as JSON.
+fn to_value(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
+    let json = obj.py().import("json")?;
+    let text: String = json.call_method1("dumps", (obj,))?.extract()?;
+    serde_json::from_str(&text).map_err(|e| MarmotError::new_err(format!("not JSON: {e}")))
+}
+
+/// JSON as a Python object.
+fn to_py(py: Python<'_>, value: &Value) -> PyResult<Py<PyAny>> {
+    let json = py.import("json")?;
+    Ok(json.call_method1("loads", (value.to_string(),))?.unbind())
+}
+
+/// An MITL formula (Section 2.6), parsed from text as `marmot formula` does.
+#[pyclass(name = "Formula", module = "marmot", frozen)]
+struct PyFormula {
+    inner: mitl::Formula,
+}
+
+#[pymethods]
+impl PyFormula {
+    /// Parses `text`; raises `MarmotError` with a caret under the problem.
+    #[new]
+    fn new(text: &str) -> PyResult<PyFormula> {
+        let inner = formula::parse(text).map_err(raise)?;
+        Ok(PyFormula { inner })
+    }
+
+    fn __str__(&self) -> String {
+        self.inner.to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Formula({:?})", self.inner.to_string())
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .extract::<PyRef<'_, PyFormula>>()
+            .is_ok_and(|o| o.inner == self.inner)
+    }
+
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.inner.hash(&mut h);
+        h.finish()
+    }
+
+    /// The negation normal form, negations on atoms only.
+    fn nnf(&self) -> PyResult<PyFormula> {
+        let inner = formula::nnf(&self.inner).map_err(raise)?;
+        Ok(PyFormula { inner })
+    }
+
+    /// The number of nodes of the syntax tree.
+    fn size(&self) -> usize {
+        self.inner.size()
+    }
+
+    /// The nesting depth of the syntax tree.
+    fn depth(&self) -> usize {
+        self.inner.depth()
+    }
+
+    /// The atomic propositions, sorted.
+    fn atoms(&self) -> Vec<String> {
+        self.inner.atoms().into_iter().map(str::to_string).collect()
+    }
+}
+
+/// A `Formula`, or a text parsed into one.
+fn formula_of(obj: &Bound<'_, PyAny>) -> PyResult<mitl::Formula> {
+    if let Ok(f) = obj.extract::<PyRef<'_, PyFormula>>() {
+        return Ok(f.inner.clone());
+    }
+    let text: String = obj.extract()?;
+    formula::parse(&text).map_err(raise)
+}
+
+/// A formula's monitor under one semantics, built once for many words.
+#[pyclass(name = "Monitor", module = "marmot", frozen)]
+struct PyMonitor {
+    checker: Checker,
+}
+
+#[pymethods]
+impl PyMonitor {
+    /// The monitor of `formula` (a `Formula` or its text) under `semantics`.
+    #[new]
+    #[pyo3(signature = (formula, semantics = "weak"))]
+    fn new(formula: &Bound<'_, PyAny>, semantics: &str) -> PyResult<PyMonitor> {
+        let f = formula_of(formula)?;
+        let s = formula::semantics(semantics).map_err(raise)?;
+        Ok(PyMonitor {
+            checker: Checker::new(&f, s),
+        })
+    }
+
+    /// The verdict on one word: "satisfied", "violated" or "inconclusive".
+    fn check(&self, word: &Bound<'_, PyAny>) -> PyResult<&'static str> {
+        let value = to_value(word)?;
+        let verdict = self.checker.check_json(value).map_err(raise)?;
+        Ok(verdict.name())
+    }
+
+    /// The verdicts on every word of `words`, at most `max_words` of them.
+    #[pyo3(signature = (words, max_words = MAX_WORDS))]
+    fn check_batch(
+        &self,
+        words: &Bound<'_, PyAny>,
+        max_words: usize,
+    ) -> PyResult<Vec<&'static str>> {
+        let values = words.try_iter()?.map(|w| {
+            w.and_then(|w| to_value(&w))
+                .map_err(|e| Error(e.to_string()))
+        });
+        let verdicts = self.checker.check_all(values, max_words).map_err(raise)?;
+        Ok(verdicts.into_iter().map(mitl::Verdict::name).collect())
+    }
+
+    /// The semantics, "weak" or "strict".
+    #[getter]
+    fn semantics(&self) -> &'static str {
+        self.checker.semantics().name()
+    }
+}
+
+/// The verdict of `formula` on `word` (the JSON word format, or a list of
+/// letters for a finite word) under `semantics`.
+#[pyfunction]
+#[pyo3(signature = (formula, word, semantics = "weak"))]
+fn check(
+    formula: &Bound<'_, PyAny>,
+    word: &Bound<'_, PyAny>,
+    semantics: &str,
+) -> PyResult<&'static str> {
+    PyMonitor::new(formula, semantics)?.check(word)
+}
+
+/// The verdicts of `formula` on every word of `words`; the formula is parsed
+/// and its monitor built once.
+#[pyfunction]
+#[pyo3(signature = (formula, words, semantics = "weak", max_words = MAX_WORDS))]
+fn check_batch(
+    formula: &Bound<'_, PyAny>,
+    words: &Bound<'_, PyAny>,
+    semantics: &str,
+    max_words: usize,
+) -> PyResult<Vec<&'static str>> {
+    PyMonitor::new(formula, semantics)?.check_batch(words, max_words)
+}
+
+/// The timed Büchi automaton of a formula (Def. 2.15).
+#[pyclass(name = "Automaton", module = "marmot", frozen)]
+struct PyAutomaton {
+    inner: Automaton,
+}
+
+#[pymethods]
+impl PyAutomaton {
+    /// Graphviz DOT text (`marmot translate --to dot`).
+    fn dot(&self) -> String {
+        self.inner.dot()
+    }
+
+    /// TChecker input, the system named `name` (`marmot translate --to tck`).
+    #[pyo3(signature = (name = "mitl"))]
+    fn tchecker(&self, name: &str) -> PyResult<String> {
+        self.inner.tchecker(name).map_err(raise)
+    }
+
+    /// The automaton as a dict (`marmot translate --to json`).
+    fn json(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_py(py, &self.inner.json())
+    }
+
+    /// Counts: locations, edges, clocks, largest_constant, acceptance_sets.
+    fn stats(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_py(py, &self.inner.stats())
+    }
+}
+
+/// Translates `formula` under `semantics` into its automaton.
+#[pyfunction]
+#[pyo3(signature = (formula, semantics = "weak"))]
+fn translate(formula: &Bound<'_, PyAny>, semantics: &str) -> PyResult<PyAutomaton> {
+    let f = formula_of(formula)?;
+    let s = formula::semantics(semantics).map_err(raise)?;
+    let inner = Automaton::new(&f, s).map_err(raise)?;
+    Ok(PyAutomaton { inner })
+}
+
+/// Plans a timed-plan problem given as the scenario file's fields (a dict;
+/// `kind` may be left out) and returns its `summary.json` as a dict.
+#[pyfunction]
+fn plan(py: Python<'_>, problem: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+    let value = to_value(problem)?;
+    let summary = py.detach(|| scenario::plan(value)).map_err(raise)?;
+    to_py(py, &summary)
+}
+
+/// Runs a scenario of any kind, a file path or a dict of its fields, as
+/// `marmot run` does; with `out`, writes its files there. Returns the
+/// `summary.json` content.
+#[pyfunction]
+#[pyo3(signature = (scenario, out = None))]
+fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, out: Option<PathBuf>) -> PyResult<Py<PyAny>> {
+    let source = match scenario.extract::<PathBuf>() {
+        Ok(path) => Scenario::File(path),
+        Err(_) => Scenario::Table(to_value(scenario)?),
+    };
+    let summary = py
+        .detach(|| scenario::run(&source, out.as_deref()))
+        .map_err(raise)?;
+    to_py(py, &summary)
+}
+
+/// The timed word in the JSON word format, times as exact strings: how
+/// Marmot reads `word` (validated).
+#[pyfunction]
+fn read_word(py: Python<'_>, word: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+    let parsed = word::word(to_value(word)?).map_err(raise)?;
+    to_py(py, &word::to_json(&parsed))
+}
+
+#[pymodule]
+#[pyo3(name = "_marmot")]
+fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("MarmotError", m.py().get_type::<MarmotError>())?;
+    m.add_class::<PyFormula>()?;
+    m.add_class::<PyMonitor>()?;
+    m.add_class::<PyAutomaton>()?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(check_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(translate, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(read_word, m)?)?;
+    Ok(())
+}

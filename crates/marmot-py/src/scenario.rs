@@ -1,0 +1,133 @@
+//! Scenarios of every kind, from a file or from a table (the TOML scenario's
+//! fields as a JSON object), run by the code `marmot run` runs
+//! ([`marmot::commands::run::run_source`]); the result is `summary.json`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use marmot::input::Source;
+use marmot::report::header::Stamp;
+use marmot::scenario::RunOptions;
+use serde_json::Value;
+
+use crate::Error;
+
+/// Where a scenario comes from.
+#[derive(Clone, Debug)]
+pub enum Scenario {
+    /// A scenario file; relative paths in it resolve against its directory.
+    File(PathBuf),
+    /// The file's fields; relative paths resolve against the working directory.
+    Table(Value),
+}
+
+/// The name messages give a scenario passed as a table.
+const TABLE_NAME: &str = "<scenario table>";
+
+impl Scenario {
+    /// The scenario's text, as `marmot run` would read it.
+    fn source(&self) -> Result<Source, Error> {
+        match self {
+            Scenario::File(path) => Ok(Source::read(path)?),
+            Scenario::Table(value) => Ok(Source {
+                name: TABLE_NAME.to_string(),
+                dir: PathBuf::from("."),
+                text: toml_text(value)?,
+            }),
+        }
+    }
+}
+
+/// `value`, an object, as TOML text (null has no TOML form).
+fn toml_text(value: &Value) -> Result<String, Error> {
+    if !value.is_object() {
+        return Err(Error(format!(
+            "{TABLE_NAME}: a scenario is a table (a dict), not {value}"
+        )));
+    }
+    toml::to_string(value).map_err(|e| Error(format!("{TABLE_NAME}: {e}")))
+}
+
+/// Runs `scenario` as `marmot run` does and returns its `summary.json`;
+/// with `out`, writes every file `marmot run --out DIR` writes there.
+pub fn run(scenario: &Scenario, out: Option<&Path>) -> Result<Value, Error> {
+    let started = Instant::now();
+    let source = scenario.source()?;
+    let options = RunOptions {
+        write_files: out.is_some(),
+        ..RunOptions::default()
+    };
+    let mut report = marmot::commands::run::run_source(&source, options)?;
+    report.stamp(Stamp {
+        command: "run",
+        wall: started.elapsed(),
+    });
+    if let Some(dir) = out {
+        report.write(dir)?;
+    }
+    Ok(report.summary)
+}
+
+/// Plans a timed-plan problem (Problem 5.1) given as the scenario's fields;
+/// `kind` may be left out.
+pub fn plan(problem: Value) -> Result<Value, Error> {
+    let mut problem = problem;
+    match problem.get("kind") {
+        None => {
+            if let Some(table) = problem.as_object_mut() {
+                table.insert("kind".into(), Value::from("timed-plan"));
+            }
+        }
+        Some(kind) if kind == "timed-plan" => {}
+        Some(kind) => {
+            return Err(Error(format!(
+                "{TABLE_NAME}: plan() takes timed-plan problems, not kind {kind}; run() takes every kind"
+            )))
+        }
+    }
+    run(&Scenario::Table(problem), None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// Example 5.1's agent 2 alone: pi1 -2-> pi2 -0.5-> pi3(red) -2-> pi2.
+    fn agent2() -> Value {
+        json!({
+            "semantics": "strict",
+            "agents": [{
+                "name": "agent2",
+                "formula": "G (red -> G[0,2] !red)",
+                "initial": ["pi1"],
+                "states": [{"name": "pi1"}, {"name": "pi2"}, {"name": "pi3", "labels": ["red"]}],
+                "transitions": [
+                    {"from": "pi1", "to": "pi2", "weight": 2.0},
+                    {"from": "pi2", "to": "pi3", "weight": 0.5},
+                    {"from": "pi3", "to": "pi2", "weight": 2.0},
+                ],
+            }],
+        })
+    }
+
+    #[test]
+    fn a_plan_has_the_header_of_a_run() {
+        let summary = plan(agent2()).expect("plans");
+        assert_eq!(summary["command"], "run");
+        assert_eq!(summary["kind"], "timed-plan");
+        assert_eq!(summary["passed"], true);
+    }
+
+    #[test]
+    fn errors_name_the_table() {
+        let mut bad = agent2();
+        bad["agents"][0]["formula"] = json!("G (red ->");
+        let e = plan(bad).expect_err("bad formula");
+        assert!(e.0.starts_with(TABLE_NAME), "{e}");
+        let e = plan(json!({"kind": "monitor"})).expect_err("wrong kind");
+        assert!(e.0.contains("run() takes every kind"), "{e}");
+        let e = run(&Scenario::Table(json!([1])), None).expect_err("not a table");
+        assert!(e.0.contains("a scenario is a table"), "{e}");
+    }
+}

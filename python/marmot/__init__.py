@@ -1,0 +1,32 @@
+"""Marmot from Python: MITL formulas, monitors, automata, timed plans and
+every scenario kind of the ``marmot`` command, through the same Rust library.
+
+Errors are :class:`MarmotError` (a :class:`ValueError`) carrying the message
+``marmot`` prints after ``error:``. See docs/python.md.
+"""
+
+from ._marmot import (
+    Automaton,
+    Formula,
+    MarmotError,
+    Monitor,
+    check,
+    check_batch,
+    plan,
+    read_word,
+    run,
+    translate,
+)
+
+__all__ = [
+    "Automaton",
+    "Formula",
+    "MarmotError",
+    "Monitor",
+    "check",
+    "check_batch",
+    "plan",
+    "read_word",
+    "run",
+    "translate",
+]

@@ -1,0 +1,83 @@
+"""Type stubs of the ``marmot`` package (the extension module ``marmot._marmot``)."""
+
+from collections.abc import Iterable
+from os import PathLike
+from typing import Any, Literal
+
+Verdict = Literal["satisfied", "violated", "inconclusive"]
+Semantics = Literal["weak", "strict"]
+#: A timed word in the JSON word format of ``marmot check --word``:
+#: ``{"prefix": [{"props": ["a"], "time": 0}, ...], "cycle": [...], "period": 3}``
+#: (``cycle`` and ``period`` absent for a finite word), or a bare list of
+#: letters for a finite word. Times are numbers or exact strings like ``"5/2"``.
+Word = dict[str, Any] | list[dict[str, Any]]
+
+class MarmotError(ValueError):
+    """Bad input; the message is the one ``marmot`` prints after ``error:``."""
+
+class Formula:
+    """An MITL formula (Section 2.6 of the thesis)."""
+
+    def __init__(self, text: str) -> None:
+        """Parses ``text``; raises :class:`MarmotError` with a caret under the problem."""
+    def __str__(self) -> str:
+        """The canonical text (``marmot formula``)."""
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def nnf(self) -> Formula:
+        """The negation normal form, negations on atoms only."""
+    def size(self) -> int:
+        """The number of nodes of the syntax tree."""
+    def depth(self) -> int:
+        """The nesting depth of the syntax tree."""
+    def atoms(self) -> list[str]:
+        """The atomic propositions, sorted."""
+
+class Monitor:
+    """A formula's monitor under one semantics, built once for many words."""
+
+    def __init__(self, formula: Formula | str, semantics: Semantics = "weak") -> None: ...
+    @property
+    def semantics(self) -> Semantics: ...
+    def check(self, word: Word) -> Verdict:
+        """The verdict on one word."""
+    def check_batch(self, words: Iterable[Word], max_words: int = 1_000_000) -> list[Verdict]:
+        """The verdicts on every word; more than ``max_words`` words is an error."""
+
+class Automaton:
+    """The timed Büchi automaton of a formula (Def. 2.15)."""
+
+    def dot(self) -> str:
+        """Graphviz DOT text (``marmot translate --to dot``)."""
+    def tchecker(self, name: str = "mitl") -> str:
+        """TChecker input (``marmot translate --to tck``)."""
+    def json(self) -> dict[str, Any]:
+        """The automaton as ``marmot translate --to json`` prints it."""
+    def stats(self) -> dict[str, Any]:
+        """Counts: locations, edges, clocks, largest_constant, acceptance_sets."""
+
+def check(formula: Formula | str, word: Word, semantics: Semantics = "weak") -> Verdict:
+    """The verdict of ``formula`` on ``word`` under ``semantics``."""
+
+def check_batch(
+    formula: Formula | str,
+    words: Iterable[Word],
+    semantics: Semantics = "weak",
+    max_words: int = 1_000_000,
+) -> list[Verdict]:
+    """The verdicts of ``formula`` on every word; the formula is parsed once."""
+
+def translate(formula: Formula | str, semantics: Semantics = "weak") -> Automaton:
+    """The automaton of ``formula`` under ``semantics``."""
+
+def plan(problem: dict[str, Any]) -> dict[str, Any]:
+    """Plans a timed-plan problem given as the scenario file's fields (``kind``
+    may be left out); returns ``summary.json`` (runs, words, makespan, stats)."""
+
+def run(scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None) -> dict[str, Any]:
+    """Runs a scenario of any kind (a file, or a dict of its fields) as
+    ``marmot run`` does; with ``out``, writes its files there. Returns
+    ``summary.json``."""
+
+def read_word(word: Word) -> dict[str, Any]:
+    """``word`` validated and in the JSON word format, times as exact strings."""
