@@ -1,0 +1,73 @@
+"""Planning (Problem 5.1) and scenario runs, compared with ``marmot run``."""
+
+import json
+import tomllib
+
+import pytest
+
+import marmot
+
+PLAN = "scenarios/thesis/ex5.1-timed-plan.toml"
+WORDS = "scenarios/thesis/ex5.1-collective-words.toml"
+
+
+def problem(root) -> dict:
+    with open(root / PLAN, "rb") as f:
+        return tomllib.load(f)
+
+
+def test_example_5_1_plan_equals_the_command_line(cli, root):
+    summary = marmot.plan(problem(root))
+    shown = cli("run", PLAN, "--format", "json")
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads(shown.stdout)
+    assert summary["status"] == "satisfiable"
+    # The example's runs: prefix 2, cycle 5 (the scenario file's comment, Example 5.1).
+    assert (summary["prefix_duration"], summary["cycle_duration"]) == ("2", "5")
+    for key in ["makespan", "runs", "words", "team_word", "cost"]:
+        assert summary[key] == expected[key], key
+    assert summary["stats"]["search_states_expanded"] == expected["stats"]["search_states_expanded"]
+
+
+def test_kind_may_be_left_out_but_not_mistaken(root):
+    p = problem(root)
+    del p["kind"]
+    assert marmot.plan(p)["kind"] == "timed-plan"
+    with pytest.raises(marmot.MarmotError, match="run\\(\\) takes every kind"):
+        marmot.plan({**p, "kind": "monitor"})
+
+
+def test_run_of_a_file_writes_what_marmot_run_writes(cli, root, tmp_path):
+    summary = marmot.run(root / WORDS, out=tmp_path / "py")
+    assert summary["kind"] == "monitor"
+    assert json.loads((tmp_path / "py" / "summary.json").read_text()) == summary
+    shown = cli("run", WORDS, "--out", str(tmp_path / "cli"), "--format", "json")
+    expected = json.loads(shown.stdout)
+    files = lambda d: sorted(p.relative_to(d).as_posix() for p in d.rglob("*"))
+    assert files(tmp_path / "py") == files(tmp_path / "cli")
+    volatile = {"wall_time_s", "inputs"}
+    assert {k: v for k, v in summary.items() if k not in volatile} == {
+        k: v for k, v in expected.items() if k not in volatile
+    }
+    assert summary["inputs"][0]["sha256"] == expected["inputs"][0]["sha256"]
+
+
+def test_a_table_runs_like_its_file(root):
+    with open(root / WORDS, "rb") as f:
+        table = tomllib.load(f)
+    from_file, from_table = marmot.run(str(root / WORDS)), marmot.run(table)
+    assert from_table["checks"] == from_file["checks"]
+    assert from_table["passed"] == from_file["passed"]
+
+
+def test_scenario_errors_are_located(root, tmp_path):
+    with pytest.raises(marmot.MarmotError, match="cannot read"):
+        marmot.run(tmp_path / "missing.toml")
+    with pytest.raises(marmot.MarmotError, match="unknown scenario kind `juggling`"):
+        marmot.run({"kind": "juggling"})
+    p = problem(root)
+    p["agents"][0]["formula"] = "G F[0,10 green"
+    with pytest.raises(marmot.MarmotError, match=r"^<scenario table>:\d+:\d+: "):
+        marmot.plan(p)
+    with pytest.raises(marmot.MarmotError, match="a scenario is a table"):
+        marmot.run([1, 2])
