@@ -15,6 +15,7 @@ from ._marmot import (
     plan,
     read_word,
     run,
+    run_traces,
     translate,
 )
 
@@ -28,5 +29,6 @@ __all__ = [
     "plan",
     "read_word",
     "run",
+    "run_traces",
     "translate",
 ]

@@ -4,6 +4,8 @@ from collections.abc import Iterable
 from os import PathLike
 from typing import Any, Literal
 
+import numpy
+
 Verdict = Literal["satisfied", "violated", "inconclusive"]
 Semantics = Literal["weak", "strict"]
 #: A timed word in the JSON word format of ``marmot check --word``:
@@ -78,6 +80,13 @@ def run(scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str]
     """Runs a scenario of any kind (a file, or a dict of its fields) as
     ``marmot run`` does; with ``out``, writes its files there. Returns
     ``summary.json``."""
+
+def run_traces(
+    scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None
+) -> tuple[dict[str, Any], dict[str, dict[str, numpy.ndarray]]]:
+    """Runs a scenario as :func:`run` does; returns ``(summary, traces)``, each
+    trace (a CSV file of ``--out`` timed by its ``t`` column, keyed by its path
+    without ``.csv``) a dict of column name to a ``float64`` array. Needs NumPy."""
 
 def read_word(word: Word) -> dict[str, Any]:
     """``word`` validated and in the JSON word format, times as exact strings."""

@@ -10,11 +10,12 @@ use std::path::PathBuf;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
 use serde_json::Value;
 
 use crate::automaton::Automaton;
 use crate::monitor::{Checker, MAX_WORDS};
-use crate::scenario::{self, Scenario};
+use crate::scenario::{self, Scenario, Trace};
 use crate::{formula, word, Error};
 
 create_exception!(
@@ -236,14 +237,55 @@ fn plan(py: Python<'_>, problem: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
 #[pyfunction]
 #[pyo3(signature = (scenario, out = None))]
 fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, out: Option<PathBuf>) -> PyResult<Py<PyAny>> {
-    let source = match scenario.extract::<PathBuf>() {
-        Ok(path) => Scenario::File(path),
-        Err(_) => Scenario::Table(to_value(scenario)?),
-    };
+    let source = scenario_of(scenario)?;
     let summary = py
         .detach(|| scenario::run(&source, out.as_deref()))
         .map_err(raise)?;
     to_py(py, &summary)
+}
+
+/// Runs a scenario as `run` does and returns `(summary, traces)`: each trace
+/// (a CSV file of `--out` timed by its `t` column, keyed by its path without
+/// `.csv`) as a dict of column name to a NumPy `float64` array.
+#[pyfunction]
+#[pyo3(signature = (scenario, out = None))]
+fn run_traces(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    out: Option<PathBuf>,
+) -> PyResult<(Py<PyAny>, Py<PyDict>)> {
+    let source = scenario_of(scenario)?;
+    let (summary, traces) = py
+        .detach(|| scenario::run_with_traces(&source, out.as_deref()))
+        .map_err(raise)?;
+    let numpy = py.import("numpy")?;
+    let all = PyDict::new(py);
+    for trace in &traces {
+        all.set_item(&trace.name, columns(&numpy, trace)?)?;
+    }
+    Ok((to_py(py, &summary)?, all.unbind()))
+}
+
+/// A trace's columns as NumPy arrays, copied out of little-endian bytes.
+fn columns<'py>(numpy: &Bound<'py, PyModule>, trace: &Trace) -> PyResult<Bound<'py, PyDict>> {
+    let py = numpy.py();
+    let dict = PyDict::new(py);
+    for (j, name) in trace.columns.iter().enumerate() {
+        let bytes: Vec<u8> = trace.rows.iter().flat_map(|r| r[j].to_le_bytes()).collect();
+        let array = numpy
+            .call_method1("frombuffer", (PyBytes::new(py, &bytes), "<f8"))?
+            .call_method0("copy")?;
+        dict.set_item(name, array)?;
+    }
+    Ok(dict)
+}
+
+/// A path (str or path-like) is a file; anything else is the file's fields.
+fn scenario_of(scenario: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    match scenario.extract::<PathBuf>() {
+        Ok(path) => Ok(Scenario::File(path)),
+        Err(_) => Ok(Scenario::Table(to_value(scenario)?)),
+    }
 }
 
 /// The timed word in the JSON word format, times as exact strings: how
@@ -266,6 +308,7 @@ fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(translate, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_traces, m)?)?;
     m.add_function(wrap_pyfunction!(read_word, m)?)?;
     Ok(())
 }

@@ -5,8 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use marmot::input::log::Log;
 use marmot::input::Source;
 use marmot::report::header::Stamp;
+use marmot::report::Report;
 use marmot::scenario::RunOptions;
 use serde_json::Value;
 
@@ -51,10 +53,52 @@ fn toml_text(value: &Value) -> Result<String, Error> {
 /// Runs `scenario` as `marmot run` does and returns its `summary.json`;
 /// with `out`, writes every file `marmot run --out DIR` writes there.
 pub fn run(scenario: &Scenario, out: Option<&Path>) -> Result<Value, Error> {
+    Ok(report(scenario, out, out.is_some())?.summary)
+}
+
+/// A trace of a run: one CSV file of `--out` timed by a `t` column
+/// (the traces `run.mcap` carries too), as columns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    /// The file's path in the output directory, without `.csv`.
+    pub name: String,
+    /// The column names, `t` among them.
+    pub columns: Vec<String>,
+    /// One row of values per sample, one value per column.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// [`run`], and the run's traces (rendered even without `out`).
+pub fn run_with_traces(
+    scenario: &Scenario,
+    out: Option<&Path>,
+) -> Result<(Value, Vec<Trace>), Error> {
+    let report = report(scenario, out, true)?;
+    let traces = report
+        .files
+        .iter()
+        .filter_map(|file| {
+            let name = file.name.to_string_lossy().replace('\\', "/");
+            let stem = name.strip_suffix(".csv")?.to_string();
+            let source = Source::embedded(&name, &file.contents);
+            let log = Log::from_csv(&source, "t", usize::MAX).ok()?;
+            Some(Trace {
+                name: stem,
+                columns: log.columns,
+                rows: log.rows,
+            })
+        })
+        .collect();
+    Ok((report.summary, traces))
+}
+
+/// The stamped report of `scenario`, its files rendered when `render`, and
+/// written into `out` when given.
+fn report(scenario: &Scenario, out: Option<&Path>, render: bool) -> Result<Report, Error> {
     let started = Instant::now();
     let source = scenario.source()?;
     let options = RunOptions {
-        write_files: out.is_some(),
+        write_files: render,
         ..RunOptions::default()
     };
     let mut report = marmot::commands::run::run_source(&source, options)?;
@@ -65,7 +109,7 @@ pub fn run(scenario: &Scenario, out: Option<&Path>) -> Result<Value, Error> {
     if let Some(dir) = out {
         report.write(dir)?;
     }
-    Ok(report.summary)
+    Ok(report)
 }
 
 /// Plans a timed-plan problem (Problem 5.1) given as the scenario's fields;
@@ -117,6 +161,25 @@ mod tests {
         assert_eq!(summary["command"], "run");
         assert_eq!(summary["kind"], "timed-plan");
         assert_eq!(summary["passed"], true);
+    }
+
+    #[test]
+    fn traces_are_the_timed_csv_files() {
+        let template = marmot::scenario::TEMPLATES
+            .iter()
+            .find(|(kind, _)| *kind == "formation")
+            .map(|(_, text)| *text)
+            .expect("a formation template");
+        let table: Value = toml::from_str(template).expect("TOML");
+        let (summary, traces) = run_with_traces(&Scenario::Table(table), None).expect("runs");
+        assert_eq!(summary["kind"], "formation");
+        let agents = traces
+            .iter()
+            .find(|t| t.name == "agents")
+            .expect("agents.csv");
+        assert_eq!(agents.columns[0], "t");
+        assert!(agents.rows.len() > 1);
+        assert!(agents.rows.iter().all(|r| r.len() == agents.columns.len()));
     }
 
     #[test]
