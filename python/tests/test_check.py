@@ -103,3 +103,13 @@ def test_read_word_gives_exact_times():
     word = marmot.read_word(W2)
     assert word["period"] == "2.5"
     assert word["cycle"][1] == {"props": ["red"], "time": "2.5"}
+
+
+def test_words_cross_as_json():
+    # Tuples are lists, floats and exact strings are times; NaN has no JSON form.
+    assert marmot.check("a", ({"props": ("a",), "time": 0.0},)) == "satisfied"
+    assert marmot.read_word([{"time": 0}, {"time": 2**40}])["prefix"][1]["time"] == str(2**40)
+    with pytest.raises(marmot.MarmotError, match="no JSON form"):
+        marmot.check("a", [{"time": float("nan")}])
+    with pytest.raises(TypeError):
+        marmot.check("a", [{"time": object()}])

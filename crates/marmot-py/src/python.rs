@@ -1,16 +1,16 @@
 //! The PyO3 bindings: the module `marmot._marmot`, re-exported by the
 //! package `marmot` (python/marmot/__init__.py, stubs in `__init__.pyi`).
 //!
-//! Python objects cross as JSON (Python's `json` module on one side,
-//! `serde_json` on the other), so a word or a scenario table is read exactly
-//! as the command line reads its files. Long runs release the interpreter.
+//! Python objects cross as JSON values ([`to_value`], [`to_py`]), so a word
+//! or a scenario table is read exactly as the command line reads its files.
+//! Long runs release the interpreter.
 
 use std::path::PathBuf;
 
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict};
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value;
 
 use crate::automaton::Automaton;
@@ -29,8 +29,52 @@ fn raise(e: Error) -> PyErr {
     MarmotError::new_err(e.0)
 }
 
-/// A Python object (dict, list, str, number, bool, None) as JSON.
+/// A Python object as JSON: dicts (string keys), lists, tuples, strings,
+/// numbers, booleans and None are converted directly; anything else goes
+/// through Python's `json.dumps`, so what it accepts is accepted.
 fn to_value(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
+    if obj.is_none() {
+        Ok(Value::Null)
+    } else if let Ok(b) = obj.cast::<PyBool>() {
+        Ok(Value::Bool(b.is_true()))
+    } else if let Ok(s) = obj.cast::<PyString>() {
+        Ok(Value::String(s.to_str()?.to_string()))
+    } else if obj.is_instance_of::<PyInt>() {
+        int_value(obj)
+    } else if let Ok(x) = obj.cast::<PyFloat>() {
+        serde_json::Number::from_f64(x.value())
+            .map(Value::Number)
+            .ok_or_else(|| {
+                MarmotError::new_err(format!("not JSON: {} has no JSON form", x.value()))
+            })
+    } else if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let key: String = k.extract()?;
+            map.insert(key, to_value(&v)?);
+        }
+        Ok(Value::Object(map))
+    } else if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items = obj.try_iter()?.map(|item| to_value(&item?));
+        Ok(Value::Array(items.collect::<PyResult<_>>()?))
+    } else {
+        by_json(obj)
+    }
+}
+
+/// A Python int as a JSON number (past 64 bits, through `json.dumps`).
+fn int_value(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
+    if let Ok(i) = obj.extract::<i64>() {
+        Ok(Value::from(i))
+    } else if let Ok(u) = obj.extract::<u64>() {
+        Ok(Value::from(u))
+    } else {
+        by_json(obj)
+    }
+}
+
+/// `obj` through Python's `json.dumps` and `serde_json`.
+fn by_json(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
     let json = obj.py().import("json")?;
     let text: String = json.call_method1("dumps", (obj,))?.extract()?;
     serde_json::from_str(&text).map_err(|e| MarmotError::new_err(format!("not JSON: {e}")))
