@@ -379,7 +379,7 @@ pub struct FormulaArgs {
     pub nnf: bool,
     /// The largest negation normal form `--nnf` builds, in nodes (nested
     /// `<->` double their operands).
-    #[arg(long, value_name = "NODES", default_value_t = 1_000_000)]
+    #[arg(long, value_name = "NODES", default_value_t = crate::commands::formula::MAX_NNF_NODES)]
     pub max_nnf_nodes: u64,
     #[command(flatten)]
     #[allow(missing_docs)]

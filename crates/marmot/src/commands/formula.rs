@@ -1,10 +1,15 @@
 //! `marmot formula`: parse, print canonically, and normalise.
 
+use mitl::Formula;
 use serde_json::json;
 
 use crate::cli::FormulaArgs;
 use crate::input::formula_text::parse_formula;
 use crate::report::{Answer, Report};
+
+/// The largest negation normal form built by default, in nodes (`↔` doubles
+/// its operands); `--max-nnf-nodes` sets another.
+pub const MAX_NNF_NODES: u64 = 1_000_000;
 
 /// Parses the formula and reports its canonical form, atoms and size, and
 /// with `--nnf` its negation normal form.
@@ -18,16 +23,20 @@ pub fn run(args: &FormulaArgs) -> anyhow::Result<Report> {
         "depth": formula.depth(),
     });
     if args.nnf {
-        let nodes = mitl::nnf_size(&formula);
-        anyhow::ensure!(
-            nodes <= args.max_nnf_nodes,
-            "formula: its negation normal form would have {nodes} nodes (nested `<->` double \
-             their operands); the limit is {} (--max-nnf-nodes raises it)",
-            args.max_nnf_nodes
-        );
-        let nnf = mitl::nnf(&formula);
+        let nnf = nnf(&formula, args.max_nnf_nodes)?;
         text += &format!("nnf: {nnf}\n");
         summary["nnf"] = json!(nnf.to_string());
     }
     Ok(Report::new(Answer::Positive, summary, text))
+}
+
+/// The negation normal form of `formula`, refused past `max_nodes` nodes.
+pub fn nnf(formula: &Formula, max_nodes: u64) -> anyhow::Result<Formula> {
+    let nodes = mitl::nnf_size(formula);
+    anyhow::ensure!(
+        nodes <= max_nodes,
+        "formula: its negation normal form would have {nodes} nodes (nested `<->` double \
+         their operands); the limit is {max_nodes} (--max-nnf-nodes raises it)"
+    );
+    Ok(mitl::nnf(formula))
 }
