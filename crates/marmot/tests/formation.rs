@@ -75,15 +75,16 @@ fn thesis_section_3_6_holds_its_envelopes_and_converges() {
 }
 
 #[test]
-fn the_text_report_warns_about_the_sensing_edges() {
+fn the_run_warns_about_the_sensing_edges_on_standard_error() {
     let path = variant("text", "duration = 10.0", "duration = 0.5");
     let o = marmot(&["run", &path]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let text = stdout(&o);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(
-        text.contains("warning: the sensing radii give the edges {1, 2} {2, 3} {2, 4} {3, 4}"),
-        "{text}"
+        err.contains("warning: the sensing radii give the edges {1, 2} {2, 3} {2, 4} {3, 4}"),
+        "{err}"
     );
+    assert!(!stdout(&o).contains("warning"), "{}", stdout(&o));
 }
 
 /// Exit 2 with every message fragment in `wanted`.

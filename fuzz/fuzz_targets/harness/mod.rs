@@ -1,7 +1,7 @@
 //! The shared harness of the scenario fuzz targets: structured mutations of
 //! the valid scenario files in `scenarios/`, run in process through the
-//! `marmot` binary's own scenario code (its modules are compiled into the
-//! target by `#[path]`, see `docs/fuzzing.md`).
+//! `marmot` library's scenario code, as `marmot run` runs them (see
+//! `docs/fuzzing.md`).
 //!
 //! The input bytes pick a seed file and drive 1-4 mutations of its TOML
 //! tree: walk to a table entry or array element, then replace it by a
@@ -139,6 +139,7 @@ pub fn run(text: &str, max_states: Option<usize>) {
         write_files: true,
         max_states,
         max_memory: Some(1024),
+        quiet: true,
     };
     match scenario::run(&source, options) {
         Ok(report) => {

@@ -1,11 +1,5 @@
-// The `marmot` binary's modules a scenario target runs (it has no library),
-// included by every scenario target at its root (paths are relative to
-// this file).
-#[path = "../../../crates/marmot/src/input/mod.rs"]
-mod input;
-#[path = "../../../crates/marmot/src/report/mod.rs"]
-mod report;
-#[path = "../../../crates/marmot/src/scenario/mod.rs"]
-mod scenario;
+// The marmot library's modules a scenario target runs, and the shared
+// harness, included by every scenario target at its root.
+use marmot::{input, scenario};
 #[path = "mod.rs"]
 mod harness;

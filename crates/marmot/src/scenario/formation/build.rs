@@ -242,7 +242,9 @@ fn read_solver(
                 stepping,
                 ..Rosenbrock::default()
             },
-            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            // One thread: two, with threads started per evaluation, were
+            // slower at every size measured (docs/benchmarks.md).
+            threads: 1,
         },
     };
     Ok((solver, outputs))

@@ -58,6 +58,8 @@ impl Outcome<'_> {
         };
         let mut report = Report::new(answer, summary, self.text(closest));
         report.cases = self.cases();
+        // The Section 3.6 data inconsistencies (docs/formation.md).
+        report.warnings.clone_from(&self.scenario.notes);
         report
     }
 
@@ -230,9 +232,6 @@ impl Outcome<'_> {
             );
         }
         out.push('\n');
-        for note in &self.scenario.notes {
-            out += &format!("  warning: {note}\n");
-        }
         if let Some(stop) = &self.stopped {
             out += &format!("  {stop}\n");
         }
