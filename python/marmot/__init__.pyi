@@ -26,8 +26,9 @@ class Formula:
         """The canonical text (``marmot formula``)."""
     def __eq__(self, other: object) -> bool: ...
     def __hash__(self) -> int: ...
-    def nnf(self) -> Formula:
-        """The negation normal form, negations on atoms only."""
+    def nnf(self, max_nodes: int = 1_000_000) -> Formula:
+        """The negation normal form, negations on atoms only; more than
+        ``max_nodes`` nodes is an error (``--max-nnf-nodes``)."""
     def size(self) -> int:
         """The number of nodes of the syntax tree."""
     def depth(self) -> int:

@@ -11,10 +11,13 @@ pub fn parse(text: &str) -> Result<Formula, Error> {
     parse_formula(text).map_err(|e| Error(format!("formula: {e}")))
 }
 
-/// The negation normal form (`marmot formula --nnf`), within its size limit.
-pub fn nnf(formula: &Formula) -> Result<Formula, Error> {
-    Ok(marmot::commands::formula::nnf(formula)?)
+/// The negation normal form (`marmot formula --nnf`), at most `max_nodes`
+/// nodes (the default of `--max-nnf-nodes`: [`MAX_NNF_NODES`]).
+pub fn nnf(formula: &Formula, max_nodes: u64) -> Result<Formula, Error> {
+    Ok(marmot::commands::formula::nnf(formula, max_nodes)?)
 }
+
+pub use marmot::commands::formula::MAX_NNF_NODES;
 
 /// `"weak"` (Def. 2.14) or `"strict"`.
 pub fn semantics(name: &str) -> Result<Semantics, Error> {
@@ -36,8 +39,10 @@ mod tests {
     #[test]
     fn nnf_pushes_negations_to_the_atoms() {
         let f = parse("!(F[0,2] p)").expect("parses");
-        let n = nnf(&f).expect("small");
+        let n = nnf(&f, MAX_NNF_NODES).expect("small");
         assert_eq!(n, parse("G[0,2] !p").expect("parses"));
+        let e = nnf(&f, 2).expect_err("over the limit");
+        assert!(e.0.contains("the limit is 2"), "{e}");
     }
 
     #[test]
