@@ -33,3 +33,12 @@ def test_a_parse_error_is_the_command_line_message(cli):
 def test_marmot_error_is_a_value_error():
     with pytest.raises(ValueError):
         marmot.Formula("(")
+
+
+def test_the_nnf_limit_is_that_of_the_command_line(cli):
+    text = "!(F[0,2] p)"
+    with pytest.raises(marmot.MarmotError, match="the limit is 2") as caught:
+        marmot.Formula(text).nnf(max_nodes=2)
+    shown = cli("formula", text, "--nnf", "--max-nnf-nodes", "2")
+    assert shown.returncode == 2
+    assert shown.stderr.strip() == f"error: {caught.value}"

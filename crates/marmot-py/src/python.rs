@@ -122,9 +122,11 @@ impl PyFormula {
         h.finish()
     }
 
-    /// The negation normal form, negations on atoms only.
-    fn nnf(&self) -> PyResult<PyFormula> {
-        let inner = formula::nnf(&self.inner).map_err(raise)?;
+    /// The negation normal form, negations on atoms only, at most
+    /// `max_nodes` nodes (`marmot formula --nnf --max-nnf-nodes`).
+    #[pyo3(signature = (max_nodes = formula::MAX_NNF_NODES))]
+    fn nnf(&self, max_nodes: u64) -> PyResult<PyFormula> {
+        let inner = formula::nnf(&self.inner, max_nodes).map_err(raise)?;
         Ok(PyFormula { inner })
     }
 

@@ -7,8 +7,7 @@ use crate::cli::FormulaArgs;
 use crate::input::formula_text::parse_formula;
 use crate::report::{Answer, Report};
 
-/// The largest negation normal form built by default, in nodes (`↔` doubles
-/// its operands); `--max-nnf-nodes` sets another.
+/// The default of `--max-nnf-nodes`.
 pub const MAX_NNF_NODES: u64 = 1_000_000;
 
 /// Parses the formula and reports its canonical form, atoms and size, and
