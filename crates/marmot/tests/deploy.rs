@@ -10,6 +10,7 @@ use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use common::{marmot, root, scratch, stderr};
@@ -41,6 +42,7 @@ fn in_process(name: &str) -> PathBuf {
 
 #[test]
 fn the_deployed_run_equals_the_in_process_run() {
+    let _serial = one_at_a_time();
     let reference = in_process("deploy-reference");
     let dir = scratch("deploy-equal");
     // A deadline no fault-free period on a loaded machine reaches: a late
@@ -91,6 +93,18 @@ fn the_deployed_run_equals_the_in_process_run() {
         // One prediction and one position per period.
         assert_eq!(a["messages_sent"], 200, "{a}");
     }
+}
+
+/// The deployments of this file run one at a time: each starts three agent
+/// processes paced in wall-clock time with deadlines, and several at once on
+/// two cores miss those deadlines for want of CPU, which is not what they
+/// test (each fault test injects its own).
+static ONE_DEPLOYMENT: Mutex<()> = Mutex::new(());
+
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    ONE_DEPLOYMENT
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
 }
 
 /// An agent process, killed when dropped.
@@ -201,6 +215,7 @@ fn row(v: &Value) -> Vec<f64> {
 /// radii (1 + 1).
 #[test]
 fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
+    let _serial = one_at_a_time();
     let dir = scratch("deploy-stall");
     let mut agents = start_agents(&dir);
     let stalled_at = await_period(&mut agents[2], "3", 30);
@@ -255,6 +270,7 @@ fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
 /// the in-process run.
 #[test]
 fn killing_an_agent_leaves_the_others_safe() {
+    let _serial = one_at_a_time();
     let reference = in_process("deploy-kill-reference");
     let dir = scratch("deploy-kill");
     let mut agents = start_agents(&dir);
@@ -321,6 +337,7 @@ fn killing_an_agent_leaves_the_others_safe() {
 /// runs every period; robots 2 and 3 never come closer than their radii.
 #[test]
 fn a_killed_agent_restarted_with_the_same_arguments_rejoins() {
+    let _serial = one_at_a_time();
     let dir = scratch("deploy-restart");
     let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
     let mut agents: Vec<Agent> = (0..3).map(|i| start_agent(&dir, &endpoints, i)).collect();
@@ -468,6 +485,7 @@ const SENSED: [&[usize]; 3] = [&[1], &[0, 2], &[1]];
 /// 30 ms added (below the deadline: reordered, waited for) is the same run.
 #[test]
 fn a_lossy_deployment_keeps_the_robots_apart_and_reports_every_fault() {
+    let _serial = one_at_a_time();
     use control::decentralized::{Fate, FaultPlan};
     for seed in [1u64, 2] {
         let dir = scratch(&format!("deploy-lossy-{seed}"));
