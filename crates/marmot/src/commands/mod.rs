@@ -6,7 +6,6 @@ pub mod check;
 pub mod collective;
 pub mod deploy;
 pub mod formula;
-pub mod journal;
 pub mod new;
 pub mod run;
 pub mod translate;

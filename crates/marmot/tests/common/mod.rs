@@ -3,7 +3,6 @@
 #![allow(dead_code)]
 
 pub mod navigation;
-pub mod python;
 pub mod schema;
 
 use std::io::Write;
