@@ -92,7 +92,7 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Scenario, Loca
     let targets_outside = targets_outside(&sets, &roster);
     for &i in &targets_outside {
         notes.push(format!(
-            "warning: agent {}: the target {:?} lies outside the state set (sets.state): the state constraint keeps the agent from reaching it, so the result speaks of the constraints and the tube only, not of reaching the target",
+            "agent {}: the target {:?} lies outside the state set (sets.state): the state constraint keeps the agent from reaching it, so the result speaks of the constraints and the tube only, not of reaching the target",
             roster.labels[i], roster.targets[i]
         ));
     }
