@@ -49,7 +49,7 @@ use std::collections::BTreeSet;
 
 use control::decentralized::{shifted_into, Transport};
 use control::nmpc::{
-    solve, Cache, Dfhocp, Neighbour, Problem, SolveStatus, SolverSettings, WarmStart,
+    solve, Cache, Dfhocp, DistanceForm, Neighbour, Problem, SolveStatus, SolverSettings, WarmStart,
 };
 use control::tube::tighten_pair;
 use dynamics::{Model, SplitMix64};
@@ -155,12 +155,18 @@ pub struct BoundedDisturbance {
 /// Jacobians, 325 Riccati recursions and 405 plain simulations, plus the
 /// independent check (measured in `docs/navigation.md` and
 /// `docs/benchmarks.md`). A solve out of budget is applied when feasible,
-/// see [`ExecutionSettings::accept_violation`].
+/// see [`ExecutionSettings::accept_violation`]. The distance constraints
+/// keep their squared form with the initial penalty 100, with which that
+/// budget was measured: the length form and penalty 1000, the defaults
+/// since they were tuned on Chapter 4's problems (`docs/nmpc.md`), cut the
+/// Section 7.4 execution short within this budget.
 pub fn real_time_solver() -> SolverSettings {
     SolverSettings {
         max_inner_iterations: 5,
         max_outer_iterations: 5,
         max_backtracks: 16,
+        initial_penalty: 100.0,
+        distance_form: DistanceForm::Squared,
         ..SolverSettings::default()
     }
 }
