@@ -305,7 +305,9 @@ fn long_runs_report_progress_on_stderr_unless_quiet() {
         .expect("marmot runs");
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let err = stderr(&o);
-    let lines: Vec<&str> = err.lines().collect();
+    // The Section 3.6 data notes are `warning:` lines; the rest is progress.
+    let warning = |l: &&str| l.starts_with("warning: ");
+    let lines: Vec<&str> = err.lines().filter(|l| !warning(l)).collect();
     assert!(!lines.is_empty(), "no progress line");
     let prefix = format!("marmot run {scenario}: ");
     for line in &lines {
@@ -321,7 +323,11 @@ fn long_runs_report_progress_on_stderr_unless_quiet() {
         .output()
         .expect("marmot runs");
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(stderr(&o), "", "--quiet prints nothing on stderr");
+    let err = stderr(&o);
+    assert!(
+        err.lines().all(|l| warning(&l)),
+        "--quiet prints no progress, only the warnings: {err}"
+    );
 }
 
 #[test]
