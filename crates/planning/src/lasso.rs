@@ -732,6 +732,9 @@ mod tests {
         }
     }
 
+    /// A lasso's arcs, the states expanded and the lasso's cost.
+    type Found = (Vec<(u32, usize)>, usize, u128);
+
     /// The search as one best-first search over prefix and cycle states in
     /// a single heap, every state in a hash map (the version before the
     /// prefix states were settled by [`shortest_paths`]), with the bound
@@ -745,7 +748,7 @@ mod tests {
         full: u64,
         beta: Cost,
         remaining: impl Fn(u32, u64, u32) -> Option<u64>,
-    ) -> Option<(Vec<(u32, usize)>, usize, u128)> {
+    ) -> Option<Found> {
         use std::collections::HashMap;
         let comp = tarjan(g);
         let accepting = accepting_components(g, &comp, full);
