@@ -4,7 +4,7 @@
 //!
 //! Two integrators: the explicit Dormand–Prince 5(4) ([`Dopri5`]) and the
 //! linearly implicit Rosenbrock–W method ([`Rosenbrock`]) with the
-//! tree-structured Jacobian of [`super::jacobian`], which the stiff closed
+//! tree-structured Jacobian of `formation::jacobian`, which the stiff closed
 //! loop needs for large teams (see `docs/benchmarks.md`).
 
 use std::fmt;
