@@ -158,8 +158,9 @@ pub struct BoundedDisturbance {
 /// see [`ExecutionSettings::accept_violation`]. The distance constraints
 /// keep their squared form with the initial penalty 100, with which that
 /// budget was measured: the length form and penalty 1000, the defaults
-/// since they were tuned on Chapter 4's problems (`docs/nmpc.md`), cut the
-/// Section 7.4 execution short within this budget.
+/// since they were tuned on Chapter 4's problems (`docs/nmpc.md`), left
+/// robot 1's Section 7.4 word inconclusive within this budget
+/// (`tests/navigation.rs`); the budget was not re-measured for them.
 pub fn real_time_solver() -> SolverSettings {
     SolverSettings {
         max_inner_iterations: 5,
