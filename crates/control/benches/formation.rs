@@ -42,6 +42,7 @@ fn main() {
                 .filter(|&k| k > 0)
                 .unwrap_or_else(|| panic!("--jacobian-reuse={k}: a positive integer"))
         });
+    let _progress = progress::Printer::start("bench formation".into(), false);
     println!("| N | integrator | wall s | simulated s / wall s | vs explicit | steps (rejected) | step min / max s | rhs evaluations | Jacobians | factorisations | envelope violations | min margin |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in &sizes {
@@ -89,6 +90,7 @@ fn speed(n: usize, explicit: bool, reuse: Option<u32>) {
     runs.push(("ROS34PW2, 2 threads", stiff(2, reuse)));
     let mut baseline = None;
     for (name, solver) in runs {
+        progress::stage(&format!("N = {n}, {name}"));
         let started = Instant::now();
         let trace = common::run(&problem, &formation, &bodies, solver, &outputs)
             .unwrap_or_else(|e| panic!("N = {n}, {name}: {e}"));

@@ -224,6 +224,9 @@ pub struct DeployArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub junit: JunitArgs,
 }
 
 /// Output options shared by every command that produces results.
@@ -235,6 +238,12 @@ pub struct OutputArgs {
     /// Write summary.json and the command's other files into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+}
+
+/// `--junit`, for the commands that check something (`run`, `check`,
+/// `deploy`); the others have no test case to write and do not take it.
+#[derive(Args, Debug)]
+pub struct JunitArgs {
     /// Write the checked formulas, guarantees and constraint families as JUnit XML here.
     #[arg(long, value_name = "FILE")]
     pub junit: Option<PathBuf>,
@@ -271,6 +280,9 @@ pub struct RunArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub junit: JunitArgs,
 }
 
 /// `marmot collective`.
@@ -326,11 +338,11 @@ pub struct CheckArgs {
     /// NAME=PREDICATE, e.g. 'near_goal=dist < 0.3' (repeat for each).
     #[arg(long, value_name = "NAME=PREDICATE", requires = "log")]
     pub prop: Vec<String>,
-    /// Refuse logs of more samples than this.
-    #[arg(long, value_name = "N", default_value_t = crate::input::log::DEFAULT_MAX_SAMPLES)]
-    pub max_samples: usize,
+    /// Refuse logs of more samples than this [default: 1000000].
+    #[arg(long, value_name = "N", requires = "log")]
+    pub max_samples: Option<usize>,
     /// JSON lines of {formula, word, semantics?} (`-` for standard input); writes JSON lines.
-    #[arg(long, value_name = "FILE", conflicts_with = "out")]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["out", "junit"])]
     pub batch: Option<PathBuf>,
     /// Weak (Def. 2.14: witnesses at l' >= l) or strict (l' > l).
     #[arg(long, value_parser = parse_semantics, default_value = "weak")]
@@ -338,6 +350,9 @@ pub struct CheckArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub junit: JunitArgs,
 }
 
 /// `marmot formula`.

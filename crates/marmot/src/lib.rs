@@ -10,7 +10,6 @@
 pub mod cli;
 pub mod commands;
 pub mod input;
-pub mod progress;
 pub mod report;
 pub mod scenario;
 
@@ -22,30 +21,43 @@ use cli::{Cli, Command};
 /// the exit code of its answer.
 pub fn execute(cli: &Cli) -> anyhow::Result<u8> {
     let started = Instant::now();
-    let (mut report, output) = match &cli.command {
+    let (mut report, output, junit) = match &cli.command {
         Command::Run(args) if args.list => {
             commands::run::list()?;
             return Ok(0);
         }
-        Command::Run(args) => (commands::run::run(args, cli.quiet)?, &args.output),
+        Command::Run(args) => (
+            commands::run::run(args, cli.quiet)?,
+            &args.output,
+            args.junit.junit.as_deref(),
+        ),
         Command::New(args) => {
             commands::new::run(args)?;
             return Ok(0);
         }
-        Command::Formula(args) => (commands::formula::run(args)?, &args.output),
-        Command::Translate(args) => (commands::translate::run(args)?, &args.output),
-        Command::Collective(args) => (commands::collective::run(args)?, &args.output),
-        Command::Deploy(args) => (commands::deploy::run(args)?, &args.output),
+        Command::Formula(args) => (commands::formula::run(args)?, &args.output, None),
+        Command::Translate(args) => (commands::translate::run(args)?, &args.output, None),
+        Command::Collective(args) => (commands::collective::run(args)?, &args.output, None),
+        Command::Deploy(args) => (
+            commands::deploy::run(args)?,
+            &args.output,
+            args.junit.junit.as_deref(),
+        ),
         Command::Agent(args) => {
             commands::agent::run(args)?;
             return Ok(0);
         }
         Command::Check(args) => match &args.batch {
             Some(path) => {
+                commands::check::refuse_log_options(args)?;
                 let format = args.output.format.unwrap_or(report::Format::Json);
                 return Ok(commands::batch::run(path, args.semantics, format)?.exit_code());
             }
-            None => (commands::check::run(args)?, &args.output),
+            None => (
+                commands::check::run(args)?,
+                &args.output,
+                args.junit.junit.as_deref(),
+            ),
         },
     };
     let stamp = report::header::Stamp {
@@ -54,7 +66,7 @@ pub fn execute(cli: &Cli) -> anyhow::Result<u8> {
     };
     report.stamp(stamp);
     report.emit(output.format(), output.out.as_deref())?;
-    if let Some(path) = &output.junit {
+    if let Some(path) = junit {
         report.write_junit(path, stamp)?;
     }
     Ok(report.answer.exit_code())

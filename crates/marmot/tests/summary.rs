@@ -297,8 +297,10 @@ fn junit_of_check_is_one_case_failed_by_a_violation() {
 #[test]
 fn long_runs_report_progress_on_stderr_unless_quiet() {
     let scenario = "scenarios/thesis/ch3-formation.toml";
+    let out = scratch("progress");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
-        .args(["run", scenario])
+        .args(["run", scenario, "--out"])
+        .arg(&out)
         .current_dir(root())
         .env("MARMOT_PROGRESS_MS", "100")
         .output()
@@ -314,6 +316,26 @@ fn long_runs_report_progress_on_stderr_unless_quiet() {
         assert!(line.starts_with(&prefix) && line.ends_with(" s)"), "{line}");
     }
     assert!(err.contains("simulating the closed loop"), "{err}");
+    // The simulation counts its output samples: never more than the trace
+    // holds, never going back.
+    let rows = std::fs::read_to_string(out.join("agents.csv")).expect("the trace");
+    let samples = rows.lines().count() - 1;
+    let stage = "simulating the closed loop (3.12): ";
+    let counts: Vec<(usize, usize)> = lines
+        .iter()
+        .filter_map(|l| l.split_once(stage))
+        .map(|(_, rest)| {
+            let (count, _) = rest.split_once(" samples (").expect("a sample count");
+            let (done, total) = count.split_once('/').expect("done/total");
+            (done.parse().expect("done"), total.parse().expect("total"))
+        })
+        .collect();
+    assert!(!counts.is_empty(), "no sample count: {err}");
+    assert!(
+        counts.iter().all(|&(d, t)| d <= t && t == samples),
+        "{counts:?} of {samples}"
+    );
+    assert!(counts.windows(2).all(|w| w[0].0 <= w[1].0), "{counts:?}");
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(!out.contains(&prefix), "progress stays off standard output");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
@@ -346,5 +368,67 @@ fn options_a_kind_ignores_are_refused() {
             err.contains(&format!("option {option} does not apply to kind")),
             "{err}"
         );
+    }
+}
+
+#[test]
+fn options_a_command_ignores_are_refused() {
+    let refused = [
+        // Nothing is checked, so there is no JUnit case to write.
+        (
+            &["formula", "F[0,1] p", "--junit", "x.xml"][..],
+            "'--junit'",
+        ),
+        (
+            &["translate", "-f", "F[0,1] p", "--junit", "x.xml"][..],
+            "'--junit'",
+        ),
+        (
+            &[
+                "collective",
+                "--words",
+                "examples/words.json",
+                "--junit",
+                "x.xml",
+            ][..],
+            "'--junit'",
+        ),
+        (
+            &[
+                "check",
+                "--batch",
+                "examples/lines.jsonl",
+                "--junit",
+                "x.xml",
+            ][..],
+            "--junit",
+        ),
+        // The log options without a log.
+        (
+            &[
+                "check",
+                "-f",
+                "F p",
+                "--word",
+                "examples/trace.json",
+                "--prop",
+                "p=x < 1",
+            ][..],
+            "--prop applies to --log only",
+        ),
+        (
+            &[
+                "check",
+                "--batch",
+                "examples/lines.jsonl",
+                "--prop",
+                "p=x < 1",
+            ][..],
+            "--prop applies to --log only",
+        ),
+    ];
+    for (args, expected) in refused {
+        let err = common::bad(args);
+        assert!(err.contains(expected), "{args:?}: {err}");
     }
 }

@@ -165,6 +165,8 @@ fn main() {
         max_periods: 1500,
         ..TransitionSettings::default()
     };
+    let _progress = progress::Printer::start("bench online".into(), false);
+    progress::stage("transition times (Algorithm 2)");
     let tables = transition_tables(&team, &transitions).expect("tables");
     let h = Time::from_fraction(1, 10).expect("h");
     let refs: Vec<&mitl::Formula> = formulas.iter().collect();
@@ -176,6 +178,7 @@ fn main() {
             solver: Some(solver()),
             ..ExecutionSettings::new(periods as usize)
         };
+        progress::stage(&format!("execution {} (Algorithm 3)", round + 1));
         let begun = Instant::now();
         let exec = execute(&team, routes, &mut InProcess::new(3), &settings)?;
         round += 1;

@@ -355,6 +355,7 @@ pub fn execute<M: Model, T: Transport>(
             .enumerate()
             .map(|(j, d)| (&d.ocp, team.class_of(RobotId(j)).position.len())),
     );
+    progress::expect(Some(settings.periods as u64), "periods");
     for k in 0..settings.periods {
         let t_k = k as f64 * h;
         let positions: Vec<Vec<f64>> = drivers
@@ -441,6 +442,7 @@ pub fn execute<M: Model, T: Transport>(
                 start_leg(team, routes, RobotId(i), d, k + 1, exact_h, trace)?;
             }
         }
+        progress::advance(1);
     }
     for (d, trace) in drivers.iter_mut().zip(&mut traces) {
         if let Some(leg) = d.leg.take() {

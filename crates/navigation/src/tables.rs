@@ -47,6 +47,9 @@ pub fn transition_tables<M: Model + Sync>(
 ) -> Result<Vec<TransitionTable>, NavError> {
     let workers = thread::available_parallelism().unwrap_or(NonZeroUsize::MIN);
     check_work(team, team.classes().len(), settings)?;
+    let z = team.workspace().rois().len() as u64;
+    let pairs = team.classes().len() as u64 * z * z.saturating_sub(1);
+    progress::expect(Some(pairs), "transitions");
     (0..team.classes().len())
         .map(|c| transition_table(team, ClassId(c), settings, workers))
         .collect()
@@ -78,6 +81,7 @@ pub fn transition_table<M: Model + Sync>(
         let p = next.fetch_add(1, Ordering::Relaxed);
         let Some(&(s, d)) = pairs.get(p) else { break };
         let entry = transition_time(spec, ws, s, d, settings);
+        progress::advance(1);
         results.lock().unwrap_or_else(|e| e.into_inner())[p] = Some(entry);
     };
     let workers = workers.get().min(pairs.len()).max(1);

@@ -329,6 +329,7 @@ fn print_translations(only: Option<&str>) {
         if only.is_some_and(|o| o != name) {
             continue;
         }
+        progress::stage(&format!("translating {name}"));
         let f = formula_of(&src);
         let mut best = Duration::MAX;
         let (mut tba, mut runs) = (None, 0);
@@ -372,6 +373,7 @@ fn print_cases(cases: Vec<Case>, only: Option<&str>, reps: usize) {
         if only.is_some_and(|o| o != case.name) {
             continue;
         }
+        progress::stage(&format!("planning {}", case.name));
         match measure(&case.problem, reps) {
             Err(e) => println!("| {} | {e} |", case.name),
             Ok(m) => {
@@ -431,6 +433,7 @@ fn tables() {
 
 fn main() {
     if std::env::var_os("PLAN_TABLE").is_some() {
+        let _progress = progress::Printer::start("bench plan".into(), false);
         tables();
         return;
     }

@@ -149,6 +149,7 @@ pub fn explore_layers<C: Coupling>(
     let start: Tuple = initial.iter().map(|l| l.0 as u32).collect();
     let mut current: Vec<Tuple> = vec![start];
     let mut layers = vec![layer(0, &current, 0, 0.0, agents)];
+    progress::expect(Some(steps as u64), "layers");
     for step in 1..=steps {
         let clock = Instant::now();
         let mut seen: StateMap<Tuple, ()> = StateMap::default();
@@ -183,6 +184,7 @@ pub fn explore_layers<C: Coupling>(
         }
         let seconds = clock.elapsed().as_secs_f64();
         layers.push(layer(step, &next, transitions, seconds, agents));
+        progress::advance(1);
         current = next;
     }
     Layers {

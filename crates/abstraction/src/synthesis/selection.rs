@@ -85,6 +85,7 @@ impl<C: Coupling> Agents<'_, C> {
         let mut runs: Vec<Option<(CellRun, TimedWord)>> = vec![None; n];
         let mut history = Vec::new();
         let mut rng = SplitMix64::new(seed);
+        progress::expect(Some(selections as u64), "selections");
         for number in 1..=selections {
             let order = if number == 1 {
                 (0..n).collect()
@@ -117,6 +118,7 @@ impl<C: Coupling> Agents<'_, C> {
                 unsatisfiable,
                 inconsistency,
             });
+            progress::advance(1);
             if done {
                 let (runs, words) = runs.into_iter().flatten().unzip();
                 return Ok((Some(Selected { runs, words }), history));

@@ -164,6 +164,7 @@ pub fn run<M: Model, T: Transport>(
         stepping: Stepping::Exact,
         ..settings.integrator
     };
+    progress::expect(Some(settings.periods as u64), "periods");
     for k in 0..settings.periods {
         let t_k = k as f64 * h;
         trace.sampling_times.push(t_k);
@@ -189,6 +190,7 @@ pub fn run<M: Model, T: Transport>(
             shift_inputs(&mut c.plan, a.ocp.input_dim());
         }
         trace.times.extend(times);
+        progress::advance(1);
     }
     trace.messages = count_messages(&trace, agents.len());
     Ok(trace)

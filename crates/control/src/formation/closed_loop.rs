@@ -222,7 +222,9 @@ pub fn simulate(
     );
     let mut closed = ClosedLoop::new(formation, bodies, pitch_margin);
     let mut trace = Trace::default();
+    progress::expect(Some(outputs.len() as u64), "samples");
     let observe = |t: f64, x: &[f64]| {
+        progress::advance(1);
         let out: Vec<_> = (0..bodies.len())
             .map(|i| formation.input(i, t, x))
             .collect();

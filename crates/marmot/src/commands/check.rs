@@ -9,7 +9,7 @@ use serde_json::json;
 use crate::cli::CheckArgs;
 use crate::input::formula_text::parse_formula;
 use crate::input::log::word::{word, Proposition};
-use crate::input::log::Log;
+use crate::input::log::{Log, DEFAULT_MAX_SAMPLES};
 use crate::input::word_file::{word_to_json, RawWord};
 use crate::input::wts_file::RawWts;
 use crate::input::Source;
@@ -65,6 +65,7 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
     if let Some(path) = &args.log {
         return log_word(args, path);
     }
+    refuse_log_options(args)?;
     if let Some(path) = &args.word {
         let source = Source::read(path)?;
         let raw: RawWord = source.json_or_toml()?;
@@ -90,6 +91,19 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
     Ok((format!("run `{run}` of {}", source.name), word, input))
 }
 
+/// Refuses the options that only a `--log` reads when there is none, rather
+/// than ignoring them.
+pub fn refuse_log_options(args: &CheckArgs) -> anyhow::Result<()> {
+    let given = [
+        ("--prop", !args.prop.is_empty()),
+        ("--max-samples", args.max_samples.is_some()),
+    ];
+    match given.iter().find(|(_, set)| *set) {
+        Some((option, _)) => anyhow::bail!("{option} applies to --log only; this check reads none"),
+        None => Ok(()),
+    }
+}
+
 /// The timed word of the log at `path` under `--prop`.
 fn log_word(
     args: &CheckArgs,
@@ -97,19 +111,20 @@ fn log_word(
 ) -> anyhow::Result<(String, TimedWord, InputFile)> {
     let name = path.display().to_string();
     let is_mcap = path.extension().is_some_and(|e| e == "mcap");
+    let max_samples = args.max_samples.unwrap_or(DEFAULT_MAX_SAMPLES);
     let (log, input) = if is_mcap {
         let Some(topic) = &args.topic else {
             anyhow::bail!("{name}: an MCAP log needs --topic TOPIC");
         };
         let bytes = std::fs::read(path).map_err(|e| anyhow::anyhow!("{name}: cannot read: {e}"))?;
-        let log = Log::from_mcap(&name, &bytes, topic, args.max_samples)?;
+        let log = Log::from_mcap(&name, &bytes, topic, max_samples)?;
         (log, InputFile::new("log", &name, &bytes))
     } else {
         if args.topic.is_some() {
             anyhow::bail!("--topic is for MCAP logs (`.mcap`); {name} is read as CSV");
         }
         let source = Source::read(path)?;
-        let log = Log::from_csv(&source, &args.time, args.max_samples)?;
+        let log = Log::from_csv(&source, &args.time, max_samples)?;
         (log, InputFile::new("log", &name, source.text.as_bytes()))
     };
     let props = args

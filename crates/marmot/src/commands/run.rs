@@ -2,7 +2,6 @@
 
 use crate::cli::RunArgs;
 use crate::input::{Located, Source};
-use crate::progress::Progress;
 use crate::report::header::InputFile;
 use crate::report::Report;
 use crate::scenario::{self, RunOptions};
@@ -21,7 +20,7 @@ pub fn run(args: &RunArgs, quiet: bool) -> anyhow::Result<Report> {
         max_memory: args.max_memory,
         quiet,
     };
-    let progress = Progress::start(format!("marmot run {}", source.name), quiet);
+    let progress = progress::Printer::start(format!("marmot run {}", source.name), quiet);
     let report = run_source(&source, options)?;
     drop(progress);
     Ok(report)

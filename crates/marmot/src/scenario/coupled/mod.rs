@@ -75,7 +75,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         .max_states
         .or(settings.max_product_states)
         .unwrap_or(1_000_000);
-    crate::progress::stage("exploring the product T_p (Table 6.1)");
+    progress::stage("exploring the product T_p (Table 6.1)");
     let layers = explore_layers(
         &mut product,
         &built.initial,
@@ -105,7 +105,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
             }),
         max_transitions: settings.max_transitions,
     };
-    crate::progress::stage("synthesis (Section 6.5.4)");
+    progress::stage("synthesis (Section 6.5.4)");
     let result = synthesis::synthesize(&problem, &search).map_err(|e| match e {
         synthesis::SynthesisError::TooManyTransitions { .. } => {
             source.error_at(raw.abstraction.span(), state_limit(e, settings.selections))
@@ -113,7 +113,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         e => source.error(state_limit(e, settings.selections)),
     })?;
     let samples = settings.samples_per_step.max(1);
-    crate::progress::stage("closed loop and verification");
+    progress::stage("closed loop and verification");
     let closed_loop = match &result.runs {
         Some((runs, _)) => {
             let x0: Vec<f64> = built.positions.iter().flatten().copied().collect();

@@ -63,7 +63,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         .validate()
         .map_err(|errors| spans::invalid(source, &spans, &errors))?;
     let started = Instant::now();
-    crate::progress::stage("simulating the closed loop (3.12)");
+    progress::stage("simulating the closed loop (3.12)");
     let result = simulate(
         &formation,
         &scenario.bodies,
@@ -78,7 +78,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         Err(e) => (e.trace.clone(), Some(e.to_string())),
     };
     let rho_v: Vec<_> = formation.agents().iter().map(|a| a.rho_v).collect();
-    crate::progress::stage("verifying Theorem 3.1's envelopes");
+    progress::stage("verifying Theorem 3.1's envelopes");
     let check = verify(
         scenario.problem.graph.edges(),
         &scenario.problem.edges,

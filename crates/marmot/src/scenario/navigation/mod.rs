@@ -57,14 +57,14 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let built = read_team(source, &raw)?;
     let settings = Settings::read(source, &raw, &built, options)?;
     let started = Instant::now();
-    crate::progress::stage("transition times (Algorithm 2)");
+    progress::stage("transition times (Algorithm 2)");
     let tables = transition_tables(&built.team, &settings.transitions)
         .map_err(|e| settings.locate(source, &built, &e))?;
     let tables_time = started.elapsed();
     let mut executions = Vec::new();
     let executor = |routes: &[Route]| -> Result<Execution, navigation::NavError> {
         let begun = Instant::now();
-        crate::progress::stage(&format!(
+        progress::stage(&format!(
             "plans done; execution {} of the team (Algorithm 3)",
             executions.len() + 1
         ));

@@ -79,12 +79,10 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         ..Options::default()
     };
     let started = Instant::now();
-    let mut bar = ProgressBar::new();
-    let outcome = solve(&problem, &settings, &mut bar).map_err(|e| match e {
+    let outcome = solve(&problem, &settings, &mut Explored::default()).map_err(|e| match e {
         PlanError::Overflow => ticks::explain(source, &raw, &problem),
         e => located(source, &spans, e),
     })?;
-    bar.finish();
     let mut report = summary::report(source, &raw, &problem, &outcome, beta, started.elapsed());
     if let (true, Outcome::Satisfiable(plan, _)) = (options.write_files, &outcome) {
         report.files =
@@ -265,28 +263,23 @@ fn formula_span(spans: &Spans, who: &str) -> Option<std::ops::Range<usize>> {
     Some(spans.formulas[i].clone())
 }
 
-/// A spinner on standard error for long explorations (hidden when standard
-/// error is not a terminal).
-struct ProgressBar(indicatif::ProgressBar);
-
-impl ProgressBar {
-    fn new() -> ProgressBar {
-        let bar = indicatif::ProgressBar::new_spinner();
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
-        );
-        ProgressBar(bar)
-    }
-
-    fn finish(&self) {
-        self.0.finish_and_clear();
-    }
+/// The planner's exploration counts, forwarded to the progress lines: one
+/// stage per product, its expanded states counted.
+#[derive(Default)]
+struct Explored {
+    product: String,
+    states: usize,
 }
 
-impl Progress for ProgressBar {
+impl Progress for Explored {
     fn explored(&mut self, product: &str, states: usize) {
-        self.0.set_message(format!("{product}: {states} states"));
-        self.0.tick();
+        if product != self.product || states < self.states {
+            self.product = product.to_owned();
+            self.states = 0;
+            progress::stage(&format!("exploring {product}"));
+            progress::expect(None, "states");
+        }
+        progress::advance((states - self.states) as u64);
+        self.states = states;
     }
 }

@@ -78,7 +78,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let opened = Opened::open(source)?;
     let started = Instant::now();
     let mut transport = InProcess::new(opened.labels().len());
-    crate::progress::stage("closed loop (decentralized tube NMPC)");
+    progress::stage("closed loop (decentralized tube NMPC)");
     let trace = run_loop(
         &opened.scenario.team,
         &mut transport,
