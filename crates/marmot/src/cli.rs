@@ -205,6 +205,29 @@ pub struct AgentArgs {
     /// Write this agent's part of the run here (JSON), for `marmot deploy`.
     #[arg(long, value_name = "FILE")]
     pub trace: Option<PathBuf>,
+    /// Journal every period here; started again with it, the agent resumes after its last period.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Write every payload published, raw CDR, to DIR/{prediction,state}/PERIOD.cdr.
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub faults: FaultArgs,
+}
+
+/// Faults injected into the predictions an agent receives (docs/runtime.md).
+#[derive(Args, Debug, Clone)]
+pub struct FaultArgs {
+    /// Drop each prediction with this probability (seeded: the same in every agent).
+    #[arg(long, value_name = "P", default_value_t = 0.0)]
+    pub loss: f64,
+    /// Hold each prediction back by a delay drawn uniformly in A..B milliseconds.
+    #[arg(long, value_name = "A..B")]
+    pub delay_ms: Option<String>,
+    /// The seed of the injected faults.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub fault_seed: u64,
 }
 
 /// `marmot deploy`.
@@ -221,6 +244,12 @@ pub struct DeployArgs {
     /// Kill every agent if the run takes longer.
     #[arg(long, value_name = "S", default_value_t = 600.0)]
     pub timeout_s: f64,
+    /// Record each agent's payloads (raw CDR) under DIR/robot-LABEL.
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub faults: FaultArgs,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

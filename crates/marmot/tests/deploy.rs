@@ -10,6 +10,7 @@ use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use common::{marmot, root, scratch, stderr};
@@ -41,6 +42,7 @@ fn in_process(name: &str) -> PathBuf {
 
 #[test]
 fn the_deployed_run_equals_the_in_process_run() {
+    let _serial = one_at_a_time();
     let reference = in_process("deploy-reference");
     let dir = scratch("deploy-equal");
     // A deadline no fault-free period on a loaded machine reaches: a late
@@ -93,6 +95,18 @@ fn the_deployed_run_equals_the_in_process_run() {
     }
 }
 
+/// The deployments of this file run one at a time: each starts three agent
+/// processes paced in wall-clock time with deadlines, and several at once on
+/// two cores miss those deadlines for want of CPU, which is not what they
+/// test (each fault test injects its own).
+static ONE_DEPLOYMENT: Mutex<()> = Mutex::new(());
+
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    ONE_DEPLOYMENT
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+}
+
 /// An agent process, killed when dropped.
 struct Agent(Child);
 
@@ -116,26 +130,38 @@ fn free_endpoint() -> String {
 /// standard error piped.
 fn start_agents(dir: &Path) -> Vec<Agent> {
     let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
-    let mut agents: Vec<Agent> = Vec::new();
-    for (i, label) in ["1", "2", "3"].iter().enumerate() {
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_marmot"));
-        cmd.current_dir(root())
-            .args(["agent", THESIS, "--robot", label, "--listen", &endpoints[i]])
-            .args(["--pace-ms", "40", "--deadline-ms", "500"])
-            .arg("--trace")
-            .arg(dir.join(format!("robot-{label}.json")));
-        for e in &endpoints[..i] {
-            cmd.args(["--connect", e]);
-        }
-        let child = cmd
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("agent starts");
-        agents.push(Agent(child));
+    (0..3).map(|i| start_agent(dir, &endpoints, i)).collect()
+}
+
+/// Agent `i` of Section 4.4 as [`start_agents`] starts it, journaling into
+/// `dir/robot-L.journal`.
+fn start_agent(dir: &Path, endpoints: &[String], i: usize) -> Agent {
+    let label = (i + 1).to_string();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_marmot"));
+    cmd.current_dir(root())
+        .args([
+            "agent",
+            THESIS,
+            "--robot",
+            &label,
+            "--listen",
+            &endpoints[i],
+        ])
+        .args(["--pace-ms", "40", "--deadline-ms", "500"])
+        .arg("--trace")
+        .arg(dir.join(format!("robot-{label}.json")))
+        .arg("--checkpoint")
+        .arg(dir.join(format!("robot-{label}.journal")));
+    for e in &endpoints[..i] {
+        cmd.args(["--connect", e]);
     }
-    agents
+    let child = cmd
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("agent starts");
+    Agent(child)
 }
 
 /// Reads agent `agent`'s progress lines until it reports period `period`;
@@ -189,6 +215,7 @@ fn row(v: &Value) -> Vec<f64> {
 /// radii (1 + 1).
 #[test]
 fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
+    let _serial = one_at_a_time();
     let dir = scratch("deploy-stall");
     let mut agents = start_agents(&dir);
     let stalled_at = await_period(&mut agents[2], "3", 30);
@@ -243,6 +270,7 @@ fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
 /// the in-process run.
 #[test]
 fn killing_an_agent_leaves_the_others_safe() {
+    let _serial = one_at_a_time();
     let reference = in_process("deploy-kill-reference");
     let dir = scratch("deploy-kill");
     let mut agents = start_agents(&dir);
@@ -302,6 +330,92 @@ fn killing_an_agent_leaves_the_others_safe() {
     }
 }
 
+/// Section 4.4 with robot 3 killed after it reported period 30 and started
+/// again 600 ms later with the same arguments: it resumes from its journal,
+/// its plant frozen while it was down, at the period the team is at; robot
+/// 2 sees it leave and come back (silenced, then read again); every robot
+/// runs every period; robots 2 and 3 never come closer than their radii.
+#[test]
+fn a_killed_agent_restarted_with_the_same_arguments_rejoins() {
+    let _serial = one_at_a_time();
+    let dir = scratch("deploy-restart");
+    let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
+    let mut agents: Vec<Agent> = (0..3).map(|i| start_agent(&dir, &endpoints, i)).collect();
+    let killed_after = await_period(&mut agents[2], "3", 30);
+    agents[2].0.kill().expect("kill robot 3");
+    let _ = agents[2].0.wait();
+    std::thread::sleep(Duration::from_millis(600));
+    agents[2] = start_agent(&dir, &endpoints, 2);
+    let err = agents[2].0.stderr.take().expect("stderr");
+    std::thread::spawn(move || BufReader::new(err).lines().for_each(drop));
+    await_exit(&mut agents, &[0, 1, 2]);
+    let part = |label: &str| read_json(&dir.join(format!("robot-{label}.json")));
+    let (two, three) = (part("2"), part("3"));
+    let down: Vec<u64> = three["faults"]["down_periods"]
+        .as_array()
+        .expect("down periods")
+        .iter()
+        .filter_map(Value::as_u64)
+        .collect();
+    assert!(down.len() >= 5, "600 ms at 40 ms a period: {down:?}");
+    assert!(down.windows(2).all(|w| w[1] == w[0] + 1), "{down:?}");
+    let (first, last) = (down[0] as usize, *down.last().expect("down") as usize);
+    assert!(
+        first > killed_after.saturating_sub(2) && first <= killed_after + 2,
+        "{down:?}"
+    );
+    let states = three["states"].as_array().expect("states");
+    assert_eq!(states.len(), 1001, "robot 3 accounts for every period");
+    // Frozen while down.
+    let held = row(&states[10 * first]);
+    for s in &states[10 * first..=10 * (last + 1)] {
+        assert_eq!(row(s), held);
+    }
+    // Solving again, on time, every period after the restart.
+    let solves = three["solves"].as_array().expect("solves");
+    let after = &solves[last + 1..];
+    let solved = after
+        .iter()
+        .filter(|s| s["late"] == Value::Bool(false))
+        .count();
+    assert!(after.len() >= 10, "restarted too late: {down:?}");
+    assert_eq!(
+        solved,
+        after.len(),
+        "robot 3 solved {solved} of the {} periods after its restart",
+        after.len()
+    );
+    let pairs = |v: &Value, key: &str| -> Vec<(String, u64)> {
+        v["faults"][key]
+            .as_array()
+            .expect(key)
+            .iter()
+            .map(|p| {
+                (
+                    p[0].as_str().expect("label").to_string(),
+                    p[1].as_u64().expect("k"),
+                )
+            })
+            .collect()
+    };
+    let (silenced, rejoined) = (pairs(&two, "silenced"), pairs(&two, "rejoined"));
+    let gone = silenced
+        .iter()
+        .find(|(l, _)| l == "3")
+        .expect("robot 3 silenced");
+    assert!(
+        rejoined.iter().any(|(l, k)| l == "3" && k > &gone.1),
+        "robot 2 reads robot 3 again: {silenced:?} {rejoined:?}"
+    );
+    let a = two["states"].as_array().expect("states");
+    assert_eq!(a.len(), 1001);
+    for (k, (x, y)) in a.iter().zip(states).enumerate() {
+        let (x, y) = (row(x), row(y));
+        let d = ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)).sqrt();
+        assert!(d > 2.0, "robots 2 and 3 {d} apart at sample {k}");
+    }
+}
+
 /// Bad input: exit 2 with the place and the reason, before any network.
 #[test]
 fn bad_input_is_refused_with_exit_2() {
@@ -317,4 +431,132 @@ fn bad_input_is_refused_with_exit_2() {
     let out = marmot(&["agent", THESIS, "--robot", "1", "--start-timeout-s", "0.2"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("did not appear") && stderr(&out).contains("--start-timeout-s"));
+    // Injected faults out of range, for an agent and for a deployment.
+    for (flag, value, says) in [
+        ("--loss", "1.5", "not in [0, 1]"),
+        ("--delay-ms", "abc", "expected A..B"),
+        ("--delay-ms", "40..5", "not 0 <= a <= b"),
+    ] {
+        for args in [
+            vec!["agent", THESIS, "--robot", "1", flag, value],
+            vec!["deploy", THESIS, flag, value],
+        ] {
+            let out = marmot(&args);
+            assert_eq!(out.status.code(), Some(2), "{args:?}");
+            assert!(stderr(&out).contains(says), "{}", stderr(&out));
+        }
+    }
+    // A journal that is not one, located by line.
+    let dir = scratch("deploy-bad-journal");
+    let journal = dir.join("robot-1.journal");
+    std::fs::write(&journal, "{\"next_period\": 1}\nnot json\n").expect("journal");
+    let path = journal.to_str().expect("utf-8");
+    let out = marmot(&["agent", THESIS, "--robot", "1", "--checkpoint", path]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("line 1"), "{}", stderr(&out));
+}
+
+/// `marmot deploy` of Section 4.4 with `args` added, into `dir`; its summary.
+fn deploy(dir: &Path, args: &[&str]) -> Value {
+    let mut all = vec![
+        "deploy",
+        THESIS,
+        "--out",
+        dir.to_str().expect("utf-8"),
+        "--timeout-s",
+        "300",
+        "--deadline-ms",
+        "20000",
+    ];
+    all.extend_from_slice(args);
+    let out = marmot(&all);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    read_json(&dir.join("summary.json"))
+}
+
+/// The neighbour sets of Section 4.4: `N_1 = N_3 = {2}`, `N_2 = {1, 3}`.
+const SENSED: [&[usize]; 3] = [&[1], &[0, 2], &[1]];
+
+/// Section 4.4 deployed with 30 % of the predictions lost (two seeds): the
+/// robots, checked on the traces, never come closer than their radii (1 + 1)
+/// nor leave the workspace `[-5, 5]²`; each agent counts exactly the losses
+/// the seed draws among its neighbours' predictions and reads as many
+/// overdue predictions as those losses imply; a run with delays of up to
+/// 30 ms added (below the deadline: reordered, waited for) is the same run.
+#[test]
+fn a_lossy_deployment_keeps_the_robots_apart_and_reports_every_fault() {
+    let _serial = one_at_a_time();
+    use control::decentralized::{Fate, FaultPlan};
+    for seed in [1u64, 2] {
+        let dir = scratch(&format!("deploy-lossy-{seed}"));
+        let seed_text = seed.to_string();
+        let summary = deploy(&dir, &["--loss", "0.3", "--fault-seed", &seed_text]);
+        let plan = FaultPlan::new(0.3, (0.0, 0.0), seed).expect("plan");
+        let traces: Vec<Vec<Vec<f64>>> = ["1", "2", "3"]
+            .iter()
+            .map(|l| read_csv(&dir.join(format!("traces/agent-{l}.csv"))))
+            .collect();
+        for s in 0..traces[0].len() {
+            for i in 0..3 {
+                let x = &traces[i][s];
+                assert!(
+                    x[1].abs() <= 5.0 && x[2].abs() <= 5.0,
+                    "robot {} leaves W",
+                    i + 1
+                );
+                for y in &traces[i + 1..] {
+                    let d = ((x[1] - y[s][1]).powi(2) + (x[2] - y[s][2]).powi(2)).sqrt();
+                    assert!(d >= 2.0, "seed {seed}: robots {d} apart at row {s}");
+                }
+            }
+        }
+        let periods = traces[0].len() / 10;
+        let kept = |j: usize, upto: i64| -> i64 {
+            (0..=upto)
+                .rev()
+                .find(|&p| plan.fate(j, p as usize) != Fate::Lost)
+                .unwrap_or(-1)
+        };
+        let agents = summary["deployment"]["agents"].as_array().expect("agents");
+        for (i, a) in agents.iter().enumerate() {
+            let lost: usize = SENSED[i]
+                .iter()
+                .map(|&j| {
+                    (0..periods)
+                        .filter(|&k| plan.fate(j, k) == Fate::Lost)
+                        .count()
+                })
+                .sum();
+            assert_eq!(a["lost"], lost, "seed {seed}: {a}");
+            let overdue = (0..periods)
+                .flat_map(|k| SENSED[i].iter().map(move |&j| (k, j)))
+                .filter(|&(k, j)| {
+                    let e = if j < i { k as i64 } else { k as i64 - 1 };
+                    e >= 0 && kept(j, e) < e
+                })
+                .count();
+            assert_eq!(a["stale_reads"], overdue, "seed {seed}: {a}");
+            assert_eq!(a["late_periods"].as_array().map(Vec::len), Some(0), "{a}");
+        }
+        assert_eq!(summary["deployment"]["injected"]["loss"], 0.3);
+        // The report's own check of Problem 4.1's constraints on the traces.
+        assert_eq!(summary["passed"], Value::Bool(true), "seed {seed}");
+        if seed == 1 {
+            let delayed_dir = scratch("deploy-lossy-delayed");
+            let delayed = deploy(
+                &delayed_dir,
+                &["--loss", "0.3", "--fault-seed", "1", "--delay-ms", "0..30"],
+            );
+            let agents = delayed["deployment"]["agents"].as_array().expect("agents");
+            assert!(agents.iter().all(|a| a["delayed"].as_u64() > Some(0)));
+            for l in ["1", "2", "3"] {
+                let name = format!("traces/agent-{l}.csv");
+                let (a, b) = (
+                    read_csv(&dir.join(&name)),
+                    read_csv(&delayed_dir.join(&name)),
+                );
+                assert_eq!(a, b, "{name}: the delays changed the run");
+            }
+        }
+    }
 }

@@ -29,6 +29,14 @@ pub enum RuntimeError {
     /// Positions of a dimension a `geometry_msgs/Point` cannot carry.
     #[error("positions of dimension {0}: a geometry_msgs/Point carries 1 to 3 components")]
     Dimension(usize),
+    /// A payload could not be recorded (`PeerSettings::record`).
+    #[error("cannot record payloads at {path}: {message}")]
+    Record {
+        /// The file or directory.
+        path: String,
+        /// Why.
+        message: String,
+    },
     /// A payload that is not the CDR message expected.
     #[error("malformed payload: {0}")]
     Payload(String),
@@ -37,5 +45,12 @@ pub enum RuntimeError {
 impl RuntimeError {
     pub(crate) fn zenoh(e: impl std::fmt::Display) -> RuntimeError {
         RuntimeError::Zenoh(e.to_string())
+    }
+
+    pub(crate) fn record(path: &std::path::Path, e: std::io::Error) -> RuntimeError {
+        RuntimeError::Record {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
     }
 }

@@ -12,14 +12,23 @@
 //! it is no longer waited for and is read as an obstacle standing at its
 //! last known position (its last trajectory's position at the period it
 //! fell silent), until it publishes the period it is needed at again.
+//!
+//! A trajectory known to be lost (an injected loss,
+//! [`control::decentralized::FaultPlan`]) is not waited for: the newest
+//! older one is read in its place, and the closed loop applies the rule for
+//! a missing prediction ([`control::decentralized::stale`]).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// What one neighbour sent and whether it is waited for.
 #[derive(Clone, Debug, Default)]
 struct Neighbour {
     /// Trajectories by period.
     published: BTreeMap<usize, Vec<f64>>,
+    /// The newest period received.
+    newest: Option<usize>,
+    /// Periods whose trajectory is known lost.
+    lost: BTreeSet<usize>,
     /// The period since which it is silent, if it is.
     silent: Option<usize>,
     present: bool,
@@ -33,6 +42,8 @@ pub struct Inbox {
     neighbours: BTreeMap<usize, Neighbour>,
     /// Periods at which a neighbour fell silent, by neighbour.
     pub silenced: Vec<(usize, usize)>,
+    /// Periods at which a silent neighbour was read again, by neighbour.
+    pub rejoined: Vec<(usize, usize)>,
 }
 
 /// What agent `me` reads of a neighbour at a period.
@@ -57,6 +68,7 @@ impl Inbox {
                 .map(|&j| (j, Neighbour::default()))
                 .collect(),
             silenced: Vec::new(),
+            rejoined: Vec::new(),
         }
     }
 
@@ -73,7 +85,26 @@ impl Inbox {
     pub fn receive(&mut self, j: usize, period: usize, positions: Vec<f64>) {
         if let Some(n) = self.neighbours.get_mut(&j) {
             n.published.insert(period, positions);
+            n.newest = n.newest.max(Some(period));
         }
+    }
+
+    /// The newest period received from `j`.
+    pub fn newest(&self, j: usize) -> Option<usize> {
+        self.neighbours.get(&j)?.newest
+    }
+
+    /// Records that `j`'s trajectory of `period` is lost (ignored for a
+    /// non-neighbour).
+    pub fn lose(&mut self, j: usize, period: usize) {
+        if let Some(n) = self.neighbours.get_mut(&j) {
+            n.lost.insert(period);
+        }
+    }
+
+    /// Whether `j`'s trajectory of `period` arrived or is known lost.
+    fn settled(n: &Neighbour, period: usize) -> bool {
+        n.published.contains_key(&period) || n.lost.contains(&period)
     }
 
     /// Records that `j`'s presence began or ended.
@@ -98,7 +129,7 @@ impl Inbox {
         for (&j, n) in &mut self.neighbours {
             let need = if j < me { Some(k) } else { k.checked_sub(1) };
             let Some(need) = need else { continue };
-            if n.published.contains_key(&need) {
+            if Inbox::settled(n, need) {
                 continue;
             }
             if n.silent.is_none() && !n.present && !n.published.is_empty() {
@@ -118,7 +149,7 @@ impl Inbox {
         for (&j, n) in &mut self.neighbours {
             let need = if j < me { Some(k) } else { k.checked_sub(1) };
             if let Some(need) = need {
-                if n.silent.is_none() && !n.published.contains_key(&need) {
+                if n.silent.is_none() && !Inbox::settled(n, need) {
                     n.silent = Some(k);
                     self.silenced.push((j, k));
                     count += 1;
@@ -140,10 +171,19 @@ impl Inbox {
             return View::Nothing;
         };
         if let Some(positions) = n.published.get(&need) {
-            n.silent = None;
+            if n.silent.take().is_some() {
+                self.rejoined.push((j, k));
+            }
             let view = View::Trajectory(need, positions.clone());
             n.published = n.published.split_off(&need);
+            n.lost = n.lost.split_off(&need);
             return view;
+        }
+        if n.silent.is_none() && n.lost.contains(&need) {
+            return match n.published.range(..need).next_back() {
+                Some((&p, positions)) => View::Trajectory(p, positions.clone()),
+                None => View::Nothing,
+            };
         }
         match (n.silent, n.published.range(..need).next_back()) {
             (Some(since), Some((&p, positions))) => {
@@ -195,11 +235,37 @@ mod tests {
         // Back: read again, no longer silent.
         inbox.receive(0, 6, vec![7.0, 7.0]);
         assert_eq!(inbox.view(0, 6), View::Trajectory(6, vec![7.0, 7.0]));
+        assert_eq!(inbox.rejoined, [(0, 6)]);
         assert!(!inbox.ready(7));
         // Presence lost: silent without waiting for a deadline.
         inbox.presence(0, false);
         assert!(inbox.ready(7));
         assert_eq!(inbox.silenced, [(0, 4), (0, 7)]);
         assert_eq!(inbox.view(0, 7), View::Obstacle(vec![7.0, 7.0]));
+    }
+
+    #[test]
+    fn a_lost_trajectory_is_not_waited_for_and_the_newest_older_one_is_read() {
+        let mut inbox = Inbox::new(1, 1, &[0, 2]);
+        inbox.presence(0, true);
+        inbox.presence(2, true);
+        inbox.lose(0, 0);
+        assert!(inbox.ready(0));
+        assert_eq!(inbox.view(0, 0), View::Nothing, "nothing older");
+        inbox.receive(0, 1, vec![1.0, 2.0]);
+        inbox.receive(2, 0, vec![5.0, 6.0]);
+        assert!(inbox.ready(1));
+        assert_eq!(inbox.view(0, 1), View::Trajectory(1, vec![1.0, 2.0]));
+        inbox.lose(0, 2);
+        inbox.lose(2, 1);
+        inbox.receive(2, 2, vec![8.0, 8.0]);
+        assert!(inbox.ready(2), "both needed trajectories are lost");
+        assert_eq!(inbox.view(0, 2), View::Trajectory(1, vec![1.0, 2.0]));
+        assert_eq!(inbox.view(2, 2), View::Trajectory(0, vec![5.0, 6.0]));
+        assert!(inbox.silenced.is_empty(), "a loss silences nobody");
+        // Arrived after all (reordered): read when needed.
+        inbox.receive(0, 3, vec![3.0]);
+        assert!(inbox.ready(3));
+        assert_eq!(inbox.view(2, 3), View::Trajectory(2, vec![8.0, 8.0]));
     }
 }

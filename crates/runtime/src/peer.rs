@@ -15,15 +15,23 @@
 //!   solve, [`Transport::publish`] puts the prediction (`nav_msgs/Path`)
 //!   and the nominal position (`geometry_msgs/PoseStamped`), reliably and
 //!   with blocking congestion control (nothing is dropped by the sender).
+//! * Injected faults ([`PeerSettings::faults`], a
+//!   [`control::decentralized::FaultPlan`]): each prediction received meets
+//!   the fate its sender and period draw, the same in every receiver and in
+//!   an in-process run. A lost one is dropped when it arrives and the inbox
+//!   told (the gap is seen then, not at the deadline: so the faulty run is
+//!   deterministic); a delayed one is held back that long by a timer thread
+//!   before it enters the inbox, so unequal delays reorder messages.
 //! * Leaving: [`ZenohPeer::finish`] waits (bounded) until every robot that
 //!   reads this one has published its last period or left, so that the
 //!   session is not closed under a trajectory still in flight.
 
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use control::decentralized::{Arrival, Message, Rendezvous, Transport};
+use control::decentralized::{Arrival, Fate, FaultPlan, Message, Rendezvous, Transport};
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::CongestionControl;
@@ -56,6 +64,11 @@ pub struct PeerSettings {
     pub deadline: Duration,
     /// How long the start waits for the neighbours to appear.
     pub start_deadline: Duration,
+    /// Faults injected into the predictions received (none: the network as it is).
+    pub faults: Option<FaultPlan>,
+    /// Write every payload put, as it is, to `DIR/{prediction,state}/PERIOD.cdr`
+    /// (period zero-padded to 6 digits).
+    pub record: Option<PathBuf>,
 }
 
 /// What went wrong on the network, as the protocol handled it.
@@ -67,6 +80,14 @@ pub struct Faults {
     pub silenced: Vec<(String, usize)>,
     /// Payloads that did not decode (dropped).
     pub malformed: u64,
+    /// Predictions received and dropped as injected losses.
+    pub lost: u64,
+    /// Predictions held back by an injected delay.
+    pub delayed: u64,
+    /// Predictions that entered the inbox after a newer one of the same sender.
+    pub reordered: u64,
+    /// (neighbour label, period) at which a silent neighbour was read again.
+    pub rejoined: Vec<(String, usize)>,
 }
 
 /// Traffic sent by this peer.
@@ -84,7 +105,12 @@ struct Shared {
     /// Latest period received from each watched robot.
     progress: BTreeMap<usize, usize>,
     present: BTreeMap<usize, bool>,
-    malformed: u64,
+    /// Fault counters (the `late` and `silenced` ones are kept elsewhere).
+    counts: Faults,
+    /// Delayed predictions by (due, sender, period), for the timer thread.
+    held: BTreeMap<(Instant, usize, usize), Vec<f64>>,
+    /// Set when the peer goes: the timer thread ends.
+    closing: bool,
 }
 
 type Cell = Arc<(Mutex<Shared>, Condvar)>;
@@ -108,6 +134,10 @@ pub struct ZenohPeer {
     late: Vec<usize>,
     traffic: Traffic,
     session: Session,
+    /// The thread releasing delayed predictions (with injected faults).
+    timer: Option<std::thread::JoinHandle<()>>,
+    /// The first failure to record a payload.
+    record_error: Option<RuntimeError>,
 }
 
 /// `config` as a loopback peer: peer mode, multicast scouting off,
@@ -148,6 +178,12 @@ impl ZenohPeer {
     /// [`RuntimeError::Start`] naming the neighbours that did not appear.
     pub fn join(settings: PeerSettings, config: zenoh::Config) -> Result<ZenohPeer, RuntimeError> {
         cdr::check_dim(settings.dim)?;
+        if let Some(dir) = &settings.record {
+            for topic in ["prediction", "state"] {
+                let d = dir.join(topic);
+                std::fs::create_dir_all(&d).map_err(|e| RuntimeError::record(&d, e))?;
+            }
+        }
         let session = zenoh::open(config).wait().map_err(RuntimeError::zenoh)?;
         let mut watched: Vec<usize> = settings.reads.clone();
         watched.extend(&settings.readers);
@@ -158,7 +194,9 @@ impl ZenohPeer {
                 inbox: Inbox::new(settings.me, settings.dim, &settings.reads),
                 progress: BTreeMap::new(),
                 present: watched.iter().map(|&j| (j, false)).collect(),
-                malformed: 0,
+                counts: Faults::default(),
+                held: BTreeMap::new(),
+                closing: false,
             }),
             Condvar::new(),
         ));
@@ -166,9 +204,10 @@ impl ZenohPeer {
         for &j in &watched {
             let key = Keys::new(&settings.scenario, &settings.labels[j]).prediction();
             let (cell, step, dim) = (cell.clone(), settings.step, settings.dim);
+            let faults = settings.faults;
             let sub = session
                 .declare_subscriber(key)
-                .callback(move |sample: Sample| received(&cell, j, step, dim, &sample))
+                .callback(move |sample: Sample| received(&cell, j, step, dim, faults, &sample))
                 .wait()
                 .map_err(RuntimeError::zenoh)?;
             subscribers.push(sub);
@@ -203,7 +242,13 @@ impl ZenohPeer {
             .declare_token(me.status())
             .wait()
             .map_err(RuntimeError::zenoh)?;
+        let timer = settings.faults.map(|_| {
+            let cell = cell.clone();
+            std::thread::spawn(move || release_held(&cell))
+        });
         let peer = ZenohPeer {
+            timer,
+            record_error: None,
             settings,
             prediction,
             state,
@@ -273,6 +318,32 @@ impl ZenohPeer {
         }
     }
 
+    /// The newest period received from the robots this one reads, waiting
+    /// at most the period deadline for a first one (a restarted robot
+    /// learns where the team is from it); `None` if none came.
+    pub fn newest_heard(&self) -> Option<usize> {
+        let until = Instant::now() + self.settings.deadline;
+        let mut shared = lock(&self.cell);
+        loop {
+            let newest = self
+                .settings
+                .reads
+                .iter()
+                .filter_map(|j| shared.progress.get(j).copied())
+                .max();
+            let now = Instant::now();
+            if newest.is_some() || now >= until {
+                return newest;
+            }
+            shared = self
+                .cell
+                .1
+                .wait_timeout(shared, until - now)
+                .unwrap_or_else(|p| p.into_inner())
+                .0;
+        }
+    }
+
     /// The faults met so far.
     pub fn faults(&self) -> Faults {
         let shared = lock(&self.cell);
@@ -284,7 +355,13 @@ impl ZenohPeer {
                 .iter()
                 .map(|&(j, k)| (self.settings.labels[j].clone(), k))
                 .collect(),
-            malformed: shared.malformed,
+            rejoined: shared
+                .inbox
+                .rejoined
+                .iter()
+                .map(|&(j, k)| (self.settings.labels[j].clone(), k))
+                .collect(),
+            ..shared.counts.clone()
         }
     }
 
@@ -293,35 +370,135 @@ impl ZenohPeer {
         self.traffic
     }
 
-    /// Closes the session (also done on drop).
-    pub fn close(self) -> Result<(), RuntimeError> {
-        let ZenohPeer { session, .. } = self;
-        session.close().wait().map_err(RuntimeError::zenoh)
+    /// Closes the session (also done on drop); reports the first payload
+    /// that could not be recorded.
+    pub fn close(mut self) -> Result<(), RuntimeError> {
+        self.stop_timer();
+        self.session.close().wait().map_err(RuntimeError::zenoh)?;
+        self.record_error.take().map_or(Ok(()), Err)
+    }
+
+    /// Puts `payload` on `topic`'s publisher, counting and recording it.
+    fn put(&mut self, topic: Topic, period: usize, payload: Vec<u8>) {
+        self.traffic.messages += 1;
+        self.traffic.bytes += payload.len() as u64;
+        if let Some(dir) = &self.settings.record {
+            let path = dir.join(topic.name()).join(format!("{period:06}.cdr"));
+            if let Err(e) = std::fs::write(&path, &payload) {
+                self.record_error
+                    .get_or_insert(RuntimeError::record(&path, e));
+            }
+        }
+        let publisher = match topic {
+            Topic::Prediction => &self.prediction,
+            Topic::State => &self.state,
+        };
+        // A put fails only on a closed session; the neighbours then meet
+        // their deadlines and report it.
+        let _ = publisher.put(payload).wait();
+    }
+
+    fn stop_timer(&mut self) {
+        lock(&self.cell).closing = true;
+        self.cell.1.notify_all();
+        if let Some(timer) = self.timer.take() {
+            let _ = timer.join();
+        }
     }
 }
 
-/// Puts `payload`, counting it. A put fails only on a closed session; the
-/// neighbours then meet their deadlines and report it.
-fn put(traffic: &mut Traffic, publisher: &Publisher<'_>, payload: Vec<u8>) {
-    traffic.messages += 1;
-    traffic.bytes += payload.len() as u64;
-    let _ = publisher.put(payload).wait();
+impl Drop for ZenohPeer {
+    fn drop(&mut self) {
+        self.stop_timer();
+    }
 }
 
-/// A prediction arrived from robot `j`.
-fn received(cell: &Cell, j: usize, step: f64, dim: usize, sample: &Sample) {
+/// What this peer publishes.
+#[derive(Clone, Copy)]
+enum Topic {
+    Prediction,
+    State,
+}
+
+impl Topic {
+    fn name(self) -> &'static str {
+        match self {
+            Topic::Prediction => "prediction",
+            Topic::State => "state",
+        }
+    }
+}
+
+/// A prediction arrived from robot `j`: decoded, then, with injected
+/// faults, dropped as lost or held back, else put into the inbox.
+fn received(
+    cell: &Cell,
+    j: usize,
+    step: f64,
+    dim: usize,
+    faults: Option<FaultPlan>,
+    sample: &Sample,
+) {
     let decoded = cdr::decode_path(&sample.payload().to_bytes(), dim);
     let mut shared = lock(cell);
     match decoded {
         Ok((t0, positions)) => {
             let period = (t0 / step).round() as usize;
-            shared.inbox.receive(j, period, positions);
             let p = shared.progress.entry(j).or_insert(period);
             *p = (*p).max(period);
+            match faults.map(|f| f.fate(j, period)) {
+                Some(Fate::Lost) => {
+                    shared.counts.lost += 1;
+                    shared.inbox.lose(j, period);
+                }
+                Some(Fate::Delayed(d)) if d > 0.0 => {
+                    shared.counts.delayed += 1;
+                    let due = Instant::now() + Duration::from_secs_f64(d);
+                    shared.held.insert((due, j, period), positions);
+                }
+                _ => deliver(&mut shared, j, period, positions),
+            }
         }
-        Err(_) => shared.malformed += 1,
+        Err(_) => shared.counts.malformed += 1,
     }
     cell.1.notify_all();
+}
+
+/// Puts `j`'s trajectory of `period` into the inbox, counting it reordered
+/// when a newer one of `j` is already there.
+fn deliver(shared: &mut Shared, j: usize, period: usize, positions: Vec<f64>) {
+    if shared.inbox.newest(j).is_some_and(|p| p > period) {
+        shared.counts.reordered += 1;
+    }
+    shared.inbox.receive(j, period, positions);
+}
+
+/// The timer thread: delivers each held prediction when it is due, until
+/// the peer closes.
+fn release_held(cell: &Cell) {
+    let mut shared = lock(cell);
+    while !shared.closing {
+        let now = Instant::now();
+        let next = shared.held.first_key_value().map(|(&(due, _, _), _)| due);
+        match next {
+            Some(due) if due <= now => {
+                if let Some(((_, j, period), positions)) = shared.held.pop_first() {
+                    deliver(&mut shared, j, period, positions);
+                    cell.1.notify_all();
+                }
+            }
+            Some(due) => {
+                shared = cell
+                    .1
+                    .wait_timeout(shared, due - now)
+                    .unwrap_or_else(|p| p.into_inner())
+                    .0;
+            }
+            None => {
+                shared = cell.1.wait(shared).unwrap_or_else(|p| p.into_inner());
+            }
+        }
+    }
 }
 
 /// A liveliness token appeared or vanished.
@@ -340,9 +517,9 @@ impl Transport for ZenohPeer {
         let (h, dim) = (self.settings.step, self.settings.dim);
         let t0 = period as f64 * h;
         let path = cdr::encode_path(t0, h, dim, positions);
-        put(&mut self.traffic, &self.prediction, path);
+        self.put(Topic::Prediction, period, path);
         let first = &positions[..dim.min(positions.len())];
-        put(&mut self.traffic, &self.state, cdr::encode_pose(t0, first));
+        self.put(Topic::State, period, cdr::encode_pose(t0, first));
     }
 
     fn latest(&self, agent: usize) -> Option<Message<'_>> {

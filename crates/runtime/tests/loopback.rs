@@ -2,14 +2,16 @@
 //! networked sequential procedure on synthetic trajectories whose values
 //! say who published them at which period: each robot reads exactly the
 //! periods Section 4.3.2 prescribes; a robot whose session closes mid-run
-//! is read as an obstacle at its last position and nobody waits for it.
+//! is read as an obstacle at its last position and nobody waits for it;
+//! with injected loss and delay, each robot reads the newest trajectory not
+//! lost, never waits for a lost one, and counts every fault.
 
 use std::net::TcpListener;
 use std::sync::{Arc, Barrier};
 use std::thread;
 use std::time::{Duration, Instant};
 
-use control::decentralized::{Rendezvous, Transport};
+use control::decentralized::{Fate, FaultPlan, Rendezvous, Transport};
 use runtime::{loopback_config, PeerSettings, ZenohPeer};
 
 const DIM: usize = 2;
@@ -33,6 +35,16 @@ fn neighbours(i: usize) -> Vec<usize> {
 }
 
 fn join(i: usize, scenario: &str, endpoints: &[String], deadline: Duration) -> ZenohPeer {
+    join_with(i, scenario, endpoints, deadline, None)
+}
+
+fn join_with(
+    i: usize,
+    scenario: &str,
+    endpoints: &[String],
+    deadline: Duration,
+    faults: Option<FaultPlan>,
+) -> ZenohPeer {
     let settings = PeerSettings {
         scenario: scenario.into(),
         labels: vec!["1".into(), "2".into(), "3".into()],
@@ -43,6 +55,8 @@ fn join(i: usize, scenario: &str, endpoints: &[String], deadline: Duration) -> Z
         dim: DIM,
         deadline,
         start_deadline: Duration::from_secs(20),
+        faults,
+        record: None,
     };
     let config = loopback_config(zenoh::Config::default(), &endpoints[i..=i], &endpoints[..i])
         .unwrap_or_else(|e| panic!("{e}"));
@@ -179,4 +193,60 @@ fn a_robot_that_leaves_becomes_an_obstacle_and_is_not_waited_for() {
     let (reads3, faults3, _) = &results[2];
     assert_eq!(reads3.len(), periods);
     assert!(faults3.silenced.is_empty(), "{faults3:?}");
+}
+
+#[test]
+fn lost_trajectories_are_not_waited_for_and_delays_change_nothing() {
+    let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
+    let periods = 40;
+    let plan = FaultPlan::new(0.3, (0.0, 0.03), 11).unwrap_or_else(|e| panic!("{e}"));
+    let started = Instant::now();
+    let handles: Vec<_> = (0..3)
+        .map(|i| {
+            let endpoints = endpoints.clone();
+            thread::spawn(move || {
+                let deadline = Duration::from_secs(5);
+                let mut peer = join_with(i, "lossy", &endpoints, deadline, Some(plan));
+                let reads = play(&mut peer, i, periods, None);
+                peer.finish(periods - 1);
+                (reads, peer.faults())
+            })
+        })
+        .collect();
+    let results: Vec<_> = handles
+        .into_iter()
+        .map(|h| h.join().unwrap_or_else(|_| panic!("peer thread panicked")))
+        .enumerate()
+        .collect();
+    // Not one deadline of 5 s was waited out.
+    assert!(started.elapsed() < Duration::from_secs(20));
+    let kept = |j: usize, upto: i64| -> Option<usize> {
+        (0..=upto)
+            .rev()
+            .map(|p| p as usize)
+            .find(|&p| plan.fate(j, p) != Fate::Lost)
+    };
+    for (i, (reads, faults)) in results {
+        assert!(
+            faults.late_periods.is_empty() && faults.silenced.is_empty(),
+            "{faults:?}"
+        );
+        let mut lost = 0;
+        for j in neighbours(i) {
+            lost += (0..periods)
+                .filter(|&p| plan.fate(j, p) == Fate::Lost)
+                .count() as u64;
+        }
+        // Every prediction of every neighbour arrives (the last ones before
+        // `finish`), the lost ones are counted when they do.
+        assert_eq!(faults.lost, lost, "robot {}", i + 1);
+        assert!(faults.delayed > 0, "{faults:?}");
+        for (k, row) in reads.iter().enumerate() {
+            for &(j, got) in row {
+                let expected = if j < i { k as i64 } else { k as i64 - 1 };
+                let want = kept(j, expected).map(|p| (p, (1000 * j + p) as f64));
+                assert_eq!(got, want, "robot {} reading {} at period {k}", i + 1, j + 1);
+            }
+        }
+    }
 }

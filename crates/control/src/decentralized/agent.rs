@@ -103,4 +103,9 @@ impl<M: Model> Team<M> {
     pub fn agents(&self) -> &[Agent<M>] {
         &self.agents
     }
+
+    /// The agents back, to change and check again with [`Team::new`].
+    pub fn into_agents(self) -> Vec<Agent<M>> {
+        self.agents
+    }
 }

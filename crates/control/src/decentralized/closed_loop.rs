@@ -36,6 +36,7 @@ use dynamics::{rk4_step, Dopri5, Model, Stepping, System};
 
 use super::agent::{Agent, Link, Team};
 use super::error::LoopError;
+use super::stale::{growth, overdue, speed_bound, StaleRead};
 use super::trace::{AgentTrace, SolveRecord, Trace};
 use super::transport::{shifted_into, Transport};
 use crate::nmpc::{
@@ -93,6 +94,13 @@ struct Controller {
     plan: Vec<f64>,
     predicted: Vec<f64>,
     received: Vec<Vec<f64>>,
+    /// The period of the prediction in each `received` buffer (`None`: the
+    /// initial position held).
+    heard: Vec<Option<usize>>,
+    /// Each neighbour's speed bound `v̄_j` ([`speed_bound`]).
+    speeds: Vec<Option<f64>>,
+    /// The overdue predictions read so far.
+    stale: Vec<StaleRead>,
     state: Vec<f64>,
     nominal: Vec<f64>,
     restart_from_plan: bool,
@@ -117,6 +125,13 @@ impl Controller {
             plan: vec![0.0; data.horizon.steps * agent.ocp.input_dim()],
             predicted: vec![0.0; rows],
             received: agent.links.iter().map(|l| held(l.neighbour)).collect(),
+            heard: vec![None; agent.links.len()],
+            speeds: agent
+                .links
+                .iter()
+                .map(|l| speed_bound(&team[l.neighbour].model, &team[l.neighbour].ocp))
+                .collect(),
+            stale: Vec::new(),
             state: agent.initial.clone(),
             nominal: agent.initial.clone(),
             restart_from_plan: false,
@@ -168,14 +183,12 @@ pub fn run<M: Model, T: Transport>(
     for k in 0..settings.periods {
         let t_k = k as f64 * h;
         trace.sampling_times.push(t_k);
-        for (i, (a, c)) in agents.iter().zip(&mut controllers).enumerate() {
-            let record = step_agent(a, c, k, t_k, transport, agents)?;
+        for (i, c) in controllers.iter_mut().enumerate() {
+            let record = step_agent(i, c, k, t_k, transport, agents)?;
             transport.publish(i, k, &c.predicted);
             trace.agents[i].solves.push(record);
         }
-        let times: Vec<f64> = (usize::from(k > 0)..=outputs)
-            .map(|j| t_k + h * j as f64 / outputs as f64)
-            .collect();
+        let times = period_times(k, h, outputs);
         for (i, (a, c)) in agents.iter().zip(&mut controllers).enumerate() {
             let span = (t_k, t_k + h);
             integrate_period(
@@ -191,6 +204,9 @@ pub fn run<M: Model, T: Transport>(
         }
         trace.times.extend(times);
         progress::advance(1);
+    }
+    for (t, c) in trace.agents.iter_mut().zip(&mut controllers) {
+        t.stale = std::mem::take(&mut c.stale);
     }
     trace.messages = count_messages(&trace, agents.len());
     Ok(trace)
@@ -217,6 +233,20 @@ pub trait Rendezvous: Transport {
     fn arrive(&mut self, agent: usize, period: usize) -> Arrival;
 }
 
+/// Where one agent's loop stands between two periods: what a new process
+/// needs to resume it (a robot whose computer restarts).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoint {
+    /// The next period to run.
+    pub period: usize,
+    /// The real state `x_i(t_period)`.
+    pub state: Vec<f64>,
+    /// The nominal state `x̄_i(t_period)`.
+    pub nominal: Vec<f64>,
+    /// The inputs from `t_period` on (the previous solution, shifted), `N × m`.
+    pub plan: Vec<f64>,
+}
+
 /// Algorithm 1 for agent `index` of `team` alone: the steps of [`run`] for
 /// that agent, its plant simulated here, its neighbours' trajectories read
 /// from `transport` after [`Rendezvous::arrive`]. A late period at `k > 0`
@@ -234,9 +264,37 @@ pub fn run_agent<M: Model, T: Rendezvous>(
     transport: &mut T,
     settings: &LoopSettings,
 ) -> Result<(Vec<f64>, AgentTrace), LoopError> {
+    run_agent_from(team, index, transport, settings, None, |_, _, _| {})
+}
+
+/// [`run_agent`] from `from` (its period, states and plan; `None`: from
+/// `t = 0`), calling `after` at the end of every period with the checkpoint
+/// to resume from, the trace so far (of the periods run here) and the
+/// period's output times. A resumed
+/// loop warm-starts its first solve from the checkpoint's plan and falls
+/// back on it; its neighbours' trajectories are unknown until they arrive
+/// (read as their initial positions held, overdue: see [`super::stale`]).
+///
+/// Errors as [`run`], and [`LoopError::Team`] for a checkpoint whose
+/// dimensions are not the agent's.
+///
+/// # Panics
+/// When `index` is not an agent of `team`.
+pub fn run_agent_from<M: Model, T: Rendezvous>(
+    team: &Team<M>,
+    index: usize,
+    transport: &mut T,
+    settings: &LoopSettings,
+    from: Option<&Checkpoint>,
+    mut after: impl FnMut(&Checkpoint, &AgentTrace, &[f64]),
+) -> Result<(Vec<f64>, AgentTrace), LoopError> {
     let agents = team.agents();
     let agent = &agents[index];
     let mut c = Controller::new(agent, agents, settings.solver);
+    let first = match from {
+        Some(checkpoint) => resume(agent, &mut c, checkpoint)?,
+        None => 0,
+    };
     c.hold_position(agent);
     let h = agent.ocp.data().horizon.step;
     let outputs = settings.outputs_per_period.max(1);
@@ -245,19 +303,17 @@ pub fn run_agent<M: Model, T: Rendezvous>(
         ..settings.integrator
     };
     let (mut times, mut trace) = (Vec::new(), AgentTrace::default());
-    for k in 0..settings.periods {
+    for k in first..settings.periods {
         let t_k = k as f64 * h;
         let arrival = transport.arrive(index, k);
         let record = if arrival == Arrival::Late && k > 0 {
             fall_back(agent, &mut c, k, t_k)
         } else {
-            step_agent(agent, &mut c, k, t_k, transport, agents)?
+            step_agent(index, &mut c, k, t_k, transport, agents)?
         };
         transport.publish(index, k, &c.predicted);
         trace.solves.push(record);
-        let period: Vec<f64> = (usize::from(k > 0)..=outputs)
-            .map(|j| t_k + h * j as f64 / outputs as f64)
-            .collect();
+        let period = period_times(k, h, outputs);
         let span = (t_k, t_k + h);
         integrate_period(
             agent,
@@ -269,9 +325,57 @@ pub fn run_agent<M: Model, T: Rendezvous>(
             &mut trace,
         )?;
         shift_inputs(&mut c.plan, agent.ocp.input_dim());
+        trace.stale.append(&mut c.stale);
+        let checkpoint = Checkpoint {
+            period: k + 1,
+            state: c.state.clone(),
+            nominal: c.nominal.clone(),
+            plan: c.plan.clone(),
+        };
+        after(&checkpoint, &trace, &period);
         times.extend(period);
     }
     Ok((times, trace))
+}
+
+/// Puts `checkpoint` into `c`; returns its period.
+fn resume<M: Model>(
+    agent: &Agent<M>,
+    c: &mut Controller,
+    checkpoint: &Checkpoint,
+) -> Result<usize, LoopError> {
+    let fits = checkpoint.state.len() == c.state.len()
+        && checkpoint.nominal.len() == c.nominal.len()
+        && checkpoint.plan.len() == c.plan.len();
+    if !fits {
+        return Err(LoopError::Team {
+            agent: agent.label.clone(),
+            what: format!(
+                "a checkpoint of {} states, {} nominal states and {} plan values for an agent of {}, {} and {}",
+                checkpoint.state.len(),
+                checkpoint.nominal.len(),
+                checkpoint.plan.len(),
+                c.state.len(),
+                c.nominal.len(),
+                c.plan.len()
+            ),
+        });
+    }
+    c.state.clone_from(&checkpoint.state);
+    c.nominal.clone_from(&checkpoint.nominal);
+    c.plan.clone_from(&checkpoint.plan);
+    c.restart_from_plan = true;
+    Ok(checkpoint.period)
+}
+
+/// The output times of period `k`: `t_k + j h / outputs`, `j` from 1 (from 0
+/// at `k = 0`) to `outputs`.
+pub fn period_times(k: usize, h: f64, outputs: usize) -> Vec<f64> {
+    let t_k = k as f64 * h;
+    let outputs = outputs.max(1);
+    (usize::from(k > 0)..=outputs)
+        .map(|j| t_k + h * j as f64 / outputs as f64)
+        .collect()
 }
 
 /// A period without a solve: the shifted previous plan, re-simulated from
@@ -296,29 +400,53 @@ fn count_messages(trace: &Trace, agents: usize) -> u64 {
     (agents + trace.agents.iter().map(|a| a.solves.len()).sum::<usize>()) as u64
 }
 
-/// Step 1 for one agent: read the neighbours, solve, fall back if needed.
+/// Step 1 for agent `index`: read the neighbours (an overdue prediction
+/// shifted, the distances changed by the rule of [`super::stale`]), solve,
+/// fall back if needed (also, without solving, when an overdue neighbour's
+/// speed is unbounded).
 fn step_agent<M: Model, T: Transport>(
-    agent: &Agent<M>,
+    index: usize,
     c: &mut Controller,
     k: usize,
     t_k: f64,
     transport: &T,
     team: &[Agent<M>],
 ) -> Result<SolveRecord, LoopError> {
+    let agent = &team[index];
     let dim = agent.ocp.data().position.len();
-    for (link, buffer) in agent.links.iter().zip(&mut c.received) {
+    let h = agent.ocp.data().horizon.step;
+    for ((link, buffer), heard) in agent.links.iter().zip(&mut c.received).zip(&mut c.heard) {
         if let Some(message) = transport.latest(link.neighbour) {
             shifted_into(message, k, dim, buffer);
+            *heard = Some(message.period);
         }
+    }
+    let mut grown = Vec::with_capacity(agent.links.len());
+    for (n, link) in agent.links.iter().enumerate() {
+        let late = overdue(index, link.neighbour, k, c.heard[n]);
+        let g = growth(late, h, c.speeds[n]);
+        if late > 0 {
+            c.stale.push(StaleRead {
+                period: k,
+                neighbour: link.neighbour,
+                overdue: late,
+                growth: g,
+            });
+        }
+        grown.push(g);
+    }
+    if grown.iter().any(|g| g.is_infinite()) && k > 0 {
+        return Ok(fall_back(agent, c, k, t_k));
     }
     let neighbours: Vec<Neighbour<'_>> = agent
         .links
         .iter()
         .zip(&c.received)
-        .map(|(link, positions)| Neighbour {
+        .zip(&grown)
+        .map(|((link, positions), &g)| Neighbour {
             positions,
-            min_distance: link.min_distance,
-            max_distance: link.max_distance,
+            min_distance: link.min_distance.map(|d| d + g),
+            max_distance: link.max_distance.map(|d| d - g),
         })
         .collect();
     let problem = Problem {

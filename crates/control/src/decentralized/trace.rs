@@ -4,6 +4,7 @@
 
 use std::time::Duration;
 
+use super::stale::StaleRead;
 use crate::nmpc::SolveStatus;
 
 /// One DFHOCP solve of one agent at one sampling time.
@@ -48,6 +49,10 @@ pub struct AgentTrace {
     pub disturbances: Vec<Vec<f64>>,
     /// One record per sampling period.
     pub solves: Vec<SolveRecord>,
+    /// The neighbour predictions read older than the sequential procedure
+    /// reads them (lost or delayed messages), with the distance margin
+    /// they got ([`super::stale`]).
+    pub stale: Vec<StaleRead>,
 }
 
 impl AgentTrace {

@@ -9,12 +9,16 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
-use control::decentralized::{AgentTrace, Arrival, Message, Rendezvous, SolveRecord, Transport};
+use control::decentralized::{
+    AgentTrace, Arrival, Checkpoint, FaultPlan, Message, Rendezvous, SolveRecord, StaleRead,
+    Transport,
+};
 use control::nmpc::{ConstraintId, SolveStatus};
 use runtime::{loopback_config, Faults, PeerSettings, Traffic, ZenohPeer};
 use serde::{Deserialize, Serialize};
 
-use crate::cli::AgentArgs;
+use super::journal::{self, Writer};
+use crate::cli::{AgentArgs, FaultArgs};
 use crate::input::Source;
 use crate::scenario::tube_nmpc::Opened;
 
@@ -31,6 +35,19 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
             labels.join(", ")
         );
     };
+    let faults = fault_plan(&args.faults)?;
+    let earlier = match &args.checkpoint {
+        Some(path) => journal::read(path)?,
+        None => journal::Journal::default(),
+    };
+    if let (Some(last), Some(path)) = (earlier.entries.last(), &args.checkpoint) {
+        if last.checkpoint().period >= opened.periods() {
+            bail!(
+                "--checkpoint {}: the run it records is complete (remove the file to start afresh)",
+                path.display()
+            );
+        }
+    }
     let config = match &args.zenoh_config {
         Some(path) => zenoh::Config::from_file(path)
             .map_err(|e| anyhow::anyhow!("--zenoh-config {}: {e}", path.display()))?,
@@ -51,26 +68,62 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
         dim: opened.position_dim(),
         deadline: Duration::from_millis(args.deadline_ms),
         start_deadline: Duration::from_secs_f64(args.start_timeout_s),
+        faults,
+        record: args.record.clone(),
     };
     let peer = ZenohPeer::join(settings, config).context(
         "joining the team (the start waits --start-timeout-s for the neighbours to appear)",
     )?;
-    let started = Instant::now();
+    let mut writer = args
+        .checkpoint
+        .as_deref()
+        .map(|path| Writer::open(path, earlier.length))
+        .transpose()?;
+    let mut entries = earlier.entries;
+    let from = match entries.last().map(journal::Entry::checkpoint) {
+        Some(at) => Some(rejoin(&opened, &peer, &at, &mut entries, writer.as_mut())?),
+        None => None,
+    };
+    let first = from.as_ref().map_or(0, |c| c.period);
+    let pace = args.pace_ms.map(Duration::from_millis);
+    let now = Instant::now();
+    let started = pace.map_or(now, |p| now.checked_sub(p * first as u32).unwrap_or(now));
     let mut paced = Paced {
         peer,
-        pace: args.pace_ms.map(Duration::from_millis),
+        pace,
         started,
         label: args.robot.clone(),
         periods: opened.periods(),
     };
-    let (times, trace) = opened.run_agent(&source, me, &mut paced)?;
+    let mut journal_error = None;
+    let (times, trace) = opened.run_agent(
+        &source,
+        me,
+        &mut paced,
+        from.as_ref(),
+        |checkpoint, trace, times| {
+            if let Some(w) = writer.as_mut() {
+                let entry = journal::Entry::of_period(checkpoint, trace, times);
+                if let Err(e) = w.append(&entry) {
+                    journal_error.get_or_insert(e);
+                }
+            }
+        },
+    )?;
+    if let Some(e) = journal_error {
+        return Err(e);
+    }
     paced.peer.finish(opened.periods().saturating_sub(1));
-    let wall = started.elapsed().as_secs_f64();
+    let wall = now.elapsed().as_secs_f64();
+    let (mut all_times, mut all, down) = journal::replay(&entries)?;
+    all_times.extend(times);
+    append(&mut all, trace);
     let part = Part::new(
         &args.robot,
-        times,
-        &trace,
+        all_times,
+        &all,
         paced.peer.faults(),
+        down,
         paced.peer.traffic(),
         wall,
     );
@@ -78,7 +131,7 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
         "robot {}: done, {} late period(s), {} fallback(s), {} message(s), {} byte(s)",
         args.robot,
         part.faults.late_periods.len(),
-        trace.fallbacks(),
+        all.fallbacks(),
         part.traffic.messages,
         part.traffic.bytes
     );
@@ -87,6 +140,73 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
     }
     paced.peer.close()?;
     Ok(())
+}
+
+/// A restart: where the team is now (one period past the newest prediction
+/// heard, at least the journal's next period); the periods between spent
+/// down, journaled. Returns the checkpoint to resume from.
+fn rejoin(
+    opened: &Opened,
+    peer: &ZenohPeer,
+    at: &Checkpoint,
+    entries: &mut Vec<journal::Entry>,
+    mut writer: Option<&mut Writer>,
+) -> anyhow::Result<Checkpoint> {
+    let now = peer
+        .newest_heard()
+        .map_or(at.period, |p| (p + 1).max(at.period))
+        .min(opened.periods());
+    let inputs = at.plan.len() / opened.horizon_steps().max(1);
+    for k in at.period..now {
+        let entry = journal::Entry::down(k, at, opened.step(), opened.outputs_per_period(), inputs);
+        if let Some(w) = writer.as_deref_mut() {
+            w.append(&entry)?;
+        }
+        entries.push(entry);
+    }
+    eprintln!(
+        "rejoined at period {now} (journal up to period {}, down {} period(s))",
+        at.period,
+        now - at.period
+    );
+    Ok(Checkpoint {
+        period: now,
+        ..at.clone()
+    })
+}
+
+/// `rest` appended to `all`.
+fn append(all: &mut AgentTrace, rest: AgentTrace) {
+    all.states.extend(rest.states);
+    all.nominal.extend(rest.nominal);
+    all.inputs.extend(rest.inputs);
+    all.nominal_inputs.extend(rest.nominal_inputs);
+    all.disturbances.extend(rest.disturbances);
+    all.solves.extend(rest.solves);
+    all.stale.extend(rest.stale);
+}
+
+/// The injected faults of `--loss`, `--delay-ms A..B`, `--fault-seed`
+/// (none when there is no loss and no delay).
+pub fn fault_plan(args: &FaultArgs) -> anyhow::Result<Option<FaultPlan>> {
+    let delay = match &args.delay_ms {
+        None => (0.0, 0.0),
+        Some(range) => {
+            let parsed = range.split_once("..").and_then(|(a, b)| {
+                Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?))
+            });
+            let Some((a, b)) = parsed else {
+                bail!("--delay-ms {range}: expected A..B in milliseconds, e.g. 5..40");
+            };
+            (a / 1e3, b / 1e3)
+        }
+    };
+    if args.loss == 0.0 && delay == (0.0, 0.0) {
+        return Ok(None);
+    }
+    let plan = FaultPlan::new(args.loss, delay, args.fault_seed)
+        .map_err(|e| anyhow::anyhow!("--loss/--delay-ms: {e}"))?;
+    Ok(Some(plan))
 }
 
 /// The scenario's key chunk: its file stem.
@@ -144,6 +264,8 @@ pub struct Part {
     pub disturbances: Vec<Vec<f64>>,
     /// Solve records.
     pub solves: Vec<Solve>,
+    /// Overdue predictions read.
+    pub stale: Vec<StaleFile>,
     /// The network's faults.
     pub faults: FaultsFile,
     /// What it sent.
@@ -176,6 +298,35 @@ pub struct FaultsFile {
     pub silenced: Vec<(String, usize)>,
     /// Payloads dropped as malformed.
     pub malformed: u64,
+    /// Predictions dropped as injected losses.
+    pub lost: u64,
+    /// Predictions held back by an injected delay.
+    pub delayed: u64,
+    /// Predictions that arrived after a newer one.
+    pub reordered: u64,
+    /// (neighbour, period) at which a silent neighbour was read again.
+    pub rejoined: Vec<(String, usize)>,
+    /// Periods this robot spent down (its process killed, then restarted).
+    pub down_periods: Vec<usize>,
+}
+
+/// A [`StaleRead`] in a trace file: (period, neighbour index, periods
+/// overdue, distance growth; `null`: unbounded).
+pub type StaleFile = (usize, usize, usize, Option<f64>);
+
+/// A [`StaleRead`] as a trace file holds it.
+pub fn stale_to(s: &StaleRead) -> StaleFile {
+    (s.period, s.neighbour, s.overdue, finite(s.growth))
+}
+
+/// A [`StaleRead`] back.
+pub fn stale_from(&(period, neighbour, overdue, growth): &StaleFile) -> StaleRead {
+    StaleRead {
+        period,
+        neighbour,
+        overdue,
+        growth: growth.unwrap_or(f64::INFINITY),
+    }
 }
 
 /// [`Traffic`] in a trace file.
@@ -193,6 +344,7 @@ impl Part {
         times: Vec<f64>,
         t: &AgentTrace,
         faults: Faults,
+        down_periods: Vec<usize>,
         traffic: Traffic,
         wall_s: f64,
     ) -> Part {
@@ -205,10 +357,16 @@ impl Part {
             nominal_inputs: t.nominal_inputs.clone(),
             disturbances: t.disturbances.clone(),
             solves: t.solves.iter().map(Solve::from_record).collect(),
+            stale: t.stale.iter().map(stale_to).collect(),
             faults: FaultsFile {
                 late_periods: faults.late_periods,
                 silenced: faults.silenced,
                 malformed: faults.malformed,
+                lost: faults.lost,
+                delayed: faults.delayed,
+                reordered: faults.reordered,
+                rejoined: faults.rejoined,
+                down_periods,
             },
             traffic: TrafficFile {
                 messages: traffic.messages,
@@ -244,6 +402,7 @@ impl Part {
                 .iter()
                 .map(Solve::to_record)
                 .collect::<anyhow::Result<_>>()?,
+            stale: self.stale.iter().map(stale_from).collect(),
         })
     }
 }
@@ -254,7 +413,8 @@ fn finite(v: f64) -> Option<f64> {
 }
 
 impl Solve {
-    fn from_record(r: &SolveRecord) -> Solve {
+    /// The record as a trace file holds it.
+    pub fn from_record(r: &SolveRecord) -> Solve {
         let (status, worst, worst_violation) = match r.status {
             SolveStatus::Converged => ("converged", None, None),
             SolveStatus::MaxIterations => ("max_iterations", None, None),
@@ -277,7 +437,8 @@ impl Solve {
         }
     }
 
-    fn to_record(&self) -> anyhow::Result<SolveRecord> {
+    /// The record back.
+    pub fn to_record(&self) -> anyhow::Result<SolveRecord> {
         let status = match (self.status.as_str(), &self.worst, self.worst_violation) {
             ("converged", _, _) => SolveStatus::Converged,
             ("max_iterations", _, _) => SolveStatus::MaxIterations,

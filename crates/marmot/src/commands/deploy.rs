@@ -91,6 +91,7 @@ fn free_port() -> anyhow::Result<u16> {
 pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
     let source = Source::read(&args.scenario)?;
     let opened = Opened::open(&source)?;
+    let faults = super::agent::fault_plan(&args.faults)?;
     let labels = opened.labels().to_vec();
     let dir = match &args.output.out {
         Some(out) => out.join("agents"),
@@ -121,6 +122,14 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         if let Some(c) = &args.zenoh_config {
             cmd.arg("--zenoh-config").arg(c);
         }
+        cmd.args(["--loss", &args.faults.loss.to_string()])
+            .args(["--fault-seed", &args.faults.fault_seed.to_string()]);
+        if let Some(d) = &args.faults.delay_ms {
+            cmd.args(["--delay-ms", d]);
+        }
+        if let Some(r) = &args.record {
+            cmd.arg("--record").arg(r.join(format!("robot-{label}")));
+        }
         let child = cmd
             .stdin(Stdio::null())
             .stdout(Stdio::null())
@@ -142,6 +151,10 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
     let trace = assemble(&opened, &parts)?;
     let mut report = opened.report(&source, &trace, wall, args.output.out.is_some())?;
     report.summary["deployment"] = deployment_json(&args.scenario, &parts, &endpoints);
+    report.summary["deployment"]["injected"] = faults.map_or(
+        serde_json::Value::Null,
+        |f| json!({ "loss": f.loss, "delay_s": [f.delay.0, f.delay.1], "seed": f.seed }),
+    );
     report.text.push_str(&deployment_text(&parts));
     report.facts.inputs.insert(
         0,
@@ -184,6 +197,13 @@ fn deployment_json(scenario: &Path, parts: &[Part], endpoints: &[String]) -> ser
             "late_periods": p.faults.late_periods,
             "silenced": p.faults.silenced,
             "malformed_payloads": p.faults.malformed,
+            "lost": p.faults.lost,
+            "delayed": p.faults.delayed,
+            "reordered": p.faults.reordered,
+            "rejoined": p.faults.rejoined,
+            "down_periods": p.faults.down_periods,
+            "stale_reads": p.stale.len(),
+            "largest_growth": p.stale.iter().filter_map(|s| s.3).fold(0.0, f64::max),
             "messages_sent": p.traffic.messages,
             "bytes_sent": p.traffic.bytes,
             "wall_time_s": p.wall_s,
@@ -195,8 +215,16 @@ fn deployment_text(parts: &[Part]) -> String {
     let late: usize = parts.iter().map(|p| p.faults.late_periods.len()).sum();
     let silenced: usize = parts.iter().map(|p| p.faults.silenced.len()).sum();
     let bytes: u64 = parts.iter().map(|p| p.traffic.bytes).sum();
-    format!(
+    let lost: u64 = parts.iter().map(|p| p.faults.lost).sum();
+    let stale: usize = parts.iter().map(|p| p.stale.len()).sum();
+    let mut text = format!(
         "  deployed: {} agent processes over Zenoh, {late} late period(s), {silenced} neighbour(s) silenced, {bytes} bytes sent\n",
         parts.len()
-    )
+    );
+    if lost > 0 || stale > 0 {
+        text.push_str(&format!(
+            "  injected faults: {lost} prediction(s) lost, {stale} overdue prediction(s) read with grown distances\n"
+        ));
+    }
+    text
 }

@@ -6,6 +6,7 @@ pub mod check;
 pub mod collective;
 pub mod deploy;
 pub mod formula;
+pub mod journal;
 pub mod new;
 pub mod run;
 pub mod translate;

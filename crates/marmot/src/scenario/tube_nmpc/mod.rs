@@ -31,8 +31,8 @@ mod roster;
 use std::time::Instant;
 
 use control::decentralized::{
-    run as run_loop, run_agent, AgentTrace, InProcess, LoopError, LoopSettings, Rendezvous, Team,
-    Trace,
+    run as run_loop, run_agent_from, AgentTrace, Checkpoint, InProcess, LoopError, LoopSettings,
+    Rendezvous, Team, Trace,
 };
 use dynamics::models::Plant;
 
@@ -142,15 +142,34 @@ impl Opened {
         self.scenario.settings.periods
     }
 
-    /// Runs agent `i` alone over `transport`.
+    /// Runs agent `i` alone over `transport`, from `from` (a restart) or
+    /// from `t = 0`, calling `after` at the end of every period
+    /// ([`control::decentralized::run_agent_from`]).
     pub(crate) fn run_agent<T: Rendezvous>(
         &self,
         source: &Source,
         i: usize,
         transport: &mut T,
+        from: Option<&Checkpoint>,
+        after: impl FnMut(&Checkpoint, &AgentTrace, &[f64]),
     ) -> Result<(Vec<f64>, AgentTrace), Located> {
-        run_agent(&self.scenario.team, i, transport, &self.scenario.settings)
+        let (team, settings) = (&self.scenario.team, &self.scenario.settings);
+        run_agent_from(team, i, transport, settings, from, after)
             .map_err(|e| self.loop_error(source, &e))
+    }
+
+    /// Horizon steps `N`.
+    pub(crate) fn horizon_steps(&self) -> usize {
+        self.scenario
+            .team
+            .agents()
+            .first()
+            .map_or(0, |a| a.ocp.data().horizon.steps)
+    }
+
+    /// Output samples per period.
+    pub(crate) fn outputs_per_period(&self) -> usize {
+        self.scenario.settings.outputs_per_period
     }
 
     /// The report of a finished run, as `marmot run` writes it.
