@@ -6,7 +6,6 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -107,8 +106,16 @@ fn one_at_a_time() -> MutexGuard<'static, ()> {
         .unwrap_or_else(PoisonError::into_inner)
 }
 
-/// An agent process, killed when dropped.
-struct Agent(Child);
+/// An agent process, killed when dropped, and the file its standard error
+/// goes to.
+struct Agent(Child, PathBuf);
+
+impl Agent {
+    /// What the agent wrote on standard error so far.
+    fn stderr(&self) -> String {
+        std::fs::read_to_string(&self.1).unwrap_or_default()
+    }
+}
 
 impl Drop for Agent {
     fn drop(&mut self) {
@@ -134,7 +141,7 @@ fn start_agents(dir: &Path) -> Vec<Agent> {
 }
 
 /// Agent `i` of Section 4.4 as [`start_agents`] starts it, journaling into
-/// `dir/robot-L.journal`.
+/// `dir/robot-L.journal`, its standard error appended to `dir/robot-L.err`.
 fn start_agent(dir: &Path, endpoints: &[String], i: usize) -> Agent {
     let label = (i + 1).to_string();
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_marmot"));
@@ -155,33 +162,46 @@ fn start_agent(dir: &Path, endpoints: &[String], i: usize) -> Agent {
     for e in &endpoints[..i] {
         cmd.args(["--connect", e]);
     }
+    let err = dir.join(format!("robot-{label}.err"));
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&err)
+        .expect("the agent's stderr file");
     let child = cmd
         .stdin(Stdio::null())
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stderr(log)
         .spawn()
         .expect("agent starts");
-    Agent(child)
+    Agent(child, err)
 }
 
-/// Reads agent `agent`'s progress lines until it reports period `period`;
-/// the rest of its standard error is drained by a thread.
-fn await_period(agent: &mut Agent, label: &str, period: usize) -> usize {
-    let err = agent.0.stderr.take().expect("stderr");
-    let mut lines = BufReader::new(err).lines();
+/// Waits (bounded) until agent `agent` reports period `period` or later on
+/// standard error; returns the period reported.
+fn await_period(agent: &Agent, label: &str, period: usize) -> usize {
+    let until = Instant::now() + Duration::from_secs(120);
     let prefix = format!("robot {label}: period ");
-    let reached = lines
-        .by_ref()
-        .map_while(Result::ok)
-        .filter_map(|l| {
-            l.strip_prefix(&prefix)
-                .and_then(|r| r.split('/').next())
-                .and_then(|k| k.parse::<usize>().ok())
-        })
-        .find(|&k| k >= period)
-        .unwrap_or_else(|| panic!("robot {label} did not reach period {period}"));
-    std::thread::spawn(move || lines.for_each(drop));
-    reached
+    loop {
+        let reached = agent
+            .stderr()
+            .lines()
+            .filter_map(|l| {
+                l.strip_prefix(&prefix)
+                    .and_then(|r| r.split('/').next())
+                    .and_then(|k| k.parse::<usize>().ok())
+            })
+            .find(|&k| k >= period);
+        if let Some(k) = reached {
+            return k;
+        }
+        assert!(
+            Instant::now() < until,
+            "robot {label} did not reach period {period}: {}",
+            agent.stderr()
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
 }
 
 /// Waits (bounded) for the agents at `which` to exit successfully.
@@ -190,7 +210,12 @@ fn await_exit(agents: &mut [Agent], which: &[usize]) {
     for &i in which {
         loop {
             if let Some(status) = agents[i].0.try_wait().expect("try_wait") {
-                assert!(status.success(), "robot {} exited with {status}", i + 1);
+                assert!(
+                    status.success(),
+                    "robot {} exited with {status}: {}",
+                    i + 1,
+                    agents[i].stderr()
+                );
                 break;
             }
             assert!(Instant::now() < until, "robot {} did not finish", i + 1);
@@ -218,7 +243,7 @@ fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
     let _serial = one_at_a_time();
     let dir = scratch("deploy-stall");
     let mut agents = start_agents(&dir);
-    let stalled_at = await_period(&mut agents[2], "3", 30);
+    let stalled_at = await_period(&agents[2], "3", 30);
     let pid = agents[2].0.id().to_string();
     let signal = |s: &str| {
         let status = Command::new("kill")
@@ -274,7 +299,7 @@ fn killing_an_agent_leaves_the_others_safe() {
     let reference = in_process("deploy-kill-reference");
     let dir = scratch("deploy-kill");
     let mut agents = start_agents(&dir);
-    let killed_after = await_period(&mut agents[1], "2", 30);
+    let killed_after = await_period(&agents[1], "2", 30);
     agents[1].0.kill().expect("kill robot 2");
     await_exit(&mut agents, &[0, 2]);
     let robot2 = read_csv(&reference.join("traces/agent-2.csv"));
@@ -341,13 +366,11 @@ fn a_killed_agent_restarted_with_the_same_arguments_rejoins() {
     let dir = scratch("deploy-restart");
     let endpoints: Vec<String> = (0..3).map(|_| free_endpoint()).collect();
     let mut agents: Vec<Agent> = (0..3).map(|i| start_agent(&dir, &endpoints, i)).collect();
-    let killed_after = await_period(&mut agents[2], "3", 30);
+    let killed_after = await_period(&agents[2], "3", 30);
     agents[2].0.kill().expect("kill robot 3");
     let _ = agents[2].0.wait();
     std::thread::sleep(Duration::from_millis(600));
     agents[2] = start_agent(&dir, &endpoints, 2);
-    let err = agents[2].0.stderr.take().expect("stderr");
-    std::thread::spawn(move || BufReader::new(err).lines().for_each(drop));
     await_exit(&mut agents, &[0, 1, 2]);
     let part = |label: &str| read_json(&dir.join(format!("robot-{label}.json")));
     let (two, three) = (part("2"), part("3"));

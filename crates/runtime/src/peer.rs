@@ -71,6 +71,23 @@ pub struct PeerSettings {
     pub record: Option<PathBuf>,
 }
 
+impl PeerSettings {
+    /// How long period `period` waits for its neighbours' trajectories:
+    /// the period deadline, except for the first exchange (periods 0 and
+    /// 1 read the trajectories of period 0), which comes from every
+    /// robot's first, cold solve, the initial feasible solution Chapter 4
+    /// assumes at `t_0`: that wait belongs to the start and is bounded by
+    /// the start deadline, so that a slow first solve does not silence a
+    /// neighbour for the rest of the run.
+    pub fn wait_for(&self, period: usize) -> Duration {
+        if period <= 1 {
+            self.start_deadline.max(self.deadline)
+        } else {
+            self.deadline
+        }
+    }
+}
+
 /// What went wrong on the network, as the protocol handled it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Faults {
@@ -539,7 +556,7 @@ impl Transport for ZenohPeer {
 
 impl Rendezvous for ZenohPeer {
     fn arrive(&mut self, _agent: usize, period: usize) -> Arrival {
-        let until = Instant::now() + self.settings.deadline;
+        let until = Instant::now() + self.settings.wait_for(period);
         let mut arrival = Arrival::Complete;
         let mut shared = lock(&self.cell);
         while !shared.inbox.ready(period) {
