@@ -5,6 +5,7 @@
 //! maps are not numbers and are left out. A null or absent number reads as
 //! NaN.
 
+use super::{cdr, ros2msg::Schema};
 use prost_reflect::{DynamicMessage, MessageDescriptor, ReflectMessage, Value as Proto};
 use serde_json::Value as Json;
 
@@ -19,6 +20,10 @@ pub enum Decoder {
     /// (`message_encoding = "protobuf"`, schema encoding `protobuf`: a
     /// `FileDescriptorSet`), as Foxglove's schemas are written.
     Protobuf(MessageDescriptor),
+    /// ROS 2 messages of one type in CDR ([`cdr`]), described by the
+    /// channel's schema (`message_encoding = "cdr"`, schema encoding
+    /// `ros2msg`: [`super::ros2msg`]), as rosbag2 writes them.
+    Ros2(Schema),
 }
 
 impl Decoder {
@@ -26,8 +31,9 @@ impl Decoder {
     /// (`name`, `encoding`, `data`), if it has one.
     ///
     /// # Errors
-    /// An encoding other than JSON or protobuf, or a protobuf schema that
-    /// does not describe its message type.
+    /// An encoding other than JSON, protobuf or CDR, a protobuf schema that
+    /// does not describe its message type, a `ros2msg` schema that does not
+    /// parse ([`Schema::parse`]).
     pub fn new(
         message_encoding: &str,
         schema: Option<(&str, &str, &[u8])>,
@@ -44,8 +50,21 @@ impl Decoder {
                     .map(Decoder::Protobuf)
                     .ok_or_else(|| format!("its schema does not describe the message `{name}`"))
             }
+            "cdr" => match schema {
+                Some((name, "ros2msg", data)) => {
+                    let text = std::str::from_utf8(data)
+                        .map_err(|e| format!("its schema `{name}` is not UTF-8: {e}"))?;
+                    Schema::parse(name, text)
+                        .map(Decoder::Ros2)
+                        .map_err(|e| format!("its schema `{name}`: {e}"))
+                }
+                Some((_, other, _)) => Err(format!(
+                    "a CDR topic with a `{other}` schema; ROS 2 `.msg` schemas (`ros2msg`) are read"
+                )),
+                None => Err("a CDR topic without a schema".into()),
+            },
             other => Err(format!(
-                "topic is `{other}`-encoded; JSON and protobuf topics are read"
+                "topic is `{other}`-encoded; JSON, protobuf and CDR (ROS 2) topics are read"
             )),
         }
     }
@@ -70,13 +89,14 @@ impl Decoder {
                     .map_err(|e| format!("not a `{}`: {e}", descriptor.full_name()))?;
                 protobuf(&mut out, "", &message);
             }
+            Decoder::Ros2(schema) => cdr::decode(schema, data, &mut out)?,
         }
         Ok(out)
     }
 }
 
 /// `prefix` and `name` joined by `_` (just `name` at the top).
-fn join(prefix: &str, name: &str) -> String {
+pub(super) fn join(prefix: &str, name: &str) -> String {
     if prefix.is_empty() {
         name.to_string()
     } else {
@@ -155,5 +175,17 @@ mod tests {
         assert!(e.contains("`cbor`-encoded"), "{e}");
         let e = Decoder::new("protobuf", None).err().expect("refused");
         assert!(e.contains("without a protobuf schema"), "{e}");
+        let idl = Some(("p/msg/T", "ros2idl", &b"module p {};"[..]));
+        let e = Decoder::new("cdr", idl).err().expect("refused");
+        assert!(
+            e.contains("a `ros2idl` schema; ROS 2 `.msg` schemas"),
+            "{e}"
+        );
+        let bad = Some(("p/msg/T", "ros2msg", &b"q/U u\n"[..]));
+        let e = Decoder::new("cdr", bad).err().expect("refused");
+        assert!(
+            e.contains("its schema `p/msg/T`: the type `q/U` is not defined"),
+            "{e}"
+        );
     }
 }

@@ -2,9 +2,10 @@
 //! samples; a message's log time (nanoseconds) is its time, exactly; the
 //! numeric fields of the first message, flattened ([`super::fields`]), are
 //! the columns (a field that is null or absent in a later message reads as
-//! NaN). JSON and protobuf messages are read: Marmot's plot topics and its
-//! Foxglove topics (poses, predicted trajectories) in `run.mcap`, and what
-//! JSON or Foxglove loggers write.
+//! NaN). JSON, protobuf and CDR messages are read: Marmot's plot topics and
+//! its Foxglove topics (poses, predicted trajectories) in `run.mcap`, what
+//! JSON or Foxglove loggers write, and ROS 2 bags in MCAP storage (rosbag2's
+//! CDR with `ros2msg` schemas).
 
 use std::collections::HashMap;
 
@@ -22,8 +23,8 @@ impl Log {
     /// errors), at most `max_samples` messages.
     ///
     /// # Errors
-    /// A file that is not MCAP, a topic absent or neither JSON- nor
-    /// protobuf-encoded, a message that does not decode (or is not a JSON
+    /// A file that is not MCAP, a topic absent or not JSON-, protobuf- or
+    /// CDR-encoded (or its schema bad), a message that does not decode (or is not a JSON
     /// object), two fields read as one column, log times that do not
     /// increase, more than `max_samples` messages.
     pub fn from_mcap(

@@ -1,12 +1,15 @@
 //! Timed words from logs: samples of named numbers at exact, strictly
 //! increasing times ([`Log`]), read from CSV ([`csv`]) or from an MCAP
-//! topic ([`mcap`]), and propositions defined by predicates over a
+//! topic ([`mcap`]: JSON, protobuf, and ROS 2's CDR [`cdr`] with
+//! `ros2msg` schemas [`ros2msg`]), and propositions defined by predicates over a
 //! sample's numbers ([`word`]), which give one letter per sample
 //! (Def. 2.10).
 
+pub mod cdr;
 pub mod csv;
 pub mod fields;
 pub mod mcap;
+pub mod ros2msg;
 pub mod word;
 
 use mitl::Time;
