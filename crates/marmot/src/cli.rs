@@ -319,7 +319,7 @@ pub struct CheckArgs {
     /// The log's time column (CSV), in seconds.
     #[arg(long, value_name = "COLUMN", default_value = "t", requires = "log")]
     pub time: String,
-    /// The MCAP topic whose JSON messages are the samples (log time = time).
+    /// The MCAP topic whose messages (JSON, protobuf, or ROS 2 CDR) are the samples (log time = time).
     #[arg(long, value_name = "TOPIC", requires = "log")]
     pub topic: Option<String>,
     /// A proposition of the formula as a predicate on a sample's numbers:

@@ -1,26 +1,19 @@
 //! `run.mcap` read back by an independent reader: the `mcap` package from
 //! PyPI with `mcap-protobuf-support`, in a virtual environment this test
-//! creates (`python3 -m venv`, under the target directory, kept between
-//! runs). Its channels, schema names, message counts and log times are
+//! creates ([`common::python::venv`]). Its channels, schema names, message counts and log times are
 //! checked against the CSV traces of the same run, and the decoded poses
 //! and plot messages against the CSV values.
-//!
-//! Without `python3 -m venv` or the packages, the test is skipped with a
-//! message; under `CI=true` it fails instead (`.ci/run` installs
-//! python3-venv).
 
 mod common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
+use std::time::Duration;
 
+use common::python::{bounded, venv};
 use common::run_into;
 use serde_json::Value;
-
-/// The longest the virtual environment's set-up may take.
-const SETUP: Duration = Duration::from_secs(300);
 
 /// The longest the reader may take on the files.
 const READ: Duration = Duration::from_secs(120);
@@ -71,7 +64,7 @@ print(json.dumps(out))
 
 #[test]
 fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
-    let Some(python) = venv() else {
+    let Some(python) = venv("mcap-venv", &["mcap", "mcap-protobuf-support"]) else {
         return;
     };
     let runs = [
@@ -275,80 +268,4 @@ fn csv_traces(dir: &Path) -> BTreeMap<String, Csv> {
         }
     }
     out
-}
-
-/// The virtual environment's python with `mcap` and
-/// `mcap-protobuf-support`, made when missing; `None` (skip) when it cannot
-/// be made outside CI.
-fn venv() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap-venv");
-    let python = dir.join("bin").join("python");
-    let ready = dir.join("ready");
-    if ready.exists() {
-        return Some(python);
-    }
-    let _ = std::fs::remove_dir_all(&dir);
-    let packages = [
-        "-m",
-        "pip",
-        "install",
-        "--quiet",
-        "mcap",
-        "mcap-protobuf-support",
-    ];
-    let mut make = Command::new("python3");
-    make.args(["-m", "venv"]).arg(&dir);
-    let mut install = Command::new(&python);
-    install.args(packages);
-    for step in [&mut make, &mut install] {
-        let failed = match bounded(step, SETUP) {
-            Ok(o) if o.status.success() => None,
-            Ok(o) => Some(String::from_utf8_lossy(&o.stderr).into_owned()),
-            Err(e) => Some(e),
-        };
-        if let Some(why) = failed {
-            let reason = format!("cannot set up the MCAP reader ({step:?}): {why}");
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "{reason}: required under CI=true (apt-get install -y python3-venv)"
-            );
-            eprintln!("skipped: {reason}");
-            return None;
-        }
-    }
-    std::fs::write(&ready, "").expect("mark the environment ready");
-    Some(python)
-}
-
-/// Runs `command` with its output in files (so that no pipe fills up),
-/// killing it past `limit`; `Err` when it cannot start.
-fn bounded(command: &mut Command, limit: Duration) -> Result<Output, String> {
-    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let k = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap-output");
-    std::fs::create_dir_all(&dir).expect("output dir");
-    let (out, err) = (dir.join(format!("{k}.out")), dir.join(format!("{k}.err")));
-    let file = |p: &Path| std::fs::File::create(p).expect("output file");
-    let mut child = command
-        .stdin(Stdio::null())
-        .stdout(file(&out))
-        .stderr(file(&err))
-        .spawn()
-        .map_err(|e| e.to_string())?;
-    let started = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("wait") {
-            break status;
-        }
-        if started.elapsed() > limit {
-            let _ = child.kill();
-            panic!("{command:?} still running after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    Ok(Output {
-        status,
-        stdout: std::fs::read(&out).expect("stdout"),
-        stderr: std::fs::read(&err).expect("stderr"),
-    })
 }

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod navigation;
+pub mod python;
 pub mod schema;
 
 use std::io::Write;

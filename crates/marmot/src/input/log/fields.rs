@@ -183,9 +183,7 @@ mod tests {
         );
         let bad = Some(("p/msg/T", "ros2msg", &b"q/U u\n"[..]));
         let e = Decoder::new("cdr", bad).err().expect("refused");
-        assert!(
-            e.contains("its schema `p/msg/T`: the type `q/U` is not defined"),
-            "{e}"
-        );
+        let undefined = "its schema `p/msg/T`: field `u` of `p/T` (schema line 1): the type `q/U` is not defined in the schema";
+        assert!(e.contains(undefined), "{e}");
     }
 }

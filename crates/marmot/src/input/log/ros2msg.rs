@@ -346,6 +346,11 @@ impl Resolver<'_> {
             Some(element) => element,
             None => {
                 let name = canonical(&w.base, package).map_err(at)?;
+                if !self.written.contains_key(name.as_str()) && !BUILTIN.contains(&name.as_str()) {
+                    return Err(at(format!(
+                        "the type `{name}` is not defined in the schema"
+                    )));
+                }
                 Element::Message(self.resolve(&name)?)
             }
         };
@@ -456,8 +461,9 @@ bool ok true # a comment
             m.contains("schema line 2: `float64` has a type and no field name"),
             "{m}"
         );
-        let m = e("p/T", "q/U u\n");
-        assert!(m.contains("`q/U` is not defined"), "{m}");
+        let m = e("p/T", "int8 x\nq/U u\n");
+        let undefined = "field `u` of `p/T` (schema line 2): the type `q/U` is not defined";
+        assert!(m.contains(undefined), "{m}");
         let m = e("p/T", "U u\n===\nMSG: p/U\nT t\n");
         assert!(
             m.contains("`p/T` contains itself (p/T -> p/U -> p/T)"),
