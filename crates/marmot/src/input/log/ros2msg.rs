@@ -4,9 +4,9 @@
 //! constant `TYPE NAME=VALUE` (not a field); `#` starts a comment. A type is
 //! a builtin (`bool`, `byte`, `char`, `int8` .. `uint64`, `float32`,
 //! `float64`, `string`, `wstring`, `string<=N`), or a message named
-//! `pkg/Type`, `pkg/msg/Type` or `Type` (of the same package; `Header` is
-//! `std_msgs/Header`), followed by `[N]` (a fixed array), `[<=N]` (a bounded
-//! sequence) or `[]` (a sequence). `builtin_interfaces/Time` and `Duration`
+//! `pkg/Type`, `pkg/msg/Type` (`srv`, `action` too) or `Type` (of the same
+//! package; `Header` is `std_msgs/Header`), followed by `[N]` (a fixed
+//! array), `[<=N]` (a bounded sequence) or `[]` (a sequence). `builtin_interfaces/Time` and `Duration`
 //! are known when the schema does not define them. A type that contains
 //! itself, or one that is not defined, is refused.
 
@@ -282,7 +282,7 @@ fn canonical(name: &str, package: &str) -> Result<String, String> {
     let (pkg, ty) = match parts.as_slice() {
         ["Header"] => ("std_msgs", "Header"),
         [ty] if !package.is_empty() => (package, *ty),
-        [pkg, ty] | [pkg, "msg", ty] => (*pkg, *ty),
+        [pkg, ty] | [pkg, "msg" | "srv" | "action", ty] => (*pkg, *ty),
         _ => return Err(format!("`{name}` is no message type name")),
     };
     identifier(pkg)
@@ -426,6 +426,8 @@ float64 w 1.0
         assert_eq!(names(&s, 2), ["sec", "nanosec"]);
         assert_eq!(names(&s, 4), ["x", "y", "z"]);
         assert_eq!(s.types[0].1[1].element, Element::Message(3));
+        let service = Schema::parse("p/srv/Get_Event", "int8 x\n").expect("parses");
+        assert_eq!(service.types[0].0, "p/Get_Event");
     }
 
     #[test]
