@@ -388,6 +388,23 @@ string frame_id
     }
 
     #[test]
+    fn every_cut_and_every_byte_changed_is_an_error_or_a_message() {
+        for (schema, data) in [(POSE, hex(POSE_DATA)), (JOINTS, hex(JOINTS_DATA))] {
+            for end in 0..data.len() {
+                assert!(fields(schema, &data[..end]).is_err(), "cut at {end}");
+            }
+            for at in 0..data.len() {
+                for byte in [0x00, 0x01, 0x7f, 0x80, 0xff] {
+                    let mut changed = data.clone();
+                    changed[at] = byte;
+                    // Any outcome but a panic.
+                    let _ = fields(schema, &changed);
+                }
+            }
+        }
+    }
+
+    #[test]
     fn an_empty_type_is_one_byte() {
         let schema = "E e\nint8 x\n===\nMSG: p/E\n# nothing\nint32 N=3\n";
         let f = fields(schema, &hex("00010000 00 05")).expect("decodes");

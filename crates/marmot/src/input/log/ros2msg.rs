@@ -8,7 +8,8 @@
 //! package; `Header` is `std_msgs/Header`), followed by `[N]` (a fixed
 //! array), `[<=N]` (a bounded sequence) or `[]` (a sequence). `builtin_interfaces/Time` and `Duration`
 //! are known when the schema does not define them. A type that contains
-//! itself, or one that is not defined, is refused.
+//! itself, one nested deeper than [`MAX_DEPTH`], or one that is not defined,
+//! is refused.
 
 use std::collections::HashMap;
 
@@ -132,6 +133,10 @@ struct Written {
 
 /// A section of the schema: a type's name and its written fields.
 type Section = (String, Vec<Written>);
+
+/// The deepest types may nest (ROS 2's own nest a few deep): it bounds the
+/// recursion of resolving and of decoding.
+pub const MAX_DEPTH: usize = 64;
 
 /// `builtin_interfaces/Time` and `Duration`, used when a schema omits them.
 const BUILTIN: [&str; 2] = ["builtin_interfaces/Time", "builtin_interfaces/Duration"];
@@ -313,6 +318,11 @@ impl Resolver<'_> {
                 self.open.join(" -> ")
             ));
         }
+        if self.open.len() == MAX_DEPTH {
+            return Err(format!(
+                "the type `{name}` is nested more than {MAX_DEPTH} types deep"
+            ));
+        }
         let k = self.types.len();
         self.types.push((name.to_string(), Vec::new()));
         self.open.push(name.to_string());
@@ -469,6 +479,14 @@ bool ok true # a comment
         let m = e("p/T", "U u\n===\nMSG: p/U\nT t\n");
         assert!(
             m.contains("`p/T` contains itself (p/T -> p/U -> p/T)"),
+            "{m}"
+        );
+        let deep: String = (0..=MAX_DEPTH)
+            .map(|k| format!("T{} t\n===\nMSG: p/T{}\n", k + 1, k + 1))
+            .collect();
+        let m = e("p/T0", &deep);
+        assert!(
+            m.contains("`p/T64` is nested more than 64 types deep"),
             "{m}"
         );
         let m = e("p/T", "T[] children\n");
