@@ -1,13 +1,8 @@
 //! `run.mcap` read back by an independent reader: the `mcap` package from
 //! PyPI with `mcap-protobuf-support`, in a virtual environment this test
-//! creates (`python3 -m venv`, under the target directory, kept between
-//! runs). Its channels, schema names, message counts and log times are
+//! creates ([`common::python::venv`]). Its channels, schema names, message counts and log times are
 //! checked against the CSV traces of the same run, and the decoded poses
 //! and plot messages against the CSV values.
-//!
-//! Without `python3 -m venv` or the packages, the test is skipped with a
-//! message; under `CI=true` it fails instead (`.ci/run` installs
-//! python3-venv).
 
 mod common;
 

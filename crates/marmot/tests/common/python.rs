@@ -1,6 +1,8 @@
-//! Independent readers in Python: a virtual environment made by the test
-//! (`python3 -m venv`, under the target directory, kept between runs) with
-//! packages from PyPI, and commands run with bounded time.
+//! Independent readers and writers from PyPI, in virtual environments the
+//! tests create (`python3 -m venv`, under the target directory, kept between
+//! runs). Without `python3 -m venv` or the packages a test is skipped with a
+//! message; under `CI=true` it fails instead (`.ci/run` installs
+//! python3-venv).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
