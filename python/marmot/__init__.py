@@ -15,6 +15,7 @@ from ._marmot import (
     plan,
     read_word,
     run,
+    run_agents,
     run_traces,
     translate,
 )
@@ -29,6 +30,7 @@ __all__ = [
     "plan",
     "read_word",
     "run",
+    "run_agents",
     "run_traces",
     "translate",
 ]

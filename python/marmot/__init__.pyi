@@ -89,5 +89,17 @@ def run_traces(
     trace (a CSV file of ``--out`` timed by its ``t`` column, keyed by its path
     without ``.csv``) a dict of column name to a ``float64`` array. Needs NumPy."""
 
+def run_agents(
+    scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None
+) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+    """Runs a scenario as :func:`run` does; returns ``(summary, agents)``: per
+    robot or agent of the CSV traces (keyed by its name) ``t`` (1-D),
+    ``states``, ``inputs``, ``errors`` and the kind's own groups
+    (``nominal_states``, ``nominal_inputs``, ``disturbances``, ``bounds``,
+    ``tube_states``), each a ``float64`` array of one row per sample, and
+    ``columns``: each group's CSV column names (``"a-b"`` for an error
+    computed as column a minus column b). Kinds that simulate nothing have
+    no agents. Needs NumPy."""
+
 def read_word(word: Word) -> dict[str, Any]:
     """``word`` validated and in the JSON word format, times as exact strings."""

@@ -71,3 +71,30 @@ def test_scenario_errors_are_located(root, tmp_path):
         marmot.plan(p)
     with pytest.raises(marmot.MarmotError, match="a scenario is a table"):
         marmot.run([1, 2])
+
+
+SECTION_4_4 = "scenarios/thesis/ch4-tube-nmpc.toml"
+
+
+def without_clock(summary: dict) -> dict:
+    """``summary`` without what the clock measures (wall and solve times) and
+    the input's path (relative on the command line, absolute here)."""
+    s = {k: v for k, v in summary.items() if k not in {"wall_time_s", "inputs"}}
+    s["solver"] = {k: v for k, v in s["solver"].items() if not k.endswith("_ms")}
+    s["simulation"] = {k: v for k, v in s["simulation"].items() if k != "wall_time_s"}
+    return s
+
+
+def test_section_4_4_numbers_equal_the_command_line(cli, root, tmp_path):
+    shown = cli("run", SECTION_4_4, "--out", str(tmp_path))
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    summary = marmot.run(root / SECTION_4_4)
+    assert without_clock(summary) == without_clock(expected)
+    # The thesis's printed constants (Section 4.4): tube radius 0.3 and
+    # U tightened to [-1.075, 1.075]^2, three agents, 100 solves each (10 s of h = 0.1 s).
+    assert summary["passed"] and len(summary["agents"]) == 3
+    for agent in summary["agents"]:
+        assert agent["tube_radius"] == pytest.approx(0.3)
+        assert agent["tightened_input"]["upper"] == pytest.approx([1.075, 1.075])
+        assert agent["solves"] == 100

@@ -7,6 +7,7 @@
 //! (module `python`, cargo feature `python`) only convert Python objects to
 //! and from those values and raise [`Error`]s as `marmot.MarmotError`.
 
+pub mod agents;
 pub mod automaton;
 pub mod error;
 pub mod formula;

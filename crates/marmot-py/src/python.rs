@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value;
 
+use crate::agents::{self, Agent};
 use crate::automaton::Automaton;
 use crate::monitor::{Checker, MAX_WORDS};
 use crate::scenario::{self, Scenario, Trace};
@@ -312,17 +313,74 @@ fn run_traces(
     Ok((to_py(py, &summary)?, all.unbind()))
 }
 
-/// A trace's columns as NumPy arrays, copied out of little-endian bytes.
+/// A trace's columns as NumPy arrays.
 fn columns<'py>(numpy: &Bound<'py, PyModule>, trace: &Trace) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(numpy.py());
+    for (j, name) in trace.columns.iter().enumerate() {
+        let column = trace.rows.iter().map(|r| r[j]);
+        dict.set_item(name, array(numpy, column, None)?)?;
+    }
+    Ok(dict)
+}
+
+/// `values` as a writable NumPy `float64` array, 1-D or of `shape` (rows,
+/// columns), copied out of little-endian bytes.
+fn array<'py>(
+    numpy: &Bound<'py, PyModule>,
+    values: impl Iterator<Item = f64>,
+    shape: Option<(usize, usize)>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = numpy.py();
+    let bytes: Vec<u8> = values.flat_map(f64::to_le_bytes).collect();
+    let flat = numpy
+        .call_method1("frombuffer", (PyBytes::new(py, &bytes), "<f8"))?
+        .call_method0("copy")?;
+    match shape {
+        None => Ok(flat),
+        Some(shape) => flat.call_method1("reshape", (shape,)),
+    }
+}
+
+/// Runs a scenario as `run` does and returns `(summary, agents)`: for every
+/// robot or agent of the run's CSV traces, keyed by its name, a dict of `t`
+/// (1-D), `states`, `inputs`, `errors` and the kind's own groups (2-D, one
+/// row per sample), and `columns`, each group's CSV column names.
+#[pyfunction]
+#[pyo3(signature = (scenario, out = None))]
+fn run_agents(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    out: Option<PathBuf>,
+) -> PyResult<(Py<PyAny>, Py<PyDict>)> {
+    let source = scenario_of(scenario)?;
+    let (summary, agents) = py
+        .detach(|| {
+            let (summary, traces) = scenario::run_with_traces(&source, out.as_deref())?;
+            let kind = summary["kind"].as_str().unwrap_or_default().to_string();
+            Ok::<_, Error>((summary, agents::agents(&kind, &traces)?))
+        })
+        .map_err(raise)?;
+    let numpy = py.import("numpy")?;
+    let all = PyDict::new(py);
+    for agent in &agents {
+        all.set_item(&agent.name, agent_dict(&numpy, agent)?)?;
+    }
+    Ok((to_py(py, &summary)?, all.unbind()))
+}
+
+/// One agent's groups as NumPy arrays, and their column names.
+fn agent_dict<'py>(numpy: &Bound<'py, PyModule>, agent: &Agent) -> PyResult<Bound<'py, PyDict>> {
     let py = numpy.py();
     let dict = PyDict::new(py);
-    for (j, name) in trace.columns.iter().enumerate() {
-        let bytes: Vec<u8> = trace.rows.iter().flat_map(|r| r[j].to_le_bytes()).collect();
-        let array = numpy
-            .call_method1("frombuffer", (PyBytes::new(py, &bytes), "<f8"))?
-            .call_method0("copy")?;
-        dict.set_item(name, array)?;
+    let names = PyDict::new(py);
+    dict.set_item("t", array(numpy, agent.t.iter().copied(), None)?)?;
+    for g in &agent.groups {
+        let values = g.rows.iter().flatten().copied();
+        let shape = (g.rows.len(), g.columns.len());
+        dict.set_item(&g.name, array(numpy, values, Some(shape))?)?;
+        names.set_item(&g.name, &g.columns)?;
     }
+    dict.set_item("columns", names)?;
     Ok(dict)
 }
 
@@ -355,6 +413,7 @@ fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_traces, m)?)?;
+    m.add_function(wrap_pyfunction!(run_agents, m)?)?;
     m.add_function(wrap_pyfunction!(read_word, m)?)?;
     Ok(())
 }
