@@ -18,6 +18,7 @@ from ._marmot import (
     run_agents,
     run_traces,
     translate,
+    word_from_signals,
 )
 
 __all__ = [
@@ -33,4 +34,5 @@ __all__ = [
     "run_agents",
     "run_traces",
     "translate",
+    "word_from_signals",
 ]

@@ -1,6 +1,6 @@
 """Type stubs of the ``marmot`` package (the extension module ``marmot._marmot``)."""
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
 from os import PathLike
 from typing import Any, Literal
 
@@ -59,8 +59,42 @@ class Automaton:
     def stats(self) -> dict[str, Any]:
         """Counts: locations, edges, clocks, largest_constant, acceptance_sets."""
 
-def check(formula: Formula | str, word: Word, semantics: Semantics = "weak") -> Verdict:
-    """The verdict of ``formula`` on ``word`` under ``semantics``."""
+#: Sampled signals: name to a 1-D array (or sequence) of numbers, all of one
+#: length, among them the time (default ``"t"``, seconds, strictly increasing).
+Signals = Mapping[str, numpy.ndarray | Sequence[float]]
+
+def check(
+    formula: Formula | str,
+    word: Word | None = None,
+    semantics: Semantics = "weak",
+    *,
+    signals: Signals | None = None,
+    predicates: Mapping[str, str] | None = None,
+    time: str = "t",
+    max_samples: int = 1_000_000,
+    wts: dict[str, Any] | None = None,
+    run: str | None = None,
+) -> Verdict:
+    """The verdict of ``formula`` under ``semantics`` on one of: ``word``; the
+    word of ``signals`` under ``predicates`` (see :func:`word_from_signals`;
+    ``marmot check --log``); the run ``run`` (a name in the WTS's ``runs``,
+    or an inline run such as ``"s0 (s1 s2)"``) of ``wts``, a weighted
+    transition system in the file format of ``marmot check --wts`` as a dict
+    (``--wts FILE --run RUN``)."""
+
+def word_from_signals(
+    signals: Signals,
+    predicates: Mapping[str, str] | None = None,
+    time: str = "t",
+    max_samples: int = 1_000_000,
+) -> dict[str, Any]:
+    """The timed word of ``signals`` under ``predicates`` (proposition name to a
+    predicate over the signals' names, e.g. ``{"near_goal": "dist < 0.3"}``):
+    one letter per sample, holding the propositions true there, as ``marmot
+    check --log FILE.csv --prop near_goal='dist < 0.3'`` reads the same numbers
+    in a CSV file (the signals are written as Marmot's CSV and read by its log
+    reader). In the JSON word format, times as exact strings. Errors are located
+    in that CSV text, ``<signals>:LINE:COL``, line k + 2 being sample k."""
 
 def check_batch(
     formula: Formula | str,

@@ -1,6 +1,7 @@
 """Monitoring: the verdicts of Example 5.1 (Section 5.2), batches, errors."""
 
 import json
+import tomllib
 
 import pytest
 
@@ -113,3 +114,27 @@ def test_words_cross_as_json():
         marmot.check("a", [{"time": float("nan")}])
     with pytest.raises(TypeError):
         marmot.check("a", [{"time": object()}])
+
+
+EX21 = "examples/ex2.1.toml"
+
+
+@pytest.mark.parametrize("run", ["r1", "r2", "s0 (s1 s2 s1 s0)"])
+@pytest.mark.parametrize("formula", ["G F[0,3] green", "G F[0,2] green", "F[2,3] !green"])
+def test_wts_runs_equal_check_wts(cli, root, run, formula):
+    with open(root / EX21, "rb") as f:
+        wts = tomllib.load(f)
+    shown = cli("check", "-f", formula, "--wts", EX21, "--run", run, "--format", "json")
+    assert shown.returncode in (0, 1, 3), shown.stderr
+    assert marmot.check(formula, wts=wts, run=run) == json.loads(shown.stdout)["verdict"]
+
+
+def test_wts_errors_name_the_run(root):
+    with open(root / EX21, "rb") as f:
+        wts = tomllib.load(f)
+    with pytest.raises(marmot.MarmotError, match=r"^run `s0 s2`: "):
+        marmot.check("F green", wts=wts, run="s0 s2")
+    with pytest.raises(marmot.MarmotError, match=r"wts needs a run"):
+        marmot.check("F green", wts=wts)
+    with pytest.raises(marmot.MarmotError, match=r"^wts: "):
+        marmot.check("F green", wts={"initial": ["s9"], "states": {}}, run="s9")

@@ -13,7 +13,9 @@ pub mod error;
 pub mod formula;
 pub mod monitor;
 pub mod scenario;
+pub mod signals;
 pub mod word;
+pub mod wts;
 
 #[cfg(feature = "python")]
 mod python;

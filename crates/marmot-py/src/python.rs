@@ -17,7 +17,8 @@ use crate::agents::{self, Agent};
 use crate::automaton::Automaton;
 use crate::monitor::{Checker, MAX_WORDS};
 use crate::scenario::{self, Scenario, Trace};
-use crate::{formula, word, Error};
+use crate::{formula, signals, word, wts, Error};
+use marmot::input::log::DEFAULT_MAX_SAMPLES;
 
 create_exception!(
     marmot,
@@ -204,16 +205,106 @@ impl PyMonitor {
     }
 }
 
-/// The verdict of `formula` on `word` (the JSON word format, or a list of
-/// letters for a finite word) under `semantics`.
+/// The verdict of `formula` under `semantics` on `word` (the JSON word
+/// format, or a list of letters for a finite word), on the word of
+/// `signals` under `predicates` (as `word_from_signals`), or on the run
+/// `run` of the WTS `wts` (the WTS file format as a dict; `--wts --run`).
 #[pyfunction]
-#[pyo3(signature = (formula, word, semantics = "weak"))]
+#[pyo3(signature = (formula, word = None, semantics = "weak", *, signals = None,
+    predicates = None, time = "t", max_samples = DEFAULT_MAX_SAMPLES, wts = None, run = None))]
+#[allow(clippy::too_many_arguments)]
 fn check(
     formula: &Bound<'_, PyAny>,
-    word: &Bound<'_, PyAny>,
+    word: Option<&Bound<'_, PyAny>>,
     semantics: &str,
+    signals: Option<&Bound<'_, PyAny>>,
+    predicates: Option<&Bound<'_, PyAny>>,
+    time: &str,
+    max_samples: usize,
+    wts: Option<&Bound<'_, PyAny>>,
+    run: Option<&str>,
 ) -> PyResult<&'static str> {
-    PyMonitor::new(formula, semantics)?.check(word)
+    let monitor = PyMonitor::new(formula, semantics)?;
+    let w = match (word, signals, wts) {
+        (Some(w), None, None) => return monitor.check(w),
+        (None, Some(s), None) => signal_word(s, predicates, time, max_samples)?,
+        (None, None, Some(wts)) => {
+            let run = run.ok_or_else(|| MarmotError::new_err("check: wts needs a run"))?;
+            wts::run_word(to_value(wts)?, run).map_err(raise)?
+        }
+        _ => {
+            return Err(MarmotError::new_err(
+                "check: give one of a word, signals (with predicates), or wts (with run)",
+            ))
+        }
+    };
+    Ok(monitor.checker.check(&w).map_err(raise)?.name())
+}
+
+/// The timed word of `signals` (a dict of name to a 1-D array of samples,
+/// among them the time `time` in seconds, strictly increasing) under
+/// `predicates` (a dict of proposition name to a predicate over the
+/// signals' names, as `--prop NAME=PREDICATE`), one letter per sample, as
+/// `marmot check --log` reads the same numbers in a CSV file; in the JSON
+/// word format, times as exact strings.
+#[pyfunction]
+#[pyo3(signature = (signals, predicates = None, time = "t", max_samples = DEFAULT_MAX_SAMPLES))]
+fn word_from_signals(
+    py: Python<'_>,
+    signals: &Bound<'_, PyAny>,
+    predicates: Option<&Bound<'_, PyAny>>,
+    time: &str,
+    max_samples: usize,
+) -> PyResult<Py<PyAny>> {
+    let w = signal_word(signals, predicates, time, max_samples)?;
+    to_py(py, &word::to_json(&w))
+}
+
+/// [`signals::word_of`] on Python's signals and predicates.
+fn signal_word(
+    signals: &Bound<'_, PyAny>,
+    predicates: Option<&Bound<'_, PyAny>>,
+    time: &str,
+    max_samples: usize,
+) -> PyResult<mitl::TimedWord> {
+    let numpy = signals.py().import("numpy")?;
+    let mut columns = Vec::new();
+    for item in signals.call_method0("items")?.try_iter()? {
+        let (name, values): (String, Bound<'_, PyAny>) = item?.extract()?;
+        columns.push((name.clone(), samples(&numpy, &name, &values)?));
+    }
+    let predicates: Vec<(String, String)> = match predicates {
+        Some(p) => p
+            .call_method0("items")?
+            .try_iter()?
+            .map(|item| item?.extract())
+            .collect::<PyResult<_>>()?,
+        None => Vec::new(),
+    };
+    signals::word_of(&columns, &predicates, time, max_samples).map_err(raise)
+}
+
+/// One signal's samples: a 1-D array of numbers.
+fn samples(
+    numpy: &Bound<'_, PyModule>,
+    name: &str,
+    values: &Bound<'_, PyAny>,
+) -> PyResult<Vec<f64>> {
+    let array = numpy
+        .call_method1("ascontiguousarray", (values, "<f8"))
+        .map_err(|e| MarmotError::new_err(format!("signals: `{name}`: not numbers: {e}")))?;
+    let ndim: usize = array.getattr("ndim")?.extract()?;
+    if ndim != 1 {
+        let shape = array.getattr("shape")?.str()?.to_string();
+        return Err(MarmotError::new_err(format!(
+            "signals: `{name}` has shape {shape}, not one sample per entry (1-D)"
+        )));
+    }
+    let bytes: Vec<u8> = array.call_method0("tobytes")?.extract()?;
+    Ok(bytes
+        .chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap_or_default()))
+        .collect())
 }
 
 /// The verdicts of `formula` on every word of `words`; the formula is parsed
@@ -415,5 +506,6 @@ fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_traces, m)?)?;
     m.add_function(wrap_pyfunction!(run_agents, m)?)?;
     m.add_function(wrap_pyfunction!(read_word, m)?)?;
+    m.add_function(wrap_pyfunction!(word_from_signals, m)?)?;
     Ok(())
 }

@@ -78,16 +78,30 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
     let source = Source::read(path)?;
     let raw: RawWts = source.json_or_toml()?;
     let wts = raw.build().map_err(|e| source.error(e))?;
-    let (prefix, cycle) = raw
-        .run(run)
-        .map_err(|e| anyhow::anyhow!("--run: {e}"))?
-        .steps();
-    let word = wts
-        .timed_run(&prefix, &cycle)
-        .and_then(|r| Ok(r.word(&wts)?))
-        .map_err(|e| anyhow::anyhow!("--run `{run}`: {e}"))?;
+    let word = run_word(&raw, &wts, run, "--run")?;
     let input = InputFile::new("wts", &source.name, source.text.as_bytes());
     Ok((format!("run `{run}` of {}", source.name), word, input))
+}
+
+/// The timed word of the run `run` of `wts` (named in `raw`, or inline);
+/// messages name the run as `option` (`--run`).
+///
+/// # Errors
+/// A run that is neither named in `raw` nor an inline run, or that is no
+/// run of `wts`.
+pub fn run_word(
+    raw: &RawWts,
+    wts: &mitl::Wts,
+    run: &str,
+    option: &str,
+) -> anyhow::Result<TimedWord> {
+    let (prefix, cycle) = raw
+        .run(run)
+        .map_err(|e| anyhow::anyhow!("{option}: {e}"))?
+        .steps();
+    wts.timed_run(&prefix, &cycle)
+        .and_then(|r| Ok(r.word(wts)?))
+        .map_err(|e| anyhow::anyhow!("{option} `{run}`: {e}"))
 }
 
 /// The timed word of the log at `path` under `--prop`.
