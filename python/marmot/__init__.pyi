@@ -63,6 +63,55 @@ class Automaton:
 #: length, among them the time (default ``"t"``, seconds, strictly increasing).
 Signals = Mapping[str, numpy.ndarray | Sequence[float]]
 
+ArrayLike = numpy.ndarray | Sequence[float] | float
+
+class Nmpc:
+    """The NMPC solver of one DFHOCP (4.17), built once; every solve runs in
+    Rust (``control``'s engine, the settings of the tube-nmpc kind)."""
+
+    def __init__(
+        self,
+        model: Sequence[str],
+        *,
+        horizon: int,
+        dt: float,
+        Q: ArrayLike | Sequence[Sequence[float]],
+        R: ArrayLike | Sequence[Sequence[float]],
+        u_min: ArrayLike,
+        u_max: ArrayLike,
+        P: ArrayLike | Sequence[Sequence[float]] | None = None,
+        x_min: ArrayLike | None = None,
+        x_max: ArrayLike | None = None,
+        target: ArrayLike | None = None,
+        input_reference: ArrayLike | None = None,
+        inputs: int | None = None,
+        params: Mapping[str, float] | None = None,
+        substeps: int = 1,
+        integral: bool = True,
+        terminal_scaling: float | None = None,
+    ) -> None:
+        """The DFHOCP of ``ẋ = f(x, u)``, ``model`` one expression per state over
+        ``x1…``, ``u1…``, ``t`` and ``params`` (the syntax of a tube-nmpc
+        scenario's ``[model] f``), built as the tube-nmpc kind builds an agent's:
+        horizon ``N`` steps of ``dt`` (RK4, ``substeps`` per step), stage cost
+        centred on ``target`` (default 0) and ``input_reference`` (default the
+        equilibrium input at the target), weights a number (times I), a
+        diagonal or a matrix, ``Q`` and ``R`` times ``dt`` when ``integral``
+        (``weights.integral``), ``P`` default ``Q``, quasi-infinite terminal
+        ingredients with ``terminal_scaling``. Raises :class:`MarmotError`
+        naming the argument."""
+    @property
+    def dims(self) -> tuple[int, int, int]:
+        """``(n, m, N)``: states, inputs, horizon steps."""
+    def solve(self, x0: ArrayLike, warm_start: ArrayLike | None = None, t0: float = 0.0) -> dict[str, Any]:
+        """Solves from ``x0`` at ``t0``, cold (from the input reference) or from
+        the N x m inputs ``warm_start``: ``inputs`` (N x m), ``states`` ((N+1) x
+        n, predicted), ``status`` (``"converged"``, ``"max_iterations"``,
+        ``"infeasible"``, ``"not_finite"``), ``iterations`` (inner),
+        ``outer_iterations``, ``solve_time`` (s), ``cost`` (4.17a), ``violation``."""
+    def cost(self, x0: ArrayLike, inputs: ArrayLike, t0: float = 0.0) -> float:
+        """The cost (4.17a) of the N x m ``inputs`` from ``x0``, no constraint term."""
+
 def check(
     formula: Formula | str,
     word: Word | None = None,

@@ -12,6 +12,7 @@ pub mod automaton;
 pub mod error;
 pub mod formula;
 pub mod monitor;
+pub mod nmpc;
 pub mod scenario;
 pub mod signals;
 pub mod word;

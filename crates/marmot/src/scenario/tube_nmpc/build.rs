@@ -532,53 +532,109 @@ fn agent_ocp(
     roster: &Roster,
     i: usize,
 ) -> Result<Dfhocp, (String, Option<usize>)> {
+    let spec = OcpSpec {
+        horizon,
+        target: &roster.targets[i],
+        input_reference: w.raw.input_reference.as_deref(),
+        q: &w.q,
+        r: &w.r,
+        p: &w.p,
+        input_bounds: &bounds.input,
+        state_bounds: Some(&bounds.state),
+        terminal_scaling: match w.raw.terminal {
+            RawTerminal::None => None,
+            RawTerminal::QuasiInfinite => Some(w.raw.terminal_scaling),
+        },
+        position: roster.position.clone(),
+    };
+    dfhocp(plant, &spec)
+}
+
+/// What one DFHOCP (4.17) is made of besides its plant, as a tube-nmpc
+/// scenario states it (`[weights]`, the tightened sets (4.18), the target).
+#[derive(Clone, Debug)]
+pub struct OcpSpec<'a> {
+    /// `N`, `h` and the RK4 substeps.
+    pub horizon: Horizon,
+    /// The desired state `x_d`.
+    pub target: &'a [f64],
+    /// The input the stage cost is centred on; `None`: the equilibrium input
+    /// at the target (`weights.input_reference`).
+    pub input_reference: Option<&'a [f64]>,
+    /// `Q` and `R` as the cost uses them (the scenario multiplies them by
+    /// `h` when `weights.integral`), and `P`.
+    pub q: &'a DMatrix<f64>,
+    /// The stage input weight.
+    pub r: &'a DMatrix<f64>,
+    /// The terminal weight (replaced by the quasi-infinite one when asked).
+    pub p: &'a DMatrix<f64>,
+    /// The input box `Ū`.
+    pub input_bounds: &'a Bounds,
+    /// The state box of `Ē`, if any.
+    pub state_bounds: Option<&'a Bounds>,
+    /// `Some(scaling)`: quasi-infinite terminal ingredients
+    /// (`weights.terminal = "quasi-infinite"`, `terminal_scaling`).
+    pub terminal_scaling: Option<f64>,
+    /// The state components of the position (distance constraints).
+    pub position: Vec<usize>,
+}
+
+/// The DFHOCP (4.17) of `spec` for `plant`, as the tube-nmpc kind builds
+/// every agent's; the error names the state equation it concerns when a
+/// value is not finite there.
+///
+/// # Errors
+/// No equilibrium input at the target (without an input reference), failed
+/// terminal ingredients, or data [`Dfhocp::new`] refuses.
+pub fn dfhocp(plant: &Plant, spec: &OcpSpec<'_>) -> Result<Dfhocp, (String, Option<usize>)> {
     let (n, m) = (plant.state_dim(), plant.input_dim());
-    let target = &roster.targets[i];
     let non_finite = |e: &NmpcError| match e {
         NmpcError::NonFinite { component, .. } => Some(*component),
         _ => None,
     };
-    let u_ref = match &w.raw.input_reference {
-        Some(u) => u.clone(),
+    let u_ref = match spec.input_reference {
+        Some(u) => u.to_vec(),
         None => {
-            equilibrium_input(plant, target, &vec![0.0; m]).map_err(|e| match non_finite(&e) {
-                Some(c) => (format!("at the target: {e}"), Some(c)),
-                None => (
-                    format!(
+            equilibrium_input(plant, spec.target, &vec![0.0; m]).map_err(|e| {
+                match non_finite(&e) {
+                    Some(c) => (format!("at the target: {e}"), Some(c)),
+                    None => (
+                        format!(
                         "no equilibrium input at the target ({e}); give weights.input_reference"
                     ),
-                    None,
-                ),
+                        None,
+                    ),
+                }
             })?
         }
     };
-    let (p, level) = match w.raw.terminal {
-        RawTerminal::None => (w.p.clone(), None),
-        RawTerminal::QuasiInfinite => {
+    let (p, level) = match spec.terminal_scaling {
+        None => (spec.p.clone(), None),
+        Some(scaling) => {
             let design = TerminalDesign {
-                horizon,
-                q: &w.q,
-                r: &w.r,
-                scaling: w.raw.terminal_scaling,
-                input_bounds: &bounds.input,
-                state_bounds: Some(&bounds.state),
+                horizon: spec.horizon,
+                q: spec.q,
+                r: spec.r,
+                scaling,
+                input_bounds: spec.input_bounds,
+                state_bounds: spec.state_bounds,
             };
-            let t = terminal_ingredients(plant, &design, target, &u_ref)
+            let t = terminal_ingredients(plant, &design, spec.target, &u_ref)
                 .map_err(|e| (format!("terminal ingredients: {e}"), non_finite(&e)))?;
             (t.p, Some(t.level))
         }
     };
     let data = DfhocpData {
-        horizon,
-        target: target.clone(),
+        horizon: spec.horizon,
+        target: spec.target.to_vec(),
         input_reference: u_ref,
-        q: w.q.clone(),
-        r: w.r.clone(),
+        q: spec.q.clone(),
+        r: spec.r.clone(),
         p,
-        input_bounds: bounds.input.clone(),
-        state_bounds: Some(bounds.state.clone()),
+        input_bounds: spec.input_bounds.clone(),
+        state_bounds: spec.state_bounds.cloned(),
         terminal_level: level,
-        position: roster.position.clone(),
+        position: spec.position.clone(),
     };
     Dfhocp::new(n, m, data).map_err(|e| (format!("DFHOCP: {e}"), None))
 }

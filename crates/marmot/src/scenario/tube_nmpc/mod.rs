@@ -28,6 +28,8 @@ mod outcome;
 pub(crate) mod raw;
 mod roster;
 
+pub use build::{dfhocp, OcpSpec};
+
 use std::time::Instant;
 
 use control::decentralized::{
