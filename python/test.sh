@@ -2,8 +2,8 @@
 # Builds the `marmot` Python package in a fresh virtual environment, as a
 # user does (`pip install ./python`), and runs its tests (python/tests/)
 # against the `marmot` binary of the same checkout. Needs python3 with venv,
-# the Rust toolchain, and PyPI (pytest, numpy, and maturin, which pip fetches
-# into its isolated build environment). Usage: python/test.sh [pytest args]
+# the Rust toolchain, and PyPI (pytest, numpy, matplotlib for examples/python,
+# and maturin, which pip fetches into its isolated build environment). Usage: python/test.sh [pytest args]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
@@ -12,7 +12,7 @@ venv="${MARMOT_PY_VENV:-$root/target/python-venv}"
 rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install --quiet pytest numpy
+"$venv/bin/python" -m pip install --quiet pytest numpy matplotlib
 
 # The binary the tests compare with; the package is built with the same
 # dev profile, so that both reuse what `cargo test --workspace` compiled.

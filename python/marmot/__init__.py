@@ -7,7 +7,10 @@ Errors are :class:`MarmotError` (a :class:`ValueError`) carrying the message
 
 from ._marmot import (
     Automaton,
+    Constraint,
+    Edge,
     Formula,
+    Location,
     MarmotError,
     Monitor,
     Nmpc,
@@ -24,7 +27,10 @@ from ._marmot import (
 
 __all__ = [
     "Automaton",
+    "Constraint",
+    "Edge",
     "Formula",
+    "Location",
     "MarmotError",
     "Monitor",
     "Nmpc",

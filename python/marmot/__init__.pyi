@@ -58,6 +58,54 @@ class Automaton:
         """The automaton as ``marmot translate --to json`` prints it."""
     def stats(self) -> dict[str, Any]:
         """Counts: locations, edges, clocks, largest_constant, acceptance_sets."""
+    @property
+    def atoms(self) -> list[str]:
+        """The atomic propositions the letters speak of, sorted."""
+    @property
+    def clocks(self) -> list[str]:
+        """The clocks, by name."""
+    @property
+    def locations(self) -> list[Location]:
+        """The locations; ``locations[i].id == i``."""
+    @property
+    def initial(self) -> list[int]:
+        """The ids of the initial locations."""
+    @property
+    def edges(self) -> list[Edge]:
+        """The edges, in order; an edge's position is its id in ``acceptance``."""
+    @property
+    def acceptance(self) -> list[tuple[str, list[int]]]:
+        """The generalized Büchi acceptance (Def. 2.15): per set its kind
+        (``"edges"`` or ``"locations"``) and its members' ids; a run is
+        accepting when it meets every set infinitely often."""
+
+class Constraint:
+    """A clock constraint ``clock op bound`` (``str()`` gives that text)."""
+
+    clock: str
+    op: str
+    #: An exact rational as text, e.g. ``"5/2"``.
+    bound: str
+
+class Location:
+    """A location of an :class:`Automaton`."""
+
+    id: int
+    #: What the location remembers of the formula.
+    name: str
+    initial: bool
+    invariant: list[Constraint]
+
+class Edge:
+    """An edge, taken on a letter holding every ``present`` and no ``absent``
+    proposition when every ``guard`` constraint holds; resets ``resets``."""
+
+    source: int
+    target: int
+    present: list[str]
+    absent: list[str]
+    guard: list[Constraint]
+    resets: list[str]
 
 #: Sampled signals: name to a 1-D array (or sequence) of numbers, all of one
 #: length, among them the time (default ``"t"``, seconds, strictly increasing).

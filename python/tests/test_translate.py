@@ -35,3 +35,39 @@ def test_the_counts_count_the_automaton():
 def test_a_bad_formula_is_refused():
     with pytest.raises(marmot.MarmotError, match="formula"):
         marmot.translate("G (red ->")
+
+
+@pytest.mark.parametrize("formula", ["G F[1,3] green", "F green U red", "G (red -> G[0,2] !red)"])
+@pytest.mark.parametrize("semantics", ["weak", "strict"])
+def test_objects_are_the_command_lines_json(cli, formula, semantics):
+    shown = cli("translate", "-f", formula, "--to", "json", "--semantics", semantics)
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads(shown.stdout)
+    a = marmot.translate(formula, semantics)
+    assert a.atoms == expected["atoms"] and a.clocks == expected["clocks"]
+    constraint = lambda c: {"clock": c.clock, "op": c.op, "bound": c.bound}
+    assert [
+        {"id": l.id, "name": l.name, "initial": l.initial, "invariant": [constraint(c) for c in l.invariant]}
+        for l in a.locations
+    ] == expected["locations"]
+    assert [
+        {"source": e.source, "target": e.target, "letter": {"present": e.present, "absent": e.absent},
+         "guard": [constraint(c) for c in e.guard], "resets": e.resets}
+        for e in a.edges
+    ] == expected["edges"]
+    assert a.acceptance == [(s["kind"], s["members"]) for s in expected["acceptance"]]
+    assert a.initial == [l["id"] for l in expected["locations"] if l["initial"]]
+
+
+def test_objects_are_consistent():
+    a = marmot.translate("G F[1,3] green")
+    ids = {l.id for l in a.locations}
+    assert [l.id for l in a.locations] == list(range(len(ids))) and a.initial and set(a.initial) <= ids
+    for e in a.edges:
+        assert {e.source, e.target} <= ids
+        assert not set(e.present) & set(e.absent) and set(e.present) | set(e.absent) <= set(a.atoms)
+        assert {c.clock for c in e.guard} | set(e.resets) <= set(a.clocks)
+        assert all(c.op in {"<", "<=", ">", ">=", "=="} for c in e.guard)
+    guarded = next(e for e in a.edges if e.guard)
+    assert str(guarded.guard[0]) == f"{guarded.guard[0].clock} {guarded.guard[0].op} {guarded.guard[0].bound}"
+    assert repr(guarded).startswith(f"Edge({guarded.source} -> {guarded.target}")
