@@ -210,9 +210,7 @@ impl Nmpc {
             violation: report.violation.max,
         })
     }
-}
 
-impl Nmpc {
     /// The cost (4.17a) of the `N m` inputs `inputs` from `x0` at `t0`,
     /// without any constraint term.
     ///

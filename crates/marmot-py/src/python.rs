@@ -14,12 +14,13 @@ use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyT
 use serde_json::Value;
 
 use crate::agents::{self, Agent};
-use crate::automaton::Automaton;
 use crate::monitor::{Checker, MAX_WORDS};
-use crate::nmpc::{Nmpc, Spec, Weight};
 use crate::scenario::{self, Scenario, Trace};
 use crate::{formula, signals, word, wts, Error};
 use marmot::input::log::DEFAULT_MAX_SAMPLES;
+
+mod automaton;
+mod nmpc;
 
 create_exception!(
     marmot,
@@ -329,215 +330,6 @@ fn check_batch(
     PyMonitor::new(formula, semantics)?.check_batch(words, max_words)
 }
 
-/// The timed Büchi automaton of a formula (Def. 2.15).
-#[pyclass(name = "Automaton", module = "marmot", frozen)]
-struct PyAutomaton {
-    inner: Automaton,
-    /// `inner.json()`, which the Python objects are read from.
-    json: Value,
-}
-
-#[pymethods]
-impl PyAutomaton {
-    /// Graphviz DOT text (`marmot translate --to dot`).
-    fn dot(&self) -> String {
-        self.inner.dot()
-    }
-
-    /// TChecker input, the system named `name` (`marmot translate --to tck`).
-    #[pyo3(signature = (name = "mitl"))]
-    fn tchecker(&self, name: &str) -> PyResult<String> {
-        self.inner.tchecker(name).map_err(raise)
-    }
-
-    /// The automaton as a dict (`marmot translate --to json`).
-    fn json(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        to_py(py, &self.json)
-    }
-
-    /// Counts: locations, edges, clocks, largest_constant, acceptance_sets.
-    fn stats(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        to_py(py, &self.inner.stats())
-    }
-
-    /// The atomic propositions the letters speak of, sorted.
-    #[getter]
-    fn atoms(&self) -> Vec<String> {
-        strings(&self.json["atoms"])
-    }
-
-    /// The clocks, by name.
-    #[getter]
-    fn clocks(&self) -> Vec<String> {
-        strings(&self.json["clocks"])
-    }
-
-    /// The locations, by id.
-    #[getter]
-    fn locations(&self) -> Vec<Location> {
-        items(&self.json["locations"])
-            .map(|l| Location {
-                id: index(&l["id"]),
-                name: l["name"].as_str().unwrap_or_default().to_string(),
-                initial: l["initial"].as_bool().unwrap_or(false),
-                invariant: constraints(&l["invariant"]),
-            })
-            .collect()
-    }
-
-    /// The ids of the initial locations.
-    #[getter]
-    fn initial(&self) -> Vec<usize> {
-        self.locations()
-            .iter()
-            .filter(|l| l.initial)
-            .map(|l| l.id)
-            .collect()
-    }
-
-    /// The edges, in order (an edge's position is its id in `acceptance`).
-    #[getter]
-    fn edges(&self) -> Vec<Edge> {
-        items(&self.json["edges"])
-            .map(|e| Edge {
-                source: index(&e["source"]),
-                target: index(&e["target"]),
-                present: strings(&e["letter"]["present"]),
-                absent: strings(&e["letter"]["absent"]),
-                guard: constraints(&e["guard"]),
-                resets: strings(&e["resets"]),
-            })
-            .collect()
-    }
-
-    /// The generalized Büchi acceptance (Def. 2.15): per set, its kind
-    /// (`"edges"` or `"locations"`) and the ids of its members; a run is
-    /// accepting when it meets every set infinitely often.
-    #[getter]
-    fn acceptance(&self) -> Vec<(String, Vec<usize>)> {
-        items(&self.json["acceptance"])
-            .map(|a| {
-                let members = items(&a["members"]).map(index).collect();
-                (a["kind"].as_str().unwrap_or_default().to_string(), members)
-            })
-            .collect()
-    }
-}
-
-/// A location of an [`PyAutomaton`]: `marmot translate --to json`'s entry.
-#[pyclass(name = "Location", module = "marmot", frozen, get_all)]
-#[derive(Clone)]
-struct Location {
-    /// Its index in `locations`.
-    id: usize,
-    /// What it remembers of the formula, as a text.
-    name: String,
-    /// Whether runs may start here.
-    initial: bool,
-    /// The clock constraints that must hold while in it.
-    invariant: Vec<Constraint>,
-}
-
-#[pymethods]
-impl Location {
-    fn __repr__(&self) -> String {
-        format!(
-            "Location(id={}, name={:?}, initial={})",
-            self.id, self.name, self.initial
-        )
-    }
-}
-
-/// An edge: on a letter with every `present` and no `absent` proposition,
-/// when every `guard` constraint holds, resetting `resets`.
-#[pyclass(name = "Edge", module = "marmot", frozen, get_all)]
-#[derive(Clone)]
-struct Edge {
-    source: usize,
-    target: usize,
-    present: Vec<String>,
-    absent: Vec<String>,
-    guard: Vec<Constraint>,
-    resets: Vec<String>,
-}
-
-#[pymethods]
-impl Edge {
-    fn __repr__(&self) -> String {
-        let guard: Vec<String> = self.guard.iter().map(Constraint::__str__).collect();
-        format!(
-            "Edge({} -> {}, present={:?}, absent={:?}, guard=[{}], resets={:?})",
-            self.source,
-            self.target,
-            self.present,
-            self.absent,
-            guard.join(", "),
-            self.resets
-        )
-    }
-}
-
-/// A clock constraint `clock op bound`, the bound an exact rational as text.
-#[pyclass(name = "Constraint", module = "marmot", frozen, get_all)]
-#[derive(Clone)]
-struct Constraint {
-    clock: String,
-    op: String,
-    bound: String,
-}
-
-#[pymethods]
-impl Constraint {
-    fn __str__(&self) -> String {
-        format!("{} {} {}", self.clock, self.op, self.bound)
-    }
-
-    fn __repr__(&self) -> String {
-        format!("Constraint({:?})", self.__str__())
-    }
-}
-
-fn items(v: &Value) -> impl Iterator<Item = &Value> {
-    v.as_array().into_iter().flatten()
-}
-
-fn strings(v: &Value) -> Vec<String> {
-    items(v)
-        .filter_map(Value::as_str)
-        .map(str::to_string)
-        .collect()
-}
-
-fn index(v: &Value) -> usize {
-    v.as_u64()
-        .and_then(|i| usize::try_from(i).ok())
-        .unwrap_or_default()
-}
-
-fn constraints(v: &Value) -> Vec<Constraint> {
-    items(v)
-        .map(|c| Constraint {
-            clock: c["clock"].as_str().unwrap_or_default().to_string(),
-            op: c["op"].as_str().unwrap_or_default().to_string(),
-            bound: match &c["bound"] {
-                Value::String(s) => s.clone(),
-                other => other.to_string(),
-            },
-        })
-        .collect()
-}
-
-/// Translates `formula` under `semantics` into its automaton.
-#[pyfunction]
-#[pyo3(signature = (formula, semantics = "weak"))]
-fn translate(formula: &Bound<'_, PyAny>, semantics: &str) -> PyResult<PyAutomaton> {
-    let f = formula_of(formula)?;
-    let s = formula::semantics(semantics).map_err(raise)?;
-    let inner = Automaton::new(&f, s).map_err(raise)?;
-    let json = inner.json();
-    Ok(PyAutomaton { inner, json })
-}
-
 /// Plans a timed-plan problem given as the scenario file's fields (a dict;
 /// `kind` may be left out) and returns its `summary.json` as a dict.
 #[pyfunction]
@@ -669,134 +461,6 @@ fn read_word(py: Python<'_>, word: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
     to_py(py, &word::to_json(&parsed))
 }
 
-/// The NMPC solver of one DFHOCP (4.17), built once from an expression
-/// model and NumPy weights and bounds; every solve runs in Rust.
-#[pyclass(name = "Nmpc", module = "marmot")]
-struct PyNmpc {
-    inner: Nmpc,
-}
-
-#[pymethods]
-impl PyNmpc {
-    /// The DFHOCP of `ẋ = f(x, u)` (one expression per state, as a
-    /// tube-nmpc scenario's `[model] f`), built as the tube-nmpc kind builds
-    /// an agent's. Weights are a number (times I), a 1-D diagonal or a 2-D
-    /// matrix; `Q` and `R` are multiplied by `dt` when `integral`
-    /// (`weights.integral`), `P` defaults to `Q`.
-    #[new]
-    #[pyo3(signature = (model, *, horizon, dt, Q, R, u_min, u_max, P = None, x_min = None,
-        x_max = None, target = None, input_reference = None, inputs = None, params = None,
-        substeps = 1, integral = true, terminal_scaling = None))]
-    #[allow(clippy::too_many_arguments, non_snake_case)]
-    fn new(
-        model: Vec<String>,
-        horizon: usize,
-        dt: f64,
-        Q: &Bound<'_, PyAny>,
-        R: &Bound<'_, PyAny>,
-        u_min: &Bound<'_, PyAny>,
-        u_max: &Bound<'_, PyAny>,
-        P: Option<&Bound<'_, PyAny>>,
-        x_min: Option<&Bound<'_, PyAny>>,
-        x_max: Option<&Bound<'_, PyAny>>,
-        target: Option<&Bound<'_, PyAny>>,
-        input_reference: Option<&Bound<'_, PyAny>>,
-        inputs: Option<usize>,
-        params: Option<std::collections::BTreeMap<String, f64>>,
-        substeps: usize,
-        integral: bool,
-        terminal_scaling: Option<f64>,
-    ) -> PyResult<PyNmpc> {
-        let vector = |name: &str, v: &Bound<'_, PyAny>| float_vector(name, v);
-        let optional =
-            |name: &str, v: Option<&Bound<'_, PyAny>>| v.map(|v| vector(name, v)).transpose();
-        let x_bounds = match (optional("x_min", x_min)?, optional("x_max", x_max)?) {
-            (Some(lo), Some(hi)) => Some((lo, hi)),
-            (None, None) => None,
-            _ => {
-                return Err(MarmotError::new_err(
-                    "Nmpc: give both x_min and x_max, or neither",
-                ))
-            }
-        };
-        let spec = Spec {
-            f: model,
-            inputs,
-            params: params.unwrap_or_default().into_iter().collect(),
-            horizon,
-            dt,
-            substeps,
-            q: weight("Q", Q)?,
-            r: weight("R", R)?,
-            p: P.map(|p| weight("P", p)).transpose()?,
-            integral,
-            u_min: vector("u_min", u_min)?,
-            u_max: vector("u_max", u_max)?,
-            x_bounds,
-            target: optional("target", target)?,
-            input_reference: optional("input_reference", input_reference)?,
-            terminal_scaling,
-        };
-        let inner = Nmpc::new(&spec).map_err(|e| MarmotError::new_err(format!("Nmpc: {e}")))?;
-        Ok(PyNmpc { inner })
-    }
-
-    /// Solves from `x0` at `t0`, cold (from the input reference) or from the
-    /// `N x m` inputs `warm_start`. Returns a dict: `inputs` (N x m),
-    /// `states` ((N+1) x n, predicted), `status`, `iterations` (inner),
-    /// `outer_iterations`, `solve_time` (s), `cost` (4.17a), `violation`.
-    #[pyo3(signature = (x0, warm_start = None, t0 = 0.0))]
-    fn solve<'py>(
-        &mut self,
-        py: Python<'py>,
-        x0: &Bound<'py, PyAny>,
-        warm_start: Option<&Bound<'py, PyAny>>,
-        t0: f64,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let x0 = float_vector("x0", x0)?;
-        let warm = warm_start
-            .map(|w| float_vector("warm_start", w))
-            .transpose()?;
-        let inner = &mut self.inner;
-        let s = py
-            .detach(|| inner.solve(&x0, warm.as_deref(), t0))
-            .map_err(|e| MarmotError::new_err(format!("solve: {e}")))?;
-        let (n, m, steps) = self.inner.dims();
-        let numpy = py.import("numpy")?;
-        let d = PyDict::new(py);
-        d.set_item(
-            "inputs",
-            array(&numpy, s.inputs.into_iter(), Some((steps, m)))?,
-        )?;
-        d.set_item(
-            "states",
-            array(&numpy, s.states.into_iter(), Some((steps + 1, n)))?,
-        )?;
-        d.set_item("status", s.status)?;
-        d.set_item("iterations", s.iterations)?;
-        d.set_item("outer_iterations", s.outer_iterations)?;
-        d.set_item("solve_time", s.solve_time)?;
-        d.set_item("cost", s.cost)?;
-        d.set_item("violation", s.violation)?;
-        Ok(d)
-    }
-
-    /// The cost (4.17a) of the `N x m` inputs `inputs` from `x0` at `t0`.
-    #[pyo3(signature = (x0, inputs, t0 = 0.0))]
-    fn cost(&mut self, x0: &Bound<'_, PyAny>, inputs: &Bound<'_, PyAny>, t0: f64) -> PyResult<f64> {
-        let (x0, u) = (float_vector("x0", x0)?, float_vector("inputs", inputs)?);
-        self.inner
-            .cost(&x0, &u, t0)
-            .map_err(|e| MarmotError::new_err(format!("cost: {e}")))
-    }
-
-    /// `(n, m, N)`: states, inputs, horizon steps.
-    #[getter]
-    fn dims(&self) -> (usize, usize, usize) {
-        self.inner.dims()
-    }
-}
-
 /// Any array-like of numbers as a flat `f64` vector (NumPy's C order).
 fn float_vector(name: &str, values: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     let numpy = values.py().import("numpy")?;
@@ -826,37 +490,20 @@ fn float_array(
     Ok((shape, flat))
 }
 
-/// A weight: a number, a 1-D diagonal, or a 2-D matrix.
-fn weight(name: &str, values: &Bound<'_, PyAny>) -> PyResult<Weight> {
-    let numpy = values.py().import("numpy")?;
-    let (shape, flat) = float_array(&numpy, name, values)?;
-    match shape.as_slice() {
-        [] => Ok(Weight::Scalar(flat[0])),
-        [_] => Ok(Weight::Diagonal(flat)),
-        [_, cols] => Ok(Weight::Matrix(
-            flat.chunks((*cols).max(1)).map(<[f64]>::to_vec).collect(),
-        )),
-        _ => Err(MarmotError::new_err(format!(
-            "Nmpc: {name} has shape {}: give a number, a diagonal (1-D) or a matrix (2-D)",
-            python_shape(&shape)
-        ))),
-    }
-}
-
 #[pymodule]
 #[pyo3(name = "_marmot")]
 fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MarmotError", m.py().get_type::<MarmotError>())?;
     m.add_class::<PyFormula>()?;
     m.add_class::<PyMonitor>()?;
-    m.add_class::<PyAutomaton>()?;
-    m.add_class::<PyNmpc>()?;
-    m.add_class::<Location>()?;
-    m.add_class::<Edge>()?;
-    m.add_class::<Constraint>()?;
+    m.add_class::<automaton::PyAutomaton>()?;
+    m.add_class::<nmpc::PyNmpc>()?;
+    m.add_class::<automaton::Location>()?;
+    m.add_class::<automaton::Edge>()?;
+    m.add_class::<automaton::Constraint>()?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(check_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(translate, m)?)?;
+    m.add_function(wrap_pyfunction!(automaton::translate, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_traces, m)?)?;
