@@ -1,6 +1,6 @@
 """Type stubs of the ``marmot`` package (the extension module ``marmot._marmot``)."""
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
 from os import PathLike
 from typing import Any, Literal
 
@@ -58,9 +58,140 @@ class Automaton:
         """The automaton as ``marmot translate --to json`` prints it."""
     def stats(self) -> dict[str, Any]:
         """Counts: locations, edges, clocks, largest_constant, acceptance_sets."""
+    @property
+    def atoms(self) -> list[str]:
+        """The atomic propositions the letters speak of, sorted."""
+    @property
+    def clocks(self) -> list[str]:
+        """The clocks, by name."""
+    @property
+    def locations(self) -> list[Location]:
+        """The locations; ``locations[i].id == i``."""
+    @property
+    def initial(self) -> list[int]:
+        """The ids of the initial locations."""
+    @property
+    def edges(self) -> list[Edge]:
+        """The edges, in order; an edge's position is its id in ``acceptance``."""
+    @property
+    def acceptance(self) -> list[tuple[str, list[int]]]:
+        """The generalized Büchi acceptance (Def. 2.15): per set its kind
+        (``"edges"`` or ``"locations"``) and its members' ids; a run is
+        accepting when it meets every set infinitely often."""
 
-def check(formula: Formula | str, word: Word, semantics: Semantics = "weak") -> Verdict:
-    """The verdict of ``formula`` on ``word`` under ``semantics``."""
+class Constraint:
+    """A clock constraint ``clock op bound`` (``str()`` gives that text)."""
+
+    clock: str
+    op: str
+    #: An exact rational as text, e.g. ``"5/2"``.
+    bound: str
+
+class Location:
+    """A location of an :class:`Automaton`."""
+
+    id: int
+    #: What the location remembers of the formula.
+    name: str
+    initial: bool
+    invariant: list[Constraint]
+
+class Edge:
+    """An edge, taken on a letter holding every ``present`` and no ``absent``
+    proposition when every ``guard`` constraint holds; resets ``resets``."""
+
+    source: int
+    target: int
+    present: list[str]
+    absent: list[str]
+    guard: list[Constraint]
+    resets: list[str]
+
+#: Sampled signals: name to a 1-D array (or sequence) of numbers, all of one
+#: length, among them the time (default ``"t"``, seconds, strictly increasing).
+Signals = Mapping[str, numpy.ndarray | Sequence[float]]
+
+ArrayLike = numpy.ndarray | Sequence[float] | float
+
+class Nmpc:
+    """The NMPC solver of one DFHOCP (4.17), built once; every solve runs in
+    Rust (``control``'s engine, the settings of the tube-nmpc kind)."""
+
+    def __init__(
+        self,
+        model: Sequence[str],
+        *,
+        horizon: int,
+        dt: float,
+        Q: ArrayLike | Sequence[Sequence[float]],
+        R: ArrayLike | Sequence[Sequence[float]],
+        u_min: ArrayLike,
+        u_max: ArrayLike,
+        P: ArrayLike | Sequence[Sequence[float]] | None = None,
+        x_min: ArrayLike | None = None,
+        x_max: ArrayLike | None = None,
+        target: ArrayLike | None = None,
+        input_reference: ArrayLike | None = None,
+        inputs: int | None = None,
+        params: Mapping[str, float] | None = None,
+        substeps: int = 1,
+        integral: bool = True,
+        terminal_scaling: float | None = None,
+    ) -> None:
+        """The DFHOCP of ``ẋ = f(x, u)``, ``model`` one expression per state over
+        ``x1…``, ``u1…``, ``t`` and ``params`` (the syntax of a tube-nmpc
+        scenario's ``[model] f``), built as the tube-nmpc kind builds an agent's:
+        horizon ``N`` steps of ``dt`` (RK4, ``substeps`` per step), stage cost
+        centred on ``target`` (default 0) and ``input_reference`` (default the
+        equilibrium input at the target), weights a number (times I), a
+        diagonal or a matrix, ``Q`` and ``R`` times ``dt`` when ``integral``
+        (``weights.integral``), ``P`` default ``Q``, quasi-infinite terminal
+        ingredients with ``terminal_scaling``. Raises :class:`MarmotError`
+        naming the argument."""
+    @property
+    def dims(self) -> tuple[int, int, int]:
+        """``(n, m, N)``: states, inputs, horizon steps."""
+    def solve(self, x0: ArrayLike, warm_start: ArrayLike | None = None, t0: float = 0.0) -> dict[str, Any]:
+        """Solves from ``x0`` at ``t0``, cold (from the input reference) or from
+        the N x m inputs ``warm_start``: ``inputs`` (N x m), ``states`` ((N+1) x
+        n, predicted), ``status`` (``"converged"``, ``"max_iterations"``,
+        ``"infeasible"``, ``"not_finite"``), ``iterations`` (inner),
+        ``outer_iterations``, ``solve_time`` (s), ``cost`` (4.17a), ``violation``."""
+    def cost(self, x0: ArrayLike, inputs: ArrayLike, t0: float = 0.0) -> float:
+        """The cost (4.17a) of the N x m ``inputs`` from ``x0``, no constraint term."""
+
+def check(
+    formula: Formula | str,
+    word: Word | None = None,
+    semantics: Semantics = "weak",
+    *,
+    signals: Signals | None = None,
+    predicates: Mapping[str, str] | None = None,
+    time: str = "t",
+    max_samples: int = 1_000_000,
+    wts: dict[str, Any] | None = None,
+    run: str | None = None,
+) -> Verdict:
+    """The verdict of ``formula`` under ``semantics`` on one of: ``word``; the
+    word of ``signals`` under ``predicates`` (see :func:`word_from_signals`;
+    ``marmot check --log``); the run ``run`` (a name in the WTS's ``runs``,
+    or an inline run such as ``"s0 (s1 s2)"``) of ``wts``, a weighted
+    transition system in the file format of ``marmot check --wts`` as a dict
+    (``--wts FILE --run RUN``)."""
+
+def word_from_signals(
+    signals: Signals,
+    predicates: Mapping[str, str] | None = None,
+    time: str = "t",
+    max_samples: int = 1_000_000,
+) -> dict[str, Any]:
+    """The timed word of ``signals`` under ``predicates`` (proposition name to a
+    predicate over the signals' names, e.g. ``{"near_goal": "dist < 0.3"}``):
+    one letter per sample, holding the propositions true there, as ``marmot
+    check --log FILE.csv --prop near_goal='dist < 0.3'`` reads the same numbers
+    in a CSV file (the signals are written as Marmot's CSV and read by its log
+    reader). In the JSON word format, times as exact strings. Errors are located
+    in that CSV text, ``<signals>:LINE:COL``, line k + 2 being sample k."""
 
 def check_batch(
     formula: Formula | str,
@@ -88,6 +219,18 @@ def run_traces(
     """Runs a scenario as :func:`run` does; returns ``(summary, traces)``, each
     trace (a CSV file of ``--out`` timed by its ``t`` column, keyed by its path
     without ``.csv``) a dict of column name to a ``float64`` array. Needs NumPy."""
+
+def run_agents(
+    scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None
+) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+    """Runs a scenario as :func:`run` does; returns ``(summary, agents)``: per
+    robot or agent of the CSV traces (keyed by its name) ``t`` (1-D),
+    ``states``, ``inputs``, ``errors`` and the kind's own groups
+    (``nominal_states``, ``nominal_inputs``, ``disturbances``, ``bounds``,
+    ``tube_states``), each a ``float64`` array of one row per sample, and
+    ``columns``: each group's CSV column names (``"a-b"`` for an error
+    computed as column a minus column b). Kinds that simulate nothing have
+    no agents. Needs NumPy."""
 
 def read_word(word: Word) -> dict[str, Any]:
     """``word`` validated and in the JSON word format, times as exact strings."""

@@ -7,12 +7,16 @@
 //! (module `python`, cargo feature `python`) only convert Python objects to
 //! and from those values and raise [`Error`]s as `marmot.MarmotError`.
 
+pub mod agents;
 pub mod automaton;
 pub mod error;
 pub mod formula;
 pub mod monitor;
+pub mod nmpc;
 pub mod scenario;
+pub mod signals;
 pub mod word;
+pub mod wts;
 
 #[cfg(feature = "python")]
 mod python;

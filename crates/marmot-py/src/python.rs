@@ -13,10 +13,14 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value;
 
-use crate::automaton::Automaton;
+use crate::agents::{self, Agent};
 use crate::monitor::{Checker, MAX_WORDS};
 use crate::scenario::{self, Scenario, Trace};
-use crate::{formula, word, Error};
+use crate::{formula, signals, word, wts, Error};
+use marmot::input::log::DEFAULT_MAX_SAMPLES;
+
+mod automaton;
+mod nmpc;
 
 create_exception!(
     marmot,
@@ -203,16 +207,114 @@ impl PyMonitor {
     }
 }
 
-/// The verdict of `formula` on `word` (the JSON word format, or a list of
-/// letters for a finite word) under `semantics`.
+/// The verdict of `formula` under `semantics` on `word` (the JSON word
+/// format, or a list of letters for a finite word), on the word of
+/// `signals` under `predicates` (as `word_from_signals`), or on the run
+/// `run` of the WTS `wts` (the WTS file format as a dict; `--wts --run`).
 #[pyfunction]
-#[pyo3(signature = (formula, word, semantics = "weak"))]
+#[pyo3(signature = (formula, word = None, semantics = "weak", *, signals = None,
+    predicates = None, time = "t", max_samples = DEFAULT_MAX_SAMPLES, wts = None, run = None))]
+#[allow(clippy::too_many_arguments)]
 fn check(
     formula: &Bound<'_, PyAny>,
-    word: &Bound<'_, PyAny>,
+    word: Option<&Bound<'_, PyAny>>,
     semantics: &str,
+    signals: Option<&Bound<'_, PyAny>>,
+    predicates: Option<&Bound<'_, PyAny>>,
+    time: &str,
+    max_samples: usize,
+    wts: Option<&Bound<'_, PyAny>>,
+    run: Option<&str>,
 ) -> PyResult<&'static str> {
-    PyMonitor::new(formula, semantics)?.check(word)
+    let monitor = PyMonitor::new(formula, semantics)?;
+    let w = match (word, signals, wts) {
+        (Some(w), None, None) => return monitor.check(w),
+        (None, Some(s), None) => signal_word(s, predicates, time, max_samples)?,
+        (None, None, Some(wts)) => {
+            let run = run.ok_or_else(|| MarmotError::new_err("check: wts needs a run"))?;
+            wts::run_word(to_value(wts)?, run).map_err(raise)?
+        }
+        _ => {
+            return Err(MarmotError::new_err(
+                "check: give one of a word, signals (with predicates), or wts (with run)",
+            ))
+        }
+    };
+    Ok(monitor.checker.check(&w).map_err(raise)?.name())
+}
+
+/// The timed word of `signals` (a dict of name to a 1-D array of samples,
+/// among them the time `time` in seconds, strictly increasing) under
+/// `predicates` (a dict of proposition name to a predicate over the
+/// signals' names, as `--prop NAME=PREDICATE`), one letter per sample, as
+/// `marmot check --log` reads the same numbers in a CSV file; in the JSON
+/// word format, times as exact strings.
+#[pyfunction]
+#[pyo3(signature = (signals, predicates = None, time = "t", max_samples = DEFAULT_MAX_SAMPLES))]
+fn word_from_signals(
+    py: Python<'_>,
+    signals: &Bound<'_, PyAny>,
+    predicates: Option<&Bound<'_, PyAny>>,
+    time: &str,
+    max_samples: usize,
+) -> PyResult<Py<PyAny>> {
+    let w = signal_word(signals, predicates, time, max_samples)?;
+    to_py(py, &word::to_json(&w))
+}
+
+/// [`signals::word_of`] on Python's signals and predicates.
+fn signal_word(
+    signals: &Bound<'_, PyAny>,
+    predicates: Option<&Bound<'_, PyAny>>,
+    time: &str,
+    max_samples: usize,
+) -> PyResult<mitl::TimedWord> {
+    let numpy = signals.py().import("numpy")?;
+    let mut columns = Vec::new();
+    for item in signals.call_method0("items")?.try_iter()? {
+        let (name, values): (String, Bound<'_, PyAny>) = item?.extract()?;
+        columns.push((name.clone(), samples(&numpy, &name, &values)?));
+    }
+    let predicates: Vec<(String, String)> = match predicates {
+        Some(p) => p
+            .call_method0("items")?
+            .try_iter()?
+            .map(|item| item?.extract())
+            .collect::<PyResult<_>>()?,
+        None => Vec::new(),
+    };
+    signals::word_of(&columns, &predicates, time, max_samples).map_err(raise)
+}
+
+/// One signal's samples: a 1-D array of numbers.
+fn samples(
+    numpy: &Bound<'_, PyModule>,
+    name: &str,
+    values: &Bound<'_, PyAny>,
+) -> PyResult<Vec<f64>> {
+    let (shape, flat) = float_array(numpy, &format!("signals: `{name}`"), values)?;
+    if shape.len() != 1 {
+        return Err(MarmotError::new_err(format!(
+            "signals: `{name}` has shape {}, not one sample per entry (1-D)",
+            python_shape(&shape)
+        )));
+    }
+    Ok(flat)
+}
+
+/// A shape as Python prints it: `(1, 2)`, `(3,)`, `()`.
+fn python_shape(shape: &[usize]) -> String {
+    match shape {
+        [one] => format!("({one},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
 
 /// The verdicts of `formula` on every word of `words`; the formula is parsed
@@ -226,46 +328,6 @@ fn check_batch(
     max_words: usize,
 ) -> PyResult<Vec<&'static str>> {
     PyMonitor::new(formula, semantics)?.check_batch(words, max_words)
-}
-
-/// The timed Büchi automaton of a formula (Def. 2.15).
-#[pyclass(name = "Automaton", module = "marmot", frozen)]
-struct PyAutomaton {
-    inner: Automaton,
-}
-
-#[pymethods]
-impl PyAutomaton {
-    /// Graphviz DOT text (`marmot translate --to dot`).
-    fn dot(&self) -> String {
-        self.inner.dot()
-    }
-
-    /// TChecker input, the system named `name` (`marmot translate --to tck`).
-    #[pyo3(signature = (name = "mitl"))]
-    fn tchecker(&self, name: &str) -> PyResult<String> {
-        self.inner.tchecker(name).map_err(raise)
-    }
-
-    /// The automaton as a dict (`marmot translate --to json`).
-    fn json(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        to_py(py, &self.inner.json())
-    }
-
-    /// Counts: locations, edges, clocks, largest_constant, acceptance_sets.
-    fn stats(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        to_py(py, &self.inner.stats())
-    }
-}
-
-/// Translates `formula` under `semantics` into its automaton.
-#[pyfunction]
-#[pyo3(signature = (formula, semantics = "weak"))]
-fn translate(formula: &Bound<'_, PyAny>, semantics: &str) -> PyResult<PyAutomaton> {
-    let f = formula_of(formula)?;
-    let s = formula::semantics(semantics).map_err(raise)?;
-    let inner = Automaton::new(&f, s).map_err(raise)?;
-    Ok(PyAutomaton { inner })
 }
 
 /// Plans a timed-plan problem given as the scenario file's fields (a dict;
@@ -312,17 +374,74 @@ fn run_traces(
     Ok((to_py(py, &summary)?, all.unbind()))
 }
 
-/// A trace's columns as NumPy arrays, copied out of little-endian bytes.
+/// A trace's columns as NumPy arrays.
 fn columns<'py>(numpy: &Bound<'py, PyModule>, trace: &Trace) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(numpy.py());
+    for (j, name) in trace.columns.iter().enumerate() {
+        let column = trace.rows.iter().map(|r| r[j]);
+        dict.set_item(name, array(numpy, column, None)?)?;
+    }
+    Ok(dict)
+}
+
+/// `values` as a writable NumPy `float64` array, 1-D or of `shape` (rows,
+/// columns), copied out of little-endian bytes.
+fn array<'py>(
+    numpy: &Bound<'py, PyModule>,
+    values: impl Iterator<Item = f64>,
+    shape: Option<(usize, usize)>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = numpy.py();
+    let bytes: Vec<u8> = values.flat_map(f64::to_le_bytes).collect();
+    let flat = numpy
+        .call_method1("frombuffer", (PyBytes::new(py, &bytes), "<f8"))?
+        .call_method0("copy")?;
+    match shape {
+        None => Ok(flat),
+        Some(shape) => flat.call_method1("reshape", (shape,)),
+    }
+}
+
+/// Runs a scenario as `run` does and returns `(summary, agents)`: for every
+/// robot or agent of the run's CSV traces, keyed by its name, a dict of `t`
+/// (1-D), `states`, `inputs`, `errors` and the kind's own groups (2-D, one
+/// row per sample), and `columns`, each group's CSV column names.
+#[pyfunction]
+#[pyo3(signature = (scenario, out = None))]
+fn run_agents(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    out: Option<PathBuf>,
+) -> PyResult<(Py<PyAny>, Py<PyDict>)> {
+    let source = scenario_of(scenario)?;
+    let (summary, agents) = py
+        .detach(|| {
+            let (summary, traces) = scenario::run_with_traces(&source, out.as_deref())?;
+            let kind = summary["kind"].as_str().unwrap_or_default().to_string();
+            Ok::<_, Error>((summary, agents::agents(&kind, &traces)?))
+        })
+        .map_err(raise)?;
+    let numpy = py.import("numpy")?;
+    let all = PyDict::new(py);
+    for agent in &agents {
+        all.set_item(&agent.name, agent_dict(&numpy, agent)?)?;
+    }
+    Ok((to_py(py, &summary)?, all.unbind()))
+}
+
+/// One agent's groups as NumPy arrays, and their column names.
+fn agent_dict<'py>(numpy: &Bound<'py, PyModule>, agent: &Agent) -> PyResult<Bound<'py, PyDict>> {
     let py = numpy.py();
     let dict = PyDict::new(py);
-    for (j, name) in trace.columns.iter().enumerate() {
-        let bytes: Vec<u8> = trace.rows.iter().flat_map(|r| r[j].to_le_bytes()).collect();
-        let array = numpy
-            .call_method1("frombuffer", (PyBytes::new(py, &bytes), "<f8"))?
-            .call_method0("copy")?;
-        dict.set_item(name, array)?;
+    let names = PyDict::new(py);
+    dict.set_item("t", array(numpy, agent.t.iter().copied(), None)?)?;
+    for g in &agent.groups {
+        let values = g.rows.iter().flatten().copied();
+        let shape = (g.rows.len(), g.columns.len());
+        dict.set_item(&g.name, array(numpy, values, Some(shape))?)?;
+        names.set_item(&g.name, &g.columns)?;
     }
+    dict.set_item("columns", names)?;
     Ok(dict)
 }
 
@@ -342,19 +461,54 @@ fn read_word(py: Python<'_>, word: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
     to_py(py, &word::to_json(&parsed))
 }
 
+/// Any array-like of numbers as a flat `f64` vector (NumPy's C order).
+fn float_vector(name: &str, values: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let numpy = values.py().import("numpy")?;
+    let (_, flat) = float_array(&numpy, name, values)?;
+    Ok(flat)
+}
+
+/// An array-like of numbers: its shape and its entries in C order.
+fn float_array(
+    numpy: &Bound<'_, PyModule>,
+    name: &str,
+    values: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    // `array`, not `ascontiguousarray`: a number stays 0-D.
+    let kwargs = PyDict::new(numpy.py());
+    kwargs.set_item("dtype", "<f8")?;
+    kwargs.set_item("order", "C")?;
+    let array = numpy
+        .call_method("array", (values,), Some(&kwargs))
+        .map_err(|e| MarmotError::new_err(format!("{name}: not numbers: {e}")))?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    let bytes: Vec<u8> = array.call_method0("tobytes")?.extract()?;
+    let flat = bytes
+        .chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap_or_default()))
+        .collect();
+    Ok((shape, flat))
+}
+
 #[pymodule]
 #[pyo3(name = "_marmot")]
 fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MarmotError", m.py().get_type::<MarmotError>())?;
     m.add_class::<PyFormula>()?;
     m.add_class::<PyMonitor>()?;
-    m.add_class::<PyAutomaton>()?;
+    m.add_class::<automaton::PyAutomaton>()?;
+    m.add_class::<nmpc::PyNmpc>()?;
+    m.add_class::<automaton::Location>()?;
+    m.add_class::<automaton::Edge>()?;
+    m.add_class::<automaton::Constraint>()?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(check_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(translate, m)?)?;
+    m.add_function(wrap_pyfunction!(automaton::translate, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_traces, m)?)?;
+    m.add_function(wrap_pyfunction!(run_agents, m)?)?;
     m.add_function(wrap_pyfunction!(read_word, m)?)?;
+    m.add_function(wrap_pyfunction!(word_from_signals, m)?)?;
     Ok(())
 }
