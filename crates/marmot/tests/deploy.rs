@@ -224,6 +224,17 @@ fn await_exit(agents: &mut [Agent], which: &[usize]) {
     }
 }
 
+/// The periods an agent's part lists under `faults.<key>`.
+fn periods(part: &Value, key: &str) -> Vec<usize> {
+    part["faults"][key]
+        .as_array()
+        .unwrap_or_else(|| panic!("no faults.{key}: {part}"))
+        .iter()
+        .filter_map(Value::as_u64)
+        .map(|k| k as usize)
+        .collect()
+}
+
 /// A row of numbers of a trace file's JSON array.
 fn row(v: &Value) -> Vec<f64> {
     v.as_array()
@@ -258,13 +269,7 @@ fn a_stalled_agent_makes_its_neighbour_fall_back_safely() {
     await_exit(&mut agents, &[0, 1, 2]);
     let part = |label: &str| read_json(&dir.join(format!("robot-{label}.json")));
     let (two, three) = (part("2"), part("3"));
-    let late: Vec<usize> = two["faults"]["late_periods"]
-        .as_array()
-        .expect("late periods")
-        .iter()
-        .filter_map(Value::as_u64)
-        .map(|k| k as usize)
-        .collect();
+    let late = periods(&two, "late_periods");
     assert!(!late.is_empty(), "robot 2 met no deadline miss: {two:?}");
     assert!(
         late.iter().all(|&k| k > stalled_at && k <= stalled_at + 3),
@@ -374,15 +379,10 @@ fn a_killed_agent_restarted_with_the_same_arguments_rejoins() {
     await_exit(&mut agents, &[0, 1, 2]);
     let part = |label: &str| read_json(&dir.join(format!("robot-{label}.json")));
     let (two, three) = (part("2"), part("3"));
-    let down: Vec<u64> = three["faults"]["down_periods"]
-        .as_array()
-        .expect("down periods")
-        .iter()
-        .filter_map(Value::as_u64)
-        .collect();
+    let down = periods(&three, "down_periods");
     assert!(down.len() >= 5, "600 ms at 40 ms a period: {down:?}");
     assert!(down.windows(2).all(|w| w[1] == w[0] + 1), "{down:?}");
-    let (first, last) = (down[0] as usize, *down.last().expect("down") as usize);
+    let (first, last) = (down[0], *down.last().expect("down"));
     assert!(
         first > killed_after.saturating_sub(2) && first <= killed_after + 2,
         "{down:?}"

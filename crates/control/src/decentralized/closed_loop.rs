@@ -383,16 +383,7 @@ pub fn period_times(k: usize, h: f64, outputs: usize) -> Vec<f64> {
 fn fall_back<M: Model>(agent: &Agent<M>, c: &mut Controller, k: usize, t_k: f64) -> SolveRecord {
     predict(agent, &c.nominal, &c.plan, t_k, &mut c.predicted);
     c.restart_from_plan = true;
-    SolveRecord {
-        period: k,
-        status: SolveStatus::MaxIterations,
-        fallback: true,
-        late: true,
-        solve_time: std::time::Duration::ZERO,
-        cost: f64::NAN,
-        inner_iterations: 0,
-        violation: f64::NAN,
-    }
+    SolveRecord::late_fallback(k)
 }
 
 /// The number of publications: one per agent at Step 0 and one per solve.

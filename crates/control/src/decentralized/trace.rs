@@ -33,6 +33,23 @@ pub struct SolveRecord {
     pub violation: f64,
 }
 
+impl SolveRecord {
+    /// Period `period` without a solve: late, the fallback applied (see
+    /// [`SolveRecord::late`]).
+    pub fn late_fallback(period: usize) -> SolveRecord {
+        SolveRecord {
+            period,
+            status: SolveStatus::MaxIterations,
+            fallback: true,
+            late: true,
+            solve_time: Duration::ZERO,
+            cost: f64::NAN,
+            inner_iterations: 0,
+            violation: f64::NAN,
+        }
+    }
+}
+
 /// The signals of one agent at the output times [`Trace::times`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AgentTrace {

@@ -17,7 +17,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use control::decentralized::{period_times, AgentTrace, Checkpoint, SolveRecord};
-use control::nmpc::SolveStatus;
 use serde::{Deserialize, Serialize};
 
 use super::agent::{stale_from, stale_to, Solve, StaleFile};
@@ -58,7 +57,7 @@ impl Entry {
             nominal_inputs: rows(&trace.nominal_inputs),
             disturbances: rows(&trace.disturbances),
             solve: trace.solves.last().map_or_else(
-                || Solve::from_record(&down_record(period)),
+                || Solve::from_record(&SolveRecord::late_fallback(period)),
                 Solve::from_record,
             ),
             stale: trace
@@ -87,7 +86,7 @@ impl Entry {
             nominal_inputs: zeros(inputs),
             disturbances: zeros(at.state.len()),
             times,
-            solve: Solve::from_record(&down_record(k)),
+            solve: Solve::from_record(&SolveRecord::late_fallback(k)),
             stale: Vec::new(),
         }
     }
@@ -100,20 +99,6 @@ impl Entry {
             nominal: self.nominal.clone(),
             plan: self.plan.clone(),
         }
-    }
-}
-
-/// A period without a solve: late, the fallback.
-fn down_record(period: usize) -> SolveRecord {
-    SolveRecord {
-        period,
-        status: SolveStatus::MaxIterations,
-        fallback: true,
-        late: true,
-        solve_time: std::time::Duration::ZERO,
-        cost: f64::NAN,
-        inner_iterations: 0,
-        violation: f64::NAN,
     }
 }
 
