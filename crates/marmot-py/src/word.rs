@@ -2,7 +2,7 @@
 //! (`{"prefix": [{"props": [...], "time": 0}, ...], "cycle": [...], "period": 3}`),
 //! or a bare list of letters for a finite word.
 
-use marmot::input::word_file::{word_to_json, RawWord};
+use marmot::input::word_file::word_to_json;
 use mitl::TimedWord;
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -15,8 +15,7 @@ pub fn word(value: Value) -> Result<TimedWord, Error> {
         Value::Array(letters) => json!({ "prefix": letters }),
         other => other,
     };
-    let raw = RawWord::deserialize(value).map_err(|e| Error(format!("word: {e}")))?;
-    raw.build().map_err(|e| Error(format!("word: {e}")))
+    TimedWord::deserialize(value).map_err(|e| Error(format!("word: {e}")))
 }
 
 /// `word` in the file format, times as exact strings.

@@ -75,8 +75,9 @@ lines: 2 if a line is bad, else 1 if one is violated, else 3 if one is inconclus
 
 --log reads a timed word from a log, one letter per sample: a CSV file (a header row, a time
 column --time, default `t`, in seconds, read exactly and strictly increasing, numeric cells, NaN
-allowed) or an MCAP file's --topic (JSON messages, log time as the time, top-level numeric fields
-as the columns). Each --prop NAME=PREDICATE defines a proposition that holds at the samples where
+allowed) or an MCAP file's --topic (JSON, protobuf or ROS 2 CDR messages, log time as the time,
+numeric fields as the columns, nested ones joined by `_`: pose.position.x is pose_position_x,
+array elements by index). Each --prop NAME=PREDICATE defines a proposition that holds at the samples where
 the predicate does: comparisons (< <= > >= == !=) of arithmetic expressions over the columns
 (+ - * / ^, abs, sqrt, min, max, exp, sin, cos, atan2, ...), joined by && and ||. Marmot's own
 traces (trajectories.csv, traces/*.csv, run.mcap) are such logs.
@@ -357,9 +358,9 @@ pub struct CheckArgs {
     /// A log: CSV (a time column, numeric columns) or MCAP (`.mcap`, with --topic); use with --prop.
     #[arg(long, value_name = "FILE", requires = "prop")]
     pub log: Option<PathBuf>,
-    /// The log's time column (CSV), in seconds.
-    #[arg(long, value_name = "COLUMN", default_value = "t", requires = "log")]
-    pub time: String,
+    /// The log's time column (CSV), in seconds [default: t].
+    #[arg(long, value_name = "COLUMN", requires = "log")]
+    pub time: Option<String>,
     /// The MCAP topic whose messages (JSON, protobuf, or ROS 2 CDR) are the samples (log time = time).
     #[arg(long, value_name = "TOPIC", requires = "log")]
     pub topic: Option<String>,

@@ -49,7 +49,7 @@ pub fn execute(cli: &Cli) -> anyhow::Result<u8> {
         }
         Command::Check(args) => match &args.batch {
             Some(path) => {
-                commands::check::refuse_log_options(args)?;
+                commands::check::refuse_unread_options(args)?;
                 let format = args.output.format.unwrap_or(report::Format::Json);
                 return Ok(commands::batch::run(path, args.semantics, format)?.exit_code());
             }

@@ -53,6 +53,8 @@ fn a_runs_own_trace_gives_the_verdict_the_run_reports() {
         }
         let o = marmot(&args);
         let verdict: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+        common::schema::assert_matches_schema(&verdict);
+        assert_eq!(verdict["inputs"][0]["role"], "log", "{verdict}");
         assert_eq!(
             verdict["verdict"],
             task["verdict"],

@@ -317,9 +317,9 @@ fn scenario_errors_name_file_line_and_column() {
         "kind = \"monitor\"\n[words.w]\nprefix = [{ time = 1 }, { time = 1 }]\n[[checks]]\nformula = \"p\"\nword = \"w\"\n",
     );
     let e = bad(&["run", &bad_word]);
-    assert!(e.contains("bad_word.toml:"), "{e}");
+    // Located at the word's table, `[words.w]`.
     assert!(
-        e.contains("word `w`: prefix letter 1: time 1 is not after"),
+        e.contains("bad_word.toml:2:1: prefix letter 1: time 1 is not after"),
         "{e}"
     );
 

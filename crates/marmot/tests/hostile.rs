@@ -199,6 +199,13 @@ fn tube_nmpc_target_outside_the_state_set_is_a_warning_naming_the_consequence() 
         "{err}"
     );
     assert!(!stdout(&o).contains("warning"), "{}", stdout(&o));
+    // The data note with the details is a warning too, not a line of the
+    // text summary.
+    assert!(
+        err.contains("warning: agent 2: the target") && err.contains("lies outside the state set"),
+        "{err}"
+    );
+    assert!(!stdout(&o).contains("note:"), "{}", stdout(&o));
 }
 
 const COUPLED: &str = "scenarios/thesis/ch6-five-agents.toml";

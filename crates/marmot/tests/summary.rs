@@ -426,6 +426,34 @@ fn options_a_command_ignores_are_refused() {
             ][..],
             "--prop applies to --log only",
         ),
+        (
+            &[
+                "check",
+                "-f",
+                "F p",
+                "--word",
+                "examples/w2.json",
+                "--run",
+                "s0 (s1)",
+            ][..],
+            "--run applies to --wts only",
+        ),
+        (
+            &[
+                "check",
+                "-f",
+                "F near",
+                "--log",
+                "examples/pose.mcap",
+                "--topic",
+                "/robot1/pose",
+                "--prop",
+                "near=pose_position_x < 1",
+                "--time",
+                "t",
+            ][..],
+            "--time names a CSV log's time column",
+        ),
     ];
     for (args, expected) in refused {
         let err = common::bad(args);

@@ -239,7 +239,11 @@ fn collective_composes_the_thesis_words() {
         r#"{"a": {"prefix": [{"time": 1}, {"time": 0}]}}"#,
     );
     let err = bad(&["collective", "--words", &bad_words]);
-    assert!(err.contains("word of `a`"), "{err}");
+    // Located at the end of agent a's word.
+    assert!(
+        err.contains("bad.json:1:45: prefix letter 1: time 0 is not after"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -21,6 +21,8 @@ mod nnf;
 pub mod parse;
 pub mod print;
 pub mod semantics;
+#[cfg(feature = "serde")]
+mod serde_format;
 pub mod tba;
 pub mod time;
 pub mod word;

@@ -7,8 +7,14 @@ use crate::time::Time;
 
 /// One position of a timed word: the propositions that hold, and when.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Letter {
     /// `w(l)`: the atomic propositions true at this position.
+    #[cfg_attr(feature = "serde", serde(default))]
     pub props: BTreeSet<String>,
     /// `τ(l)`.
     pub time: Time,

@@ -13,7 +13,6 @@ use mitl::{Monitor, Semantics, Verdict};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::input::word_file::RawWord;
 use crate::report::Format;
 
 #[derive(Deserialize)]
@@ -23,7 +22,7 @@ struct Line {
     #[serde(rename = "id", default)]
     _id: serde::de::IgnoredAny,
     formula: String,
-    word: RawWord,
+    word: mitl::TimedWord,
     semantics: Option<String>,
 }
 
@@ -150,7 +149,6 @@ fn verdict(value: Value, default: Semantics, monitors: &mut Cache) -> Result<Ver
             .map_err(|e: mitl::semantics::UnknownSemantics| e.to_string())?,
         None => default,
     };
-    let word = line.word.build()?;
     let monitor = monitors
         .entry((line.formula.clone(), semantics))
         .or_insert_with(|| {
@@ -160,5 +158,5 @@ fn verdict(value: Value, default: Semantics, monitors: &mut Cache) -> Result<Ver
         })
         .as_ref()
         .map_err(Clone::clone)?;
-    monitor.check(&word).map_err(|e| e.to_string())
+    monitor.check(&line.word).map_err(|e| e.to_string())
 }

@@ -10,7 +10,7 @@ use crate::cli::CheckArgs;
 use crate::input::formula_text::parse_formula;
 use crate::input::log::word::{word, Proposition};
 use crate::input::log::{Log, DEFAULT_MAX_SAMPLES};
-use crate::input::word_file::{word_to_json, RawWord};
+use crate::input::word_file::word_to_json;
 use crate::input::wts_file::RawWts;
 use crate::input::Source;
 use crate::report::header::InputFile;
@@ -20,6 +20,7 @@ use crate::report::{Answer, OutputFile, Report};
 
 /// Checks `--formula` on `--word` or on `--wts` + `--run`.
 pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
+    refuse_unread_options(args)?;
     let text = args.formula.as_deref().unwrap_or_default();
     let formula = parse_formula(text).map_err(|e| anyhow::anyhow!("--formula: {e}"))?;
     let (target, word, input) = target(args)?;
@@ -65,11 +66,9 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
     if let Some(path) = &args.log {
         return log_word(args, path);
     }
-    refuse_log_options(args)?;
     if let Some(path) = &args.word {
         let source = Source::read(path)?;
-        let raw: RawWord = source.json_or_toml()?;
-        let word = raw.build().map_err(|e| source.error(e))?;
+        let word: TimedWord = source.json_or_toml()?;
         let input = InputFile::new("word", &source.name, source.text.as_bytes());
         return Ok((source.name, word, input));
     }
@@ -84,17 +83,42 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
     Ok((format!("run `{run}` of {}", source.name), word, input))
 }
 
-/// Refuses the options that only a `--log` reads when there is none, rather
-/// than ignoring them.
-pub fn refuse_log_options(args: &CheckArgs) -> anyhow::Result<()> {
-    let given = [
-        ("--prop", !args.prop.is_empty()),
-        ("--max-samples", args.max_samples.is_some()),
+/// Refuses the options that the input checked does not read, rather than
+/// ignoring them.
+pub fn refuse_unread_options(args: &CheckArgs) -> anyhow::Result<()> {
+    let no_log = args.log.is_none();
+    let mcap = args.log.as_deref().is_some_and(is_mcap);
+    let unread = [
+        (
+            "--prop",
+            !args.prop.is_empty() && no_log,
+            "applies to --log only; this check reads none",
+        ),
+        (
+            "--max-samples",
+            args.max_samples.is_some() && no_log,
+            "applies to --log only; this check reads none",
+        ),
+        (
+            "--run",
+            args.run.is_some() && args.wts.is_none(),
+            "applies to --wts only; this check reads no WTS",
+        ),
+        (
+            "--time",
+            args.time.is_some() && mcap,
+            "names a CSV log's time column; an MCAP log's samples are timed by their log times",
+        ),
     ];
-    match given.iter().find(|(_, set)| *set) {
-        Some((option, _)) => anyhow::bail!("{option} applies to --log only; this check reads none"),
+    match unread.iter().find(|(_, given, _)| *given) {
+        Some((option, _, why)) => anyhow::bail!("{option} {why}"),
         None => Ok(()),
     }
+}
+
+/// Whether `path` is read as an MCAP log (by its extension).
+fn is_mcap(path: &std::path::Path) -> bool {
+    path.extension().is_some_and(|e| e == "mcap")
 }
 
 /// The timed word of the run `run` of `wts` (named in `raw`, or inline);
@@ -124,9 +148,8 @@ fn log_word(
     path: &std::path::Path,
 ) -> anyhow::Result<(String, TimedWord, InputFile)> {
     let name = path.display().to_string();
-    let is_mcap = path.extension().is_some_and(|e| e == "mcap");
     let max_samples = args.max_samples.unwrap_or(DEFAULT_MAX_SAMPLES);
-    let (log, input) = if is_mcap {
+    let (log, input) = if is_mcap(path) {
         let Some(topic) = &args.topic else {
             anyhow::bail!("{name}: an MCAP log needs --topic TOPIC");
         };
@@ -138,7 +161,7 @@ fn log_word(
             anyhow::bail!("--topic is for MCAP logs (`.mcap`); {name} is read as CSV");
         }
         let source = Source::read(path)?;
-        let log = Log::from_csv(&source, &args.time, max_samples)?;
+        let log = Log::from_csv(&source, args.time.as_deref().unwrap_or("t"), max_samples)?;
         (log, InputFile::new("log", &name, source.text.as_bytes()))
     };
     let props = args

@@ -8,7 +8,6 @@ pub mod log;
 pub mod number;
 pub mod run_spec;
 pub mod semantics_value;
-pub mod time_value;
 pub mod word_file;
 pub mod wts_file;
 

@@ -19,7 +19,6 @@ use mitl::Wts;
 use serde::Deserialize;
 
 use super::run_spec::RawRun;
-use super::time_value::TimeValue;
 
 /// A WTS as written.
 #[derive(Clone, Debug, Deserialize)]
@@ -46,7 +45,7 @@ pub struct RawTransition {
     /// Target state.
     pub to: String,
     /// Duration, positive.
-    pub weight: TimeValue,
+    pub weight: mitl::Time,
     /// Action label.
     pub action: Option<String>,
 }
@@ -62,7 +61,7 @@ impl RawWts {
         let transitions = self
             .transitions
             .iter()
-            .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight.0))
+            .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight))
             .collect();
         Wts::new(states, &self.initial, transitions).map_err(|e| e.to_string())
     }

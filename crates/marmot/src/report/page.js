@@ -96,9 +96,15 @@
     cursor = node('line', { y1: 0, y2: row * words.length + 20, stroke: '#d62728', 'stroke-width': 1.5 }, strip);
   }
 
+  // Enough decimals that consecutive frames show different times (runs
+  // of milliseconds too), at least two.
+  const span = A.frames[A.frames.length - 1].t - A.frames[0].t;
+  const spacing = span / Math.max(1, A.frames.length - 1);
+  const decimals = spacing > 0 ? Math.min(9, Math.max(2, Math.ceil(-Math.log10(spacing)) + 1)) : 2;
+
   function show(k) {
     const f = A.frames[k];
-    clock.textContent = 't = ' + f.t.toFixed(2) + ' s';
+    clock.textContent = 't = ' + f.t.toFixed(decimals) + ' s';
     robots.forEach((r, i) => {
       const p = f.positions[i];
       if (!p) return;

@@ -34,7 +34,6 @@ use toml::Spanned;
 use super::RunOptions;
 use crate::input::file_or::FileOr;
 use crate::input::formula_text::parse_formula_in;
-use crate::input::word_file::RawWord;
 use crate::input::wts_file::RawWts;
 use crate::input::{Located, Source};
 use crate::report::junit::Case;
@@ -53,7 +52,7 @@ struct RawScenario {
     #[serde(default)]
     wts: BTreeMap<String, Spanned<FileOr<RawWts>>>,
     #[serde(default)]
-    words: BTreeMap<String, Spanned<FileOr<RawWord>>>,
+    words: BTreeMap<String, Spanned<FileOr<TimedWord>>>,
     checks: Vec<Spanned<RawCheck>>,
 }
 
@@ -243,9 +242,7 @@ fn build(source: &Source, raw: &RawScenario, options: RunOptions) -> Result<Vec<
             .get_ref()
             .clone()
             .load(source)
-            .map_err(|e| located(e.to_string()))?
-            .build()
-            .map_err(located)?;
+            .map_err(|e| located(e.to_string()))?;
         words.insert(name.as_str(), word);
     }
     let mut systems = BTreeMap::new();

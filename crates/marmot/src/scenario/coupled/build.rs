@@ -63,7 +63,7 @@ pub(super) fn build(source: &Source, raw: &RawScenario) -> Result<Built, Located
     let bounds = Boundedness::with_margin(&graph, a.v_max, a.r_bar_margin).map_err(fail)?;
     let constants = Constants::consensus(&graph, &bounds);
     let disc = match a.dt {
-        Some(dt) => Discretization::check(constants, a.lambda, a.v_max, a.d_max, dt.0.to_f64()),
+        Some(dt) => Discretization::check(constants, a.lambda, a.v_max, a.d_max, dt.to_f64()),
         None => Discretization::choose(constants, a.lambda, a.v_max, a.d_max, TimeStep::Largest),
     }
     .map_err(fail)?;

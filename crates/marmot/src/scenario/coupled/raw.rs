@@ -6,7 +6,6 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::input::semantics_value::SemanticsValue;
-use crate::input::time_value::TimeValue;
 
 /// The whole file.
 #[derive(Deserialize)]
@@ -53,7 +52,7 @@ pub(super) struct RawAbstraction {
     pub(super) d_max: f64,
     /// The time step of (6.9); default τ+. A time value: a number or an
     /// exact string such as `"1/10000"`.
-    pub(super) dt: Option<TimeValue>,
+    pub(super) dt: Option<mitl::Time>,
     /// The region of interest, a box.
     pub(super) lo: Vec<f64>,
     pub(super) hi: Vec<f64>,

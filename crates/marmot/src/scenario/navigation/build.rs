@@ -176,8 +176,8 @@ fn class(
         None => (0..ws.dim()).collect(),
     };
     let step = *c.sampling.get_ref();
-    let h = step.0.to_f64();
-    if step.0.is_zero() {
+    let h = step.to_f64();
+    if step.is_zero() {
         return Err(source.error_at(c.sampling.span(), "sampling: h must be positive"));
     }
     let steps = *c.horizon.get_ref();
@@ -237,7 +237,7 @@ fn class(
         state_bounds,
         solver: SolverSettings::default(),
     };
-    Ok((class, step.0))
+    Ok((class, step))
 }
 
 /// A set as a box: `{ lower, upper }`, `{ bound }` (`|z_k| ≤ bound`) or

@@ -7,7 +7,6 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::input::semantics_value::SemanticsValue;
-use crate::input::time_value::TimeValue;
 use crate::scenario::tube_nmpc::raw::RawModel;
 
 #[derive(Deserialize)]
@@ -91,7 +90,7 @@ pub(super) struct RawClass {
     /// `V_i` (second-order models).
     pub(super) velocity: Option<Spanned<RawSet>>,
     /// `h`, exact.
-    pub(super) sampling: Spanned<TimeValue>,
+    pub(super) sampling: Spanned<mitl::Time>,
     /// `N` (`T = N h`).
     pub(super) horizon: Spanned<usize>,
     /// The most `horizon` steps.
@@ -210,7 +209,7 @@ pub(super) struct RawTransitions {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawPlanning {
     /// Allow waiting in a RoI for this long (a self-loop; beyond Def. 7.3).
-    pub(super) dwell: Option<TimeValue>,
+    pub(super) dwell: Option<mitl::Time>,
     /// Re-planning rounds of Algorithm 3 before relaxing.
     pub(super) replan_rounds: Option<usize>,
     /// The most `replan_rounds` (default [`MAX_REPLAN_ROUNDS`]).

@@ -154,8 +154,8 @@ impl Settings {
         if let Some(p) = &raw.planning {
             let x = p.get_ref();
             if let Some(d) = x.dwell {
-                check_dwell(source, p.span(), d.0, built.h)?;
-                pipeline.dwell = Some(d.0);
+                check_dwell(source, p.span(), d, built.h)?;
+                pipeline.dwell = Some(d);
             }
             if let Some(r) = x.replan_rounds {
                 let max = x.max_replan_rounds.unwrap_or(MAX_REPLAN_ROUNDS);

@@ -43,7 +43,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let beta = raw
         .beta
         .as_ref()
-        .map_or(Time::from_integer(1), |b| b.get_ref().0);
+        .map_or(Time::from_integer(1), |b| *b.get_ref());
     if beta.is_zero() {
         let span = raw.beta.as_ref().map(|b| b.span()).unwrap_or_default();
         return Err(source.error_at(
@@ -179,7 +179,7 @@ fn agent(source: &Source, a: &RawAgent, span: std::ops::Range<usize>) -> Result<
         .transitions
         .iter()
         .map(|t| t.get_ref())
-        .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight.0))
+        .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight))
         .collect();
     let initial: Vec<String> = a.initial.iter().map(|s| s.get_ref().clone()).collect();
     let wts = Wts::new(states, &initial, transitions).map_err(|e| {
@@ -209,7 +209,7 @@ fn wts_error_span(a: &RawAgent, e: &WtsError) -> Option<std::ops::Range<usize>> 
     };
     match e {
         WtsError::ZeroWeight { from, to } => {
-            transition(&|t| t.weight.0.is_zero() && &t.from == from && &t.to == to)
+            transition(&|t| t.weight.is_zero() && &t.from == from && &t.to == to)
         }
         WtsError::UnknownState(name) => {
             transition(&|t| &t.from == name || &t.to == name).or_else(|| {

@@ -4,7 +4,6 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::input::semantics_value::SemanticsValue;
-use crate::input::time_value::TimeValue;
 use crate::input::wts_file::RawTransition;
 
 /// The whole file.
@@ -21,7 +20,7 @@ pub struct RawScenario {
     /// The team task φ_G, optional.
     pub team: Option<Spanned<String>>,
     /// The weight β of the cycle duration in the cost (default 1).
-    pub beta: Option<Spanned<TimeValue>>,
+    pub beta: Option<Spanned<mitl::Time>>,
     /// The most states of any product (default 5,000,000; `--max-states` overrides).
     pub max_states: Option<Spanned<usize>>,
     /// The most MiB any product or the search may store (default 4096;

@@ -29,7 +29,7 @@ struct Written {
 /// The located explanation of a tick overflow of `problem`, read from `raw`.
 pub fn explain(source: &Source, raw: &RawScenario, problem: &Problem) -> Located {
     if let Some(beta) = &raw.beta {
-        let t = beta.get_ref().0;
+        let t = beta.get_ref();
         if u64::try_from(t.numer()).is_err() || u64::try_from(t.denom()).is_err() {
             return source.error_at(
                 beta.span(),
@@ -96,7 +96,7 @@ fn written(raw: &RawScenario, problem: &Problem) -> Vec<Written> {
         for t in &a.transitions {
             let r = t.get_ref();
             out.push(Written {
-                time: r.weight.0,
+                time: r.weight,
                 what: format!("the weight of {} -> {} of agent `{}`", r.from, r.to, a.name),
                 span: t.span(),
             });

@@ -263,9 +263,6 @@ impl<'a> Outcome<'a> {
             self.trace.times.len(),
             self.wall
         );
-        for note in &self.notes {
-            out += &format!("  note: {note}\n");
-        }
         for (i, m) in self.metrics.iter().enumerate() {
             out += &format!(
                 "  agent {}: final ||e|| {:.4}, max ||x - xbar|| {:.4} (radius {:.4}), violations {}, fallbacks {}\n",
@@ -288,8 +285,17 @@ impl<'a> Outcome<'a> {
         out
     }
 
-    /// The targets that cannot be reached (App. E's lies outside (E.3)).
+    /// The warnings on standard error (never in the text summary): the
+    /// targets that cannot be reached (App. E's lies outside (E.3)), then
+    /// the data notes, which `summary.json` also keeps.
     fn warnings(&self) -> Vec<String> {
+        let mut warnings = self.unreachable_targets();
+        warnings.extend(self.notes.iter().cloned());
+        warnings
+    }
+
+    /// The targets that cannot be reached, as one warning.
+    fn unreachable_targets(&self) -> Vec<String> {
         let s = self.scenario;
         if s.targets_outside.is_empty() {
             return Vec::new();
