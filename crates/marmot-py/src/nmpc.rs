@@ -191,13 +191,7 @@ impl Nmpc {
             }
             None => WarmStart::Cold,
         };
-        let problem = control::nmpc::Problem {
-            model: &self.plant,
-            ocp: &self.ocp,
-            t0,
-            x0,
-            neighbours: &[],
-        };
+        let problem = alone(&self.plant, &self.ocp, x0, t0);
         let report = solve(&mut self.cache, &problem, warm);
         Ok(Solution {
             inputs: self.cache.inputs().to_vec(),
@@ -223,13 +217,7 @@ impl Nmpc {
         for (what, v) in [("x0", x0), ("inputs", inputs), ("t0", &[t0][..])] {
             finite(what, v)?;
         }
-        let problem = control::nmpc::Problem {
-            model: &self.plant,
-            ocp: &self.ocp,
-            t0,
-            x0,
-            neighbours: &[],
-        };
+        let problem = alone(&self.plant, &self.ocp, x0, t0);
         let mut grad = vec![0.0; inputs.len()];
         Ok(self.cache.objective(&problem, inputs, 0.0, &mut grad))
     }
@@ -283,6 +271,22 @@ fn matrix(w: &Weight, dim: usize, what: &str) -> Result<DMatrix<f64>, Error> {
         _ => Err(Error(format!(
             "{what}: need a number, {dim} diagonal entries or a {dim} x {dim} matrix"
         ))),
+    }
+}
+
+/// The DFHOCP (4.17) of `plant` from `x0` at `t0`, with no neighbour.
+fn alone<'a>(
+    plant: &'a Plant,
+    ocp: &'a Dfhocp,
+    x0: &'a [f64],
+    t0: f64,
+) -> control::nmpc::Problem<'a, Plant> {
+    control::nmpc::Problem {
+        model: plant,
+        ocp,
+        t0,
+        x0,
+        neighbours: &[],
     }
 }
 
