@@ -125,12 +125,12 @@ mod protocol {
     fn an_infeasible_solve_falls_back_to_the_shifted_previous_solution() {
         let team =
             Team::new(vec![agent("a", 0.0, 0.9, Vec::new())]).unwrap_or_else(|e| panic!("{e}"));
-        let trace = run(&team, &mut InProcess::new(1), &LoopSettings::new(15))
+        let trace = run(&team, &mut InProcess::new(1), &LoopSettings::new(FALLEN))
             .unwrap_or_else(|e| panic!("{e}"));
         let a = &trace.agents[0];
         // The drift of 5 against |u| <= 1 pushes x over 1 within the horizon from t = 0.5 on.
         assert!(a.fallbacks() > 0);
-        assert_eq!(a.solves.len(), 15);
+        assert_eq!(a.solves.len(), FALLEN);
         let first = a
             .solves
             .iter()
@@ -166,6 +166,50 @@ mod protocol {
             (applied - cache.inputs()[1]).abs() < 1e-4,
             "{applied} vs {}",
             cache.inputs()[1]
+        );
+    }
+
+    /// The periods the drifting agent of the fallback tests runs before its
+    /// shifted plan would leave the tightened set `x <= 1`.
+    const FALLEN: usize = 11;
+
+    #[test]
+    fn a_fallback_leaving_the_tightened_state_set_stops_the_run() {
+        let team =
+            Team::new(vec![agent("a", 0.0, 0.9, Vec::new())]).unwrap_or_else(|e| panic!("{e}"));
+        let err = run(&team, &mut InProcess::new(1), &LoopSettings::new(15)).expect_err("stops");
+        let LoopError::FallbackLeavesTube {
+            agent,
+            period,
+            in_a_row,
+            constraint,
+            amount,
+        } = &err
+        else {
+            panic!("{err}")
+        };
+        assert_eq!((agent.as_str(), *period), ("a", FALLEN), "{err}");
+        assert!(
+            constraint.starts_with("upper bound of the tightened state x_1"),
+            "{constraint}"
+        );
+        // The run up to there, and the last period by hand: after as many
+        // fallbacks as the horizon has steps, the plan is the last input
+        // repeated, and `x' = u + 5` moves the nominal state by `h (u + 5)`.
+        let trace = run(&team, &mut InProcess::new(1), &LoopSettings::new(FALLEN))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let a = &trace.agents[0];
+        let fallen = a.solves.iter().rev().take_while(|s| s.fallback).count();
+        assert_eq!(*in_a_row, fallen + 1);
+        let (x, u) = (
+            a.nominal.last().expect("samples")[0],
+            a.nominal_inputs.last().expect("samples")[0],
+        );
+        assert!(x <= 1.0 + 1e-6, "the run so far kept x̄ = {x} <= 1");
+        let reached = x + 0.1 * (u + 5.0);
+        assert!(
+            (reached - 1.0 - amount).abs() < 1e-6,
+            "x̄ would reach {reached}, the error says 1 + {amount}"
         );
     }
 

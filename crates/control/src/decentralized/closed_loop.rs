@@ -23,7 +23,10 @@
 //! shifted by one period (its last input repeated), re-simulated from
 //! `x̄_i(t_k)` to give the trajectory published; it is recorded as a
 //! fallback and the next solve starts from it. At `k = 0` there is nothing
-//! to fall back on: the run stops with [`LoopError::InitialInfeasible`].
+//! to fall back on: the run stops with [`LoopError::InitialInfeasible`]. A
+//! fallback whose nominal state leaves the tightened state set at `t_{k+1}`
+//! is not applied: the run stops with [`LoopError::FallbackLeavesTube`] (the
+//! condition is argued in [`super::fallback`]).
 //!
 //! [`run_agent`] runs the same steps for one agent alone, for a team whose
 //! agents run in separate processes: before each solve a [`Rendezvous`]
@@ -32,10 +35,11 @@
 
 use std::convert::Infallible;
 
-use dynamics::{rk4_step, Dopri5, Model, Stepping, System};
+use dynamics::{Dopri5, Model, Stepping, System};
 
 use super::agent::{Agent, Link, Team};
 use super::error::LoopError;
+use super::fallback::predict;
 use super::stale::{growth, overdue, speed_bound, StaleRead};
 use super::trace::{AgentTrace, SolveRecord, Trace};
 use super::transport::{shifted_into, Transport};
@@ -104,6 +108,11 @@ struct Controller {
     state: Vec<f64>,
     nominal: Vec<f64>,
     restart_from_plan: bool,
+    /// Periods fallen back in a row so far.
+    fallbacks_in_a_row: usize,
+    /// How far a fallback's nominal state may cross the tightened state set
+    /// (the solver's constraint tolerance).
+    tolerance: f64,
 }
 
 impl Controller {
@@ -135,6 +144,8 @@ impl Controller {
             state: agent.initial.clone(),
             nominal: agent.initial.clone(),
             restart_from_plan: false,
+            fallbacks_in_a_row: 0,
+            tolerance: solver.constraint_tolerance,
         }
     }
 
@@ -307,7 +318,7 @@ pub fn run_agent_from<M: Model, T: Rendezvous>(
         let t_k = k as f64 * h;
         let arrival = transport.arrive(index, k);
         let record = if arrival == Arrival::Late && k > 0 {
-            fall_back(agent, &mut c, k, t_k)
+            fall_back(agent, &mut c, k, t_k, agents)?
         } else {
             step_agent(index, &mut c, k, t_k, transport, agents)?
         };
@@ -378,12 +389,48 @@ pub fn period_times(k: usize, h: f64, outputs: usize) -> Vec<f64> {
         .collect()
 }
 
-/// A period without a solve: the shifted previous plan, re-simulated from
-/// `x̄_i(t_k)` to give the trajectory published (the fallback of Chapter 4).
-fn fall_back<M: Model>(agent: &Agent<M>, c: &mut Controller, k: usize, t_k: f64) -> SolveRecord {
-    predict(agent, &c.nominal, &c.plan, t_k, &mut c.predicted);
+/// A period without a solve: the fallback of Chapter 4 ([`apply_fallback`]).
+fn fall_back<M: Model>(
+    agent: &Agent<M>,
+    c: &mut Controller,
+    k: usize,
+    t_k: f64,
+    team: &[Agent<M>],
+) -> Result<SolveRecord, LoopError> {
+    apply_fallback(agent, c, k, t_k, team)?;
+    Ok(SolveRecord::late_fallback(k))
+}
+
+/// The shifted previous plan, re-simulated from `x̄_i(t_k)` to give the
+/// trajectory published, if its nominal state stays in the tightened state
+/// set at `t_{k+1}` ([`super::fallback`]); the next solve starts from it.
+fn apply_fallback<M: Model>(
+    agent: &Agent<M>,
+    c: &mut Controller,
+    k: usize,
+    t_k: f64,
+    team: &[Agent<M>],
+) -> Result<(), LoopError> {
     c.restart_from_plan = true;
-    SolveRecord::late_fallback(k)
+    c.fallbacks_in_a_row += 1;
+    let exit = predict(
+        agent,
+        &c.nominal,
+        &c.plan,
+        t_k,
+        c.tolerance,
+        &mut c.predicted,
+    );
+    match exit {
+        None => Ok(()),
+        Some(exit) => Err(LoopError::FallbackLeavesTube {
+            agent: agent.label.clone(),
+            period: k,
+            in_a_row: c.fallbacks_in_a_row,
+            constraint: describe(exit.constraint, &agent.links, team),
+            amount: exit.amount,
+        }),
+    }
 }
 
 /// The number of publications: one per agent at Step 0 and one per solve.
@@ -427,7 +474,7 @@ fn step_agent<M: Model, T: Transport>(
         grown.push(g);
     }
     if grown.iter().any(|g| g.is_infinite()) && k > 0 {
-        return Ok(fall_back(agent, c, k, t_k));
+        return fall_back(agent, c, k, t_k, team);
     }
     let neighbours: Vec<Neighbour<'_>> = agent
         .links
@@ -460,12 +507,13 @@ fn step_agent<M: Model, T: Transport>(
         c.plan.copy_from_slice(c.cache.inputs());
         c.cache.predicted_positions(&agent.ocp, &mut c.predicted);
         c.cache.shift();
+        c.restart_from_plan = false;
+        c.fallbacks_in_a_row = 0;
     } else if k == 0 {
         return Err(initial_infeasible(agent, &report, team));
     } else {
-        predict(agent, &c.nominal, &c.plan, t_k, &mut c.predicted);
+        apply_fallback(agent, c, k, t_k, team)?;
     }
-    c.restart_from_plan = !converged;
     Ok(SolveRecord {
         period: k,
         status: report.status,
@@ -545,28 +593,6 @@ pub(crate) fn describe<M>(id: ConstraintId, links: &[Link], team: &[Agent<M>]) -
             )
         }
         ConstraintId::Terminal => "terminal set (4.17d)".to_string(),
-    }
-}
-
-/// The predicted positions of `inputs` from `x0` with the DFHOCP's own
-/// discretisation (RK4 substeps), for the fallback's publication.
-fn predict<M: Model>(agent: &Agent<M>, x0: &[f64], inputs: &[f64], t0: f64, out: &mut [f64]) {
-    let data = agent.ocp.data();
-    let (m, position) = (agent.ocp.input_dim(), &data.position);
-    let dt = data.horizon.step / data.horizon.substeps as f64;
-    let mut x = x0.to_vec();
-    let p = position.len().max(1);
-    for (s, row) in out.chunks_mut(p).enumerate() {
-        for (o, &c) in row.iter_mut().zip(position) {
-            *o = x[c];
-        }
-        if s < data.horizon.steps {
-            let u = &inputs[s * m..(s + 1) * m];
-            for j in 0..data.horizon.substeps {
-                let t = t0 + s as f64 * data.horizon.step + j as f64 * dt;
-                rk4_step(&agent.model, t, dt, &mut x, u);
-            }
-        }
     }
 }
 

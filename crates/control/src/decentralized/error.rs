@@ -7,7 +7,9 @@
 //! [`LoopError::InitialInfeasible`], naming the agent and the constraint;
 //! an integration failure stops it with [`LoopError::Integration`].
 //! Infeasibility later in the run is not an error: it is handled by the
-//! fallback and counted (see [`super::SolveRecord::fallback`]).
+//! fallback and counted (see [`super::SolveRecord::fallback`]), as long as
+//! the fallback keeps the nominal state in the tightened state set; one that
+//! does not stops the run with [`LoopError::FallbackLeavesTube`].
 
 use thiserror::Error;
 
@@ -35,6 +37,24 @@ pub enum LoopError {
         constraint: String,
         /// By how much, in the constraint's units.
         violation: f64,
+    },
+    /// A fallback would lead the nominal state out of the tightened state
+    /// set (4.17c) at the end of the period, where Lemma 4.1 no longer keeps
+    /// the real state in the state set.
+    #[error(
+        "agent {agent}: at period {period}, after {in_a_row} fallback(s) in a row, the shifted plan of its last solution leads the nominal state out of the tightened state set ({constraint} crossed by {amount:.4e}): applying it could break the state constraints"
+    )]
+    FallbackLeavesTube {
+        /// The agent's label.
+        agent: String,
+        /// The period of the fallback.
+        period: usize,
+        /// Fallbacks in a row, this one included.
+        in_a_row: usize,
+        /// The bound crossed, in words.
+        constraint: String,
+        /// By how much, in the state's units.
+        amount: f64,
     },
     /// The real or nominal state could not be integrated over a period.
     #[error("agent {agent}: integration over [{from}, {to}] failed: {message}")]

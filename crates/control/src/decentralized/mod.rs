@@ -8,6 +8,7 @@
 //! | [`stale`] | the rule for a missing prediction: shifted, distances changed by `2 v̄ Δt` |
 //! | [`transport`] | the exchange of predicted trajectories (Section 4.3.2, Remark 4.3) behind the [`Transport`] trait |
 //! | [`agent`] | an agent: plant, disturbance, DFHOCP (4.17), feedback `κ`, coupling constraints (4.16) |
+//! | [`fallback`] | the fallback's re-simulated plan and the condition under which it is applied |
 //! | [`closed_loop`] | Algorithm 1 under the sequential priority procedure, with the fallback policy; one agent alone behind a [`Rendezvous`] |
 //! | [`trace`] | what a run records |
 //! | [`error`] | [`LoopError`] |
@@ -18,6 +19,7 @@
 pub mod agent;
 pub mod closed_loop;
 pub mod error;
+pub mod fallback;
 pub mod faults;
 pub mod neighbours;
 pub mod stale;

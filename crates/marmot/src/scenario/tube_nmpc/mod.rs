@@ -195,13 +195,13 @@ impl Opened {
     fn loop_error(&self, source: &Source, e: &LoopError) -> Located {
         let roster = &self.scenario.roster;
         let span = match e {
-            LoopError::InitialInfeasible { agent, .. } | LoopError::Integration { agent, .. } => {
-                roster
-                    .labels
-                    .iter()
-                    .position(|l| l == agent)
-                    .map(|i| roster.spans[i].clone())
-            }
+            LoopError::InitialInfeasible { agent, .. }
+            | LoopError::FallbackLeavesTube { agent, .. }
+            | LoopError::Integration { agent, .. } => roster
+                .labels
+                .iter()
+                .position(|l| l == agent)
+                .map(|i| roster.spans[i].clone()),
             LoopError::Team { .. } => None,
         };
         match span {
