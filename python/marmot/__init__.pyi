@@ -132,7 +132,6 @@ class Nmpc:
         x_max: ArrayLike | None = None,
         target: ArrayLike | None = None,
         input_reference: ArrayLike | None = None,
-        inputs: int | None = None,
         params: Mapping[str, float] | None = None,
         substeps: int = 1,
         integral: bool = True,
@@ -140,7 +139,8 @@ class Nmpc:
     ) -> None:
         """The DFHOCP of ``ẋ = f(x, u)``, ``model`` one expression per state over
         ``x1…``, ``u1…``, ``t`` and ``params`` (the syntax of a tube-nmpc
-        scenario's ``[model] f``), built as the tube-nmpc kind builds an agent's:
+        scenario's ``[model] f``; the inputs ``u1…`` are as many as ``u_min``
+        has bounds), built as the tube-nmpc kind builds an agent's:
         horizon ``N`` steps of ``dt`` (RK4, ``substeps`` per step), stage cost
         centred on ``target`` (default 0) and ``input_reference`` (default the
         equilibrium input at the target), weights a number (times I), a
@@ -204,24 +204,51 @@ def check_batch(
 def translate(formula: Formula | str, semantics: Semantics = "weak") -> Automaton:
     """The automaton of ``formula`` under ``semantics``."""
 
-def plan(problem: dict[str, Any]) -> dict[str, Any]:
+def plan(
+    problem: dict[str, Any],
+    *,
+    semantics: Semantics | None = None,
+    max_states: int | None = None,
+    max_memory: int | None = None,
+) -> dict[str, Any]:
     """Plans a timed-plan problem given as the scenario file's fields (``kind``
-    may be left out); returns ``summary.json`` (runs, words, makespan, stats)."""
+    may be left out); returns ``summary.json`` (runs, words, makespan, stats).
+    ``semantics``, ``max_states`` and ``max_memory`` (MiB) are ``marmot run``'s
+    options of those names."""
 
-def run(scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None) -> dict[str, Any]:
+def run(
+    scenario: str | PathLike[str] | dict[str, Any],
+    out: str | PathLike[str] | None = None,
+    *,
+    semantics: Semantics | None = None,
+    max_states: int | None = None,
+    max_memory: int | None = None,
+) -> dict[str, Any]:
     """Runs a scenario of any kind (a file, or a dict of its fields) as
-    ``marmot run`` does; with ``out``, writes its files there. Returns
+    ``marmot run`` does; with ``out``, writes its files there; ``semantics``,
+    ``max_states`` and ``max_memory`` (MiB) are ``marmot run``'s options of
+    those names, refused by the kinds that do not read them. Returns
     ``summary.json``."""
 
 def run_traces(
-    scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None
+    scenario: str | PathLike[str] | dict[str, Any],
+    out: str | PathLike[str] | None = None,
+    *,
+    semantics: Semantics | None = None,
+    max_states: int | None = None,
+    max_memory: int | None = None,
 ) -> tuple[dict[str, Any], dict[str, dict[str, numpy.ndarray]]]:
     """Runs a scenario as :func:`run` does; returns ``(summary, traces)``, each
     trace (a CSV file of ``--out`` timed by its ``t`` column, keyed by its path
     without ``.csv``) a dict of column name to a ``float64`` array. Needs NumPy."""
 
 def run_agents(
-    scenario: str | PathLike[str] | dict[str, Any], out: str | PathLike[str] | None = None
+    scenario: str | PathLike[str] | dict[str, Any],
+    out: str | PathLike[str] | None = None,
+    *,
+    semantics: Semantics | None = None,
+    max_states: int | None = None,
+    max_memory: int | None = None,
 ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
     """Runs a scenario as :func:`run` does; returns ``(summary, agents)``: per
     robot or agent of the CSV traces (keyed by its name) ``t`` (1-D),

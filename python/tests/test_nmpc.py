@@ -96,8 +96,12 @@ def test_bad_arguments_say_which(one_agent):
         marmot.Nmpc(["x1 + v"], horizon=5, dt=0.1, Q=1, R=1, u_min=[-1], u_max=[1])
     with pytest.raises(marmot.MarmotError, match=r"^Nmpc: .*finite"):
         nmpc(agent, R=float("nan"))
-    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: u_min has 1 entries, need 2"):
+    # The inputs are those u_min bounds: one here, so the model's u2 is unknown.
+    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: f\[1\].*u2"):
         nmpc(agent, u_min=[-1])
+    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: u_max has 2 entries, need 1"):
+        marmot.Nmpc(["u1", "x1"], horizon=5, dt=0.1, Q=1, R=1, u_min=[-1], u_max=[1, 1])
+    assert marmot.Nmpc(["u1", "x1"], horizon=5, dt=0.1, Q=1, R=1, u_min=[-1], u_max=[1]).dims == (2, 1, 5)
     solver = nmpc(agent)
     with pytest.raises(marmot.MarmotError, match=r"^solve: x0 has 3 entries, need 2"):
         solver.solve([0, 0, 0])

@@ -67,10 +67,39 @@ def test_scenario_errors_are_located(root, tmp_path):
         marmot.run({"kind": "juggling"})
     p = problem(root)
     p["agents"][0]["formula"] = "G F[0,10 green"
-    with pytest.raises(marmot.MarmotError, match=r"^<scenario table>:\d+:\d+: "):
+    # Located by the entry's key path, not a line of the TOML the dict becomes.
+    with pytest.raises(marmot.MarmotError, match=r"^<scenario table> at `agents\[0\]\.formula`: "):
+        marmot.plan(p)
+    p = problem(root)
+    p["agents"][1]["transitions"][0]["weight"] = -1.0
+    with pytest.raises(marmot.MarmotError, match=r"^<scenario table> at `agents\[1\]\.transitions\[0\]"):
         marmot.plan(p)
     with pytest.raises(marmot.MarmotError, match="a scenario is a table"):
         marmot.run([1, 2])
+
+
+def test_run_options_are_the_command_line_options(cli, root):
+    strict = marmot.run(root / WORDS, semantics="strict")
+    shown = cli("run", WORDS, "--semantics", "strict", "--format", "json")
+    assert shown.returncode == 0, shown.stderr
+    expected = json.loads(shown.stdout)
+    assert strict["semantics"] == ["strict"]
+    assert strict["checks"] == expected["checks"]
+    assert strict["checks"] != marmot.run(root / WORDS)["checks"]
+    # The state limit refuses as --max-states does, with the same message.
+    shown = cli("run", PLAN, "--max-states", "3")
+    assert shown.returncode == 2
+    message = shown.stderr.removeprefix("error: ").strip()
+    with pytest.raises(marmot.MarmotError) as refused:
+        marmot.run(root / PLAN, max_states=3)
+    assert str(refused.value).endswith(message.split(": ", 1)[1])
+    with pytest.raises(marmot.MarmotError, match="exceeds 3 states"):
+        marmot.plan(problem(root), max_states=3)
+    assert marmot.plan(problem(root), max_states=10_000, max_memory=64)["status"] == "satisfiable"
+    with pytest.raises(marmot.MarmotError, match="does not apply to kind `formation`"):
+        marmot.run(root / "scenarios/thesis/ch3-formation.toml", semantics="strict")
+    with pytest.raises(marmot.MarmotError, match="semantics"):
+        marmot.run(root / WORDS, semantics="pointwise")
 
 
 SECTION_4_4 = "scenarios/thesis/ch4-tube-nmpc.toml"

@@ -18,7 +18,6 @@ fn section_4_4() -> Spec {
             "(0.1 - 0.1*exp(-x2))/(1 + exp(-x2)) + 0.25*x1^2 + 2*u1".into(),
             "0.25*x1^2 + u2 + 0.1*u2^3".into(),
         ],
-        inputs: None,
         params: Vec::new(),
         horizon: 10,
         dt: 0.1,

@@ -15,6 +15,7 @@ pub mod monitor;
 pub mod nmpc;
 pub mod scenario;
 pub mod signals;
+pub mod table_path;
 pub mod word;
 pub mod wts;
 

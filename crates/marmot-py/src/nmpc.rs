@@ -36,8 +36,6 @@ pub enum Weight {
 pub struct Spec {
     /// `ẋ = f(x, u)`: one expression per state, over `x1…`, `u1…`, `t`, the parameters.
     pub f: Vec<String>,
-    /// The number of inputs (default: as many as states).
-    pub inputs: Option<usize>,
     /// Named constants the expressions use.
     pub params: Vec<(String, f64)>,
     /// `N`.
@@ -106,7 +104,8 @@ impl Nmpc {
     pub fn new(spec: &Spec) -> Result<Nmpc, Error> {
         let n = spec.f.len();
         let strings: Vec<&str> = spec.f.iter().map(String::as_str).collect();
-        let model = ExprModel::new(n, spec.inputs.unwrap_or(n), &strings, &spec.params)
+        // The inputs are those the input box bounds.
+        let model = ExprModel::new(n, spec.u_min.len(), &strings, &spec.params)
             .map_err(|e| Error(format!("f: {e}")))?;
         let plant = Plant::FirstOrder(model);
         let m = plant.input_dim();
@@ -301,7 +300,6 @@ mod tests {
                 "(0.1 - 0.1*exp(-x2))/(1 + exp(-x2)) + 0.25*x1^2 + 2*u1".into(),
                 "0.25*x1^2 + u2 + 0.1*u2^3".into(),
             ],
-            inputs: None,
             params: Vec::new(),
             horizon: 10,
             dt: 0.1,

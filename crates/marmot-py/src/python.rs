@@ -18,6 +18,7 @@ use crate::monitor::{Checker, MAX_WORDS};
 use crate::scenario::{self, Scenario, Trace};
 use crate::{formula, signals, word, wts, Error};
 use marmot::input::log::DEFAULT_MAX_SAMPLES;
+use marmot::scenario::RunOptions;
 
 mod automaton;
 mod nmpc;
@@ -333,21 +334,57 @@ fn check_batch(
 /// Plans a timed-plan problem given as the scenario file's fields (a dict;
 /// `kind` may be left out) and returns its `summary.json` as a dict.
 #[pyfunction]
-fn plan(py: Python<'_>, problem: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+#[pyo3(signature = (problem, *, semantics = None, max_states = None, max_memory = None))]
+fn plan(
+    py: Python<'_>,
+    problem: &Bound<'_, PyAny>,
+    semantics: Option<&str>,
+    max_states: Option<usize>,
+    max_memory: Option<usize>,
+) -> PyResult<Py<PyAny>> {
     let value = to_value(problem)?;
-    let summary = py.detach(|| scenario::plan(value)).map_err(raise)?;
+    let options = run_options(semantics, max_states, max_memory)?;
+    let summary = py
+        .detach(|| scenario::plan(value, options))
+        .map_err(raise)?;
     to_py(py, &summary)
+}
+
+/// `marmot run`'s `--semantics`, `--max-states` and `--max-memory` (MiB).
+fn run_options(
+    semantics: Option<&str>,
+    max_states: Option<usize>,
+    max_memory: Option<usize>,
+) -> PyResult<RunOptions> {
+    Ok(RunOptions {
+        semantics: semantics
+            .map(formula::semantics)
+            .transpose()
+            .map_err(raise)?,
+        max_states,
+        max_memory,
+        ..RunOptions::default()
+    })
 }
 
 /// Runs a scenario of any kind, a file path or a dict of its fields, as
 /// `marmot run` does; with `out`, writes its files there. Returns the
-/// `summary.json` content.
+/// `summary.json` content. `semantics`, `max_states` and `max_memory` are
+/// `marmot run`'s options of those names.
 #[pyfunction]
-#[pyo3(signature = (scenario, out = None))]
-fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, out: Option<PathBuf>) -> PyResult<Py<PyAny>> {
+#[pyo3(signature = (scenario, out = None, *, semantics = None, max_states = None, max_memory = None))]
+fn run(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    out: Option<PathBuf>,
+    semantics: Option<&str>,
+    max_states: Option<usize>,
+    max_memory: Option<usize>,
+) -> PyResult<Py<PyAny>> {
     let source = scenario_of(scenario)?;
+    let options = run_options(semantics, max_states, max_memory)?;
     let summary = py
-        .detach(|| scenario::run(&source, out.as_deref()))
+        .detach(|| scenario::run(&source, out.as_deref(), options))
         .map_err(raise)?;
     to_py(py, &summary)
 }
@@ -356,15 +393,19 @@ fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>, out: Option<PathBuf>) -> PyR
 /// (a CSV file of `--out` timed by its `t` column, keyed by its path without
 /// `.csv`) as a dict of column name to a NumPy `float64` array.
 #[pyfunction]
-#[pyo3(signature = (scenario, out = None))]
+#[pyo3(signature = (scenario, out = None, *, semantics = None, max_states = None, max_memory = None))]
 fn run_traces(
     py: Python<'_>,
     scenario: &Bound<'_, PyAny>,
     out: Option<PathBuf>,
+    semantics: Option<&str>,
+    max_states: Option<usize>,
+    max_memory: Option<usize>,
 ) -> PyResult<(Py<PyAny>, Py<PyDict>)> {
     let source = scenario_of(scenario)?;
+    let options = run_options(semantics, max_states, max_memory)?;
     let (summary, traces) = py
-        .detach(|| scenario::run_with_traces(&source, out.as_deref()))
+        .detach(|| scenario::run_with_traces(&source, out.as_deref(), options))
         .map_err(raise)?;
     let numpy = py.import("numpy")?;
     let all = PyDict::new(py);
@@ -407,16 +448,20 @@ fn array<'py>(
 /// (1-D), `states`, `inputs`, `errors` and the kind's own groups (2-D, one
 /// row per sample), and `columns`, each group's CSV column names.
 #[pyfunction]
-#[pyo3(signature = (scenario, out = None))]
+#[pyo3(signature = (scenario, out = None, *, semantics = None, max_states = None, max_memory = None))]
 fn run_agents(
     py: Python<'_>,
     scenario: &Bound<'_, PyAny>,
     out: Option<PathBuf>,
+    semantics: Option<&str>,
+    max_states: Option<usize>,
+    max_memory: Option<usize>,
 ) -> PyResult<(Py<PyAny>, Py<PyDict>)> {
     let source = scenario_of(scenario)?;
+    let options = run_options(semantics, max_states, max_memory)?;
     let (summary, agents) = py
         .detach(|| {
-            let (summary, traces) = scenario::run_with_traces(&source, out.as_deref())?;
+            let (summary, traces) = scenario::run_with_traces(&source, out.as_deref(), options)?;
             let kind = summary["kind"].as_str().unwrap_or_default().to_string();
             Ok::<_, Error>((summary, agents::agents(&kind, &traces)?))
         })

@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use marmot::input::log::Log;
-use marmot::input::Source;
+use marmot::input::{Located, Source};
 use marmot::report::header::Stamp;
 use marmot::report::Report;
 use marmot::scenario::RunOptions;
 use serde_json::Value;
 
+use crate::table_path::key_path;
 use crate::Error;
 
 /// Where a scenario comes from.
@@ -40,6 +41,22 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// `e` as the user can read it: an error of a table is located by the
+    /// key path of the entry (`agents[0].formula`), not by a line of the
+    /// TOML `text` the table was run as.
+    fn located(&self, e: Located, text: &str) -> Error {
+        let path = match (self, e.position) {
+            (Scenario::Table(_), Some((line, column))) => key_path(text, line, column),
+            _ => None,
+        };
+        match path {
+            Some(path) => Error(format!("{TABLE_NAME} at `{path}`: {}", e.message)),
+            None => e.into(),
+        }
+    }
+}
+
 /// `value`, an object, as TOML text (null has no TOML form).
 fn toml_text(value: &Value) -> Result<String, Error> {
     if !value.is_object() {
@@ -50,10 +67,12 @@ fn toml_text(value: &Value) -> Result<String, Error> {
     toml::to_string(value).map_err(|e| Error(format!("{TABLE_NAME}: {e}")))
 }
 
-/// Runs `scenario` as `marmot run` does and returns its `summary.json`;
-/// with `out`, writes every file `marmot run --out DIR` writes there.
-pub fn run(scenario: &Scenario, out: Option<&Path>) -> Result<Value, Error> {
-    Ok(report(scenario, out, out.is_some())?.summary)
+/// Runs `scenario` as `marmot run` does, with its `--semantics`,
+/// `--max-states` and `--max-memory` in `options` (`write_files` is set
+/// here), and returns its `summary.json`; with `out`, writes every file
+/// `marmot run --out DIR` writes there.
+pub fn run(scenario: &Scenario, out: Option<&Path>, options: RunOptions) -> Result<Value, Error> {
+    Ok(report(scenario, out, out.is_some(), options)?.summary)
 }
 
 /// A trace of a run: one CSV file of `--out` timed by a `t` column
@@ -72,8 +91,9 @@ pub struct Trace {
 pub fn run_with_traces(
     scenario: &Scenario,
     out: Option<&Path>,
+    options: RunOptions,
 ) -> Result<(Value, Vec<Trace>), Error> {
-    let report = report(scenario, out, true)?;
+    let report = report(scenario, out, true, options)?;
     let traces = report
         .files
         .iter()
@@ -92,16 +112,22 @@ pub fn run_with_traces(
     Ok((report.summary, traces))
 }
 
-/// The stamped report of `scenario`, its files rendered when `render`, and
-/// written into `out` when given.
-fn report(scenario: &Scenario, out: Option<&Path>, render: bool) -> Result<Report, Error> {
+/// The stamped report of `scenario` under `options`, its files rendered when
+/// `render`, and written into `out` when given.
+fn report(
+    scenario: &Scenario,
+    out: Option<&Path>,
+    render: bool,
+    options: RunOptions,
+) -> Result<Report, Error> {
     let started = Instant::now();
     let source = scenario.source()?;
     let options = RunOptions {
         write_files: render,
-        ..RunOptions::default()
+        ..options
     };
-    let mut report = marmot::commands::run::run_source(&source, options)?;
+    let mut report = marmot::commands::run::run_source(&source, options)
+        .map_err(|e| scenario.located(e, &source.text))?;
     report.stamp(Stamp {
         command: "run",
         wall: started.elapsed(),
@@ -112,9 +138,9 @@ fn report(scenario: &Scenario, out: Option<&Path>, render: bool) -> Result<Repor
     Ok(report)
 }
 
-/// Plans a timed-plan problem (Problem 5.1) given as the scenario's fields;
-/// `kind` may be left out.
-pub fn plan(problem: Value) -> Result<Value, Error> {
+/// Plans a timed-plan problem (Problem 5.1) given as the scenario's fields
+/// (`kind` may be left out) under `options`, as [`run`].
+pub fn plan(problem: Value, options: RunOptions) -> Result<Value, Error> {
     let mut problem = problem;
     match problem.get("kind") {
         None => {
@@ -129,7 +155,7 @@ pub fn plan(problem: Value) -> Result<Value, Error> {
             )))
         }
     }
-    run(&Scenario::Table(problem), None)
+    run(&Scenario::Table(problem), None, options)
 }
 
 #[cfg(test)]
@@ -157,7 +183,7 @@ mod tests {
 
     #[test]
     fn a_plan_has_the_header_of_a_run() {
-        let summary = plan(agent2()).expect("plans");
+        let summary = plan(agent2(), RunOptions::default()).expect("plans");
         assert_eq!(summary["command"], "run");
         assert_eq!(summary["kind"], "timed-plan");
         assert_eq!(summary["passed"], true);
@@ -171,7 +197,8 @@ mod tests {
             .map(|(_, text)| *text)
             .expect("a formation template");
         let table: Value = toml::from_str(template).expect("TOML");
-        let (summary, traces) = run_with_traces(&Scenario::Table(table), None).expect("runs");
+        let (summary, traces) =
+            run_with_traces(&Scenario::Table(table), None, RunOptions::default()).expect("runs");
         assert_eq!(summary["kind"], "formation");
         let agents = traces
             .iter()
@@ -186,11 +213,12 @@ mod tests {
     fn errors_name_the_table() {
         let mut bad = agent2();
         bad["agents"][0]["formula"] = json!("G (red ->");
-        let e = plan(bad).expect_err("bad formula");
+        let e = plan(bad, RunOptions::default()).expect_err("bad formula");
         assert!(e.0.starts_with(TABLE_NAME), "{e}");
-        let e = plan(json!({"kind": "monitor"})).expect_err("wrong kind");
+        let e = plan(json!({"kind": "monitor"}), RunOptions::default()).expect_err("wrong kind");
         assert!(e.0.contains("run() takes every kind"), "{e}");
-        let e = run(&Scenario::Table(json!([1])), None).expect_err("not a table");
+        let e = run(&Scenario::Table(json!([1])), None, RunOptions::default())
+            .expect_err("not a table");
         assert!(e.0.contains("a scenario is a table"), "{e}");
     }
 }

@@ -18,12 +18,13 @@ pub(super) struct PyNmpc {
 impl PyNmpc {
     /// The DFHOCP of `ẋ = f(x, u)` (one expression per state, as a
     /// tube-nmpc scenario's `[model] f`), built as the tube-nmpc kind builds
-    /// an agent's. Weights are a number (times I), a 1-D diagonal or a 2-D
+    /// an agent's; the inputs `u1…` are as many as `u_min` has bounds.
+    /// Weights are a number (times I), a 1-D diagonal or a 2-D
     /// matrix; `Q` and `R` are multiplied by `dt` when `integral`
     /// (`weights.integral`), `P` defaults to `Q`.
     #[new]
     #[pyo3(signature = (model, *, horizon, dt, Q, R, u_min, u_max, P = None, x_min = None,
-        x_max = None, target = None, input_reference = None, inputs = None, params = None,
+        x_max = None, target = None, input_reference = None, params = None,
         substeps = 1, integral = true, terminal_scaling = None))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
@@ -39,7 +40,6 @@ impl PyNmpc {
         x_max: Option<&Bound<'_, PyAny>>,
         target: Option<&Bound<'_, PyAny>>,
         input_reference: Option<&Bound<'_, PyAny>>,
-        inputs: Option<usize>,
         params: Option<std::collections::BTreeMap<String, f64>>,
         substeps: usize,
         integral: bool,
@@ -59,7 +59,6 @@ impl PyNmpc {
         };
         let spec = Spec {
             f: model,
-            inputs,
             params: params.unwrap_or_default().into_iter().collect(),
             horizon,
             dt,
