@@ -97,7 +97,7 @@ def test_bad_arguments_say_which(one_agent):
     with pytest.raises(marmot.MarmotError, match=r"^Nmpc: .*finite"):
         nmpc(agent, R=float("nan"))
     # The inputs are those u_min bounds: one here, so the model's u2 is unknown.
-    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: f\[1\].*u2"):
+    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: f: expression 1, column 13: `u2` does not exist: the input has 1 component"):
         nmpc(agent, u_min=[-1])
     with pytest.raises(marmot.MarmotError, match=r"^Nmpc: u_max has 2 entries, need 1"):
         marmot.Nmpc(["u1", "x1"], horizon=5, dt=0.1, Q=1, R=1, u_min=[-1], u_max=[1, 1])
