@@ -92,6 +92,59 @@ fn the_deployed_run_equals_the_in_process_run() {
         // One prediction and one position per period.
         assert_eq!(a["messages_sent"], 200, "{a}");
     }
+    check_stamps(&dir.join("agents"), &["1", "2", "3"], 100);
+}
+
+/// A stamp of an agent's trace file, nanoseconds.
+fn ns(v: &Value, key: &str) -> u64 {
+    v[key].as_u64().unwrap_or_else(|| panic!("`{key}` in {v}"))
+}
+
+/// The stamps of the agents' trace files in `dir` (`docs/runtime.md`):
+/// every period in order, entered <= ready <= published, bytes put; every
+/// prediction received after its sender published it, once, with bytes,
+/// and fewer than its sender put for that period (the position is not
+/// subscribed to).
+fn check_stamps(dir: &Path, labels: &[&str], periods: usize) {
+    let parts: Vec<Value> = labels
+        .iter()
+        .map(|l| read_json(&dir.join(format!("robot-{l}.json"))))
+        .collect();
+    let rounds: Vec<&Vec<Value>> = parts
+        .iter()
+        .map(|p| p["timing"]["rounds"].as_array().expect("timing.rounds"))
+        .collect();
+    for (label, rs) in labels.iter().zip(&rounds) {
+        assert_eq!(rs.len(), periods, "robot {label}");
+        for (k, r) in rs.iter().enumerate() {
+            assert_eq!(r["period"], k, "robot {label}");
+            let (e, y, p) = (
+                ns(r, "entered_ns"),
+                ns(r, "ready_ns"),
+                ns(r, "published_ns"),
+            );
+            assert!(0 < e && e <= y && y <= p, "robot {label}: {r}");
+            assert!(ns(r, "bytes") > 0, "robot {label}: {r}");
+        }
+    }
+    for (label, part) in labels.iter().zip(&parts) {
+        let receipts = part["timing"]["receipts"].as_array().expect("receipts");
+        assert!(!receipts.is_empty(), "robot {label} received nothing");
+        let mut seen = std::collections::BTreeSet::new();
+        for r in receipts {
+            let (j, k) = (ns(r, "from") as usize, ns(r, "period") as usize);
+            assert!(seen.insert((j, k)), "robot {label}: twice {r}");
+            let sent = &rounds[j][k];
+            assert!(
+                ns(r, "received_ns") >= ns(sent, "published_ns"),
+                "robot {label}: {r} before {sent}"
+            );
+            assert!(
+                0 < ns(r, "bytes") && ns(r, "bytes") < ns(sent, "bytes"),
+                "{r}"
+            );
+        }
+    }
 }
 
 /// The deployments of this file run one at a time: each starts three agent

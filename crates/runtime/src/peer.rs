@@ -22,6 +22,9 @@
 //!   told (the gap is seen then, not at the deadline: so the faulty run is
 //!   deterministic); a delayed one is held back that long by a timer thread
 //!   before it enters the inbox, so unequal delays reorder messages.
+//! * Stamps ([`ZenohPeer::timing`], [`crate::timing`]): each period's
+//!   entry, end of wait and publication, each prediction's arrival, in
+//!   wall-clock time, with payload bytes.
 //! * Leaving: [`ZenohPeer::finish`] waits (bounded) until every robot that
 //!   reads this one has published its last period or left, so that the
 //!   session is not closed under a trajectory still in flight.
@@ -42,6 +45,7 @@ use crate::cdr;
 use crate::error::RuntimeError;
 use crate::inbox::{Inbox, View};
 use crate::keys::{chunk, Keys};
+use crate::timing::{unix_ns, Receipt, RoundStamp, Timing};
 
 /// Who one robot is and whom it talks to.
 #[derive(Clone, Debug)]
@@ -128,6 +132,8 @@ struct Shared {
     held: BTreeMap<(Instant, usize, usize), Vec<f64>>,
     /// Set when the peer goes: the timer thread ends.
     closing: bool,
+    /// The predictions received, stamped.
+    receipts: Vec<Receipt>,
 }
 
 type Cell = Arc<(Mutex<Shared>, Condvar)>;
@@ -150,6 +156,8 @@ pub struct ZenohPeer {
     period: usize,
     late: Vec<usize>,
     traffic: Traffic,
+    /// The periods run, stamped.
+    rounds: Vec<RoundStamp>,
     session: Session,
     /// The thread releasing delayed predictions (with injected faults).
     timer: Option<std::thread::JoinHandle<()>>,
@@ -214,6 +222,7 @@ impl ZenohPeer {
                 counts: Faults::default(),
                 held: BTreeMap::new(),
                 closing: false,
+                receipts: Vec::new(),
             }),
             Condvar::new(),
         ));
@@ -276,6 +285,7 @@ impl ZenohPeer {
             period: 0,
             late: Vec::new(),
             traffic: Traffic::default(),
+            rounds: Vec::new(),
             session,
         };
         peer.await_neighbours()?;
@@ -387,6 +397,14 @@ impl ZenohPeer {
         self.traffic
     }
 
+    /// The stamps of the periods run and of the predictions received.
+    pub fn timing(&self) -> Timing {
+        Timing {
+            rounds: self.rounds.clone(),
+            receipts: lock(&self.cell).receipts.clone(),
+        }
+    }
+
     /// Closes the session (also done on drop); reports the first payload
     /// that could not be recorded.
     pub fn close(mut self) -> Result<(), RuntimeError> {
@@ -399,6 +417,9 @@ impl ZenohPeer {
     fn put(&mut self, topic: Topic, period: usize, payload: Vec<u8>) {
         self.traffic.messages += 1;
         self.traffic.bytes += payload.len() as u64;
+        if let Some(round) = self.rounds.last_mut().filter(|r| r.period == period) {
+            round.bytes += payload.len() as u64;
+        }
         if let Some(dir) = &self.settings.record {
             let path = dir.join(topic.name()).join(format!("{period:06}.cdr"));
             if let Err(e) = std::fs::write(&path, &payload) {
@@ -456,11 +477,19 @@ fn received(
     faults: Option<FaultPlan>,
     sample: &Sample,
 ) {
-    let decoded = cdr::decode_path(&sample.payload().to_bytes(), dim);
+    let received_ns = unix_ns();
+    let payload = sample.payload().to_bytes();
+    let decoded = cdr::decode_path(&payload, dim);
     let mut shared = lock(cell);
     match decoded {
         Ok((t0, positions)) => {
             let period = (t0 / step).round() as usize;
+            shared.receipts.push(Receipt {
+                from: j,
+                period,
+                received_ns,
+                bytes: payload.len() as u64,
+            });
             let p = shared.progress.entry(j).or_insert(period);
             *p = (*p).max(period);
             match faults.map(|f| f.fate(j, period)) {
@@ -534,6 +563,10 @@ impl Transport for ZenohPeer {
         let (h, dim) = (self.settings.step, self.settings.dim);
         let t0 = period as f64 * h;
         let path = cdr::encode_path(t0, h, dim, positions);
+        let published_ns = unix_ns();
+        if let Some(round) = self.rounds.last_mut().filter(|r| r.period == period) {
+            round.published_ns = published_ns;
+        }
         self.put(Topic::Prediction, period, path);
         let first = &positions[..dim.min(positions.len())];
         self.put(Topic::State, period, cdr::encode_pose(t0, first));
@@ -556,6 +589,7 @@ impl Transport for ZenohPeer {
 
 impl Rendezvous for ZenohPeer {
     fn arrive(&mut self, _agent: usize, period: usize) -> Arrival {
+        let entered_ns = unix_ns();
         let until = Instant::now() + self.settings.wait_for(period);
         let mut arrival = Arrival::Complete;
         let mut shared = lock(&self.cell);
@@ -580,6 +614,12 @@ impl Rendezvous for ZenohPeer {
             .map(|&j| (j, shared.inbox.view(j, period)))
             .collect();
         drop(shared);
+        self.rounds.push(RoundStamp {
+            period,
+            entered_ns,
+            ready_ns: unix_ns(),
+            ..RoundStamp::default()
+        });
         self.views = views;
         self.period = period;
         if arrival == Arrival::Late {

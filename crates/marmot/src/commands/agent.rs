@@ -14,7 +14,7 @@ use control::decentralized::{
     Transport,
 };
 use control::nmpc::{ConstraintId, SolveStatus};
-use runtime::{loopback_config, Faults, PeerSettings, Traffic, ZenohPeer};
+use runtime::{loopback_config, PeerSettings, Timing, ZenohPeer};
 use serde::{Deserialize, Serialize};
 
 use super::journal::{self, Writer};
@@ -51,7 +51,7 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
     let config = match &args.zenoh_config {
         Some(path) => zenoh::Config::from_file(path)
             .map_err(|e| anyhow::anyhow!("--zenoh-config {}: {e}", path.display()))?,
-        None => zenoh::Config::default(),
+        None => explicit_only()?,
     };
     let config = loopback_config(config, &args.listen, &args.connect)
         .context("--listen/--connect: Zenoh refused the endpoints")?;
@@ -118,15 +118,7 @@ pub fn run(args: &AgentArgs) -> anyhow::Result<()> {
     let (mut all_times, mut all, down) = journal::replay(&entries)?;
     all_times.extend(times);
     append(&mut all, trace);
-    let part = Part::new(
-        &args.robot,
-        all_times,
-        &all,
-        paced.peer.faults(),
-        down,
-        paced.peer.traffic(),
-        wall,
-    );
+    let part = Part::new(&args.robot, all_times, &all, &paced.peer, down, wall);
     eprintln!(
         "robot {}: done, {} late period(s), {} fallback(s), {} message(s), {} byte(s)",
         args.robot,
@@ -209,6 +201,19 @@ pub fn fault_plan(args: &FaultArgs) -> anyhow::Result<Option<FaultPlan>> {
     Ok(Some(plan))
 }
 
+/// Zenoh's default configuration with gossip off: without a
+/// `--zenoh-config`, an agent connects to the `--connect` endpoints only
+/// (gossip would connect every peer to every other one it hears of: with
+/// 50 robots, 1225 connections whose handshakes kept some robots from
+/// seeing their neighbours within the start deadline).
+fn explicit_only() -> anyhow::Result<zenoh::Config> {
+    let mut config = zenoh::Config::default();
+    config
+        .insert_json5("scouting/gossip/enabled", "false")
+        .map_err(|e| anyhow::anyhow!("Zenoh refused to turn gossip off: {e}"))?;
+    Ok(config)
+}
+
 /// The scenario's key chunk: its file stem.
 pub fn scenario_key(path: &Path) -> String {
     path.file_stem()
@@ -270,6 +275,8 @@ pub struct Part {
     pub faults: FaultsFile,
     /// What it sent.
     pub traffic: TrafficFile,
+    /// Its periods and the predictions it received, stamped (`docs/runtime.md`).
+    pub timing: Timing,
     /// Wall time from the start of period 0, seconds.
     pub wall_s: f64,
 }
@@ -289,7 +296,7 @@ pub struct Solve {
     violation: Option<f64>,
 }
 
-/// [`Faults`] in a trace file.
+/// [`runtime::Faults`] in a trace file.
 #[derive(Serialize, Deserialize)]
 pub struct FaultsFile {
     /// Periods whose deadline passed.
@@ -329,7 +336,7 @@ pub fn stale_from(&(period, neighbour, overdue, growth): &StaleFile) -> StaleRea
     }
 }
 
-/// [`Traffic`] in a trace file.
+/// [`runtime::Traffic`] in a trace file.
 #[derive(Serialize, Deserialize)]
 pub struct TrafficFile {
     /// Messages put.
@@ -343,11 +350,11 @@ impl Part {
         robot: &str,
         times: Vec<f64>,
         t: &AgentTrace,
-        faults: Faults,
+        peer: &ZenohPeer,
         down_periods: Vec<usize>,
-        traffic: Traffic,
         wall_s: f64,
     ) -> Part {
+        let (faults, traffic) = (peer.faults(), peer.traffic());
         Part {
             robot: robot.to_string(),
             times,
@@ -372,6 +379,7 @@ impl Part {
                 messages: traffic.messages,
                 bytes: traffic.bytes,
             },
+            timing: peer.timing(),
             wall_s,
         }
     }

@@ -1,7 +1,7 @@
 //! `marmot deploy SCENARIO`: one `marmot agent` process per robot of a
 //! `tube-nmpc` team on this machine, Zenoh peers on loopback ports chosen
 //! free here (agent `i` listens on its own and connects to those of the
-//! agents before it); each agent simulates its own plant and writes its part
+//! agents before it that it reads or that read it, Section 4.2.2); each agent simulates its own plant and writes its part
 //! of the run; the parts are assembled and reported as `marmot run` reports
 //! the in-process run, with the deployment's faults and traffic added
 //! under `deployment`. The agents' logs and traces stay in `DIR/agents` with
@@ -81,10 +81,46 @@ fn trace_path(dir: &Path, label: &str) -> PathBuf {
     dir.join(format!("robot-{label}.json"))
 }
 
-/// A loopback port free now.
-fn free_port() -> anyhow::Result<u16> {
-    let listener = TcpListener::bind("127.0.0.1:0").context("no free loopback port")?;
-    Ok(listener.local_addr()?.port())
+/// The loopback ports agents listen on: from here up to (not including)
+/// [`PORTS_END`], below the ranges systems hand out to outgoing
+/// connections (32768-60999 on Linux, 49152-65535 elsewhere). A port picked
+/// in those ranges can be taken by an earlier agent's outgoing connection
+/// before its own agent listens on it (seen with 50 agents).
+const PORTS_FIRST: u16 = 20_000;
+/// The end of the agents' port range.
+const PORTS_END: u16 = 32_768;
+
+/// `count` loopback ports free now, tried from an offset given by this
+/// process's id (so that two deployments at once rarely try the same ones).
+fn free_ports(count: usize) -> anyhow::Result<Vec<u16>> {
+    let span = PORTS_END - PORTS_FIRST;
+    let offset = (std::process::id() % u32::from(span)) as u16;
+    let mut ports = Vec::with_capacity(count);
+    for n in 0..span {
+        if ports.len() == count {
+            break;
+        }
+        let port = PORTS_FIRST + (offset + n) % span;
+        if TcpListener::bind(("127.0.0.1", port)).is_ok() {
+            ports.push(port);
+        }
+    }
+    if ports.len() < count {
+        bail!(
+            "only {} of the {count} loopback ports needed are free in {PORTS_FIRST}..{PORTS_END}",
+            ports.len()
+        );
+    }
+    Ok(ports)
+}
+
+/// The agents before `i` that it talks to: those it reads (`N_i`) and those
+/// that read it. Agent `i` connects to their endpoints; the later ones
+/// connect to its own.
+fn earlier_links(neighbours: &[Vec<usize>], i: usize) -> Vec<usize> {
+    (0..i)
+        .filter(|&j| neighbours[i].contains(&j) || neighbours[j].contains(&i))
+        .collect()
 }
 
 /// Deploys, runs and reports the scenario.
@@ -98,10 +134,10 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         None => std::env::temp_dir().join(format!("marmot-deploy-{}", std::process::id())),
     };
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let endpoints: Vec<String> = labels
+    let endpoints: Vec<String> = free_ports(labels.len())?
         .iter()
-        .map(|_| free_port().map(|p| format!("tcp/127.0.0.1:{p}")))
-        .collect::<anyhow::Result<_>>()?;
+        .map(|p| format!("tcp/127.0.0.1:{p}"))
+        .collect();
     let exe = std::env::current_exe().context("cannot find the marmot executable")?;
     let started = Instant::now();
     let mut agents = Agents {
@@ -116,8 +152,8 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
             .arg("--trace")
             .arg(trace_path(&dir, label))
             .args(["--deadline-ms", &args.deadline_ms.to_string()]);
-        for e in &endpoints[..i] {
-            cmd.args(["--connect", e]);
+        for j in earlier_links(opened.neighbours(), i) {
+            cmd.args(["--connect", &endpoints[j]]);
         }
         if let Some(c) = &args.zenoh_config {
             cmd.arg("--zenoh-config").arg(c);

@@ -1,0 +1,309 @@
+//! The deployment scale study (issue 13, `docs/benchmarks.md`): `marmot
+//! deploy` of tube-NMPC teams of N robots, one `marmot agent` process per
+//! robot over Zenoh on loopback, and the table of what the agents stamped
+//! (`docs/runtime.md`, stamps): per sampling period the round of the
+//! sequential priority procedure (Section 4.3.2), the latency of the
+//! predictions, and the bytes per robot per second against the bandwidth
+//! estimate of Remark 7.4.
+//!
+//! ```sh
+//! cargo bench --profile dev -p marmot --bench deploy_scale          # N = 3, 10, 50
+//! cargo bench --profile dev -p marmot --bench deploy_scale -- 20 30 # other sizes
+//! ```
+//!
+//! The teams: single integrators `ẋ = u` with the disturbance
+//! `[0.05 cos t, 0.05 sin t]`, on a square grid of spacing 2 (row by row in
+//! label order), each target the start moved by (1, 0.5): the formation
+//! translates, no paths cross, neighbours (sensing radius 3: the 8 around)
+//! stay in range, collisions avoided with bodies of radius 0.4;
+//! `h = 0.1 s`, `N = 10`, 3 s. Every process is started by `marmot deploy`
+//! and killed by it at the latest after `TIMEOUT_S`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+/// The sampling period `h`, seconds.
+const STEP: f64 = 0.1;
+/// The horizon `N` (`T = N h`).
+const HORIZON: usize = 10;
+/// The simulated time, seconds.
+const DURATION: f64 = 3.0;
+/// Grid spacing and sensing radius.
+const SPACING: f64 = 2.0;
+const SENSING: f64 = 3.0;
+/// The state's numbers (Remark 7.4 counts 12 of 4 bytes; here 2).
+const STATE_DIM: usize = 2;
+/// The deployment's time limit, seconds (`marmot deploy --timeout-s`).
+const TIMEOUT_S: u32 = 900;
+/// The periods left out of the round statistics: 0 and 1 wait for every
+/// robot's cold first solve (the start, see `PeerSettings::wait_for`).
+const WARM_UP: usize = 2;
+
+/// The grid position of robot `i` of `n`.
+fn position(i: usize, n: usize) -> (f64, f64) {
+    let width = (n as f64).sqrt().ceil() as usize;
+    let rows = n.div_ceil(width);
+    let x = (i % width) as f64 * SPACING - (width - 1) as f64 * SPACING / 2.0;
+    let y = (i / width) as f64 * SPACING - (rows - 1) as f64 * SPACING / 2.0;
+    (x, y)
+}
+
+/// The scenario of `n` robots.
+fn scenario(n: usize) -> String {
+    let width = (n as f64).sqrt().ceil();
+    let half = width * SPACING / 2.0 + 3.0;
+    let mut s = format!(
+        "kind = \"tube-nmpc\"\nname = \"deployment scale, {n} robots\"\n\
+         [simulation]\nsampling = {STEP}\nduration = {DURATION}\nhorizon = {HORIZON}\noutputs_per_period = 2\n\
+         [model]\nf = [\"u1\", \"u2\"]\nw = [\"0.05*cos(t)\", \"0.05*sin(t)\"]\n\
+         [sets]\nstate = {{ lower = [{lo}, {lo}], upper = [{half}, {half}] }}\n\
+         input = {{ lower = [-1.0, -1.0], upper = [1.0, 1.0] }}\n\
+         [tube]\ndisturbance_bound = 0.05\ngain = 1.0\n\
+         [weights]\nq = 0.5\nr = 0.5\np = 0.5\n\
+         [team]\nsensing = {SENSING}\nbody_radius = 0.4\ncollision = true\n",
+        lo = -half
+    );
+    for i in 0..n {
+        let (x, y) = position(i, n);
+        s.push_str(&format!(
+            "[[agents]]\ninitial = [{x}, {y}]\ntarget = [{}, {}]\n",
+            x + 1.0,
+            y + 0.5
+        ));
+    }
+    s
+}
+
+/// `|N_i|`: the robots within the sensing radius of robot `i` at `t = 0`.
+fn neighbour_count(i: usize, n: usize) -> usize {
+    let (xi, yi) = position(i, n);
+    (0..n)
+        .filter(|&j| j != i)
+        .filter(|&j| {
+            let (xj, yj) = position(j, n);
+            (xi - xj).hypot(yi - yj) < SENSING
+        })
+        .count()
+}
+
+/// Remark 7.4's downstream bandwidth, bytes per second: the state's
+/// numbers of 4 bytes × `|N_i|` × `T / h` × `f`.
+fn thesis_bandwidth(neighbours: usize) -> f64 {
+    (STATE_DIM * 4 * neighbours * HORIZON) as f64 / STEP
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn u64_of(v: &Value, key: &str) -> u64 {
+    v[key]
+        .as_u64()
+        .unwrap_or_else(|| panic!("`{key}` missing in {v}"))
+}
+
+/// The `q` quantile (nearest rank) of `v`, sorted here.
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1));
+    v.get(rank - 1).copied().unwrap_or(f64::NAN)
+}
+
+/// One deployment's figures.
+struct Row {
+    robots: usize,
+    periods: usize,
+    round_median_ms: f64,
+    round_max_ms: f64,
+    interval_median_ms: f64,
+    latency_median_ms: f64,
+    latency_p99_ms: f64,
+    solve_median_ms: f64,
+    down_bps: f64,
+    up_bps: f64,
+    thesis_bps: f64,
+    late: usize,
+    wall_s: f64,
+}
+
+/// Deploys `n` robots in `dir` and reads the agents' stamps back.
+fn measure(n: usize, dir: &Path) -> Row {
+    let file = dir.join(format!("scale-{n}.toml"));
+    std::fs::write(&file, scenario(n)).expect("scenario written");
+    let out = dir.join(format!("deploy-{n}"));
+    let _ = std::fs::remove_dir_all(&out);
+    let started = std::time::Instant::now();
+    let run = Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .arg("deploy")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .args(["--timeout-s", &TIMEOUT_S.to_string()])
+        .args(["--deadline-ms", "60000", "--format", "json"])
+        .output()
+        .expect("marmot deploy starts");
+    let wall_s = started.elapsed().as_secs_f64();
+    assert!(
+        run.status.success(),
+        "deploy of {n} robots failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let parts: Vec<Value> = (1..=n)
+        .map(|l| read_json(&out.join(format!("agents/robot-{l}.json"))))
+        .collect();
+    figures(n, &parts, wall_s)
+}
+
+/// Per robot, its rounds as (period → (ready, published)) in nanoseconds.
+fn rounds(part: &Value) -> Vec<(usize, u64, u64, u64)> {
+    part["timing"]["rounds"]
+        .as_array()
+        .expect("timing.rounds")
+        .iter()
+        .map(|r| {
+            (
+                u64_of(r, "period") as usize,
+                u64_of(r, "ready_ns"),
+                u64_of(r, "published_ns"),
+                u64_of(r, "bytes"),
+            )
+        })
+        .collect()
+}
+
+fn figures(n: usize, parts: &[Value], wall_s: f64) -> Row {
+    let stamps: Vec<Vec<(usize, u64, u64, u64)>> = parts.iter().map(rounds).collect();
+    let periods = stamps[0].len();
+    let ms = |ns: u64| ns as f64 / 1e6;
+    let (mut round, mut interval) = (Vec::new(), Vec::new());
+    let mut last_end = None;
+    for k in 0..periods {
+        let start = stamps.iter().map(|s| s[k].1).min().expect("robots");
+        let end = stamps.iter().map(|s| s[k].2).max().expect("robots");
+        assert!(stamps.iter().all(|s| s[k].0 == k), "period {k} missing");
+        if k >= WARM_UP {
+            round.push(ms(end.saturating_sub(start)));
+            if let Some(prev) = last_end {
+                interval.push(ms(end.saturating_sub(prev)));
+            }
+        }
+        last_end = Some(end);
+    }
+    let mut latency = Vec::new();
+    let (mut down, mut up, mut thesis) = (0.0, 0.0, 0.0);
+    let seconds = periods as f64 * STEP;
+    for (i, part) in parts.iter().enumerate() {
+        let receipts = part["timing"]["receipts"].as_array().expect("receipts");
+        let mut bytes = 0;
+        for r in receipts {
+            let (j, k) = (u64_of(r, "from") as usize, u64_of(r, "period") as usize);
+            latency.push(ms(u64_of(r, "received_ns").saturating_sub(stamps[j][k].2)));
+            bytes += u64_of(r, "bytes");
+        }
+        down += bytes as f64 / seconds;
+        up += stamps[i].iter().map(|s| s.3).sum::<u64>() as f64 / seconds;
+        thesis += thesis_bandwidth(neighbour_count(i, n));
+    }
+    let mut solves: Vec<f64> = parts
+        .iter()
+        .flat_map(|p| p["solves"].as_array().expect("solves").iter())
+        .map(|s| s["solve_time_s"].as_f64().expect("solve time") * 1e3)
+        .collect();
+    let late = parts
+        .iter()
+        .map(|p| p["faults"]["late_periods"].as_array().map_or(0, Vec::len))
+        .sum();
+    let robots = n as f64;
+    Row {
+        robots: n,
+        periods,
+        round_median_ms: quantile(&mut round.clone(), 0.5),
+        round_max_ms: quantile(&mut round, 1.0),
+        interval_median_ms: quantile(&mut interval, 0.5),
+        latency_median_ms: quantile(&mut latency.clone(), 0.5),
+        latency_p99_ms: quantile(&mut latency, 0.99),
+        solve_median_ms: quantile(&mut solves, 0.5),
+        down_bps: down / robots,
+        up_bps: up / robots,
+        thesis_bps: thesis / robots,
+        late,
+        wall_s,
+    }
+}
+
+fn print(rows: &[Row]) {
+    println!(
+        "| robots | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        println!(
+            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} |",
+            r.robots,
+            r.periods,
+            r.round_median_ms,
+            r.round_max_ms,
+            r.interval_median_ms,
+            r.latency_median_ms,
+            r.latency_p99_ms,
+            r.solve_median_ms,
+            r.down_bps,
+            r.thesis_bps,
+            r.down_bps / r.thesis_bps,
+            r.up_bps,
+            r.late,
+            r.wall_s
+        );
+    }
+    let h_ms = STEP * 1e3;
+    match rows
+        .iter()
+        .filter(|r| r.round_max_ms <= h_ms)
+        .map(|r| r.robots)
+        .max()
+    {
+        Some(n) => println!(
+            "largest team measured whose every round (periods >= {WARM_UP}) fits in h = {h_ms} ms: {n} robots"
+        ),
+        None => println!("no team measured keeps every round inside h = {h_ms} ms"),
+    }
+    println!(
+        "machine: {} logical CPU(s)",
+        std::thread::available_parallelism().map_or(0, usize::from)
+    );
+}
+
+/// The most robots of one deployment (one process each).
+const MAX_ROBOTS: usize = 200;
+
+/// The team sizes given (cargo's own `--bench` flag skipped); exits 2 on
+/// anything else than sizes from 2 to [`MAX_ROBOTS`].
+fn sizes() -> Vec<usize> {
+    let mut sizes = Vec::new();
+    for a in std::env::args().skip(1).filter(|a| !a.starts_with("--")) {
+        match a.parse::<usize>() {
+            Ok(n) if (2..=MAX_ROBOTS).contains(&n) => sizes.push(n),
+            _ => {
+                eprintln!("error: `{a}`: give team sizes from 2 to {MAX_ROBOTS} (MAX_ROBOTS)");
+                std::process::exit(2);
+            }
+        }
+    }
+    sizes
+}
+
+fn main() {
+    let sizes = sizes();
+    let sizes = if sizes.is_empty() {
+        vec![3, 10, 50]
+    } else {
+        sizes
+    };
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("deploy-scale");
+    std::fs::create_dir_all(&dir).expect("scratch directory");
+    let rows: Vec<Row> = sizes.iter().map(|&n| measure(n, &dir)).collect();
+    print(&rows);
+}
