@@ -76,16 +76,29 @@ fn scenario(n: usize) -> String {
     s
 }
 
+/// Whether robots `i` and `j` of `n` sense each other at `t = 0`.
+fn senses(i: usize, j: usize, n: usize) -> bool {
+    let ((xi, yi), (xj, yj)) = (position(i, n), position(j, n));
+    i != j && (xi - xj).hypot(yi - yj) < SENSING
+}
+
 /// `|N_i|`: the robots within the sensing radius of robot `i` at `t = 0`.
 fn neighbour_count(i: usize, n: usize) -> usize {
-    let (xi, yi) = position(i, n);
-    (0..n)
-        .filter(|&j| j != i)
-        .filter(|&j| {
-            let (xj, yj) = position(j, n);
-            (xi - xj).hypot(yi - yj) < SENSING
-        })
-        .count()
+    (0..n).filter(|&j| senses(i, j, n)).count()
+}
+
+/// The longest chain of the sequential procedure at a period: robots that
+/// must solve one after the other, each reading the previous one's
+/// trajectory of the same period (a higher-priority neighbour, Section
+/// 4.3.2).
+fn chain(n: usize) -> usize {
+    let mut depth = vec![1; n];
+    for i in 0..n {
+        for j in (0..i).filter(|&j| senses(i, j, n)) {
+            depth[i] = depth[i].max(depth[j] + 1);
+        }
+    }
+    depth.into_iter().max().unwrap_or(0)
 }
 
 /// Remark 7.4's downstream bandwidth, bytes per second: the state's
@@ -115,6 +128,7 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
 /// One deployment's figures.
 struct Row {
     robots: usize,
+    chain: usize,
     periods: usize,
     round_median_ms: f64,
     round_max_ms: f64,
@@ -219,6 +233,7 @@ fn figures(n: usize, parts: &[Value], wall_s: f64) -> Row {
     let robots = n as f64;
     Row {
         robots: n,
+        chain: chain(n),
         periods,
         round_median_ms: quantile(&mut round.clone(), 0.5),
         round_max_ms: quantile(&mut round, 1.0),
@@ -236,13 +251,14 @@ fn figures(n: usize, parts: &[Value], wall_s: f64) -> Row {
 
 fn print(rows: &[Row]) {
     println!(
-        "| robots | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) |"
+        "| robots | chain | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         println!(
-            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} |",
+            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} |",
             r.robots,
+            r.chain,
             r.periods,
             r.round_median_ms,
             r.round_max_ms,
