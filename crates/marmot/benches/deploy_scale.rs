@@ -141,6 +141,8 @@ struct Row {
     thesis_bps: f64,
     late: usize,
     wall_s: f64,
+    /// The in-process run's wall time per period.
+    in_process_ms: f64,
 }
 
 /// Deploys `n` robots in `dir` and reads the agents' stamps back.
@@ -165,10 +167,37 @@ fn measure(n: usize, dir: &Path) -> Row {
         "deploy of {n} robots failed: {}",
         String::from_utf8_lossy(&run.stderr)
     );
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(
+        summary["passed"], true,
+        "the deployed run of {n} robots failed its checks"
+    );
     let parts: Vec<Value> = (1..=n)
         .map(|l| read_json(&out.join(format!("agents/robot-{l}.json"))))
         .collect();
-    figures(n, &parts, wall_s)
+    figures(n, &parts, wall_s, in_process_ms(&file))
+}
+
+/// The peer run: the same team in one process (`marmot run`, over
+/// `InProcess`), its closed loop's wall time in milliseconds.
+fn in_process_ms(file: &Path) -> f64 {
+    let run = Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .arg("run")
+        .arg(file)
+        .args(["--format", "json"])
+        .output()
+        .expect("marmot run starts");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary: Value = serde_json::from_slice(&run.stdout).expect("a JSON summary");
+    assert_eq!(
+        summary["passed"], true,
+        "the in-process run failed its checks"
+    );
+    summary["wall_time_s"].as_f64().expect("wall_time_s") * 1e3
 }
 
 /// Per robot, its rounds as (period → (ready, published)) in nanoseconds.
@@ -188,7 +217,9 @@ fn rounds(part: &Value) -> Vec<(usize, u64, u64, u64)> {
         .collect()
 }
 
-fn figures(n: usize, parts: &[Value], wall_s: f64) -> Row {
+/// The row of `n` robots from the agents' trace files; `in_process_ms`:
+/// the in-process run's closed loop.
+fn figures(n: usize, parts: &[Value], wall_s: f64, in_process_ms: f64) -> Row {
     let stamps: Vec<Vec<(usize, u64, u64, u64)>> = parts.iter().map(rounds).collect();
     let periods = stamps[0].len();
     let ms = |ns: u64| ns as f64 / 1e6;
@@ -246,17 +277,18 @@ fn figures(n: usize, parts: &[Value], wall_s: f64) -> Row {
         thesis_bps: thesis / robots,
         late,
         wall_s,
+        in_process_ms: in_process_ms / periods as f64,
     }
 }
 
 fn print(rows: &[Row]) {
     println!(
-        "| robots | chain | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) |"
+        "| robots | chain | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) | in-process ms per period |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         println!(
-            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} |",
+            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} | {:.1} |",
             r.robots,
             r.chain,
             r.periods,
@@ -271,7 +303,8 @@ fn print(rows: &[Row]) {
             r.down_bps / r.thesis_bps,
             r.up_bps,
             r.late,
-            r.wall_s
+            r.wall_s,
+            r.in_process_ms
         );
     }
     let h_ms = STEP * 1e3;
