@@ -12,8 +12,9 @@
 //! ```
 //!
 //! The teams: single integrators `ẋ = u` with the disturbance
-//! `[0.05 cos t, 0.05 sin t]`, on a square grid of spacing 2 (row by row in
-//! label order), each target the start moved by (1, 0.5): the formation
+//! `[0.05 cos t, 0.05 sin t]`, on a square grid of spacing 2, labelled
+//! (prioritised) row by row and, a second time, by a 4-colouring of the
+//! grid (`Order`), each target the start moved by (1, 0.5): the formation
 //! translates, no paths cross, neighbours (sensing radius 3: the 8 around)
 //! stay in range, collisions avoided with bodies of radius 0.4;
 //! `h = 0.1 s`, `N = 10`, 3 s. Every process is started by `marmot deploy`
@@ -41,19 +42,52 @@ const TIMEOUT_S: u32 = 900;
 /// robot's cold first solve (the start, see `PeerSettings::wait_for`).
 const WARM_UP: usize = 2;
 
-/// The grid position of robot `i` of `n`.
-fn position(i: usize, n: usize) -> (f64, f64) {
-    let width = (n as f64).sqrt().ceil() as usize;
-    let rows = n.div_ceil(width);
-    let x = (i % width) as f64 * SPACING - (width - 1) as f64 * SPACING / 2.0;
-    let y = (i / width) as f64 * SPACING - (rows - 1) as f64 * SPACING / 2.0;
-    (x, y)
+/// The priority (label) order of the grid's robots.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Order {
+    /// Row by row: each robot reads its left and upper neighbours of the
+    /// same period, so the chain grows with the grid.
+    Rows,
+    /// By the colour `(column mod 2) + 2 (row mod 2)` of a 4-colouring of
+    /// the neighbour graph (the 8 around), then row by row: robots of one
+    /// colour never sense each other, so the chain is at most 4.
+    Colours,
 }
 
-/// The scenario of `n` robots.
-fn scenario(n: usize) -> String {
-    let width = (n as f64).sqrt().ceil();
-    let half = width * SPACING / 2.0 + 3.0;
+impl Order {
+    fn name(self) -> &'static str {
+        match self {
+            Order::Rows => "rows",
+            Order::Colours => "colours",
+        }
+    }
+}
+
+/// A generated team: its start positions in priority order, and that order.
+struct Team {
+    starts: Vec<(f64, f64)>,
+    order: Order,
+}
+
+/// The start positions of a grid of `n` robots, in priority order.
+fn grid(n: usize, order: Order) -> Vec<(f64, f64)> {
+    let width = (n as f64).sqrt().ceil() as usize;
+    let rows = n.div_ceil(width);
+    let mut cells: Vec<(usize, usize)> = (0..n).map(|i| (i % width, i / width)).collect();
+    if order == Order::Colours {
+        cells.sort_by_key(|&(c, r)| (c % 2 + 2 * (r % 2), r, c));
+    }
+    let centre = |k: usize, count: usize| (k as f64 - (count - 1) as f64 / 2.0) * SPACING;
+    cells
+        .into_iter()
+        .map(|(c, r)| (centre(c, width), centre(r, rows)))
+        .collect()
+}
+
+/// The scenario of the robots starting at `starts`.
+fn scenario(starts: &[(f64, f64)]) -> String {
+    let n = starts.len();
+    let half = (n as f64).sqrt().ceil() * SPACING / 2.0 + 3.0;
     let mut s = format!(
         "kind = \"tube-nmpc\"\nname = \"deployment scale, {n} robots\"\n\
          [simulation]\nsampling = {STEP}\nduration = {DURATION}\nhorizon = {HORIZON}\noutputs_per_period = 2\n\
@@ -65,8 +99,7 @@ fn scenario(n: usize) -> String {
          [team]\nsensing = {SENSING}\nbody_radius = 0.4\ncollision = true\n",
         lo = -half
     );
-    for i in 0..n {
-        let (x, y) = position(i, n);
+    for (x, y) in starts {
         s.push_str(&format!(
             "[[agents]]\ninitial = [{x}, {y}]\ntarget = [{}, {}]\n",
             x + 1.0,
@@ -76,25 +109,25 @@ fn scenario(n: usize) -> String {
     s
 }
 
-/// Whether robots `i` and `j` of `n` sense each other at `t = 0`.
-fn senses(i: usize, j: usize, n: usize) -> bool {
-    let ((xi, yi), (xj, yj)) = (position(i, n), position(j, n));
+/// Whether robots `i` and `j` sense each other at `t = 0`.
+fn senses(starts: &[(f64, f64)], i: usize, j: usize) -> bool {
+    let ((xi, yi), (xj, yj)) = (starts[i], starts[j]);
     i != j && (xi - xj).hypot(yi - yj) < SENSING
 }
 
 /// `|N_i|`: the robots within the sensing radius of robot `i` at `t = 0`.
-fn neighbour_count(i: usize, n: usize) -> usize {
-    (0..n).filter(|&j| senses(i, j, n)).count()
+fn neighbour_count(starts: &[(f64, f64)], i: usize) -> usize {
+    (0..starts.len()).filter(|&j| senses(starts, i, j)).count()
 }
 
 /// The longest chain of the sequential procedure at a period: robots that
 /// must solve one after the other, each reading the previous one's
 /// trajectory of the same period (a higher-priority neighbour, Section
 /// 4.3.2).
-fn chain(n: usize) -> usize {
-    let mut depth = vec![1; n];
-    for i in 0..n {
-        for j in (0..i).filter(|&j| senses(i, j, n)) {
+fn chain(starts: &[(f64, f64)]) -> usize {
+    let mut depth = vec![1; starts.len()];
+    for i in 0..starts.len() {
+        for j in (0..i).filter(|&j| senses(starts, i, j)) {
             depth[i] = depth[i].max(depth[j] + 1);
         }
     }
@@ -128,6 +161,7 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
 /// One deployment's figures.
 struct Row {
     robots: usize,
+    order: Order,
     chain: usize,
     periods: usize,
     round_median_ms: f64,
@@ -146,10 +180,11 @@ struct Row {
 }
 
 /// Deploys `n` robots in `dir` and reads the agents' stamps back.
-fn measure(n: usize, dir: &Path) -> Row {
-    let file = dir.join(format!("scale-{n}.toml"));
-    std::fs::write(&file, scenario(n)).expect("scenario written");
-    let out = dir.join(format!("deploy-{n}"));
+fn measure(n: usize, order: Order, dir: &Path) -> Row {
+    let starts = grid(n, order);
+    let file = dir.join(format!("scale-{n}-{}.toml", order.name()));
+    std::fs::write(&file, scenario(&starts)).expect("scenario written");
+    let out = dir.join(format!("deploy-{n}-{}", order.name()));
     let _ = std::fs::remove_dir_all(&out);
     let started = std::time::Instant::now();
     let run = Command::new(env!("CARGO_BIN_EXE_marmot"))
@@ -175,7 +210,8 @@ fn measure(n: usize, dir: &Path) -> Row {
     let parts: Vec<Value> = (1..=n)
         .map(|l| read_json(&out.join(format!("agents/robot-{l}.json"))))
         .collect();
-    figures(n, &parts, wall_s, in_process_ms(&file))
+    let peer = in_process_ms(&file);
+    figures(Team { starts, order }, &parts, wall_s, peer)
 }
 
 /// The peer run: the same team in one process (`marmot run`, over
@@ -219,7 +255,8 @@ fn rounds(part: &Value) -> Vec<(usize, u64, u64, u64)> {
 
 /// The row of `n` robots from the agents' trace files; `in_process_ms`:
 /// the in-process run's closed loop.
-fn figures(n: usize, parts: &[Value], wall_s: f64, in_process_ms: f64) -> Row {
+fn figures(team: Team, parts: &[Value], wall_s: f64, in_process_ms: f64) -> Row {
+    let (starts, n) = (&team.starts, team.starts.len());
     let stamps: Vec<Vec<(usize, u64, u64, u64)>> = parts.iter().map(rounds).collect();
     let periods = stamps[0].len();
     let ms = |ns: u64| ns as f64 / 1e6;
@@ -250,7 +287,7 @@ fn figures(n: usize, parts: &[Value], wall_s: f64, in_process_ms: f64) -> Row {
         }
         down += bytes as f64 / seconds;
         up += stamps[i].iter().map(|s| s.3).sum::<u64>() as f64 / seconds;
-        thesis += thesis_bandwidth(neighbour_count(i, n));
+        thesis += thesis_bandwidth(neighbour_count(starts, i));
     }
     let mut solves: Vec<f64> = parts
         .iter()
@@ -264,7 +301,8 @@ fn figures(n: usize, parts: &[Value], wall_s: f64, in_process_ms: f64) -> Row {
     let robots = n as f64;
     Row {
         robots: n,
-        chain: chain(n),
+        order: team.order,
+        chain: chain(starts),
         periods,
         round_median_ms: quantile(&mut round.clone(), 0.5),
         round_max_ms: quantile(&mut round, 1.0),
@@ -283,13 +321,14 @@ fn figures(n: usize, parts: &[Value], wall_s: f64, in_process_ms: f64) -> Row {
 
 fn print(rows: &[Row]) {
     println!(
-        "| robots | chain | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) | in-process ms per period |"
+        "| robots | order | chain | periods | round median (ms) | round max (ms) | team period median (ms) | latency median (ms) | latency p99 (ms) | solve median (ms) | received B/s per robot | Remark 7.4 B/s | ratio | sent B/s per robot | late | wall (s) | in-process ms per period |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         println!(
-            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} | {:.1} |",
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.3} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.1} | {:.1} |",
             r.robots,
+            r.order.name(),
             r.chain,
             r.periods,
             r.round_median_ms,
@@ -308,16 +347,19 @@ fn print(rows: &[Row]) {
         );
     }
     let h_ms = STEP * 1e3;
-    match rows
-        .iter()
-        .filter(|r| r.round_max_ms <= h_ms)
-        .map(|r| r.robots)
-        .max()
-    {
-        Some(n) => println!(
-            "largest team measured whose every round (periods >= {WARM_UP}) fits in h = {h_ms} ms: {n} robots"
-        ),
-        None => println!("no team measured keeps every round inside h = {h_ms} ms"),
+    for order in [Order::Rows, Order::Colours] {
+        let name = order.name();
+        match rows
+            .iter()
+            .filter(|r| r.order == order && r.round_max_ms <= h_ms)
+            .map(|r| r.robots)
+            .max()
+        {
+            Some(n) => println!(
+                "{name}: largest team measured whose every round (periods >= {WARM_UP}) fits in h = {h_ms} ms: {n} robots"
+            ),
+            None => println!("{name}: no team measured keeps every round inside h = {h_ms} ms"),
+        }
     }
     println!(
         "machine: {} logical CPU(s)",
@@ -353,6 +395,10 @@ fn main() {
     };
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("deploy-scale");
     std::fs::create_dir_all(&dir).expect("scratch directory");
-    let rows: Vec<Row> = sizes.iter().map(|&n| measure(n, &dir)).collect();
+    let rows: Vec<Row> = [Order::Rows, Order::Colours]
+        .into_iter()
+        .flat_map(|order| sizes.iter().map(move |&n| (n, order)))
+        .map(|(n, order)| measure(n, order, &dir))
+        .collect();
     print(&rows);
 }
