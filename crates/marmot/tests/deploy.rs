@@ -12,7 +12,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
-use common::{marmot, root, scratch, stderr};
+use common::{marmot, root, scratch, stderr, write};
 use serde_json::Value;
 
 const THESIS: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
@@ -534,9 +534,14 @@ fn bad_input_is_refused_with_exit_2() {
 
 /// `marmot deploy` of Section 4.4 with `args` added, into `dir`; its summary.
 fn deploy(dir: &Path, args: &[&str]) -> Value {
+    deploy_file(THESIS, dir, args)
+}
+
+/// `marmot deploy SCENARIO --out DIR ARGS` (generous deadlines), its summary.
+fn deploy_file(scenario: &str, dir: &Path, args: &[&str]) -> Value {
     let mut all = vec![
         "deploy",
-        THESIS,
+        scenario,
         "--out",
         dir.to_str().expect("utf-8"),
         "--timeout-s",
@@ -634,5 +639,50 @@ fn a_lossy_deployment_keeps_the_robots_apart_and_reports_every_fault() {
                 assert_eq!(a, b, "{name}: the delays changed the run");
             }
         }
+    }
+}
+
+/// Section 4.4's settings for two robots 4 apart, for 3 s: robot 1 senses
+/// robot 2 (radius 5), robot 2 does not sense robot 1 (radius 3).
+fn one_way_sensing(dir: &Path) -> String {
+    let thesis = std::fs::read_to_string(root().join(THESIS)).expect("the thesis scenario");
+    let (head, _) = thesis.split_once("[[agents]]").expect("agents");
+    let head = head.replace("duration = 10.0", "duration = 3.0");
+    let agents = "[[agents]]\ninitial = [-3.0, 0.0]\ntarget = [-2.5, 1.0]\nsensing = 5.0\n\n\
+                  [[agents]]\ninitial = [1.0, 0.0]\ntarget = [1.5, 1.0]\nsensing = 3.0\n";
+    write(dir, "one-way.toml", &format!("{head}{agents}"))
+}
+
+/// Reordering for real: robot 2 reads nobody, so it waits for nobody and
+/// runs ahead of robot 1, and with delays of up to 30 ms its predictions
+/// reach robot 1 out of order (in the sequential procedure between mutual
+/// neighbours a robot cannot publish `k + 1` before its reader has read
+/// `k`, so Section 4.4's team never reorders). Robot 1 counts them and still
+/// reads exactly period `k − 1` of robot 2: every trace is the run without
+/// delays, and the run keeps its constraints.
+#[test]
+fn predictions_reordered_on_the_way_are_counted_and_change_nothing() {
+    let _serial = one_at_a_time();
+    let dir = scratch("deploy-reordered");
+    let scenario = one_way_sensing(&dir);
+    let (plain, delayed) = (dir.join("plain"), dir.join("delayed"));
+    deploy_file(&scenario, &plain, &[]);
+    let summary = deploy_file(
+        &scenario,
+        &delayed,
+        &["--delay-ms", "0..30", "--fault-seed", "3"],
+    );
+    let agents = summary["deployment"]["agents"].as_array().expect("agents");
+    assert!(agents[0]["reordered"].as_u64() > Some(0), "{}", agents[0]);
+    assert_eq!(agents[1]["reordered"], 0, "robot 2 reads nobody");
+    assert_eq!(agents[0]["stale_reads"], 0, "{}", agents[0]);
+    assert_eq!(summary["passed"], Value::Bool(true));
+    for l in ["1", "2"] {
+        let name = format!("traces/agent-{l}.csv");
+        assert_eq!(
+            read_csv(&plain.join(&name)),
+            read_csv(&delayed.join(&name)),
+            "{name}: the reordering changed the run"
+        );
     }
 }
