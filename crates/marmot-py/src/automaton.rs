@@ -1,7 +1,7 @@
 //! The timed Büchi automaton of a formula (Def. 2.15), as `marmot translate`
 //! prints it: JSON, Graphviz DOT, TChecker.
 
-use marmot::commands::translate::{automaton_json, stats};
+use marmot::commands::translate::stats;
 use mitl::tba::{dot, tck};
 use mitl::{Formula, Semantics, Tba};
 use serde_json::Value;
@@ -32,8 +32,8 @@ impl Automaton {
     }
 
     /// `marmot translate --to json`: atoms, clocks, locations, edges, acceptance.
-    pub fn json(&self) -> Value {
-        automaton_json(&self.tba)
+    pub fn json(&self) -> Result<Value, Error> {
+        serde_json::to_value(&self.tba).map_err(|e| Error(e.to_string()))
     }
 
     /// Locations, edges, clocks, largest constant, acceptance sets.
@@ -51,7 +51,7 @@ mod tests {
     fn the_counts_are_those_of_the_json() {
         let f = parse("G (red -> F[0,2] green)").expect("parses");
         let a = Automaton::new(&f, Semantics::Weak).expect("translates");
-        let (json, stats) = (a.json(), a.stats());
+        let (json, stats) = (a.json().expect("writes"), a.stats());
         let len = |k: &str| json[k].as_array().map(Vec::len);
         assert_eq!(
             stats["locations"].as_u64(),

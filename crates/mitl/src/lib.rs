@@ -23,6 +23,8 @@ pub mod print;
 pub mod semantics;
 #[cfg(feature = "serde")]
 mod serde_format;
+#[cfg(feature = "serde")]
+mod serde_tba;
 pub mod tba;
 pub mod time;
 pub mod word;

@@ -214,6 +214,6 @@ pub(super) fn translate(formula: &Bound<'_, PyAny>, semantics: &str) -> PyResult
     let f = formula_of(formula)?;
     let s = formula::semantics(semantics).map_err(raise)?;
     let inner = Automaton::new(&f, s).map_err(raise)?;
-    let json = inner.json();
+    let json = inner.json().map_err(raise)?;
     Ok(PyAutomaton { inner, json })
 }
