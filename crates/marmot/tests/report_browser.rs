@@ -46,13 +46,7 @@ const ROBOT_COLOURS: [[u8; 3]; 3] = [[31, 119, 180], [255, 127, 14], [44, 160, 4
 
 #[test]
 fn the_report_renders_and_animates_in_chromium() {
-    let Some(chromium) = chromium() else {
-        let reason = "no `chromium` on PATH (apt-get install -y chromium)";
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{reason}: required under CI=true"
-        );
-        eprintln!("skipped: {reason}");
+    let Some(chromium) = chromium_or_skip() else {
         return;
     };
     let dir = scratch("report-browser");
@@ -158,6 +152,204 @@ fn the_report_renders_and_animates_in_chromium() {
     assert_eq!(tubes, json!(2), "a tube per robot");
     assert_eq!(page.eval(PREDICTED), json!([21, 21]));
     page.assert_no_errors();
+}
+
+#[test]
+fn formula_verdicts_are_marked_letter_by_letter_in_chromium() {
+    let Some(chromium) = chromium_or_skip() else {
+        return;
+    };
+    let dir = scratch("report-words");
+    let finite =
+        r#"{"prefix": [{"props": ["a"], "time": 0}, {"props": ["b"], "time": 1.5}, {"time": 3}]}"#;
+    let lasso = r#"{"prefix": [{"props": ["a"], "time": 0}], "cycle": [{"props": ["b"], "time": 1}], "period": 2}"#;
+    let browser = Browser::start(&chromium, &dir.join("profile"));
+    let mut page = browser.page();
+    let mut open = |name: &str, args: &[&str]| {
+        let out = dir.join(name);
+        let mut all = args.to_vec();
+        let out_arg = out.display().to_string();
+        all.extend(["--out", &out_arg]);
+        let o = marmot(&all);
+        assert!(o.status.code() != Some(2), "{name}: {}", stderr(&o));
+        let url = format!("file://{}", out.join("index.html").display());
+        page.call("Page.navigate", json!({ "url": url }));
+        page.wait_for("Page.loadEventFired");
+        let rows = shown_words(&mut page);
+        page.assert_no_errors();
+        let summary: Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+        )
+        .expect("summary JSON");
+        (rows, summary)
+    };
+
+    // `marmot check`: every letter of a finite word; a lasso unrolled over
+    // three periods of its cycle (its one formula's bound, 3, is inside them).
+    for (name, text, formula, letters) in [
+        ("finite", finite, "a U[0,2] b", 3),
+        ("lasso", lasso, "G F[0,3] b", 1 + 3),
+    ] {
+        let word = write(&dir, &format!("{name}.json"), text);
+        let (rows, summary) = open(name, &["check", "--formula", formula, "--word", &word]);
+        assert_eq!(rows.len(), 1, "{name}: one word");
+        let verdict = summary["verdict"].as_str().expect("verdict");
+        assert!(
+            rows[0]
+                .label
+                .contains(&format!("{formula} — {verdict} (weak)")),
+            "{name}: {}",
+            rows[0].label
+        );
+        let want = unrolled(&serde_json::from_str(text).expect("word"), letters);
+        assert_eq!(rows[0].marks(), want, "{name}: a mark per letter");
+    }
+
+    // The monitor kind: a row per check and semantics, with the verdict of
+    // summary.json; the marks are the runs' letters as the scenario's
+    // comments give them, r1 = (s0,0)(s1,1)(s0,3)... and
+    // r2 = (s0,0)(s1,1)(s2,2.5)(s1,3)(s0,5)..., over three cycles.
+    let r1 = json!({"cycle": [{"props": ["green"], "time": 0}, {"time": 1}], "period": 3});
+    let r2 = json!({"cycle": [{"props": ["green"], "time": 0}, {"time": 1}, {"time": 2.5}, {"time": 3}], "period": 5});
+    let (rows, summary) = open("monitor", &["run", "scenarios/thesis/ex2.1-wts-runs.toml"]);
+    let checks = summary["checks"].as_array().expect("checks");
+    assert_eq!(rows.len(), checks.len(), "a row per verdict");
+    assert_eq!(rows.len(), 6, "three checks, two semantics");
+    for (row, check) in rows.iter().zip(checks) {
+        let verdict = format!(
+            "{} — {} ({})",
+            check["formula"].as_str().expect("formula"),
+            check["verdict"].as_str().expect("verdict"),
+            check["semantics"].as_str().expect("semantics")
+        );
+        assert!(
+            row.label.contains(&verdict),
+            "{} lacks {verdict}",
+            row.label
+        );
+        let run = if row.label.contains("run r1") {
+            &r1
+        } else {
+            &r2
+        };
+        let cycle = run["cycle"].as_array().map_or(0, Vec::len);
+        assert_eq!(row.marks(), unrolled(run, 3 * cycle), "{}", row.label);
+    }
+
+    // The timed-plan kind: each agent's planned word and the collective
+    // word, as summary.json writes them, over at least three cycles.
+    let (rows, summary) = open(
+        "timed-plan",
+        &["run", "scenarios/thesis/ex5.1-timed-plan.toml"],
+    );
+    let words = [
+        &summary["words"]["agent1"],
+        &summary["words"]["agent2"],
+        &summary["team_word"],
+    ];
+    assert_eq!(rows.len(), words.len(), "two agents and the team");
+    for (row, word) in rows.iter().zip(words) {
+        assert!(row.label.contains("— satisfied (strict)"), "{}", row.label);
+        let len = |k: &str| word[k].as_array().map_or(0, Vec::len);
+        let marks = row.marks();
+        assert!(
+            marks.len() >= len("prefix") + 3 * len("cycle"),
+            "{}: {}",
+            row.label,
+            marks.len()
+        );
+        assert_eq!(marks, unrolled(word, marks.len()), "{}", row.label);
+    }
+}
+
+/// A row of the page's timed words: its label and its marks' tooltips.
+struct WordRow {
+    label: String,
+    titles: Vec<String>,
+    xs: Vec<f64>,
+}
+
+impl WordRow {
+    /// The marks as `(τ, σ)`, read back from their tooltips `t = τ: {σ}`,
+    /// after checking that they are drawn left to right in time order.
+    fn marks(&self) -> Vec<(f64, Vec<String>)> {
+        assert!(
+            self.xs.windows(2).all(|w| w[0] < w[1]),
+            "{}: marks in time order",
+            self.label
+        );
+        self.titles
+            .iter()
+            .map(|t| {
+                let (time, props) = t
+                    .strip_prefix("t = ")
+                    .and_then(|r| r.split_once(": {"))
+                    .unwrap_or_else(|| panic!("mark title {t}"));
+                let props = props.trim_end_matches('}');
+                let props = props
+                    .split(", ")
+                    .filter(|p| !p.is_empty())
+                    .map(String::from);
+                (time.parse().expect("time"), props.collect())
+            })
+            .collect()
+    }
+}
+
+/// The rows of timed words the page drew.
+fn shown_words(page: &mut Page) -> Vec<WordRow> {
+    let rows = page.eval(
+        "[...document.querySelectorAll('#words g.word')].map(g => [\
+           g.querySelector('text.verdict').textContent, \
+           [...g.querySelectorAll('line.letter')].map(m => [m.querySelector('title').textContent, Number(m.getAttribute('x1'))])])",
+    );
+    rows.as_array()
+        .expect("rows")
+        .iter()
+        .map(|r| {
+            let marks = r[1].as_array().expect("marks");
+            WordRow {
+                label: r[0].as_str().expect("label").to_string(),
+                titles: marks
+                    .iter()
+                    .map(|m| m[0].as_str().expect("title").to_string())
+                    .collect(),
+                xs: marks.iter().map(|m| m[1].as_f64().expect("x")).collect(),
+            }
+        })
+        .collect()
+}
+
+/// The first `n` letters of a word in the documented word format (times as
+/// numbers or decimal strings): the prefix, then the cycle shifted by
+/// whole periods.
+fn unrolled(word: &Value, n: usize) -> Vec<(f64, Vec<String>)> {
+    let time = |v: &Value| {
+        v.as_f64()
+            .or_else(|| v.as_str().and_then(|s| s.parse().ok()))
+            .expect("a time")
+    };
+    let letter = |l: &Value, shift: f64| {
+        let props = l["props"].as_array().map_or_else(Vec::new, |p| {
+            p.iter()
+                .map(|x| x.as_str().expect("prop").to_string())
+                .collect()
+        });
+        (time(&l["time"]) + shift, props)
+    };
+    let none = Vec::new();
+    let prefix = word["prefix"].as_array().unwrap_or(&none);
+    let cycle = word["cycle"].as_array().unwrap_or(&none);
+    let period = word.get("period").map_or(0.0, time);
+    let mut out: Vec<_> = prefix.iter().map(|l| letter(l, 0.0)).collect();
+    for k in 0.. {
+        if out.len() >= n || cycle.is_empty() {
+            break;
+        }
+        out.extend(cycle.iter().map(|l| letter(l, k as f64 * period)));
+    }
+    out.truncate(n);
+    out
 }
 
 /// The number of points of each robot's predicted trajectory on the map
@@ -299,6 +491,21 @@ fn every_kind_and_command_writes_its_page() {
         assert!(code != 2, "{name}: {}", stderr(&o));
         check_page(&out, code, *animated);
     }
+}
+
+/// `chromium` on `PATH`; without it `None`, the reason printed, and a
+/// failure under `CI=true`.
+fn chromium_or_skip() -> Option<PathBuf> {
+    let found = chromium();
+    if found.is_none() {
+        let reason = "no `chromium` on PATH (apt-get install -y chromium)";
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "{reason}: required under CI=true"
+        );
+        eprintln!("skipped: {reason}");
+    }
+    found
 }
 
 /// `chromium` on `PATH`.

@@ -1,7 +1,8 @@
 //! `marmot check`: one formula against one timed word, WTS run, or log
 //! (CSV or MCAP, with propositions defined by predicates,
 //! [`crate::input::log`]); with `--out DIR`, `word.svg` shows when each
-//! atom of the formula holds on it.
+//! atom of the formula holds on it, and `index.html` the word's letters,
+//! one mark each, with the verdict.
 
 use mitl::{TimedWord, Verdict};
 use serde_json::json;
@@ -15,7 +16,7 @@ use crate::input::wts_file::RawWts;
 use crate::input::Source;
 use crate::report::header::InputFile;
 use crate::report::junit::Case;
-use crate::report::word_timeline::word_timeline;
+use crate::report::word_timeline::{word_timeline, Word};
 use crate::report::{Answer, OutputFile, Report};
 
 /// Checks `--formula` on `--word` or on `--wts` + `--run`.
@@ -49,7 +50,13 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<Report> {
         "{verdict}: {formula} on {target} ({kind} word, {} semantics)",
         args.semantics
     );
+    let verdict_words = format!("{} ({})", verdict.name(), args.semantics);
     let mut report = Report::new(answer, summary, text);
+    if args.output.out.is_some() {
+        report
+            .words
+            .extend(Word::new(&target, &word, &formula, &verdict_words));
+    }
     report.files = files;
     report.facts.inputs.push(input);
     report.facts.use_semantics(args.semantics);

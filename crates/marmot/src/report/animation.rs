@@ -2,19 +2,18 @@
 //! at a bounded number of instants, with their balls (body radius) or tubes
 //! (the ball of radius `r` around the nominal state, (4.11)), predicted
 //! trajectories where the run records them, the regions, and the links
-//! between neighbours; and below it the timed words (Def. 2.10) the
-//! formulas were checked on, one mark per letter, with their verdicts.
+//! between neighbours. The timed words the formulas were checked on are
+//! drawn below it, their marks under the same time cursor
+//! ([`super::word_timeline::Word`]).
 //!
 //! The data go into the page as JSON; the page's script draws them. A kind
 //! builds an [`Animation`] with [`Animation::sampled`], which shows at
 //! most [`MAX_FRAMES`] frames whatever the length of the run, and keeps
 //! every sample for the log (`run.mcap`, [`super::mcap`]).
 
-use mitl::{Formula, TimedWord};
 use serde::Serialize;
 
 use super::plane::agent_colour;
-use super::word_timeline;
 
 /// The most frames an animation holds: a few per second of playback over
 /// a minute is plenty, and it bounds the page's size on long runs.
@@ -36,8 +35,6 @@ pub struct Animation {
     pub recorded: Vec<Frame>,
     /// How many samples the run had (frames were picked among them).
     pub samples: usize,
-    /// The timed words checked, with their verdicts.
-    pub words: Vec<Word>,
 }
 
 /// A region: a disc (a RoI, (7.1)) or a box (a workspace, a state set).
@@ -115,55 +112,6 @@ pub struct Frame {
     pub links: Vec<[usize; 2]>,
 }
 
-/// A timed word with the verdict of a formula on it.
-#[derive(Clone, Debug, Serialize)]
-pub struct Word {
-    /// Whose word: a robot's name, or the word's.
-    pub name: String,
-    /// The formula, as written.
-    pub formula: String,
-    /// Its verdict on the word (`satisfied`, `violated`, `inconclusive`...).
-    pub verdict: String,
-    /// The letters shown, in time order: one mark each.
-    pub letters: Vec<WordLetter>,
-    /// The end of the shown span.
-    pub end: f64,
-    /// Letters past the first `word_timeline::MAX_LETTERS` were left out.
-    pub truncated: bool,
-}
-
-/// One position of a timed word.
-#[derive(Clone, Debug, Serialize)]
-pub struct WordLetter {
-    /// `τ(l)`.
-    pub t: f64,
-    /// `σ(l)`: the propositions that hold.
-    pub props: Vec<String>,
-}
-
-impl Word {
-    /// The letters of `word` that the timeline figure of `formula` shows
-    /// (`word_timeline::shown`); `None` when it shows none.
-    pub fn new(name: &str, word: &TimedWord, formula: &Formula, verdict: &str) -> Option<Word> {
-        let (letters, end) = word_timeline::shown(word, &[formula])?;
-        Some(Word {
-            name: name.to_string(),
-            formula: formula.to_string(),
-            verdict: verdict.to_string(),
-            letters: letters
-                .iter()
-                .take(word_timeline::MAX_LETTERS)
-                .map(|l| WordLetter {
-                    t: l.time.to_f64(),
-                    props: l.props.iter().cloned().collect(),
-                })
-                .collect(),
-            end: end.to_f64(),
-            truncated: letters.len() > word_timeline::MAX_LETTERS,
-        })
-    }
-}
-
 impl Animation {
     /// An animation of a run of `samples` samples, asking `frame` for each:
     /// all are recorded, the at most [`MAX_FRAMES`] shown are evenly
@@ -183,17 +131,16 @@ impl Animation {
             frames: picked(samples).map(|k| recorded[k].clone()).collect(),
             recorded,
             samples,
-            words: Vec::new(),
         }
     }
+}
 
-    /// The animation as JSON that can sit inside a `<script>` element
-    /// (`</` written `<\/`).
-    pub fn to_script_json(&self) -> String {
-        serde_json::to_string(self)
-            .unwrap_or_else(|_| "null".into())
-            .replace("</", "<\\/")
-    }
+/// `value` as JSON that can sit inside a `<script>` element (`</`
+/// written `<\/`).
+pub fn script_json(value: &impl Serialize) -> String {
+    serde_json::to_string(value)
+        .unwrap_or_else(|_| "null".into())
+        .replace("</", "<\\/")
 }
 
 /// The sample indices shown of `samples`: all when at most [`MAX_FRAMES`],
@@ -248,7 +195,7 @@ mod tests {
         assert_eq!(a.frames.last().map(|f| f.t), Some(9_999.0));
         let times: Vec<f64> = a.recorded.iter().map(|f| f.t).collect();
         assert_eq!(times, (0..10_000).map(f64::from).collect::<Vec<_>>());
-        assert!(!a.to_script_json().contains("recorded"), "not on the page");
+        assert!(!script_json(&a).contains("recorded"), "not on the page");
     }
 
     #[test]
@@ -267,7 +214,7 @@ mod tests {
             Frame::default()
         });
         a.robots.push(Robot::new(0, "</script><b>", 0.1));
-        let json = a.to_script_json();
+        let json = script_json(&a);
         assert!(
             !json.contains("</") && json.contains("<\\/script>"),
             "{json}"

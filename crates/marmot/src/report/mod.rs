@@ -25,6 +25,7 @@ use figure::{Figure, FigureError, Timeline};
 use header::{Facts, Stamp};
 use junit::Case;
 use plane::Plane;
+use word_timeline::Word;
 
 /// How results are printed on standard output.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -122,6 +123,9 @@ pub struct Report {
     pub files: Vec<OutputFile>,
     /// The run in the plane, animated on `index.html` (kinds that move robots).
     pub animation: Option<Animation>,
+    /// The timed words the formulas were checked on, with their verdicts:
+    /// one mark per letter on `index.html`, under the animation's cursor.
+    pub words: Vec<Word>,
     /// What the summary's header says besides the answer.
     pub facts: Facts,
     /// The checked formulas, guarantees and constraint families, for `--junit`.
@@ -134,7 +138,7 @@ pub struct Report {
 }
 
 impl Report {
-    /// A report with no files, animation, facts or cases yet.
+    /// A report with no files, animation, words, facts or cases yet.
     pub fn new(answer: Answer, summary: Value, text: String) -> Report {
         Report {
             answer,
@@ -142,6 +146,7 @@ impl Report {
             text,
             files: Vec::new(),
             animation: None,
+            words: Vec::new(),
             facts: Facts::default(),
             cases: Vec::new(),
             warnings: Vec::new(),

@@ -1,11 +1,9 @@
-// The report's animation: draws the run embedded as JSON in #animation-data
-// (see report/animation.rs for its shape) with a time slider and play/pause.
+// The report's script: draws the timed words embedded as JSON in
+// #words-data (report/word_timeline.rs's Word), one mark per letter, and
+// the run embedded in #animation-data (report/animation.rs) with a time
+// slider and play/pause, its time cursor on the words too.
 (function () {
   'use strict';
-  const data = document.getElementById('animation-data');
-  if (!data) return;
-  const A = JSON.parse(data.textContent);
-  if (!A || A.frames.length === 0) return;
   const NS = 'http://www.w3.org/2000/svg';
   const node = (tag, attrs, parent) => {
     const e = document.createElementNS(NS, tag);
@@ -19,6 +17,39 @@
     if (parent) parent.appendChild(e);
     return e;
   };
+  const parsed = (id) => {
+    const e = document.getElementById(id);
+    return e ? JSON.parse(e.textContent) : null;
+  };
+  const words = parsed('words-data') || [];
+  const A = parsed('animation-data');
+  const animated = A && A.frames.length > 0;
+
+  // The timed words: one row each, one mark per letter, over the span of
+  // the words and of the run.
+  const starts = words.map((w) => (w.letters.length ? w.letters[0].t : w.end));
+  const t0 = Math.min(...starts, ...(animated ? [A.frames[0].t] : []));
+  const t1 = Math.max(...words.map((w) => w.end), ...(animated ? [A.frames[A.frames.length - 1].t] : []));
+  const W = 1000, left = 10, right = 990, row = 46;
+  const tx = (t) => left + (t1 > t0 ? (t - t0) / (t1 - t0) : 0) * (right - left);
+  let cursor = null;
+  if (words.length > 0) {
+    const strip = node('svg', { class: 'words', id: 'words', viewBox: `0 0 ${W} ${row * words.length + 20}` }, document.getElementById('word-strip'));
+    words.forEach((w, i) => {
+      const y = row * i + 34;
+      const g = node('g', { class: 'word' }, strip);
+      const label = node('text', { x: left, y: y - 14, 'font-size': 13, fill: '#222', class: 'verdict' }, g);
+      label.textContent = `${w.name}: ${w.formula} — ${w.verdict}` + (w.truncated ? ' (first letters only)' : '');
+      node('line', { x1: tx(w.letters.length ? w.letters[0].t : w.end), x2: tx(w.end), y1: y, y2: y, stroke: '#999' }, g);
+      for (const l of w.letters) {
+        const m = node('line', { class: 'letter', x1: tx(l.t), x2: tx(l.t), y1: y - 6, y2: y + 6, stroke: l.props.length ? '#1f77b4' : '#999', 'stroke-width': 2 }, g);
+        node('title', {}, m).textContent = `t = ${l.t}: {${l.props.join(', ')}}`;
+      }
+    });
+    if (animated) cursor = node('line', { y1: 0, y2: row * words.length + 20, stroke: '#d62728', 'stroke-width': 1.5 }, strip);
+  }
+  if (!animated) return;
+
   const [[x0, x1], [y0, y1]] = A.view;
   const size = Math.max(x1 - x0, y1 - y0);
   const flip = (y) => y0 + y1 - y;
@@ -72,28 +103,6 @@
     const item = html('span', {}, legend);
     html('span', { class: 'swatch', style: 'background:' + r.colour }, item);
     item.appendChild(document.createTextNode(r.name + (r.tube ? ' (dashed: tube)' : '')));
-  }
-
-  // The timed words: one row each, one mark per letter, a cursor at the time.
-  const words = A.words || [];
-  const t0 = A.frames[0].t;
-  const t1 = Math.max(A.frames[A.frames.length - 1].t, ...words.map((w) => w.end));
-  const W = 1000, left = 10, right = 990, row = 46;
-  const tx = (t) => left + (t1 > t0 ? (t - t0) / (t1 - t0) : 0) * (right - left);
-  let cursor = null;
-  if (words.length > 0) {
-    const strip = node('svg', { class: 'words', id: 'words', viewBox: `0 0 ${W} ${row * words.length + 20}` }, player);
-    words.forEach((w, i) => {
-      const y = row * i + 34;
-      const label = node('text', { x: left, y: y - 14, 'font-size': 13, fill: '#222' }, strip);
-      label.textContent = `${w.name}: ${w.formula} — ${w.verdict}` + (w.truncated ? ' (first letters only)' : '');
-      node('line', { x1: tx(t0), x2: tx(w.end), y1: y, y2: y, stroke: '#999' }, strip);
-      for (const l of w.letters) {
-        const m = node('line', { x1: tx(l.t), x2: tx(l.t), y1: y - 6, y2: y + 6, stroke: l.props.length ? '#1f77b4' : '#999', 'stroke-width': 2 }, strip);
-        node('title', {}, m).textContent = `t = ${l.t}: {${l.props.join(', ')}}`;
-      }
-    });
-    cursor = node('line', { y1: 0, y2: row * words.length + 20, stroke: '#d62728', 'stroke-width': 1.5 }, strip);
   }
 
   // Enough decimals that consecutive frames show different times (runs

@@ -1,8 +1,9 @@
 //! `index.html`: the report as one self-contained page, written into every
 //! `--out DIR`. It shows, in order: the scenario's name and description,
 //! the verdict, the data notes, the animation of the run (kinds that move
-//! robots: [`super::animation`]), the summary as tables, every figure
-//! inline, and links to the other files. It needs no network: the figures
+//! robots: [`super::animation`]), the timed words checked, one mark per
+//! letter ([`super::word_timeline::Word`]), the summary as tables, every
+//! figure inline, and links to the other files. It needs no network: the figures
 //! are inline SVG, the animation's data inline JSON, its script and style
 //! inline too.
 //!
@@ -13,6 +14,7 @@ use std::fmt::Write as _;
 
 use serde_json::{Map, Value};
 
+use super::animation::script_json;
 use super::{Answer, Report};
 
 /// The most rows a table prints; the rest is in `summary.json`.
@@ -50,7 +52,15 @@ pub fn page(report: &Report) -> String {
             html,
             "<section id=\"animation\">\n<h2>The run</h2>\n<div id=\"player\"></div>\n\
              <script type=\"application/json\" id=\"animation-data\">{}</script>\n</section>\n",
-            a.to_script_json()
+            script_json(a)
+        );
+    }
+    if !report.words.is_empty() {
+        let _ = write!(
+            html,
+            "<section id=\"timed-words\">\n<h2>Timed words</h2>\n<div id=\"word-strip\"></div>\n\
+             <script type=\"application/json\" id=\"words-data\">{}</script>\n</section>\n",
+            script_json(&report.words)
         );
     }
     summary(&mut html, s);

@@ -1,5 +1,8 @@
 //! The timeline of a timed word (Def. 2.10): when each atom of the formulas
-//! checked on it holds. `marmot check` and the monitor kind write it.
+//! checked on it holds. `marmot check`, the monitor and the timed-plan
+//! kinds write it as a figure; every kind that checks formulas puts its
+//! words on the report page too, one mark per letter with the formula's
+//! verdict ([`Word`]).
 //!
 //! MITL's pointwise semantics (Def. 2.14) looks at a word only at its letters'
 //! instants. To make those visible, letter `l`'s propositions are drawn over
@@ -11,13 +14,14 @@
 use std::collections::BTreeSet;
 
 use mitl::{Formula, Letter, Time, TimedWord, Upper};
+use serde::Serialize;
 
 use super::figure::Timeline;
 
 /// How many repetitions of a cycle are drawn at least.
 const PERIODS: u64 = 3;
 /// The most letters drawn: more would not be told apart on 900 px anyway.
-pub(super) const MAX_LETTERS: usize = 1000;
+const MAX_LETTERS: usize = 1000;
 
 /// The timeline of `word` with a row per atom of `formulas`.
 ///
@@ -60,7 +64,7 @@ pub fn word_timeline(title: &str, word: &TimedWord, formulas: &[&Formula]) -> Op
 /// The letters drawn, and the time the drawing ends: a finite word's last
 /// letter, or the first letter of a lasso past the horizon. The report
 /// page's word marks are these letters too.
-pub(super) fn shown(word: &TimedWord, formulas: &[&Formula]) -> Option<(Vec<Letter>, Time)> {
+fn shown(word: &TimedWord, formulas: &[&Formula]) -> Option<(Vec<Letter>, Time)> {
     let Some(cycle) = word.cycle() else {
         let end = word.prefix().last()?.time;
         return Some((word.prefix().to_vec(), end));
@@ -111,6 +115,55 @@ fn holds(atom: &str, letters: &[Letter], end: Time) -> Vec<(f64, f64)> {
         }
     }
     out
+}
+
+/// A timed word with the verdict of a formula on it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Word {
+    /// Whose word: a robot's name, or the word's.
+    pub name: String,
+    /// The formula, as written.
+    pub formula: String,
+    /// Its verdict on the word (`satisfied`, `violated`, `inconclusive`...).
+    pub verdict: String,
+    /// The letters shown, in time order: one mark each.
+    pub letters: Vec<WordLetter>,
+    /// The end of the shown span.
+    pub end: f64,
+    /// Letters past the first `MAX_LETTERS` were left out.
+    pub truncated: bool,
+}
+
+/// One position of a timed word.
+#[derive(Clone, Debug, Serialize)]
+pub struct WordLetter {
+    /// `τ(l)`.
+    pub t: f64,
+    /// `σ(l)`: the propositions that hold.
+    pub props: Vec<String>,
+}
+
+impl Word {
+    /// The letters of `word` that the timeline figure of `formula` shows
+    /// (`shown`); `None` when it shows none.
+    pub fn new(name: &str, word: &TimedWord, formula: &Formula, verdict: &str) -> Option<Word> {
+        let (letters, end) = shown(word, &[formula])?;
+        Some(Word {
+            name: name.to_string(),
+            formula: formula.to_string(),
+            verdict: verdict.to_string(),
+            letters: letters
+                .iter()
+                .take(MAX_LETTERS)
+                .map(|l| WordLetter {
+                    t: l.time.to_f64(),
+                    props: l.props.iter().cloned().collect(),
+                })
+                .collect(),
+            end: end.to_f64(),
+            truncated: letters.len() > MAX_LETTERS,
+        })
+    }
 }
 
 #[cfg(test)]

@@ -20,7 +20,8 @@
 //! ```
 //!
 //! With `--out DIR`, each word or run checked gets `figures/<target>.svg`: a
-//! timeline of the atoms of the formulas checked on it.
+//! timeline of the atoms of the formulas checked on it; `index.html` shows
+//! every check's word, one mark per letter, with its verdict.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -37,7 +38,7 @@ use crate::input::formula_text::parse_formula_in;
 use crate::input::wts_file::RawWts;
 use crate::input::{Located, Source};
 use crate::report::junit::Case;
-use crate::report::word_timeline::word_timeline;
+use crate::report::word_timeline::{word_timeline, Word};
 use crate::report::{Answer, OutputFile, Report};
 
 #[derive(Deserialize)]
@@ -178,6 +179,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let mut report = report(source, &raw, &checks, &rows);
     if options.write_files {
         report.files = figures(&checks).map_err(|e| source.error(e.to_string()))?;
+        report.words = rows.iter().filter_map(Row::word).collect();
     }
     Ok(report)
 }
@@ -341,6 +343,18 @@ struct Row<'a> {
 impl Row<'_> {
     fn unexpected(&self) -> bool {
         self.expected.is_some_and(|e| e != self.verdict)
+    }
+
+    /// The checked word's letters with this row's verdict, for the page.
+    fn word(&self) -> Option<Word> {
+        let c = self.check;
+        let verdict = format!("{} ({})", self.verdict.name(), self.semantics.name());
+        Word::new(
+            &format!("{}, {}", c.name, c.target),
+            &c.word,
+            &c.formula,
+            &verdict,
+        )
     }
 }
 

@@ -1,13 +1,14 @@
 //! The report page's animation of the closed loop (6.2) under the
 //! synthesised runs (Sec. 6.6): the region of interest with its labelled
-//! regions, each agent's position, the links of the coupling graph, and
-//! below them each agent's service word read off its continuous trajectory
-//! with the monitor's verdict on its task.
+//! regions, each agent's position, the links of the coupling graph; and
+//! each agent's service word read off its continuous trajectory with the
+//! monitor's verdict on its task, drawn below them.
 
 use abstraction::Coupling;
 
 use super::Outcome;
-use crate::report::animation::{Animation, Frame, Region, Robot, Shape, Word};
+use crate::report::animation::{Animation, Frame, Region, Robot, Shape};
+use crate::report::word_timeline::Word;
 
 /// The closed loop's animation; `None` without a closed loop or when
 /// positions are not planar.
@@ -48,7 +49,7 @@ pub(super) fn animation(o: &Outcome<'_>) -> Option<Animation> {
         .iter()
         .map(|&(i, j)| [i, j])
         .collect();
-    let mut animation = Animation::sampled(
+    Some(Animation::sampled(
         [[roi.lo()[0], roi.hi()[0]], [roi.lo()[1], roi.hi()[1]]],
         regions,
         robots,
@@ -61,13 +62,20 @@ pub(super) fn animation(o: &Outcome<'_>) -> Option<Animation> {
             links: links.clone(),
             ..Frame::default()
         },
-    );
-    // `synthesis::verify` let the run through: every agent's task holds on
-    // its service word (the summary's `verification.monitor`).
-    for (i, (word, f)) in lp.service_words.iter().zip(&o.built.formulas).enumerate() {
-        animation
-            .words
-            .extend(Word::new(&format!("agent {}", i + 1), word, f, "satisfied"));
-    }
-    Some(animation)
+    ))
+}
+
+/// Each agent's service word read off the closed loop with its task's
+/// verdict: `synthesis::verify` let the run through, so every task holds on
+/// its word (the summary's `verification.monitor`).
+pub(super) fn words(o: &Outcome<'_>) -> Vec<Word> {
+    let Some(lp) = o.closed_loop.as_ref() else {
+        return Vec::new();
+    };
+    lp.service_words
+        .iter()
+        .zip(&o.built.formulas)
+        .enumerate()
+        .filter_map(|(i, (word, f))| Word::new(&format!("agent {}", i + 1), word, f, "satisfied"))
+        .collect()
 }

@@ -137,6 +137,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     if options.write_files {
         report.files = figures::files(&outcome).map_err(|e| source.error(e.to_string()))?;
         report.animation = animation::animation(&outcome);
+        report.words = animation::words(&outcome);
     }
     Ok(report)
 }

@@ -27,7 +27,7 @@ use navigation::pipeline::Outcome;
 use navigation::timed_run::{observed_run, ObservedRun};
 use navigation::{Execution, Team};
 
-pub(super) use self::animation::animation;
+pub(super) use self::animation::{animation, words};
 use self::timeline::Relaxed;
 use crate::report::figure::FigureError;
 use crate::report::OutputFile;

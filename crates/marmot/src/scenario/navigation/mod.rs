@@ -97,6 +97,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
         report.files =
             figures::files(&built.team, &outcome).map_err(|e| source.error(e.to_string()))?;
         report.animation = figures::animation(&built.team, &outcome, &settings.execution.tubes);
+        report.words = figures::words(&built.team, &outcome);
     } else if !options.quiet {
         eprintln!(
             "hint: figures and traces: add --out DIR (index.html, workspace.svg, inputs-*.svg, timeline-*.svg, CSV)"

@@ -87,6 +87,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     if let (true, Outcome::Satisfiable(plan, _)) = (options.write_files, &outcome) {
         report.files =
             summary::timelines(&problem, plan).map_err(|e| source.error(e.to_string()))?;
+        report.words = summary::words(&problem, plan);
     }
     if options.write_files && raw.tck {
         let exports = tck_exports(&problem, &settings).map_err(|e| located(source, &spans, e))?;

@@ -1,5 +1,6 @@
 //! The report of a timed-plan run: text, summary.json, and timelines of
-//! each agent's planned word and of the collective word.
+//! each agent's planned word and of the collective word, which the page
+//! shows letter by letter too.
 
 use std::time::Duration;
 
@@ -12,7 +13,7 @@ use crate::input::word_file::word_to_json;
 use crate::input::Source;
 use crate::report::figure::FigureError;
 use crate::report::junit::Case;
-use crate::report::word_timeline::word_timeline;
+use crate::report::word_timeline::{word_timeline, Word};
 use crate::report::{Answer, OutputFile, Report};
 
 /// The report of `outcome`.
@@ -231,6 +232,30 @@ pub fn timelines(problem: &Problem, plan: &Plan) -> Result<Vec<OutputFile>, Figu
         files.push(OutputFile::timeline("figures/team.svg", &t)?);
     }
     Ok(files)
+}
+
+/// Each agent's planned word with its task, and the collective word with
+/// the team's, each with the monitor's verdict on it (Problem 5.1), for
+/// the page.
+pub fn words(problem: &Problem, plan: &Plan) -> Vec<Word> {
+    let agents = problem
+        .agents
+        .iter()
+        .zip(&plan.words)
+        .map(|(a, w)| (format!("agent {}", a.name), w, &a.formula));
+    let team = problem
+        .team
+        .iter()
+        .map(|f| ("collective word".to_string(), &plan.team_word, f));
+    agents
+        .chain(team)
+        .filter_map(|(name, word, f)| {
+            let verdict = mitl::check(f, word, problem.semantics)
+                .map_or_else(|e| format!("not checked: {e}"), |v| v.name().to_string());
+            let verdict = format!("{verdict} ({})", problem.semantics.name());
+            Word::new(&name, word, f, &verdict)
+        })
+        .collect()
 }
 
 fn safe(name: &str) -> String {

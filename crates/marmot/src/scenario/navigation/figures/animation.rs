@@ -4,14 +4,15 @@
 //! last sampling instant (the DFHOCP's (7.8) `N + 1` positions, Sec. 7.3.3),
 //! with a tube its ball of radius `r` around the nominal position (4.11),
 //! links to the robots within its sensing radius `𝔡_i` (its neighbours
-//! `N_i`, (7.3)), and below them the executed run's timed word (Def. 7.1)
-//! with the verdict of `φ_i` (and of `φ̄_i`).
+//! `N_i`, (7.3)); and the executed run's timed word (Def. 7.1) with the
+//! verdict of `φ_i` (and of `φ̄_i`), drawn below them.
 
 use dynamics::Model;
 use navigation::pipeline::Outcome;
 use navigation::{Execution, RobotId, Team, Tube};
 
-use crate::report::animation::{links_within, Animation, Frame, Region, Robot, Shape, Word};
+use crate::report::animation::{links_within, Animation, Frame, Region, Robot, Shape};
+use crate::report::word_timeline::Word;
 
 /// The animation of `outcome`'s final execution; `None` unless the
 /// workspace is planar.
@@ -64,7 +65,7 @@ pub(in crate::scenario::navigation) fn animation<M: Model>(
         let state = execution.robots.get(id.0)?.nominal_states.get(k)?;
         Some(plane(id, state))
     };
-    let mut animation = Animation::sampled(
+    let animation = Animation::sampled(
         [[lo[0], hi[0]], [lo[1], hi[1]]],
         regions,
         robots,
@@ -97,9 +98,19 @@ pub(in crate::scenario::navigation) fn animation<M: Model>(
             }
         },
     );
+    Some(animation)
+}
+
+/// The executed run's timed word of each robot (Def. 7.1) with the verdict
+/// of `φ_i`, and of `φ̄_i` when it was relaxed.
+pub(in crate::scenario::navigation) fn words<M: Model>(
+    team: &Team<M>,
+    outcome: &Outcome,
+) -> Vec<Word> {
+    let mut words = Vec::new();
     for task in &outcome.verification.tasks {
         let robot = team.robot(task.robot);
-        animation.words.extend(Word::new(
+        words.extend(Word::new(
             &robot.name,
             &task.run.word,
             &robot.formula,
@@ -107,12 +118,10 @@ pub(in crate::scenario::navigation) fn animation<M: Model>(
         ));
         if let Some((relaxed, verdict)) = &task.relaxed {
             let name = format!("{} (relaxed)", robot.name);
-            animation
-                .words
-                .extend(Word::new(&name, &task.run.word, relaxed, verdict.name()));
+            words.extend(Word::new(&name, &task.run.word, relaxed, verdict.name()));
         }
     }
-    Some(animation)
+    words
 }
 
 /// The tube radius of robot `id`, when its class has a tube and its trace
