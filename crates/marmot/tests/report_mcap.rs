@@ -56,7 +56,8 @@ for path in sys.argv[1:]:
             elif schema.name == "foxglove.SceneUpdate":
                 t["values"].append(sorted(e.id for e in m.entities))
             elif schema.name == "foxglove.PosesInFrame":
-                t["values"].append(len(m.poses))
+                first = m.poses[0].position if m.poses else None
+                t["values"].append([len(m.poses), first and first.x, first and first.y, message.log_time])
         stats = reader.get_summary().statistics
         out[path] = {"topics": topics, "message_count": stats.message_count}
 print(json.dumps(out))
@@ -121,12 +122,91 @@ fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
             assert_eq!(predicted["schema"], "foxglove.PosesInFrame");
             assert_eq!(predicted["count"], topics["/tf"]["count"], "{scenario}");
             let sizes = predicted["values"].as_array().expect("poses");
-            assert!(sizes.iter().all(|n| n == 21), "{scenario}");
+            assert!(sizes.iter().all(|n| n[0] == 21), "{scenario}");
             check_poses(
                 scenario,
                 &traces[trajectories.trim_end_matches(".csv")],
                 topics,
             );
+        }
+        if scenario.contains("tube-nmpc") {
+            check_tube_nmpc(dir, &traces, topics);
+        }
+    }
+}
+
+/// tube-nmpc: per agent, the nominal trajectory it predicted at each
+/// period (`N + 1` positions, the first its nominal state `x̄(t_k)` as its
+/// CSV trace gives it at `t_k`), and the error columns `e = x − x̄` of its
+/// plot topic.
+fn check_tube_nmpc(
+    dir: &Path,
+    traces: &BTreeMap<String, Csv>,
+    topics: &serde_json::Map<String, Value>,
+) {
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary JSON");
+    let sim = &summary["simulation"];
+    let periods = sim["periods"].as_u64().expect("periods");
+    let steps = sim["horizon_steps"].as_u64().expect("horizon steps");
+    let h = sim["sampling"].as_f64().expect("sampling");
+    let agents = summary["agents"].as_array().expect("agents");
+    for agent in agents {
+        let label = agent["label"].as_str().expect("label");
+        let what = format!("tube-nmpc agent {label}");
+        let predicted = &topics[&format!("/agent_{label}/predicted")];
+        assert_eq!(predicted["schema"], "foxglove.PosesInFrame", "{what}");
+        assert_eq!(
+            predicted["count"].as_u64(),
+            Some(periods),
+            "{what}: one per period"
+        );
+        let csv = &traces[&format!("traces/agent-{label}")];
+        let column = |c: &str| csv.header.iter().position(|h| h == c).expect(c);
+        let (xb1, xb2) = (column("xbar1"), column("xbar2"));
+        for (k, m) in predicted["values"]
+            .as_array()
+            .expect("values")
+            .iter()
+            .enumerate()
+        {
+            let t_k = k as f64 * h;
+            assert_eq!(m[0].as_u64(), Some(steps + 1), "{what}: N + 1 positions");
+            assert_eq!(
+                m[3].as_f64(),
+                Some((t_k * 1e9).round()),
+                "{what}: logged at t_k"
+            );
+            let row = csv
+                .rows
+                .iter()
+                .find(|r| (r[0] - t_k).abs() < 1e-9)
+                .unwrap_or_else(|| panic!("{what}: no sample at t = {t_k}"));
+            let first = (m[1].as_f64().expect("x"), m[2].as_f64().expect("y"));
+            assert!(
+                (first.0 - row[xb1]).abs() < 1e-9 && (first.1 - row[xb2]).abs() < 1e-9,
+                "{what}, period {k}: starts at {first:?}, nominal state ({}, {})",
+                row[xb1],
+                row[xb2]
+            );
+        }
+        let plot = topics[&format!("/traces/agent-{label}")]["values"]
+            .as_array()
+            .expect("plot messages");
+        let n = csv.header.iter().filter(|c| c.starts_with("xbar")).count();
+        assert!(n >= 2, "{what}: {n} state components");
+        for m in plot {
+            for c in 1..=n {
+                let get = |k: String| m[&k].as_f64().unwrap_or_else(|| panic!("{what}: {k}"));
+                let e = get(format!("e{c}"));
+                let x_minus_xbar = get(format!("x{c}")) - get(format!("xbar{c}"));
+                assert!(
+                    (e - x_minus_xbar).abs() <= 1e-12 * x_minus_xbar.abs().max(1.0),
+                    "{what}: e{c}"
+                );
+            }
         }
     }
 }

@@ -149,7 +149,9 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         let _ = std::fs::remove_dir_all(&dir);
     }
     let trace = assemble(&opened, &parts)?;
-    let mut report = opened.report(&source, &trace, wall, args.output.out.is_some())?;
+    // The agents' parts carry no predicted trajectories: the page and
+    // run.mcap show none for a deployment.
+    let mut report = opened.report(&source, &trace, &[], wall, args.output.out.is_some())?;
     report.summary["deployment"] = deployment_json(&args.scenario, &parts, &endpoints);
     report.summary["deployment"]["injected"] = faults.map_or(
         serde_json::Value::Null,

@@ -106,7 +106,9 @@ pub struct Frame {
     pub positions: Vec<[f64; 2]>,
     /// Each robot's nominal position (the tube's centre); empty without tubes.
     pub nominal: Vec<[f64; 2]>,
-    /// Each robot's predicted trajectory; empty when the run records none.
+    /// Each robot's predicted trajectory, where this sample has one (empty
+    /// when the run records none, or records them at sampling instants
+    /// only: a shown frame then holds the latest, [`Animation::sampled`]).
     pub predicted: Vec<Vec<[f64; 2]>>,
     /// Pairs of robots linked as neighbours at this instant.
     pub links: Vec<[usize; 2]>,
@@ -115,7 +117,8 @@ pub struct Frame {
 impl Animation {
     /// An animation of a run of `samples` samples, asking `frame` for each:
     /// all are recorded, the at most [`MAX_FRAMES`] shown are evenly
-    /// spaced, the first and the last among them.
+    /// spaced, the first and the last among them, each with the latest
+    /// predicted trajectories recorded up to it.
     pub fn sampled(
         view: [[f64; 2]; 2],
         regions: Vec<Region>,
@@ -128,11 +131,43 @@ impl Animation {
             view,
             regions,
             robots,
-            frames: picked(samples).map(|k| recorded[k].clone()).collect(),
+            frames: shown(&recorded),
             recorded,
             samples,
         }
     }
+}
+
+/// The frames shown of `recorded` ([`picked`]), each robot's predicted
+/// trajectory the latest one recorded up to the frame: a prediction made at
+/// a sampling instant holds until the next one, whichever samples are shown.
+fn shown(recorded: &[Frame]) -> Vec<Frame> {
+    let mut picks = picked(recorded.len()).peekable();
+    let mut latest: Vec<Option<usize>> = Vec::new();
+    let mut frames = Vec::new();
+    for (k, f) in recorded.iter().enumerate() {
+        if latest.len() < f.predicted.len() {
+            latest.resize(f.predicted.len(), None);
+        }
+        for (i, path) in f.predicted.iter().enumerate() {
+            if !path.is_empty() {
+                latest[i] = Some(k);
+            }
+        }
+        if picks.peek() == Some(&k) {
+            picks.next();
+            let predicted = latest
+                .iter()
+                .enumerate()
+                .map(|(i, j)| j.map_or_else(Vec::new, |j| recorded[j].predicted[i].clone()))
+                .collect();
+            frames.push(Frame {
+                predicted,
+                ..f.clone()
+            });
+        }
+    }
+    frames
 }
 
 /// `value` as JSON that can sit inside a `<script>` element (`</`
@@ -196,6 +231,24 @@ mod tests {
         let times: Vec<f64> = a.recorded.iter().map(|f| f.t).collect();
         assert_eq!(times, (0..10_000).map(f64::from).collect::<Vec<_>>());
         assert!(!script_json(&a).contains("recorded"), "not on the page");
+    }
+
+    #[test]
+    fn a_shown_frame_holds_the_latest_prediction_recorded() {
+        let a = Animation::sampled([[0.0, 1.0]; 2], Vec::new(), Vec::new(), 1_000, |k| Frame {
+            t: k as f64,
+            predicted: if k % 7 == 0 {
+                vec![vec![[k as f64, 0.0]]]
+            } else {
+                vec![Vec::new()]
+            },
+            ..Frame::default()
+        });
+        for f in &a.frames {
+            let made = (f.t as usize / 7 * 7) as f64;
+            assert_eq!(f.predicted, [vec![[made, 0.0]]], "t = {}", f.t);
+        }
+        assert_eq!(a.recorded[1].predicted, [Vec::<[f64; 2]>::new()]);
     }
 
     #[test]

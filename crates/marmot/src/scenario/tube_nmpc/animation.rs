@@ -1,7 +1,9 @@
 //! The report page's animation of the run (Chapter 4): each agent's real
 //! position with its body, the tube — the ball of radius `r` around the
 //! nominal position that the real state stays in (4.11) — its target, the
-//! state set `W`, and the links to its neighbours `N_i` (Sec. 4.2).
+//! state set `W`, the links to its neighbours `N_i` (Sec. 4.2), and the
+//! trajectory it predicted at each sampling instant: the positions of its
+//! nominal state over the horizon (4.17), as it published them.
 
 use super::figures::{plane, view};
 use super::outcome::Outcome;
@@ -67,9 +69,29 @@ impl Outcome<'_> {
                     .iter()
                     .map(|a| at(&a.nominal[k]))
                     .collect(),
-                predicted: Vec::new(),
+                predicted: self.predicted_at(k),
                 links: links.clone(),
             },
         )
+    }
+
+    /// Each agent's predicted trajectory in the plane at sample `k` when it
+    /// is a sampling instant `t_j` (sample `j · outputs_per_period`) with
+    /// a recorded prediction; empty otherwise (the page holds the latest).
+    fn predicted_at(&self, k: usize) -> Vec<Vec<[f64; 2]>> {
+        let outputs = self.scenario.settings.outputs_per_period.max(1);
+        if !k.is_multiple_of(outputs) {
+            return Vec::new();
+        }
+        let p = self.scenario.roster.position.len().max(1);
+        let plane = |row: &[f64]| [row[0], row[row.len().min(2) - 1]];
+        self.predicted
+            .iter()
+            .map(|periods| {
+                periods
+                    .get(k / outputs)
+                    .map_or_else(Vec::new, |flat| flat.chunks_exact(p).map(plane).collect())
+            })
+            .collect()
     }
 }

@@ -335,6 +335,7 @@ impl Outcome<'_> {
         header.extend((1..=m).map(|c| format!("u{c}")));
         header.extend((1..=m).map(|c| format!("ubar{c}")));
         header.extend((1..=n).map(|c| format!("w{c}")));
+        header.extend((1..=n).map(|c| format!("e{c}")));
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         let rows = (0..self.trace.times.len()).map(|k| {
             let mut row = vec![self.trace.times[k]];
@@ -347,6 +348,8 @@ impl Outcome<'_> {
             ] {
                 row.extend(v.iter().copied());
             }
+            // The deviation from the nominal state that the tube bounds (4.11).
+            row.extend(a.states[k].iter().zip(&a.nominal[k]).map(|(x, xb)| x - xb));
             row
         });
         OutputFile::csv(
