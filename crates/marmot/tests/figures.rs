@@ -131,3 +131,201 @@ fn the_tube_nmpc_workspace_draws_bodies_as_circles() {
         .collect();
     assert_eq!(colours.len(), 3, "{colours:?}");
 }
+
+#[test]
+fn every_plane_figure_has_one_scale_on_both_axes() {
+    // The maps of the kinds that move in the plane: Chapter 4's tubes and
+    // workspace, Chapter 6's cells, reachable set and runs, Section 7.4's
+    // workspaces. Each axis's scale is read off its tick labels (the data
+    // value written at a pixel position), not from the code that drew it.
+    let runs = [
+        (
+            "scale-ch4",
+            "scenarios/thesis/ch4-tube-nmpc.toml",
+            &[
+                "figures/fig4.8-workspace.svg",
+                "figures/fig4.3-tube-agent-1.svg",
+                "figures/fig4.3-tube-agent-2.svg",
+                "figures/fig4.3-tube-agent-3.svg",
+            ][..],
+        ),
+        (
+            "scale-ch6",
+            "scenarios/thesis/ch6-five-agents.toml",
+            &[
+                "figures/cells.svg",
+                "figures/reachable.svg",
+                "figures/runs.svg",
+            ][..],
+        ),
+        (
+            "scale-ch7",
+            "scenarios/thesis/ch7-nexus.toml",
+            &[
+                "workspace.svg",
+                "workspace-robot1.svg",
+                "workspace-robot2.svg",
+                "workspace-robot3.svg",
+            ][..],
+        ),
+    ];
+    for (name, scenario, planes) in runs {
+        let (_, out) = run_into(name, scenario);
+        // Every figure with axes named x and y is one of the maps listed.
+        for path in svgs_under(&out) {
+            let text = svg(&path);
+            let rel = path
+                .strip_prefix(&out)
+                .expect("under out")
+                .display()
+                .to_string();
+            let titled = |t: &str| texts(&text).iter().any(|l| l.content == t);
+            if titled("x") && titled("y") {
+                assert!(
+                    planes.contains(&rel.as_str()),
+                    "{scenario}: {rel} is a map not listed"
+                );
+            }
+        }
+        for plane in planes {
+            let text = svg(&out.join(plane));
+            let (sx, sy, span) = scales(&text);
+            let what = format!("{scenario}: {plane}");
+            assert!(sy < 0.0, "{what}: y grows upwards ({sy} px per unit)");
+            let tolerance = 2.0 / span;
+            assert!(
+                (sx - sy.abs()).abs() <= tolerance * sx,
+                "{what}: {sx:.3} px per unit on x, {:.3} on y",
+                sy.abs()
+            );
+        }
+    }
+}
+
+/// A `<text>` element: its anchor point, anchor, rotation, content.
+struct Label {
+    x: f64,
+    y: f64,
+    anchor: String,
+    rotated: bool,
+    content: String,
+}
+
+fn texts(svg: &str) -> Vec<Label> {
+    svg.split("<text ")
+        .skip(1)
+        .filter_map(|t| {
+            let (attributes, rest) = t.split_once('>')?;
+            let content = rest.split("</text>").next()?.trim().to_string();
+            let attribute = |name: &str| {
+                attributes
+                    .split(&format!(" {name}=\""))
+                    .nth(1)
+                    .or_else(|| attributes.strip_prefix(&format!("{name}=\"")))
+                    .and_then(|v| v.split('"').next())
+                    .map(String::from)
+            };
+            Some(Label {
+                x: attribute("x")?.parse().ok()?,
+                y: attribute("y")?.parse().ok()?,
+                anchor: attribute("text-anchor").unwrap_or_default(),
+                rotated: attribute("transform").is_some(),
+                content,
+            })
+        })
+        .collect()
+}
+
+/// Pixels per data unit along x and along y (negative: up), from the
+/// outermost tick labels of the bottom row (centred numbers) and of the left
+/// column (right-aligned numbers), and the smaller span in pixels between
+/// them. The ticks must lie inside the view box.
+fn scales(svg: &str) -> (f64, f64, f64) {
+    let view: Vec<f64> = svg
+        .split("viewBox=\"")
+        .nth(1)
+        .and_then(|v| v.split('"').next())
+        .expect("a view box")
+        .split_whitespace()
+        .map(|v| v.parse().expect("number"))
+        .collect();
+    let labels = texts(svg);
+    let numbers = |anchor: &str| -> Vec<(&Label, f64)> {
+        labels
+            .iter()
+            .filter(|l| l.anchor == anchor && !l.rotated)
+            .filter_map(|l| Some((l, l.content.parse::<f64>().ok()?)))
+            .collect()
+    };
+    let bottom = numbers("middle")
+        .iter()
+        .map(|(l, _)| l.y)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let left = numbers("end")
+        .iter()
+        .map(|(l, _)| l.x)
+        .fold(f64::INFINITY, f64::min);
+    let x_ticks: Vec<(f64, f64)> = numbers("middle")
+        .into_iter()
+        .filter(|(l, _)| l.y == bottom)
+        .map(|(l, v)| (l.x, v))
+        .collect();
+    let y_ticks: Vec<(f64, f64)> = numbers("end")
+        .into_iter()
+        .filter(|(l, _)| l.x == left)
+        .map(|(l, v)| (l.y, v))
+        .collect();
+    let slope = |ticks: &[(f64, f64)], axis: &str| {
+        assert!(ticks.len() >= 2, "{axis}: {} tick labels", ticks.len());
+        let (lo, hi) = (
+            ticks
+                .iter()
+                .copied()
+                .fold((f64::INFINITY, f64::INFINITY), |a, t| {
+                    if t.1 < a.1 {
+                        t
+                    } else {
+                        a
+                    }
+                }),
+            ticks
+                .iter()
+                .copied()
+                .fold((f64::NEG_INFINITY, f64::NEG_INFINITY), |a, t| {
+                    if t.1 > a.1 {
+                        t
+                    } else {
+                        a
+                    }
+                }),
+        );
+        for &(px, _) in ticks {
+            let inside = if axis == "x" {
+                view[0] <= px && px <= view[0] + view[2]
+            } else {
+                view[1] <= px && px <= view[1] + view[3]
+            };
+            assert!(inside, "{axis} tick at {px} outside the view box {view:?}");
+        }
+        ((hi.0 - lo.0) / (hi.1 - lo.1), (hi.0 - lo.0).abs())
+    };
+    let (sx, wx) = slope(&x_ticks, "x");
+    let (sy, wy) = slope(&y_ticks, "y");
+    (sx, sy, wx.min(wy))
+}
+
+fn svgs_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut pending = vec![dir.to_path_buf()];
+    let mut out = Vec::new();
+    while let Some(d) = pending.pop() {
+        for e in std::fs::read_dir(&d).expect("dir") {
+            let p = e.expect("entry").path();
+            if p.is_dir() {
+                pending.push(p);
+            } else if p.extension().is_some_and(|x| x == "svg") {
+                out.push(p);
+            }
+        }
+    }
+    out
+}

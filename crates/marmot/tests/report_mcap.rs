@@ -53,6 +53,11 @@ for path in sys.argv[1:]:
                 t["values"].append([m.pose.position.x, m.pose.position.y])
             elif schema.name == "foxglove.FrameTransforms":
                 t["values"].append(len(m.transforms))
+            elif schema.name == "foxglove.SceneUpdate" and channel.topic == "/scene/regions":
+                t["values"].append({e.id: {
+                    "discs": [[c.pose.position.x, c.pose.position.y, c.size.x] for c in e.cylinders],
+                    "outlines": [[[p.x, p.y] for p in l.points] for l in e.lines],
+                } for e in m.entities})
             elif schema.name == "foxglove.SceneUpdate":
                 t["values"].append(sorted(e.id for e in m.entities))
             elif schema.name == "foxglove.PosesInFrame":
@@ -129,9 +134,89 @@ fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
                 topics,
             );
         }
+        check_regions(scenario, &read_summary(dir), topics);
         if scenario.contains("tube-nmpc") {
             check_tube_nmpc(dir, &traces, topics);
         }
+    }
+}
+
+fn read_summary(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"))
+        .expect("summary JSON")
+}
+
+/// `/scene/regions`: one message at the first sample, an entity per region
+/// of the run as `summary.json` describes it: Section 7.4's workspace as an
+/// outline of its corners and each RoI as a disc of its centre and
+/// diameter; Chapter 4's state set `W`; Chapter 6's region of interest and
+/// its labelled regions; none for the formation (bodies in space).
+fn check_regions(scenario: &str, summary: &Value, topics: &serde_json::Map<String, Value>) {
+    let t = &topics["/scene/regions"];
+    assert_eq!(t["schema"], "foxglove.SceneUpdate", "{scenario}");
+    assert_eq!(t["count"], 1, "{scenario}: once");
+    assert_eq!(
+        t["first"], topics["/tf"]["first"],
+        "{scenario}: at the first sample"
+    );
+    let entities = t["values"][0].as_object().expect("entities");
+    let corners = |b: &Value| {
+        let (lo, hi) = (&b["lower"], &b["upper"]);
+        serde_json::json!([
+            [lo[0], lo[1]],
+            [hi[0], lo[1]],
+            [hi[0], hi[1]],
+            [lo[0], hi[1]]
+        ])
+    };
+    let kind = summary["kind"].as_str().expect("kind");
+    match kind {
+        "navigation" => {
+            let ws = &summary["workspace"];
+            let rois = ws["rois"].as_array().expect("rois");
+            assert_eq!(entities.len(), 1 + rois.len(), "{scenario}: W and the RoIs");
+            assert_eq!(
+                entities["region/0"]["outlines"][0],
+                corners(ws),
+                "{scenario}: W"
+            );
+            for roi in rois {
+                let name = roi["name"].as_str().expect("name");
+                let disc = &entities[&format!("region/{name}")]["discs"][0];
+                let c = &roi["centre"];
+                let d = 2.0 * roi["radius"].as_f64().expect("radius");
+                assert_eq!(
+                    disc,
+                    &serde_json::json!([c[0], c[1], d]),
+                    "{scenario}: {name}"
+                );
+            }
+        }
+        "tube-nmpc" => {
+            assert_eq!(entities.len(), 1, "{scenario}: W");
+            let w = &entities["region/W"]["outlines"][0];
+            assert_eq!(
+                w,
+                &corners(&summary["tube_design"]["state_set"]),
+                "{scenario}: W"
+            );
+        }
+        "coupled-abstraction" => {
+            let regions = summary["cells"]["regions"].as_u64().expect("regions") as usize;
+            assert_eq!(
+                entities.len(),
+                1 + regions,
+                "{scenario}: the RoI and its regions"
+            );
+            for (id, e) in entities {
+                assert_eq!(
+                    e["outlines"][0].as_array().map(Vec::len),
+                    Some(4),
+                    "{scenario}: {id}"
+                );
+            }
+        }
+        _ => assert!(entities.is_empty(), "{scenario}: {kind} has no regions"),
     }
 }
 
@@ -144,10 +229,7 @@ fn check_tube_nmpc(
     traces: &BTreeMap<String, Csv>,
     topics: &serde_json::Map<String, Value>,
 ) {
-    let summary: Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"),
-    )
-    .expect("summary JSON");
+    let summary = read_summary(dir);
     let sim = &summary["simulation"];
     let periods = sim["periods"].as_u64().expect("periods");
     let steps = sim["horizon_steps"].as_u64().expect("horizon steps");

@@ -294,6 +294,159 @@ fn junit_of_check_is_one_case_failed_by_a_violation() {
     );
 }
 
+/// `marmot run SCENARIO --junit --out`: the JUnit cases as
+/// `(class, name, failed)` and `summary.json`.
+fn junit_run(
+    dir: &std::path::Path,
+    name: &str,
+    scenario: &str,
+) -> (Vec<(String, String, bool)>, Value) {
+    let xml = dir.join(format!("{name}.xml"));
+    let out = dir.join(name);
+    let o = marmot(&[
+        "run",
+        scenario,
+        "--quiet",
+        "--junit",
+        xml.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{name}: {}",
+        stderr(&o)
+    );
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    let cases: Vec<_> = junit_cases(&xml)
+        .into_iter()
+        .map(|(class, name, failure)| (class, name, failure.is_some()))
+        .collect();
+    let names: BTreeSet<_> = cases.iter().map(|(c, n, _)| (c, n)).collect();
+    assert_eq!(names.len(), cases.len(), "{name}: case names are unique");
+    let failed = cases.iter().any(|c| c.2);
+    assert_eq!(
+        failed,
+        summary["passed"] == false,
+        "{name}: a failure iff not passed"
+    );
+    (cases, summary)
+}
+
+/// How many cases of `class` there are, and how many failed.
+fn in_class(cases: &[(String, String, bool)], class: &str) -> (usize, usize) {
+    let of: Vec<_> = cases.iter().filter(|c| c.0 == class).collect();
+    (of.len(), of.iter().filter(|c| c.2).count())
+}
+
+#[test]
+fn junit_of_every_other_kind_has_its_families_and_the_failures_of_summary_json() {
+    let dir = scratch("junit-kinds");
+
+    // tube-nmpc: per agent the six constraint families of Problem 4.1 and
+    // the tube, failed exactly where summary.json counts violations.
+    let (cases, s) = junit_run(&dir, "tube-nmpc", "scenarios/thesis/ch4-tube-nmpc.toml");
+    let agents = s["agents"].as_array().expect("agents");
+    assert_eq!(cases.len(), 6 * agents.len());
+    for a in agents {
+        let label = a["label"].as_str().expect("label");
+        for (class, key) in [
+            ("state set", "state"),
+            ("velocity set", "velocity"),
+            ("input set", "input"),
+            ("connectivity", "connectivity"),
+            ("collision", "collision"),
+            ("tube", "tube"),
+        ] {
+            let case = cases
+                .iter()
+                .find(|c| c.0 == class && c.1 == format!("robot {label}"))
+                .unwrap_or_else(|| panic!("no case {class} for robot {label}"));
+            let violated = a["violations"][key].as_u64().expect("count") > 0;
+            assert_eq!(case.2, violated, "{class}, robot {label}");
+        }
+    }
+
+    // formation: the guarantees of Theorem 3.1 and the simulation's end.
+    let (cases, s) = junit_run(&dir, "formation", "scenarios/thesis/ch3-formation.toml");
+    let v = &s["violations"];
+    let count = |k: &str| v[k].as_u64().expect(k) as usize;
+    assert_eq!(
+        in_class(&cases, "envelopes").1,
+        usize::from(count("distance_envelope") > 0)
+            + usize::from(count("orientation_envelope") > 0)
+    );
+    assert_eq!(in_class(&cases, "envelopes").0, 2);
+    assert_eq!(
+        in_class(&cases, "constraints"),
+        (
+            2,
+            usize::from(count("collision_connectivity") > 0) + usize::from(count("unbounded") > 0)
+        )
+    );
+    assert_eq!(
+        in_class(&cases, "simulation"),
+        (1, usize::from(!s["stopped"].is_null()))
+    );
+    assert_eq!(cases.len(), 5);
+
+    // coupled-abstraction: the synthesis, then each agent's task.
+    let (cases, s) = junit_run(&dir, "coupled", "scenarios/thesis/ch6-five-agents.toml");
+    let agents = s["agents"].as_u64().expect("agents") as usize;
+    let no_runs = s["synthesis"]["runs"].is_null();
+    assert_eq!(in_class(&cases, "synthesis"), (1, usize::from(no_runs)));
+    assert_eq!(
+        in_class(&cases, "tasks"),
+        (agents, if no_runs { agents } else { 0 })
+    );
+    assert_eq!(cases.len(), 1 + agents);
+
+    // navigation: per robot its plan and four check families, per pair of
+    // robots its collisions; failed iff the final check found failures.
+    let (cases, s) = junit_run(&dir, "navigation", "scenarios/thesis/ch7-nexus.toml");
+    let robots = s["plans"].as_array().expect("plans").len();
+    let pairs = s["verification"]["pairs"].as_array().expect("pairs").len();
+    for class in ["planning", "tasks", "regions", "inputs", "workspace"] {
+        assert_eq!(in_class(&cases, class).0, robots, "{class}");
+    }
+    assert_eq!(in_class(&cases, "collisions").0, pairs);
+    assert_eq!(cases.len(), 5 * robots + pairs);
+    let found = s["verification"]["failures"].as_array().expect("failures");
+    assert_eq!(cases.iter().any(|c| c.2), !found.is_empty());
+
+    // timed-plan: each agent's task and the team's, all met by a plan or all
+    // failed without one; Example 5.1 has none under the weak semantics.
+    let text = std::fs::read_to_string(root().join("scenarios/thesis/ex5.1-timed-plan.toml"))
+        .expect("scenario");
+    let weak = text.replacen("\nsemantics = \"strict\"\n", "\nsemantics = \"weak\"\n", 1);
+    assert_ne!(weak, text);
+    let weak = write(&dir, "weak.toml", &weak);
+    for (name, scenario) in [
+        ("timed-plan", "scenarios/thesis/ex5.1-timed-plan.toml"),
+        ("timed-plan-weak", weak.as_str()),
+    ] {
+        let (cases, s) = junit_run(&dir, name, scenario);
+        let tasks =
+            s["agents"].as_array().expect("agents").len() + usize::from(!s["team"].is_null());
+        let failed = if s["status"] == "satisfiable" {
+            0
+        } else {
+            tasks
+        };
+        assert_eq!(in_class(&cases, "tasks"), (tasks, failed), "{name}");
+        assert_eq!(cases.len(), tasks, "{name}");
+        if name.ends_with("weak") {
+            assert_eq!(
+                s["status"], "unsatisfiable",
+                "the weak semantics has no plan"
+            );
+        }
+    }
+}
+
 #[test]
 fn long_runs_report_progress_on_stderr_unless_quiet() {
     let scenario = "scenarios/thesis/ch3-formation.toml";
