@@ -172,6 +172,55 @@ fn a_schema_rejects_a_summary_that_lost_a_header_key() {
     assert!(caught.is_err(), "the schema must require exit_code");
 }
 
+#[test]
+fn the_tube_nmpc_schema_holds_every_key_with_its_type() {
+    let s = run_json(
+        &[
+            "run",
+            "scenarios/thesis/ch4-tube-nmpc.toml",
+            "--quiet",
+            "--format",
+            "json",
+        ],
+        0,
+    );
+    assert_matches_schema(&s);
+    let broken = |what: &str, edit: &dyn Fn(&mut Value)| {
+        let mut t = s.clone();
+        edit(&mut t);
+        let caught = std::panic::catch_unwind(|| assert_matches_schema(&t));
+        assert!(caught.is_err(), "the schema must refuse {what}");
+    };
+    broken("a lost solver status", &|t| {
+        t["solver"]["statuses"]
+            .as_object_mut()
+            .expect("statuses")
+            .remove("converged");
+    });
+    broken("a radius as text", &|t| {
+        t["agents"][0]["tube_radius"] = "0.3".into()
+    });
+    broken("a box without its upper corner", &|t| {
+        t["tube_design"]["state_set"]
+            .as_object_mut()
+            .expect("box")
+            .remove("upper");
+    });
+    broken("a key no run writes", &|t| {
+        t["simulation"]["steps"] = 3.into()
+    });
+    broken("a computed constant without its method", &|t| {
+        let constants = t["tube_design"]["constants"]
+            .as_array_mut()
+            .expect("constants");
+        let computed = constants
+            .iter_mut()
+            .find(|c| c["source"] == "computed")
+            .expect("one");
+        computed.as_object_mut().expect("constant").remove("method");
+    });
+}
+
 /// The test cases of a JUnit file: `(class, name, failure message)`.
 fn junit_cases(path: &std::path::Path) -> Vec<(String, String, Option<String>)> {
     let text = std::fs::read_to_string(path).expect("the JUnit file");
