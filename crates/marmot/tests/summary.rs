@@ -221,6 +221,37 @@ fn the_tube_nmpc_schema_holds_every_key_with_its_type() {
     });
 }
 
+#[test]
+fn words_in_summaries_match_the_word_schema() {
+    let s = run_json(
+        &[
+            "check",
+            "-f",
+            "F red",
+            "--word",
+            "examples/w2.json",
+            "--format",
+            "json",
+        ],
+        0,
+    );
+    assert_matches_schema(&s);
+    for (what, edit) in [
+        ("a lasso without its period", "period"),
+        ("a time as a number", "time"),
+    ] {
+        let mut t = s.clone();
+        match edit {
+            "period" => {
+                t["word"].as_object_mut().expect("word").remove("period");
+            }
+            _ => t["word"]["prefix"][0]["time"] = 0.into(),
+        }
+        let caught = std::panic::catch_unwind(|| assert_matches_schema(&t));
+        assert!(caught.is_err(), "the word schema must refuse {what}");
+    }
+}
+
 /// The test cases of a JUnit file: `(class, name, failure message)`.
 fn junit_cases(path: &std::path::Path) -> Vec<(String, String, Option<String>)> {
     let text = std::fs::read_to_string(path).expect("the JUnit file");

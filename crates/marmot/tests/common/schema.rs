@@ -20,15 +20,16 @@ pub fn assert_matches_schema(summary: &Value) {
     let kind = summary["kind"]
         .as_str()
         .expect("the summary names its kind");
-    let header = schema_file("header.schema.json");
-    let registry = Registry::new()
-        .add(
-            format!("{BASE}header.schema.json"),
-            Resource::from_contents(header),
-        )
-        .expect("a valid URI")
-        .prepare()
-        .expect("the header schema is a schema");
+    let mut registry = Registry::new();
+    for shared in ["header.schema.json", "word.schema.json"] {
+        registry = registry
+            .add(
+                format!("{BASE}{shared}"),
+                Resource::from_contents(schema_file(shared)),
+            )
+            .expect("a valid URI");
+    }
+    let registry = registry.prepare().expect("the shared schemas are schemas");
     let schema = schema_file(&format!("{kind}.schema.json"));
     let validator = jsonschema::options()
         .with_draft(jsonschema::Draft::Draft202012)
