@@ -53,10 +53,16 @@ for path in sys.argv[1:]:
                 t["values"].append([m.pose.position.x, m.pose.position.y])
             elif schema.name == "foxglove.FrameTransforms":
                 t["values"].append(len(m.transforms))
+            elif schema.name == "foxglove.SceneUpdate" and channel.topic == "/scene/regions":
+                t["values"].append({e.id: {
+                    "discs": [[c.pose.position.x, c.pose.position.y, c.size.x] for c in e.cylinders],
+                    "outlines": [[[p.x, p.y] for p in l.points] for l in e.lines],
+                } for e in m.entities})
             elif schema.name == "foxglove.SceneUpdate":
                 t["values"].append(sorted(e.id for e in m.entities))
             elif schema.name == "foxglove.PosesInFrame":
-                t["values"].append(len(m.poses))
+                first = m.poses[0].position if m.poses else None
+                t["values"].append([len(m.poses), first and first.x, first and first.y, message.log_time])
         stats = reader.get_summary().statistics
         out[path] = {"topics": topics, "message_count": stats.message_count}
 print(json.dumps(out))
@@ -121,12 +127,168 @@ fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
             assert_eq!(predicted["schema"], "foxglove.PosesInFrame");
             assert_eq!(predicted["count"], topics["/tf"]["count"], "{scenario}");
             let sizes = predicted["values"].as_array().expect("poses");
-            assert!(sizes.iter().all(|n| n == 21), "{scenario}");
+            assert!(sizes.iter().all(|n| n[0] == 21), "{scenario}");
             check_poses(
                 scenario,
                 &traces[trajectories.trim_end_matches(".csv")],
                 topics,
             );
+        }
+        check_regions(scenario, &read_summary(dir), topics);
+        if scenario.contains("tube-nmpc") {
+            check_tube_nmpc(dir, &traces, topics);
+        }
+    }
+}
+
+fn read_summary(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"))
+        .expect("summary JSON")
+}
+
+/// `/scene/regions`: one message at the first sample, an entity per region
+/// of the run as `summary.json` describes it: Section 7.4's workspace as an
+/// outline of its corners and each RoI as a disc of its centre and
+/// diameter; Chapter 4's state set `W`; Chapter 6's region of interest and
+/// its labelled regions; none for the formation (bodies in space).
+fn check_regions(scenario: &str, summary: &Value, topics: &serde_json::Map<String, Value>) {
+    let t = &topics["/scene/regions"];
+    assert_eq!(t["schema"], "foxglove.SceneUpdate", "{scenario}");
+    assert_eq!(t["count"], 1, "{scenario}: once");
+    assert_eq!(
+        t["first"], topics["/tf"]["first"],
+        "{scenario}: at the first sample"
+    );
+    let entities = t["values"][0].as_object().expect("entities");
+    let corners = |b: &Value| {
+        let (lo, hi) = (&b["lower"], &b["upper"]);
+        serde_json::json!([
+            [lo[0], lo[1]],
+            [hi[0], lo[1]],
+            [hi[0], hi[1]],
+            [lo[0], hi[1]]
+        ])
+    };
+    let kind = summary["kind"].as_str().expect("kind");
+    match kind {
+        "navigation" => {
+            let ws = &summary["workspace"];
+            let rois = ws["rois"].as_array().expect("rois");
+            assert_eq!(entities.len(), 1 + rois.len(), "{scenario}: W and the RoIs");
+            assert_eq!(
+                entities["region/0"]["outlines"][0],
+                corners(ws),
+                "{scenario}: W"
+            );
+            for roi in rois {
+                let name = roi["name"].as_str().expect("name");
+                let disc = &entities[&format!("region/{name}")]["discs"][0];
+                let c = &roi["centre"];
+                let d = 2.0 * roi["radius"].as_f64().expect("radius");
+                assert_eq!(
+                    disc,
+                    &serde_json::json!([c[0], c[1], d]),
+                    "{scenario}: {name}"
+                );
+            }
+        }
+        "tube-nmpc" => {
+            assert_eq!(entities.len(), 1, "{scenario}: W");
+            let w = &entities["region/W"]["outlines"][0];
+            assert_eq!(
+                w,
+                &corners(&summary["tube_design"]["state_set"]),
+                "{scenario}: W"
+            );
+        }
+        "coupled-abstraction" => {
+            let regions = summary["cells"]["regions"].as_u64().expect("regions") as usize;
+            assert_eq!(
+                entities.len(),
+                1 + regions,
+                "{scenario}: the RoI and its regions"
+            );
+            for (id, e) in entities {
+                assert_eq!(
+                    e["outlines"][0].as_array().map(Vec::len),
+                    Some(4),
+                    "{scenario}: {id}"
+                );
+            }
+        }
+        _ => assert!(entities.is_empty(), "{scenario}: {kind} has no regions"),
+    }
+}
+
+/// tube-nmpc: per agent, the nominal trajectory it predicted at each
+/// period (`N + 1` positions, the first its nominal state `x̄(t_k)` as its
+/// CSV trace gives it at `t_k`), and the error columns `e = x − x̄` of its
+/// plot topic.
+fn check_tube_nmpc(
+    dir: &Path,
+    traces: &BTreeMap<String, Csv>,
+    topics: &serde_json::Map<String, Value>,
+) {
+    let summary = read_summary(dir);
+    let sim = &summary["simulation"];
+    let periods = sim["periods"].as_u64().expect("periods");
+    let steps = sim["horizon_steps"].as_u64().expect("horizon steps");
+    let h = sim["sampling"].as_f64().expect("sampling");
+    let agents = summary["agents"].as_array().expect("agents");
+    for agent in agents {
+        let label = agent["label"].as_str().expect("label");
+        let what = format!("tube-nmpc agent {label}");
+        let predicted = &topics[&format!("/agent_{label}/predicted")];
+        assert_eq!(predicted["schema"], "foxglove.PosesInFrame", "{what}");
+        assert_eq!(
+            predicted["count"].as_u64(),
+            Some(periods),
+            "{what}: one per period"
+        );
+        let csv = &traces[&format!("traces/agent-{label}")];
+        let column = |c: &str| csv.header.iter().position(|h| h == c).expect(c);
+        let (xb1, xb2) = (column("xbar1"), column("xbar2"));
+        for (k, m) in predicted["values"]
+            .as_array()
+            .expect("values")
+            .iter()
+            .enumerate()
+        {
+            let t_k = k as f64 * h;
+            assert_eq!(m[0].as_u64(), Some(steps + 1), "{what}: N + 1 positions");
+            assert_eq!(
+                m[3].as_f64(),
+                Some((t_k * 1e9).round()),
+                "{what}: logged at t_k"
+            );
+            let row = csv
+                .rows
+                .iter()
+                .find(|r| (r[0] - t_k).abs() < 1e-9)
+                .unwrap_or_else(|| panic!("{what}: no sample at t = {t_k}"));
+            let first = (m[1].as_f64().expect("x"), m[2].as_f64().expect("y"));
+            assert!(
+                (first.0 - row[xb1]).abs() < 1e-9 && (first.1 - row[xb2]).abs() < 1e-9,
+                "{what}, period {k}: starts at {first:?}, nominal state ({}, {})",
+                row[xb1],
+                row[xb2]
+            );
+        }
+        let plot = topics[&format!("/traces/agent-{label}")]["values"]
+            .as_array()
+            .expect("plot messages");
+        let n = csv.header.iter().filter(|c| c.starts_with("xbar")).count();
+        assert!(n >= 2, "{what}: {n} state components");
+        for m in plot {
+            for c in 1..=n {
+                let get = |k: String| m[&k].as_f64().unwrap_or_else(|| panic!("{what}: {k}"));
+                let e = get(format!("e{c}"));
+                let x_minus_xbar = get(format!("x{c}")) - get(format!("xbar{c}"));
+                assert!(
+                    (e - x_minus_xbar).abs() <= 1e-12 * x_minus_xbar.abs().max(1.0),
+                    "{what}: e{c}"
+                );
+            }
         }
     }
 }
