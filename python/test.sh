@@ -23,7 +23,8 @@ python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet pytest numpy matplotlib
 
 # The binary the tests compare with; the package is built with the same
-# dev profile, so that both reuse what `cargo test --workspace` compiled.
+# dev profile, so that both reuse what `cargo test --workspace` compiled
+# (with MARMOT_PY_RELEASE=1, with maturin's release profile instead).
 (cd "$root" && cargo build --locked -p marmot --bin marmot)
 if [[ "$release" == 1 ]]; then
     "$venv/bin/python" -m pip install --quiet "$here"

@@ -10,8 +10,9 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 /// The path of the entry of `text` (TOML) at 1-based `line` and `column`:
-/// the innermost key whose key or value covers the position, else the last
-/// key before it. `None` when the text does not parse or nothing precedes.
+/// of the entries (keys and array elements, at every depth) the one that
+/// starts last at or before the position, which is the innermost one holding
+/// it. `None` when the text does not parse or no entry starts before.
 pub fn key_path(text: &str, line: usize, column: usize) -> Option<String> {
     let offset = byte_offset(text, line, column)?;
     let document = DeTable::parse(text).ok()?;

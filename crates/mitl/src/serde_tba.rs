@@ -5,13 +5,13 @@
 //! ```json
 //! {"atoms": ["p"], "clocks": ["x0_1"],
 //!  "locations": [{"id": 0, "name": "l0", "initial": true,
-//!                 "invariant": [{"clock": "x0_1", "op": "<=", "bound": "3/2"}]}],
+//!                 "invariant": [{"clock": "x0_1", "op": "<=", "bound": "1.5"}]}],
 //!  "edges": [{"source": 0, "target": 0, "letter": {"present": ["p"], "absent": []},
 //!             "guard": [], "resets": ["x0_1"]}],
 //!  "acceptance": [{"kind": "edges", "members": [0]}]}
 //! ```
 //!
-//! Constants are exact (strings, as [`Time`] writes), clocks by name,
+//! Constants are exact (strings, as [`Time`] writes them: `"1.5"`, `"1/3"`), clocks by name,
 //! locations by id (their index). Writing only: an automaton is built by
 //! the translation (Section 2.7), not read back.
 

@@ -69,8 +69,8 @@ pub(super) fn predict<M: Model>(
 }
 
 /// The first bound of the tightened state set (4.17c) that `x` (the state
-/// at stage 1) crosses by more than `tolerance`; a non-finite component
-/// crosses both.
+/// at stage 1) crosses by more than `tolerance`; a non-finite component is
+/// reported as crossing its upper bound by `+∞`.
 fn outside<M>(agent: &Agent<M>, x: &[f64], tolerance: f64) -> Option<TubeExit> {
     let bounds = agent.ocp.data().state_bounds.as_ref()?;
     x.iter()
