@@ -299,12 +299,13 @@ pub struct RunArgs {
     #[arg(long, value_parser = parse_semantics)]
     pub semantics: Option<Semantics>,
     /// Stop beyond this many states: of any product or the search (timed-plan), of the
-    /// explored product or the synthesis search (coupled-abstraction); overrides the file.
+    /// explored product or the synthesis search (coupled-abstraction), of the planning
+    /// products and searches (navigation); overrides the file.
     #[arg(long, value_name = "N")]
     pub max_states: Option<usize>,
     /// Stop before this many MiB are stored: by any product or the search (timed-plan), by the
-    /// products with automata and their searches (coupled-abstraction); default 4096;
-    /// overrides the file.
+    /// products with automata and their searches (coupled-abstraction), by the planning
+    /// products and searches (navigation); default 4096; overrides the file.
     #[arg(long, value_name = "MIB")]
     pub max_memory: Option<usize>,
     #[command(flatten)]
