@@ -78,7 +78,9 @@ column --time, default `t`, in seconds, read exactly and strictly increasing, nu
 allowed) or an MCAP file's --topic (JSON, protobuf or ROS 2 CDR messages, log time as the time,
 numeric fields as the columns, nested ones joined by `_`: pose.position.x is pose_position_x,
 array elements by index). Each --prop NAME=PREDICATE defines a proposition that holds at the samples where
-the predicate does: comparisons (< <= > >= == !=) of arithmetic expressions over the columns
+the predicate does: comparisons (< <= > >= == !=) of arithmetic expressions over the columns (a
+column whose name is no identifier by its name with `_` for each other character: robot1-robot2
+is robot1_robot2)
 (+ - * / ^, abs, sqrt, min, max, exp, sin, cos, atan2, ...), joined by && and ||. Marmot's own
 traces (trajectories.csv, traces/*.csv, run.mcap) are such logs.
 

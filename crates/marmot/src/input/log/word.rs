@@ -17,7 +17,8 @@ pub struct Proposition {
 }
 
 impl Proposition {
-    /// Reads `NAME=PREDICATE` over `columns`.
+    /// Reads `NAME=PREDICATE` over `columns`, each read by its
+    /// [`identifier`].
     ///
     /// # Errors
     /// A message naming the definition: no `=`, a name that is no
@@ -38,7 +39,7 @@ impl Proposition {
                 "`{definition}`: `{name}` is not a proposition name"
             ));
         }
-        let predicate = Predicate::new(text, columns).map_err(|e| {
+        let predicate = Predicate::new(text, &identifiers(columns)).map_err(|e| {
             let column = e.column().map_or(0, |c| c + definition.len() - text.len());
             let kind = match &e {
                 dynamics::expr::ExprError::At { kind, .. } => kind.to_string(),
@@ -51,6 +52,38 @@ impl Proposition {
             predicate,
         })
     }
+}
+
+/// The name a predicate reads a column by: its own where it is an
+/// identifier (`[A-Za-z_][A-Za-z0-9_]*`), else with `_` for every other
+/// character and before a leading digit, so that Marmot's
+/// `distances.csv` column `robot1-robot2` is `robot1_robot2`.
+pub fn identifier(column: &str) -> String {
+    let mut name: String = column
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if name.is_empty() || name.starts_with(|c: char| c.is_ascii_digit()) {
+        name.insert(0, '_');
+    }
+    name
+}
+
+/// The [`identifier`] of every column; a column whose identifier another
+/// column already has keeps its own name (so no name reads two columns).
+fn identifiers(columns: &[String]) -> Vec<String> {
+    let mut taken: std::collections::HashSet<String> = columns.iter().cloned().collect();
+    columns
+        .iter()
+        .map(|c| {
+            let id = identifier(c);
+            if id == *c || !taken.insert(id.clone()) {
+                c.clone()
+            } else {
+                id
+            }
+        })
+        .collect()
 }
 
 /// The timed word of `log` under `props`: one letter per sample.
@@ -102,6 +135,24 @@ mod tests {
                 ("1".into(), vec![]),
             ]
         );
+    }
+
+    #[test]
+    fn columns_that_are_no_identifiers_are_read_by_their_identifier() {
+        let columns: Vec<String> = ["t", "robot1-robot2", "a_b", "a-b", "2nd"]
+            .map(String::from)
+            .to_vec();
+        assert_eq!(
+            identifiers(&columns),
+            ["t", "robot1_robot2", "a_b", "a-b", "_2nd"]
+        );
+        let far =
+            Proposition::parse("far = robot1_robot2 > 0.8 && _2nd < 1", &columns).expect("valid");
+        assert!(far.predicate.holds(&[0.0, 1.0, 0.0, 0.0, 0.5]));
+        assert!(!far.predicate.holds(&[0.0, 0.5, 0.0, 0.0, 0.5]));
+        // `a-b` would read as `a_b`, another column's name: it is not renamed.
+        let e = Proposition::parse("p = a - b > 0", &columns).expect_err("no column a");
+        assert!(e.contains("unknown"), "{e}");
     }
 
     #[test]
