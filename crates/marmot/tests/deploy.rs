@@ -93,6 +93,51 @@ fn the_deployed_run_equals_the_in_process_run() {
         assert_eq!(a["messages_sent"], 200, "{a}");
     }
     check_stamps(&dir.join("agents"), &["1", "2", "3"], 100);
+    let (a, b) = (shown_predictions(&reference), shown_predictions(&dir));
+    assert_eq!(a.len(), b.len(), "frames shown");
+    for (f, (fa, fb)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(fa.len(), 3, "frame {f}: a trajectory per robot");
+        for (i, (pa, pb)) in fa.iter().zip(fb).enumerate() {
+            // Horizon N = 10: N + 1 planar positions per prediction.
+            assert_eq!(pa.len(), 22, "frame {f}, robot {i}");
+            assert_eq!(pb.len(), pa.len(), "frame {f}, robot {i}");
+            for (x, y) in pa.iter().zip(pb) {
+                assert!((x - y).abs() <= 1e-9, "frame {f}, robot {i}: {x} vs {y}");
+            }
+        }
+    }
+}
+
+/// The predicted trajectories of every frame of `DIR/index.html`'s
+/// animation: per frame, per robot, its positions' coordinates.
+fn shown_predictions(dir: &Path) -> Vec<Vec<Vec<f64>>> {
+    let html = std::fs::read_to_string(dir.join("index.html")).expect("index.html");
+    let json = html
+        .split("<script type=\"application/json\" id=\"animation-data\">")
+        .nth(1)
+        .and_then(|rest| rest.split("</script>").next())
+        .expect("the animation's data");
+    let animation: Value = serde_json::from_str(json).expect("animation JSON");
+    let numbers = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .into_iter()
+            .flatten()
+            .flat_map(|p| p.as_array().into_iter().flatten().filter_map(Value::as_f64))
+            .collect()
+    };
+    animation["frames"]
+        .as_array()
+        .expect("frames")
+        .iter()
+        .map(|f| {
+            f["predicted"]
+                .as_array()
+                .expect("predicted")
+                .iter()
+                .map(numbers)
+                .collect()
+        })
+        .collect()
 }
 
 /// A stamp of an agent's trace file, nanoseconds.
@@ -461,6 +506,25 @@ fn a_killed_agent_restarted_with_the_same_arguments_rejoins() {
         "robot 3 solved {solved} of the {} periods after its restart",
         after.len()
     );
+    // A published trajectory per period, from the journal before the kill
+    // and from the new process after it; none while down. Each starts at
+    // the period's nominal position (its first output sample).
+    let predicted = three["predicted"].as_array().expect("predicted");
+    assert_eq!(predicted.len(), 100);
+    let nominal = three["nominal"].as_array().expect("nominal");
+    for (k, p) in predicted.iter().enumerate() {
+        let p = row(p);
+        if down.contains(&k) {
+            assert!(p.is_empty(), "period {k} down: {p:?}");
+            continue;
+        }
+        assert_eq!(p.len(), 22, "period {k}");
+        let x = row(&nominal[10 * k]);
+        assert!(
+            (p[0] - x[0]).abs() <= 1e-9 && (p[1] - x[1]).abs() <= 1e-9,
+            "period {k}: {p:?} starts off the nominal state {x:?}"
+        );
+    }
     let pairs = |v: &Value, key: &str| -> Vec<(String, u64)> {
         v["faults"][key]
             .as_array()

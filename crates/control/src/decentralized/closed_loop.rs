@@ -197,6 +197,7 @@ pub fn run<M: Model, T: Transport>(
         for (i, c) in controllers.iter_mut().enumerate() {
             let record = step_agent(i, c, k, t_k, transport, agents)?;
             transport.publish(i, k, &c.predicted);
+            trace.agents[i].predicted.push(c.predicted.clone());
             trace.agents[i].solves.push(record);
         }
         let times = period_times(k, h, outputs);
@@ -323,6 +324,7 @@ pub fn run_agent_from<M: Model, T: Rendezvous>(
             step_agent(index, &mut c, k, t_k, transport, agents)?
         };
         transport.publish(index, k, &c.predicted);
+        trace.predicted.push(c.predicted.clone());
         trace.solves.push(record);
         let period = period_times(k, h, outputs);
         let span = (t_k, t_k + h);

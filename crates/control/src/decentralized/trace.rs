@@ -70,6 +70,11 @@ pub struct AgentTrace {
     /// reads them (lost or delayed messages), with the distance margin
     /// they got ([`super::stale`]).
     pub stale: Vec<StaleRead>,
+    /// Per sampling period `k`, the trajectory published after it: the
+    /// positions of the nominal state `x̄_i(t_k + s h)`, `s = 0, …, N`,
+    /// `(N + 1) × p` values (Section 4.3.2; the fallback's shifted
+    /// trajectory when the period fell back).
+    pub predicted: Vec<Vec<f64>>,
 }
 
 impl AgentTrace {

@@ -176,6 +176,7 @@ fn append(all: &mut AgentTrace, rest: AgentTrace) {
     all.disturbances.extend(rest.disturbances);
     all.solves.extend(rest.solves);
     all.stale.extend(rest.stale);
+    all.predicted.extend(rest.predicted);
 }
 
 /// The injected faults of `--loss`, `--delay-ms A..B`, `--fault-seed`
@@ -271,6 +272,9 @@ pub struct Part {
     pub solves: Vec<Solve>,
     /// Overdue predictions read.
     pub stale: Vec<StaleFile>,
+    /// Per period, the trajectory it published ([`AgentTrace::predicted`];
+    /// empty for a period spent down).
+    pub predicted: Vec<Vec<f64>>,
     /// The network's faults.
     pub faults: FaultsFile,
     /// What it sent.
@@ -365,6 +369,7 @@ impl Part {
             disturbances: t.disturbances.clone(),
             solves: t.solves.iter().map(Solve::from_record).collect(),
             stale: t.stale.iter().map(stale_to).collect(),
+            predicted: t.predicted.clone(),
             faults: FaultsFile {
                 late_periods: faults.late_periods,
                 silenced: faults.silenced,
@@ -411,6 +416,7 @@ impl Part {
                 .map(Solve::to_record)
                 .collect::<anyhow::Result<_>>()?,
             stale: self.stale.iter().map(stale_from).collect(),
+            predicted: self.predicted.clone(),
         })
     }
 }

@@ -185,9 +185,7 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         let _ = std::fs::remove_dir_all(&dir);
     }
     let trace = assemble(&opened, &parts)?;
-    // The agents' parts carry no predicted trajectories: the page and
-    // run.mcap show none for a deployment.
-    let mut report = opened.report(&source, &trace, &[], wall, args.output.out.is_some())?;
+    let mut report = opened.report(&source, &trace, wall, args.output.out.is_some())?;
     report.summary["deployment"] = deployment_json(&args.scenario, &parts, &endpoints);
     report.summary["deployment"]["injected"] = faults.map_or(
         serde_json::Value::Null,

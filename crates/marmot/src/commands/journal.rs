@@ -37,6 +37,8 @@ pub struct Entry {
     disturbances: Vec<Vec<f64>>,
     solve: Solve,
     stale: Vec<StaleFile>,
+    /// The trajectory published in the period (empty: spent down).
+    predicted: Vec<f64>,
 }
 
 impl Entry {
@@ -66,6 +68,7 @@ impl Entry {
                 .filter(|s| s.period == period)
                 .map(stale_to)
                 .collect(),
+            predicted: trace.predicted.last().cloned().unwrap_or_default(),
         }
     }
 
@@ -88,6 +91,7 @@ impl Entry {
             times,
             solve: Solve::from_record(&SolveRecord::late_fallback(k)),
             stale: Vec::new(),
+            predicted: Vec::new(),
         }
     }
 
@@ -164,6 +168,7 @@ pub fn replay(entries: &[Entry]) -> anyhow::Result<(Vec<f64>, AgentTrace, Vec<us
         trace.disturbances.extend(e.disturbances.iter().cloned());
         trace.solves.push(e.solve.to_record()?);
         trace.stale.extend(e.stale.iter().map(stale_from));
+        trace.predicted.push(e.predicted.clone());
         if e.down {
             down.push(e.next_period - 1);
         }

@@ -85,10 +85,11 @@ impl Outcome<'_> {
         }
         let p = self.scenario.roster.position.len().max(1);
         let plane = |row: &[f64]| [row[0], row[row.len().min(2) - 1]];
-        self.predicted
+        self.trace
+            .agents
             .iter()
-            .map(|periods| {
-                periods
+            .map(|a| {
+                a.predicted
                     .get(k / outputs)
                     .map_or_else(Vec::new, |flat| flat.chunks_exact(p).map(plane).collect())
             })

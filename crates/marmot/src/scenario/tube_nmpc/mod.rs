@@ -25,7 +25,6 @@ mod design;
 mod figures;
 pub(crate) mod model;
 mod outcome;
-mod predicted;
 pub(crate) mod raw;
 mod roster;
 
@@ -34,15 +33,14 @@ pub use build::{dfhocp, OcpSpec};
 use std::time::Instant;
 
 use control::decentralized::{
-    run as run_loop, run_agent_from, AgentTrace, Checkpoint, LoopError, LoopSettings, Rendezvous,
-    Team, Trace,
+    run as run_loop, run_agent_from, AgentTrace, Checkpoint, InProcess, LoopError, LoopSettings,
+    Rendezvous, Team, Trace,
 };
 use dynamics::models::Plant;
 
 use self::design::{Designs, Sets};
 use self::model::Order;
 use self::outcome::Outcome;
-use self::predicted::Recording;
 use self::raw::RawScenario;
 use self::roster::Roster;
 use super::RunOptions;
@@ -81,7 +79,7 @@ impl Scenario {
 pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     let opened = Opened::open(source)?;
     let started = Instant::now();
-    let mut transport = Recording::new(opened.labels().len());
+    let mut transport = InProcess::new(opened.labels().len());
     progress::stage("closed loop (decentralized tube NMPC)");
     let trace = run_loop(
         &opened.scenario.team,
@@ -90,13 +88,7 @@ pub fn run(source: &Source, options: RunOptions) -> Result<Report, Located> {
     )
     .map_err(|e| opened.loop_error(source, &e))?;
     let wall = started.elapsed().as_secs_f64();
-    opened.report(
-        source,
-        &trace,
-        &transport.published,
-        wall,
-        options.write_files,
-    )
+    opened.report(source, &trace, wall, options.write_files)
 }
 
 /// A validated scenario, for the distributed runs of `marmot agent` and
@@ -182,19 +174,15 @@ impl Opened {
         self.scenario.settings.outputs_per_period
     }
 
-    /// The report of a finished run, as `marmot run` writes it, with the
-    /// trajectories each agent predicted at each period where they were
-    /// recorded (per agent, per period; empty for none).
+    /// The report of a finished run, as `marmot run` writes it.
     pub(crate) fn report(
         &self,
         source: &Source,
         trace: &Trace,
-        predicted: &[Vec<Vec<f64>>],
         wall: f64,
         write_files: bool,
     ) -> Result<Report, Located> {
-        let mut outcome = Outcome::new(&self.scenario, trace, self.raw.thesis.as_ref(), wall);
-        outcome.predicted = predicted;
+        let outcome = Outcome::new(&self.scenario, trace, self.raw.thesis.as_ref(), wall);
         let mut report = outcome.report(self.raw.description.as_deref());
         if write_files {
             report.files = outcome.files().map_err(|e| source.error(e.to_string()))?;

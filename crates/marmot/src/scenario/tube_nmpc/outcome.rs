@@ -45,9 +45,6 @@ pub(super) struct Outcome<'a> {
     pub(super) trace: &'a Trace,
     pub(super) metrics: Vec<AgentMetrics>,
     pub(super) notes: Vec<String>,
-    /// Per agent, per period, the positions it predicted over the horizon
-    /// ([`super::predicted::Predictions`]); empty where not recorded.
-    pub(super) predicted: &'a [Vec<Vec<f64>>],
     wall: f64,
 }
 
@@ -84,7 +81,6 @@ impl<'a> Outcome<'a> {
             trace,
             metrics,
             notes,
-            predicted: &[],
             wall,
         }
     }
