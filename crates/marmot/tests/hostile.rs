@@ -289,9 +289,11 @@ fn coupled_large_v_max_ends_in_seconds_at_the_transition_limit() {
             "product_steps = 15\nmax_transitions = 1000",
         )],
     );
+    // A debug build on a loaded machine took 34 s here: the bound is the
+    // unbounded run's minutes, not a timing.
     refused(
         &f,
-        30,
+        90,
         &["more than 1000 transitions", "synthesis.max_transitions"],
     );
 }

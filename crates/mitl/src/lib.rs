@@ -25,10 +25,14 @@ pub mod semantics;
 mod serde_format;
 #[cfg(feature = "serde")]
 mod serde_tba;
+#[cfg(feature = "serde")]
+mod serde_text;
 pub mod tba;
 pub mod time;
 pub mod word;
 pub mod wts;
+#[cfg(feature = "serde")]
+pub mod wts_file;
 
 pub use formula::Formula;
 pub use interval::{Interval, IntervalError, Upper};

@@ -44,11 +44,13 @@
 //! | 4 | [`global`] (Defs. 5.6, 5.8), [`optimal_run`](mod@optimal_run) |
 //! | 5 | `reduction` (the products' quotients), `projection` (Section 5.3.5) |
 //! | 6 | [`solve`](mod@solve) |
-//! | 7 | [`tck`] (TChecker exports) |
+//! | 7 | [`tck`] (TChecker exports), `file` (feature `serde`: the problem and plan files) |
 #![deny(missing_docs)]
 
 pub mod bisimulation;
 pub mod budget;
+#[cfg(feature = "serde")]
+pub mod file;
 pub mod global;
 pub mod lasso;
 pub mod local;

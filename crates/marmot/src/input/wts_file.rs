@@ -1,4 +1,6 @@
-//! The WTS file format (TOML or JSON), Def. 2.11:
+//! The WTS file format (TOML or JSON), Def. 2.11, as the library reads it
+//! ([`mitl::wts_file`]) with named runs besides; states are numbered in
+//! name order:
 //!
 //! ```toml
 //! initial = ["s0"]
@@ -15,6 +17,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use mitl::wts_file::{States, TransitionFile, WtsFile};
 use mitl::Wts;
 use serde::Deserialize;
 
@@ -36,34 +39,18 @@ pub struct RawWts {
     pub runs: BTreeMap<String, RawRun>,
 }
 
-/// A transition as written.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTransition {
-    /// Source state.
-    pub from: String,
-    /// Target state.
-    pub to: String,
-    /// Duration, positive.
-    pub weight: mitl::Time,
-    /// Action label.
-    pub action: Option<String>,
-}
+/// A transition as written: the library's ([`mitl::wts_file`]).
+pub type RawTransition = TransitionFile;
 
 impl RawWts {
     /// The validated WTS; the message says what is wrong.
     pub fn build(&self) -> Result<Wts, String> {
-        let states = self
-            .states
-            .iter()
-            .map(|(n, l)| (n.clone(), l.clone()))
-            .collect();
-        let transitions = self
-            .transitions
-            .iter()
-            .map(|t| (t.from.clone(), t.action.clone(), t.to.clone(), t.weight))
-            .collect();
-        Wts::new(states, &self.initial, transitions).map_err(|e| e.to_string())
+        let file = WtsFile {
+            initial: self.initial.clone(),
+            states: States(self.states.clone().into_iter().collect()),
+            transitions: self.transitions.clone(),
+        };
+        file.build().map_err(|e| e.to_string())
     }
 
     /// The run named `name` in the file, or else `name` read as an inline run.

@@ -4,12 +4,12 @@
 
 use std::time::Duration;
 
-use mitl::{Formula, Time, TimedRun, Wts};
+use mitl::{Formula, Time};
+use planning::file::PlanFile;
 use planning::{AutomatonStats, Emptiness, Outcome, Plan, Problem, ProductStats, Stats};
 use serde_json::{json, Value};
 
 use super::raw::RawScenario;
-use crate::input::word_file::word_to_json;
 use crate::input::Source;
 use crate::report::figure::FigureError;
 use crate::report::junit::Case;
@@ -79,18 +79,13 @@ fn cases(problem: &Problem, outcome: &Outcome) -> Vec<Case> {
 
 fn plan_summary(summary: &mut Value, problem: &Problem, plan: &Plan) {
     summary["status"] = json!("satisfiable");
-    summary["makespan"] = json!(plan.prefix.checked_add(&plan.cycle).map(|t| t.to_string()));
-    summary["prefix_duration"] = json!(plan.prefix.to_string());
-    summary["cycle_duration"] = json!(plan.cycle.to_string());
-    let mut runs = serde_json::Map::new();
-    let mut words = serde_json::Map::new();
-    for (a, (run, word)) in problem.agents.iter().zip(plan.runs.iter().zip(&plan.words)) {
-        runs.insert(a.name.clone(), run_json(&a.wts, run));
-        words.insert(a.name.clone(), word_to_json(word));
+    // The library's plan file: exact times and names only, nothing that
+    // `to_value` refuses.
+    if let Ok(Value::Object(file)) = serde_json::to_value(PlanFile { problem, plan }) {
+        for (key, value) in file {
+            summary[key.as_str()] = value;
+        }
     }
-    summary["runs"] = Value::Object(runs);
-    summary["words"] = Value::Object(words);
-    summary["team_word"] = word_to_json(&plan.team_word);
     summary["recheck"] = json!(
         "passed: every run is a run of its WTS, every agent's word satisfies its formula and the collective word (Defs. 5.2-5.3) the team formula, by the monitor"
     );
@@ -103,17 +98,6 @@ fn cost(plan: &Plan, beta: Time) -> Option<Time> {
     let denom = beta.denom().checked_mul(plan.cycle.denom())?;
     let weighted = Time::from_ticks(u64::try_from(numer).ok()?, denom)?;
     plan.prefix.checked_add(&weighted)
-}
-
-/// A run as `{"prefix": [{"state", "time"}], "cycle": [...], "period"}`.
-fn run_json(wts: &Wts, run: &TimedRun) -> Value {
-    let visits: Vec<Value> = run
-        .visits()
-        .iter()
-        .map(|&(s, t)| json!({"state": wts.name(s), "time": t.to_string()}))
-        .collect();
-    let (prefix, cycle) = visits.split_at(run.cycle_start());
-    json!({"prefix": prefix, "cycle": cycle, "period": run.period().map(|p| p.to_string())})
 }
 
 fn plan_text(title: &str, problem: &Problem, plan: &Plan) -> String {
