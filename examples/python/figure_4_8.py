@@ -19,10 +19,13 @@ import marmot  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "scenarios" / "thesis" / "ch4-tube-nmpc.toml"
+DPI = 120
 
 
-def main(out: pathlib.Path) -> None:
-    summary, agents = marmot.run_agents(SCENARIO)
+def figure(summary: dict, agents: dict) -> tuple[plt.Figure, plt.Axes]:
+    """The figure of a run of ``marmot.run_agents``: per agent its real
+    trajectory (the solid line, its first line), the nominal one, the tubes,
+    the start and the target."""
     fig, ax = plt.subplots(figsize=(6, 6))
     for info, (name, trace) in zip(summary["agents"], agents.items()):
         x, xbar, t = trace["states"], trace["nominal_states"], trace["t"]
@@ -37,8 +40,13 @@ def main(out: pathlib.Path) -> None:
     ax.set(xlim=(-5, 5), ylim=(-5, 5), aspect="equal", xlabel="$x_1$", ylabel="$x_2$",
            title="Section 4.4: the agents in W (cf. Fig. 4.8)")
     ax.legend(loc="upper right")
+    return fig, ax
+
+
+def main(out: pathlib.Path) -> None:
+    fig, _ = figure(*marmot.run_agents(SCENARIO))
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=DPI)
     print(f"wrote {out}")
 
 

@@ -17,11 +17,13 @@ from ._marmot import (
     check,
     check_batch,
     plan,
+    read_log,
     read_word,
     run,
     run_agents,
     run_traces,
     translate,
+    word_from_log,
     word_from_signals,
 )
 
@@ -37,10 +39,12 @@ __all__ = [
     "check",
     "check_batch",
     "plan",
+    "read_log",
     "read_word",
     "run",
     "run_agents",
     "run_traces",
     "translate",
+    "word_from_log",
     "word_from_signals",
 ]

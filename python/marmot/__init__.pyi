@@ -2,7 +2,7 @@
 
 from collections.abc import Iterable, Mapping, Sequence
 from os import PathLike
-from typing import Any, Literal
+from typing import Any, Literal, TypedDict
 
 import numpy
 
@@ -50,6 +50,9 @@ class Monitor:
 class Automaton:
     """The timed Büchi automaton of a formula (Def. 2.15)."""
 
+    @staticmethod
+    def from_json(json: dict[str, Any] | str) -> Automaton:
+        """An automaton read back from ``json()``'s dict or its JSON text."""
     def dot(self) -> str:
         """Graphviz DOT text (``marmot translate --to dot``)."""
     def tchecker(self, name: str = "mitl") -> str:
@@ -113,6 +116,14 @@ Signals = Mapping[str, numpy.ndarray | Sequence[float]]
 
 ArrayLike = numpy.ndarray | Sequence[float] | float
 
+class Neighbour(TypedDict, total=False):
+    """A neighbour of one :meth:`Nmpc.solve`: its predicted positions and the
+    distances kept from it."""
+
+    positions: ArrayLike
+    min_distance: float | None
+    max_distance: float | None
+
 class Nmpc:
     """The NMPC solver of one DFHOCP (4.17), built once; every solve runs in
     Rust (``control``'s engine, the settings of the tube-nmpc kind)."""
@@ -136,6 +147,9 @@ class Nmpc:
         substeps: int = 1,
         integral: bool = True,
         terminal_scaling: float | None = None,
+        position: Sequence[int] | None = None,
+        neighbours: int = 0,
+        solver: Mapping[str, float] | None = None,
     ) -> None:
         """The DFHOCP of ``ẋ = f(x, u)``, ``model`` one expression per state over
         ``x1…``, ``u1…``, ``t`` and ``params`` (the syntax of a tube-nmpc
@@ -146,14 +160,29 @@ class Nmpc:
         equilibrium input at the target), weights a number (times I), a
         diagonal or a matrix, ``Q`` and ``R`` times ``dt`` when ``integral``
         (``weights.integral``), ``P`` default ``Q``, quasi-infinite terminal
-        ingredients with ``terminal_scaling``. Raises :class:`MarmotError`
-        naming the argument."""
+        ingredients with ``terminal_scaling``. ``position`` lists the state
+        components (0-based) the distances to neighbours measure (default every
+        state), ``neighbours`` the most a solve may be given; ``solver`` changes
+        settings by name (``tolerance``, ``initial_tolerance``,
+        ``constraint_tolerance``, ``max_inner_iterations``,
+        ``max_outer_iterations``, ``initial_penalty``, ``penalty_growth``).
+        Raises :class:`MarmotError` naming the argument."""
     @property
     def dims(self) -> tuple[int, int, int]:
         """``(n, m, N)``: states, inputs, horizon steps."""
-    def solve(self, x0: ArrayLike, warm_start: ArrayLike | None = None, t0: float = 0.0) -> dict[str, Any]:
+    def solve(
+        self,
+        x0: ArrayLike,
+        warm_start: ArrayLike | None = None,
+        t0: float = 0.0,
+        *,
+        neighbours: Sequence[Neighbour] | None = None,
+    ) -> dict[str, Any]:
         """Solves from ``x0`` at ``t0``, cold (from the input reference) or from
-        the N x m inputs ``warm_start``: ``inputs`` (N x m), ``states`` ((N+1) x
+        the N x m inputs ``warm_start``, keeping the distances (4.16) to each of
+        ``neighbours`` at the instants k = 1..K its ``positions`` ((K+1) x p,
+        1 <= K <= N) cover: ``min_distance`` (collision) and ``max_distance``
+        (connectivity), either may be None. Returns ``inputs`` (N x m), ``states`` ((N+1) x
         n, predicted), ``status`` (``"converged"``, ``"max_iterations"``,
         ``"infeasible"``, ``"not_finite"``), ``iterations`` (inner),
         ``outer_iterations``, ``solve_time`` (s), ``cost`` (4.17a), ``violation``."""
@@ -192,6 +221,30 @@ def word_from_signals(
     in a CSV file (the signals are written as Marmot's CSV and read by its log
     reader). In the JSON word format, times as exact strings. Errors are located
     in that CSV text, ``<signals>:LINE:COL``, line k + 2 being sample k."""
+
+def word_from_log(
+    path: str | PathLike[str],
+    predicates: Mapping[str, str] | None = None,
+    *,
+    topic: str | None = None,
+    time: str | None = None,
+    max_samples: int = 1_000_000,
+) -> dict[str, Any]:
+    """The timed word of the log file ``path`` under ``predicates``, as ``marmot
+    check --log PATH --prop NAME=PREDICATE`` reads it: a CSV file timed by its
+    column ``time`` (default ``t``), or the topic ``topic`` of an MCAP file
+    (JSON, protobuf or ROS 2 CDR messages) timed by its log times. In the JSON
+    word format, times as exact strings."""
+
+def read_log(
+    path: str | PathLike[str],
+    *,
+    topic: str | None = None,
+    time: str | None = None,
+    max_samples: int = 1_000_000,
+) -> dict[str, numpy.ndarray]:
+    """The log file ``path``, read as ``word_from_log`` reads it: column name to
+    its samples, with ``log_time`` (seconds) for an MCAP topic."""
 
 def check_batch(
     formula: Formula | str,

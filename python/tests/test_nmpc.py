@@ -109,3 +109,85 @@ def test_bad_arguments_say_which(one_agent):
         solver.solve([np.inf, 0])
     with pytest.raises(marmot.MarmotError, match=r"^solve: warm_start has 4 entries, need 20"):
         solver.solve([0, 0], warm_start=np.zeros((2, 2)))
+
+
+@pytest.fixture(scope="module")
+def team(cli, root, tmp_path_factory):
+    """The template's whole team run by the command line: its summary and
+    the nominal input agent 1 (the first to solve, Sec. 4.3.2) applied at
+    t = 0, when it reads its neighbours' initial positions held over the
+    horizon."""
+    out = tmp_path_factory.mktemp("team")
+    shown = cli("run", str(root / TEMPLATE), "--out", str(out))
+    assert shown.returncode == 0, shown.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    csv = out / "traces" / "agent-1.csv"
+    header = csv.read_text().splitlines()[0].split(",")
+    row = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)[0]
+    return summary, np.array([row[header.index("ubar1")], row[header.index("ubar2")]])
+
+
+def test_the_first_agents_first_input_with_its_neighbours_is_the_runs(team):
+    summary, applied = team
+    first, *others = summary["agents"]
+    by_label = {a["label"]: a for a in others}
+    links = first["links"]
+    assert links, "agent 1 has neighbours"
+    neighbours = [
+        {"positions": np.tile(by_label[l["neighbour"]]["initial"], (11, 1)),
+         "min_distance": l["min_distance"], "max_distance": l["max_distance"]}
+        for l in links
+    ]
+    solver = nmpc(first, position=[0, 1], neighbours=len(neighbours))
+    s = solver.solve(first["initial"], neighbours=neighbours)
+    assert s["status"] == "converged"
+    np.testing.assert_array_equal(s["inputs"][0], applied)
+
+
+def integrator(**changes) -> marmot.Nmpc:
+    """ẋ = u in the plane, from the origin to (2, 0) in T = 1 s."""
+    args = dict(horizon=10, dt=0.1, Q=1, R=0.1, P=10, u_min=[-4, -4], u_max=[4, 4], target=[2, 0])
+    return marmot.Nmpc(["u1", "u2"], **(args | changes))
+
+
+def distances(states, point) -> np.ndarray:
+    """The distances of the predicted positions x_1..x_N to ``point``, computed here."""
+    return np.hypot(*(states[1:] - np.asarray(point)).T)
+
+
+def test_neighbours_are_kept_at_their_distances():
+    obstacle, start = [1.0, -0.1], [0.0, 0.0]
+    free = integrator().solve(start)
+    assert distances(free["states"], obstacle).min() < 0.5, "the free path passes the obstacle"
+    assert distances(free["states"], start).max() > 1.9
+    solver = integrator(neighbours=2)
+    s = solver.solve(start, neighbours=[
+        {"positions": np.tile(obstacle, (11, 1)), "min_distance": 0.5},
+        {"positions": np.tile(start, (11, 1)), "max_distance": 1.2, "min_distance": None},
+    ])
+    assert s["status"] == "converged"
+    assert distances(s["states"], obstacle).min() >= 0.5 - 1e-5
+    assert distances(s["states"], start).max() <= 1.2 + 1e-5
+
+
+def test_solver_settings_change_the_solve():
+    full = integrator(neighbours=1).solve([0, 0], neighbours=[{"positions": np.tile([1, -0.1], (11, 1)), "min_distance": 0.5}])
+    capped = integrator(neighbours=1, solver={"max_inner_iterations": 1, "max_outer_iterations": 1})
+    one = capped.solve([0, 0], neighbours=[{"positions": np.tile([1, -0.1], (11, 1)), "min_distance": 0.5}])
+    assert full["status"] == "converged" and one["status"] != "converged"
+    assert one["iterations"] <= 1 < full["iterations"]
+
+
+def test_bad_neighbours_and_settings_say_which():
+    solver = integrator(neighbours=1)
+    standing = {"positions": np.tile([1, 1], (11, 1)), "max_distance": 3}
+    with pytest.raises(marmot.MarmotError, match=r"^solve: neighbours: 2 given, the Nmpc was built for at most 1"):
+        solver.solve([0, 0], neighbours=[standing, standing])
+    with pytest.raises(marmot.MarmotError, match=r"^solve: neighbours\[0\]: positions has 2 numbers"):
+        solver.solve([0, 0], neighbours=[{"positions": [1, 1], "max_distance": 3}])
+    with pytest.raises(marmot.MarmotError, match=r"^solve: neighbours\[0\]: unknown key `radius`"):
+        solver.solve([0, 0], neighbours=[standing | {"radius": 1}])
+    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: position\[1\] = 2: not a state component"):
+        integrator(position=[0, 2])
+    with pytest.raises(marmot.MarmotError, match=r"^Nmpc: solver: unknown setting `tol`"):
+        integrator(solver={"tol": 1e-3})

@@ -71,3 +71,17 @@ def test_objects_are_consistent():
     guarded = next(e for e in a.edges if e.guard)
     assert str(guarded.guard[0]) == f"{guarded.guard[0].clock} {guarded.guard[0].op} {guarded.guard[0].bound}"
     assert repr(guarded).startswith(f"Edge({guarded.source} -> {guarded.target}")
+
+
+def test_an_automaton_read_back_is_the_same_automaton(cli, tmp_path):
+    shown = cli("translate", "-f", FORMULA, "--to", "json", "--semantics", "strict")
+    assert shown.returncode == 0, shown.stderr
+    for given in [json.loads(shown.stdout), shown.stdout]:
+        a = marmot.Automaton.from_json(given)
+        assert a.json() == json.loads(shown.stdout)
+        tck = cli("translate", "-f", FORMULA, "--to", "tck", "--semantics", "strict")
+        assert a.tchecker() == tck.stdout
+    broken = json.loads(shown.stdout)
+    broken["edges"][0]["target"] = 10_000
+    with pytest.raises(marmot.MarmotError, match=r"edges\[0\]\.target: 10000 is not a location"):
+        marmot.Automaton.from_json(broken)

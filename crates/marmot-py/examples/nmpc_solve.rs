@@ -32,6 +32,9 @@ fn section_4_4() -> Spec {
         target: Some(vec![0.9, -2.8]),
         input_reference: None,
         terminal_scaling: None,
+        position: None,
+        neighbours: 0,
+        solver: Vec::new(),
     }
 }
 
@@ -53,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut first = None;
     for _ in 0..repeat {
         let start = Instant::now();
-        let s = nmpc.solve(&x0, None, 0.0)?;
+        let s = nmpc.solve(&x0, None, 0.0, &[])?;
         times.push(start.elapsed().as_secs_f64());
         first.get_or_insert(s);
     }

@@ -21,6 +21,13 @@ impl Automaton {
         Ok(Automaton { tba })
     }
 
+    /// An automaton read back from the JSON of `marmot translate --to json`
+    /// (checked: every location, clock and edge it names exists).
+    pub fn from_json(json: Value) -> Result<Automaton, Error> {
+        let tba = serde_json::from_value(json).map_err(|e| Error(format!("automaton: {e}")))?;
+        Ok(Automaton { tba })
+    }
+
     /// `marmot translate --to dot`.
     pub fn dot(&self) -> String {
         dot::to_dot(&self.tba)
@@ -60,5 +67,8 @@ mod tests {
         assert_eq!(stats["edges"].as_u64(), len("edges").map(|n| n as u64));
         assert!(a.dot().starts_with("digraph"));
         assert!(a.tchecker("mitl").expect("exports").contains("system:mitl"));
+        let back = Automaton::from_json(json.clone()).expect("reads back");
+        assert_eq!(back.json().expect("writes"), json);
+        assert_eq!(back.dot(), a.dot());
     }
 }

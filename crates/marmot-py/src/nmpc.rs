@@ -2,18 +2,22 @@
 //! (`ẋ = f(x, u)`, the syntax of a tube-nmpc scenario's `[model] f`), built
 //! by the tube-nmpc kind's own builder ([`marmot::scenario::tube_nmpc::dfhocp`]),
 //! solved by `control`'s engine ([`control::nmpc::solve`]) with the settings
-//! the kind uses ([`SolverSettings::default`]) and a [`Cache`] kept between
-//! solves, as every agent keeps its own.
+//! the kind uses ([`SolverSettings::default`]; some may be changed,
+//! [`settings`]) and a [`Cache`] kept between solves, as every agent keeps
+//! its own. A solve may be given neighbours ([`neighbour`]): the distance
+//! constraints (4.16) on the position components.
 
-use control::nmpc::{
-    solve, Bounds, Cache, Dfhocp, Horizon, SolveStatus, SolverSettings, WarmStart,
-};
+pub mod neighbour;
+pub mod settings;
+
+use control::nmpc::{solve, Bounds, Cache, Dfhocp, Horizon, SolveStatus, WarmStart};
 use dynamics::expr::ExprModel;
 use dynamics::models::Plant;
 use dynamics::Model;
 use marmot::scenario::tube_nmpc::{dfhocp, OcpSpec};
 use nalgebra::{DMatrix, DVector};
 
+use self::neighbour::NeighbourSpec;
 use crate::Error;
 
 /// The most RK4 steps per horizon (`horizon × substeps`), as a scenario's
@@ -64,6 +68,13 @@ pub struct Spec {
     pub input_reference: Option<Vec<f64>>,
     /// Quasi-infinite terminal ingredients with this scaling, if asked.
     pub terminal_scaling: Option<f64>,
+    /// The state components of the position, which the distances to
+    /// neighbours (4.16) measure (default: every state).
+    pub position: Option<Vec<usize>>,
+    /// The most neighbours a solve may be given.
+    pub neighbours: usize,
+    /// Solver settings changed by name ([`settings::settings`]).
+    pub solver: Vec<(String, f64)>,
 }
 
 /// One solve's outcome.
@@ -92,6 +103,8 @@ pub struct Nmpc {
     plant: Plant,
     ocp: Dfhocp,
     cache: Cache,
+    /// [`Spec::neighbours`].
+    capacity: usize,
 }
 
 impl Nmpc {
@@ -147,14 +160,26 @@ impl Nmpc {
             input_bounds: &input_bounds,
             state_bounds: state_bounds.as_ref(),
             terminal_scaling: spec.terminal_scaling,
-            position: (0..n).collect(),
+            position: position(spec.position.as_deref(), n)?,
         };
         let ocp = dfhocp(&plant, &ocp_spec).map_err(|(msg, component)| match component {
             Some(c) => Error(format!("{msg} (f[{c}] = `{}`)", spec.f[c])),
             None => Error(msg),
         })?;
-        let cache = Cache::new(&ocp, 0, SolverSettings::default());
-        Ok(Nmpc { plant, ocp, cache })
+        let settings = settings::settings(&spec.solver)?;
+        if spec.neighbours > MAX_NEIGHBOURS {
+            return Err(Error(format!(
+                "neighbours {}: at most {MAX_NEIGHBOURS}",
+                spec.neighbours
+            )));
+        }
+        let cache = Cache::new(&ocp, spec.neighbours, settings);
+        Ok(Nmpc {
+            plant,
+            ocp,
+            cache,
+            capacity: spec.neighbours,
+        })
     }
 
     /// `(n, m, N)`.
@@ -168,15 +193,17 @@ impl Nmpc {
     }
 
     /// Solves from `x0` at time `t0`, cold (from the input reference) or from
-    /// the `N m` inputs `warm_start`.
+    /// the `N m` inputs `warm_start`, keeping the distances to `neighbours`.
     ///
     /// # Errors
-    /// `x0` or `warm_start` of the wrong length or not finite.
+    /// `x0` or `warm_start` of the wrong length or not finite; neighbours
+    /// as [`neighbour::checked`] refuses them.
     pub fn solve(
         &mut self,
         x0: &[f64],
         warm_start: Option<&[f64]>,
         t0: f64,
+        neighbours: &[NeighbourSpec],
     ) -> Result<Solution, Error> {
         let (n, m, steps) = self.dims();
         length("x0", x0, n)?;
@@ -190,7 +217,12 @@ impl Nmpc {
             }
             None => WarmStart::Cold,
         };
-        let problem = alone(&self.plant, &self.ocp, x0, t0);
+        let dim = self.ocp.data().position.len();
+        let neighbours = neighbour::checked(neighbours, steps, dim, self.capacity)?;
+        let problem = control::nmpc::Problem {
+            neighbours: &neighbours,
+            ..alone(&self.plant, &self.ocp, x0, t0)
+        };
         let report = solve(&mut self.cache, &problem, warm);
         Ok(Solution {
             inputs: self.cache.inputs().to_vec(),
@@ -248,6 +280,31 @@ fn finite(what: &str, v: &[f64]) -> Result<(), Error> {
         Some(i) => Err(Error(format!("{what}[{i}] is {}, not finite", v[i]))),
         None => Ok(()),
     }
+}
+
+/// The most neighbours an [`Nmpc`] may be built for.
+pub const MAX_NEIGHBOURS: usize = 1000;
+
+/// The position components: `given`, distinct states of `0..n`, or all.
+fn position(given: Option<&[usize]>, n: usize) -> Result<Vec<usize>, Error> {
+    let Some(given) = given else {
+        return Ok((0..n).collect());
+    };
+    if given.is_empty() {
+        return Err(Error("position: give at least one state component".into()));
+    }
+    for (i, &c) in given.iter().enumerate() {
+        if c >= n {
+            return Err(Error(format!(
+                "position[{i}] = {c}: not a state component (0 to {})",
+                n - 1
+            )));
+        }
+        if given[..i].contains(&c) {
+            return Err(Error(format!("position[{i}] = {c}: given twice")));
+        }
+    }
+    Ok(given.to_vec())
 }
 
 /// The box `lo ≤ z ≤ hi` of `dim` components.
@@ -314,6 +371,9 @@ mod tests {
             target: Some(vec![0.9, -2.8]),
             input_reference: None,
             terminal_scaling: None,
+            position: None,
+            neighbours: 0,
+            solver: Vec::new(),
         }
     }
 
@@ -321,7 +381,7 @@ mod tests {
     fn the_solution_keeps_the_bounds_and_beats_the_reference_input() {
         let mut nmpc = Nmpc::new(&section_4_4()).expect("valid");
         let x0 = [-2.9, -4.0];
-        let s = nmpc.solve(&x0, None, 0.0).expect("solves");
+        let s = nmpc.solve(&x0, None, 0.0, &[]).expect("solves");
         assert_eq!(s.status, "converged");
         assert!(s.inputs.iter().all(|u| u.abs() <= 1.075 + 1e-9));
         assert_eq!(&s.states[..2], &x0);
@@ -346,14 +406,148 @@ mod tests {
         let e = Nmpc::new(&spec).err().expect("bad Q").0;
         assert_eq!(e, "Q: need a number, 2 diagonal entries or a 2 x 2 matrix");
         let mut nmpc = Nmpc::new(&section_4_4()).expect("valid");
-        let e = nmpc.solve(&[0.0], None, 0.0).expect_err("short x0").0;
+        let e = nmpc.solve(&[0.0], None, 0.0, &[]).expect_err("short x0").0;
         assert_eq!(e, "x0 has 1 entries, need 2");
-        let e = nmpc.solve(&[0.0, f64::NAN], None, 0.0).expect_err("NaN").0;
+        let e = nmpc
+            .solve(&[0.0, f64::NAN], None, 0.0, &[])
+            .expect_err("NaN")
+            .0;
         assert_eq!(e, "x0[1] is NaN, not finite");
         let e = nmpc
-            .solve(&[0.0; 2], Some(&[0.0; 3]), 0.0)
+            .solve(&[0.0; 2], Some(&[0.0; 3]), 0.0, &[])
             .expect_err("warm")
             .0;
         assert_eq!(e, "warm_start has 3 entries, need 20");
+    }
+
+    /// `ẋ = u` in the plane, from the origin to `(2, 0)` in `T = 1 s`.
+    fn integrator(neighbours: usize) -> Spec {
+        Spec {
+            f: vec!["u1".into(), "u2".into()],
+            params: Vec::new(),
+            horizon: 10,
+            dt: 0.1,
+            substeps: 1,
+            q: Weight::Scalar(1.0),
+            r: Weight::Scalar(0.1),
+            p: Some(Weight::Scalar(10.0)),
+            integral: true,
+            u_min: vec![-4.0; 2],
+            u_max: vec![4.0; 2],
+            x_bounds: None,
+            target: Some(vec![2.0, 0.0]),
+            input_reference: None,
+            terminal_scaling: None,
+            position: None,
+            neighbours,
+            solver: Vec::new(),
+        }
+    }
+
+    /// The least and the largest distance of the predicted positions
+    /// `x_1 … x_N` to `point`.
+    fn distances(s: &Solution, point: [f64; 2]) -> (f64, f64) {
+        s.states[2..]
+            .chunks(2)
+            .map(|x| (x[0] - point[0]).hypot(x[1] - point[1]))
+            .fold((f64::INFINITY, 0.0), |(lo, hi), d| (lo.min(d), hi.max(d)))
+    }
+
+    fn standing(at: [f64; 2], rows: usize) -> Vec<f64> {
+        at.iter().copied().cycle().take(2 * rows).collect()
+    }
+
+    #[test]
+    fn a_neighbour_is_kept_at_its_distances() {
+        let obstacle = [1.0, -0.1];
+        let mut free = Nmpc::new(&integrator(0)).expect("valid");
+        let s = free.solve(&[0.0, 0.0], None, 0.0, &[]).expect("solves");
+        assert!(distances(&s, obstacle).0 < 0.5, "the free path passes it");
+        let mut nmpc = Nmpc::new(&integrator(2)).expect("valid");
+        let avoid = NeighbourSpec {
+            positions: standing(obstacle, 11),
+            min_distance: Some(0.5),
+            max_distance: None,
+        };
+        let s = nmpc
+            .solve(&[0.0, 0.0], None, 0.0, std::slice::from_ref(&avoid))
+            .expect("solves");
+        assert_eq!(s.status, "converged");
+        let (closest, _) = distances(&s, obstacle);
+        assert!(closest >= 0.5 - 1e-5, "{closest}");
+        // A neighbour staying at the start: the agent stays within 1.2 of it.
+        let tether = NeighbourSpec {
+            positions: standing([0.0, 0.0], 11),
+            min_distance: None,
+            max_distance: Some(1.2),
+        };
+        let s = nmpc
+            .solve(&[0.0, 0.0], None, 0.0, &[avoid, tether])
+            .expect("solves");
+        assert_eq!(s.status, "converged");
+        let (_, farthest) = distances(&s, [0.0, 0.0]);
+        assert!(farthest <= 1.2 + 1e-5, "{farthest}");
+        assert!(distances(&s, obstacle).0 >= 0.5 - 1e-5);
+    }
+
+    #[test]
+    fn bad_neighbours_and_settings_are_named() {
+        let mut nmpc = Nmpc::new(&integrator(1)).expect("valid");
+        let nb = |positions: Vec<f64>, min_distance| NeighbourSpec {
+            positions,
+            min_distance,
+            max_distance: Some(3.0),
+        };
+        let e = |n: &mut Nmpc, given: &[NeighbourSpec]| {
+            n.solve(&[0.0; 2], None, 0.0, given).expect_err("refused").0
+        };
+        let two = [
+            nb(standing([1.0, 1.0], 11), None),
+            nb(standing([1.0, 1.0], 11), None),
+        ];
+        assert!(e(&mut nmpc, &two).contains("2 given, the Nmpc was built for at most 1"));
+        let short = [nb(vec![1.0, 1.0], None)];
+        assert!(e(&mut nmpc, &short).starts_with("neighbours[0]: positions has 2 numbers"));
+        let close = [nb(standing([1.0, 1.0], 11), Some(3.0))];
+        assert!(e(&mut nmpc, &close).contains("min_distance 3 is not below max_distance 3"));
+        let negative = [nb(standing([1.0, 1.0], 11), Some(-1.0))];
+        assert!(e(&mut nmpc, &negative).contains("min_distance is -1"));
+        let mut spec = integrator(0);
+        spec.position = Some(vec![0, 2]);
+        let e = Nmpc::new(&spec).err().expect("bad position").0;
+        assert_eq!(e, "position[1] = 2: not a state component (0 to 1)");
+        spec.position = None;
+        spec.solver = vec![("max_inner_iterations".into(), 2.5)];
+        let e = Nmpc::new(&spec).err().expect("bad count").0;
+        assert!(e.starts_with("solver.max_inner_iterations: 2.5"), "{e}");
+        spec.solver = vec![("tol".into(), 1.0)];
+        let e = Nmpc::new(&spec).err().expect("unknown").0;
+        assert!(e.starts_with("solver: unknown setting `tol`"), "{e}");
+    }
+
+    #[test]
+    fn solver_settings_change_the_solve() {
+        let mut spec = section_4_4();
+        let x0 = [-2.9, -4.0];
+        let full = Nmpc::new(&spec)
+            .expect("valid")
+            .solve(&x0, None, 0.0, &[])
+            .expect("solves");
+        spec.solver = vec![
+            ("max_inner_iterations".into(), 1.0),
+            ("max_outer_iterations".into(), 1.0),
+        ];
+        let one = Nmpc::new(&spec)
+            .expect("valid")
+            .solve(&x0, None, 0.0, &[])
+            .expect("solves");
+        assert_eq!(full.status, "converged");
+        assert_eq!(one.status, "max_iterations");
+        assert!(
+            one.iterations <= 1 && one.iterations < full.iterations,
+            "{} vs {}",
+            one.iterations,
+            full.iterations
+        );
     }
 }

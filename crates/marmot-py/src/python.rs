@@ -263,6 +263,63 @@ fn word_from_signals(
     to_py(py, &word::to_json(&w))
 }
 
+/// The timed word of the log file `path` under `predicates` (a dict of
+/// proposition name to predicate over its columns), as `marmot check --log
+/// PATH --prop NAME=PREDICATE [--topic TOPIC] [--time COLUMN]` reads it: a
+/// CSV file timed by its column `time` (default `t`), or the topic `topic`
+/// of an MCAP file timed by its log times. In the JSON word format.
+#[pyfunction]
+#[pyo3(signature = (path, predicates = None, *, topic = None, time = None, max_samples = DEFAULT_MAX_SAMPLES))]
+fn word_from_log(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    predicates: Option<&Bound<'_, PyAny>>,
+    topic: Option<&str>,
+    time: Option<&str>,
+    max_samples: usize,
+) -> PyResult<Py<PyAny>> {
+    let predicates = predicate_pairs(predicates)?;
+    let w = signals::log_word(&path, topic, time, &predicates, max_samples).map_err(raise)?;
+    to_py(py, &word::to_json(&w))
+}
+
+/// The log file `path` (as `word_from_log` reads it) as a dict of column
+/// name to a NumPy array of its samples, with `log_time`, the samples'
+/// times in seconds, for an MCAP topic.
+#[pyfunction]
+#[pyo3(signature = (path, *, topic = None, time = None, max_samples = DEFAULT_MAX_SAMPLES))]
+fn read_log<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    topic: Option<&str>,
+    time: Option<&str>,
+    max_samples: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let log = signals::read_log(&path, topic, time, max_samples).map_err(raise)?;
+    let numpy = py.import("numpy")?;
+    let dict = PyDict::new(py);
+    if log.time_column.is_none() {
+        let seconds = log.times.iter().map(mitl::Time::to_f64);
+        dict.set_item("log_time", array(&numpy, seconds, None)?)?;
+    }
+    for (j, name) in log.columns.iter().enumerate() {
+        dict.set_item(name, array(&numpy, log.rows.iter().map(|r| r[j]), None)?)?;
+    }
+    Ok(dict)
+}
+
+/// `predicates`' (name, predicate) pairs.
+fn predicate_pairs(predicates: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> {
+    match predicates {
+        Some(p) => p
+            .call_method0("items")?
+            .try_iter()?
+            .map(|item| item?.extract())
+            .collect(),
+        None => Ok(Vec::new()),
+    }
+}
+
 /// [`signals::word_of`] on Python's signals and predicates.
 fn signal_word(
     signals: &Bound<'_, PyAny>,
@@ -276,14 +333,7 @@ fn signal_word(
         let (name, values): (String, Bound<'_, PyAny>) = item?.extract()?;
         columns.push((name.clone(), samples(&numpy, &name, &values)?));
     }
-    let predicates: Vec<(String, String)> = match predicates {
-        Some(p) => p
-            .call_method0("items")?
-            .try_iter()?
-            .map(|item| item?.extract())
-            .collect::<PyResult<_>>()?,
-        None => Vec::new(),
-    };
+    let predicates = predicate_pairs(predicates)?;
     signals::word_of(&columns, &predicates, time, max_samples).map_err(raise)
 }
 
@@ -555,5 +605,7 @@ fn marmot_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_agents, m)?)?;
     m.add_function(wrap_pyfunction!(read_word, m)?)?;
     m.add_function(wrap_pyfunction!(word_from_signals, m)?)?;
+    m.add_function(wrap_pyfunction!(word_from_log, m)?)?;
+    m.add_function(wrap_pyfunction!(read_log, m)?)?;
     Ok(())
 }

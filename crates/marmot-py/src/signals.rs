@@ -6,6 +6,8 @@
 //! (Def. 2.10). No second reader: the word is the one the command line
 //! reads from the same numbers in a CSV file.
 
+use std::path::Path;
+
 use marmot::input::log::word::{word, Proposition};
 use marmot::input::log::Log;
 use marmot::input::Source;
@@ -33,6 +35,43 @@ pub fn word_of(
     max_samples: usize,
 ) -> Result<TimedWord, Error> {
     let log = log_of(signals, time, max_samples)?;
+    word_under(&log, SIGNALS, predicates)
+}
+
+/// The log file at `path` as `marmot check --log PATH [--topic T] [--time
+/// C]` reads it: CSV timed by its column `time` (default `t`), or the topic
+/// `topic` of an MCAP file, timed by its log times; at most `max_samples`
+/// samples.
+///
+/// # Errors
+/// Those of `marmot check --log`, in its words.
+pub fn read_log(
+    path: &Path,
+    topic: Option<&str>,
+    time: Option<&str>,
+    max_samples: usize,
+) -> Result<Log, Error> {
+    Ok(marmot::commands::check::read_log(path, topic, time, max_samples)?.0)
+}
+
+/// The timed word of the log file at `path` ([`read_log`]) under
+/// `predicates`, as `marmot check --log --prop` reads it.
+///
+/// # Errors
+/// Those of [`read_log`], and a bad predicate, named by its definition.
+pub fn log_word(
+    path: &Path,
+    topic: Option<&str>,
+    time: Option<&str>,
+    predicates: &[(String, String)],
+    max_samples: usize,
+) -> Result<TimedWord, Error> {
+    let log = read_log(path, topic, time, max_samples)?;
+    word_under(&log, &path.display().to_string(), predicates)
+}
+
+/// The word of `log` (named `name` in messages) under `predicates`.
+fn word_under(log: &Log, name: &str, predicates: &[(String, String)]) -> Result<TimedWord, Error> {
     let props = predicates
         .iter()
         .map(|(name, predicate)| {
@@ -40,7 +79,7 @@ pub fn word_of(
                 .map_err(|e| Error(format!("predicates: {e}")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    word(&log, &props).map_err(|e| Error(format!("{SIGNALS}: {e}")))
+    word(log, &props).map_err(|e| Error(format!("{name}: {e}")))
 }
 
 /// The signals as a log: written as CSV and read as `--log` reads a file.

@@ -5,7 +5,7 @@
 use pyo3::prelude::*;
 use serde_json::Value;
 
-use super::{formula_of, raise, to_py};
+use super::{formula_of, raise, to_py, to_value};
 use crate::automaton::Automaton;
 use crate::formula;
 
@@ -19,6 +19,19 @@ pub(super) struct PyAutomaton {
 
 #[pymethods]
 impl PyAutomaton {
+    /// An automaton read back from `json()`'s dict (or its JSON text).
+    #[staticmethod]
+    fn from_json(json: &Bound<'_, PyAny>) -> PyResult<PyAutomaton> {
+        let value = match json.extract::<String>() {
+            Ok(text) => serde_json::from_str(&text)
+                .map_err(|e| raise(crate::Error(format!("automaton: {e}"))))?,
+            Err(_) => to_value(json)?,
+        };
+        let inner = Automaton::from_json(value).map_err(raise)?;
+        let json = inner.json().map_err(raise)?;
+        Ok(PyAutomaton { inner, json })
+    }
+
     /// Graphviz DOT text (`marmot translate --to dot`).
     fn dot(&self) -> String {
         self.inner.dot()

@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::{array, float_array, float_vector, python_shape, MarmotError};
+use crate::nmpc::neighbour::NeighbourSpec;
 use crate::nmpc::{Nmpc, Spec, Weight};
 
 /// The NMPC solver of one DFHOCP (4.17), built once from an expression
@@ -25,7 +26,8 @@ impl PyNmpc {
     #[new]
     #[pyo3(signature = (model, *, horizon, dt, Q, R, u_min, u_max, P = None, x_min = None,
         x_max = None, target = None, input_reference = None, params = None,
-        substeps = 1, integral = true, terminal_scaling = None))]
+        substeps = 1, integral = true, terminal_scaling = None, position = None, neighbours = 0,
+        solver = None))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
         model: Vec<String>,
@@ -44,6 +46,9 @@ impl PyNmpc {
         substeps: usize,
         integral: bool,
         terminal_scaling: Option<f64>,
+        position: Option<Vec<usize>>,
+        neighbours: usize,
+        solver: Option<std::collections::BTreeMap<String, f64>>,
     ) -> PyResult<PyNmpc> {
         let vector = |name: &str, v: &Bound<'_, PyAny>| float_vector(name, v);
         let optional =
@@ -73,30 +78,45 @@ impl PyNmpc {
             target: optional("target", target)?,
             input_reference: optional("input_reference", input_reference)?,
             terminal_scaling,
+            position,
+            neighbours,
+            solver: solver.unwrap_or_default().into_iter().collect(),
         };
         let inner = Nmpc::new(&spec).map_err(|e| MarmotError::new_err(format!("Nmpc: {e}")))?;
         Ok(PyNmpc { inner })
     }
 
     /// Solves from `x0` at `t0`, cold (from the input reference) or from the
-    /// `N x m` inputs `warm_start`. Returns a dict: `inputs` (N x m),
-    /// `states` ((N+1) x n, predicted), `status`, `iterations` (inner),
-    /// `outer_iterations`, `solve_time` (s), `cost` (4.17a), `violation`.
-    #[pyo3(signature = (x0, warm_start = None, t0 = 0.0))]
+    /// `N x m` inputs `warm_start`, keeping the distances (4.16) to
+    /// `neighbours`: dicts of `positions` ((K+1) x p, 1 <= K <= N, their
+    /// predicted positions), `min_distance` and `max_distance` (either may be
+    /// None). Returns a dict: `inputs` (N x m), `states` ((N+1) x n,
+    /// predicted), `status`, `iterations` (inner), `outer_iterations`,
+    /// `solve_time` (s), `cost` (4.17a), `violation`.
+    #[pyo3(signature = (x0, warm_start = None, t0 = 0.0, *, neighbours = None))]
     fn solve<'py>(
         &mut self,
         py: Python<'py>,
         x0: &Bound<'py, PyAny>,
         warm_start: Option<&Bound<'py, PyAny>>,
         t0: f64,
+        neighbours: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let x0 = float_vector("x0", x0)?;
         let warm = warm_start
             .map(|w| float_vector("warm_start", w))
             .transpose()?;
+        let neighbours = match neighbours {
+            Some(given) => given
+                .try_iter()?
+                .enumerate()
+                .map(|(j, nb)| neighbour(j, &nb?))
+                .collect::<PyResult<Vec<_>>>()?,
+            None => Vec::new(),
+        };
         let inner = &mut self.inner;
         let s = py
-            .detach(|| inner.solve(&x0, warm.as_deref(), t0))
+            .detach(|| inner.solve(&x0, warm.as_deref(), t0, &neighbours))
             .map_err(|e| MarmotError::new_err(format!("solve: {e}")))?;
         let (n, m, steps) = self.inner.dims();
         let numpy = py.import("numpy")?;
@@ -132,6 +152,43 @@ impl PyNmpc {
     fn dims(&self) -> (usize, usize, usize) {
         self.inner.dims()
     }
+}
+
+/// `neighbours[j]`: a dict of `positions` (a 2-D array, or its rows
+/// flattened), `min_distance` and `max_distance` (optional).
+fn neighbour(j: usize, nb: &Bound<'_, PyAny>) -> PyResult<NeighbourSpec> {
+    let at = format!("solve: neighbours[{j}]");
+    let dict = nb.cast::<PyDict>().map_err(|_| {
+        MarmotError::new_err(format!(
+            "{at}: a dict of positions, min_distance, max_distance"
+        ))
+    })?;
+    if let Some(key) = dict
+        .keys()
+        .iter()
+        .filter_map(|k| k.extract::<String>().ok())
+        .find(|k| !["positions", "min_distance", "max_distance"].contains(&k.as_str()))
+    {
+        return Err(MarmotError::new_err(format!(
+            "{at}: unknown key `{key}` (positions, min_distance, max_distance)"
+        )));
+    }
+    let positions = dict
+        .get_item("positions")?
+        .ok_or_else(|| MarmotError::new_err(format!("{at}: no positions")))?;
+    let numpy = nb.py().import("numpy")?;
+    let (_, positions) = float_array(&numpy, &format!("{at}.positions"), &positions)?;
+    let distance = |key: &str| -> PyResult<Option<f64>> {
+        match dict.get_item(key)? {
+            Some(v) if !v.is_none() => Ok(Some(v.extract()?)),
+            _ => Ok(None),
+        }
+    };
+    Ok(NeighbourSpec {
+        positions,
+        min_distance: distance("min_distance")?,
+        max_distance: distance("max_distance")?,
+    })
 }
 
 /// A weight: a number, a 1-D diagonal, or a 2-D matrix.

@@ -94,7 +94,6 @@ fn target(args: &CheckArgs) -> anyhow::Result<(String, TimedWord, InputFile)> {
 /// ignoring them.
 pub fn refuse_unread_options(args: &CheckArgs) -> anyhow::Result<()> {
     let no_log = args.log.is_none();
-    let mcap = args.log.as_deref().is_some_and(is_mcap);
     let unread = [
         (
             "--prop",
@@ -110,11 +109,6 @@ pub fn refuse_unread_options(args: &CheckArgs) -> anyhow::Result<()> {
             "--run",
             args.run.is_some() && args.wts.is_none(),
             "applies to --wts only; this check reads no WTS",
-        ),
-        (
-            "--time",
-            args.time.is_some() && mcap,
-            "names a CSV log's time column; an MCAP log's samples are timed by their log times",
         ),
     ];
     match unread.iter().find(|(_, given, _)| *given) {
@@ -156,21 +150,12 @@ fn log_word(
 ) -> anyhow::Result<(String, TimedWord, InputFile)> {
     let name = path.display().to_string();
     let max_samples = args.max_samples.unwrap_or(DEFAULT_MAX_SAMPLES);
-    let (log, input) = if is_mcap(path) {
-        let Some(topic) = &args.topic else {
-            anyhow::bail!("{name}: an MCAP log needs --topic TOPIC");
-        };
-        let bytes = std::fs::read(path).map_err(|e| anyhow::anyhow!("{name}: cannot read: {e}"))?;
-        let log = Log::from_mcap(&name, &bytes, topic, max_samples)?;
-        (log, InputFile::new("log", &name, &bytes))
-    } else {
-        if args.topic.is_some() {
-            anyhow::bail!("--topic is for MCAP logs (`.mcap`); {name} is read as CSV");
-        }
-        let source = Source::read(path)?;
-        let log = Log::from_csv(&source, args.time.as_deref().unwrap_or("t"), max_samples)?;
-        (log, InputFile::new("log", &name, source.text.as_bytes()))
-    };
+    let (log, input) = read_log(
+        path,
+        args.topic.as_deref(),
+        args.time.as_deref(),
+        max_samples,
+    )?;
     let props = args
         .prop
         .iter()
@@ -182,4 +167,41 @@ fn log_word(
         None => name,
     };
     Ok((shown, word, input))
+}
+
+/// The log at `path`: CSV, timed by its column `time` (default `t`), or
+/// topic `topic` of an MCAP file (by the extension `.mcap`), timed by its
+/// log times; at most `max_samples` samples. Returns it and the file as
+/// the report names it. Messages name the options of `marmot check`.
+///
+/// # Errors
+/// A file that cannot be read or is no such log, an MCAP file without a
+/// topic, a topic for a CSV file, or a time column for an MCAP file.
+pub fn read_log(
+    path: &std::path::Path,
+    topic: Option<&str>,
+    time: Option<&str>,
+    max_samples: usize,
+) -> anyhow::Result<(Log, InputFile)> {
+    let name = path.display().to_string();
+    if is_mcap(path) {
+        let Some(topic) = topic else {
+            anyhow::bail!("{name}: an MCAP log needs --topic TOPIC");
+        };
+        if time.is_some() {
+            anyhow::bail!(
+                "--time names a CSV log's time column; an MCAP log's samples are timed by their log times"
+            );
+        }
+        let bytes = std::fs::read(path).map_err(|e| anyhow::anyhow!("{name}: cannot read: {e}"))?;
+        let log = Log::from_mcap(&name, &bytes, topic, max_samples)?;
+        Ok((log, InputFile::new("log", &name, &bytes)))
+    } else {
+        if topic.is_some() {
+            anyhow::bail!("--topic is for MCAP logs (`.mcap`); {name} is read as CSV");
+        }
+        let source = Source::read(path)?;
+        let log = Log::from_csv(&source, time.unwrap_or("t"), max_samples)?;
+        Ok((log, InputFile::new("log", &name, source.text.as_bytes())))
+    }
 }
