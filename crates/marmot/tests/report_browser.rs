@@ -11,7 +11,14 @@
 //!   so that fonts and anti-aliasing do not matter
 //!   (`tests/golden/report-ch7-map.png`; `MARMOT_UPDATE_GOLDEN=1` rewrites it).
 //!
-//! Without Chromium the test is skipped with the reason printed; under
+//! The pages of the other kinds that move robots (tube-nmpc, formation,
+//! coupled-abstraction; their shortest shipped scenario each) are loaded
+//! too: at the first frame, after the slider moved to the middle and after
+//! End, each robot's marker, ball and tube are where the run's CSV trace
+//! (read here) puts its position and nominal state at the shown time, with
+//! the body radius of the scenario and the tube radius of summary.json.
+//!
+//! Without Chromium the tests are skipped with the reason printed; under
 //! `CI=true` it fails instead (`.ci/run` installs Chromium).
 //!
 //! Without a browser, every command and a quick scenario of every kind is
@@ -62,13 +69,7 @@ fn the_report_renders_and_animates_in_chromium() {
     page.wait_for("Page.loadEventFired");
 
     let time_before = page.eval("document.getElementById('time').textContent");
-    page.eval("document.getElementById('slider').focus(); true");
-    for kind in ["keyDown", "keyUp"] {
-        page.call(
-            "Input.dispatchKeyEvent",
-            json!({"type": kind, "key": "End", "code": "End", "windowsVirtualKeyCode": 35}),
-        );
-    }
+    page.press_end_on_slider();
     let time_after = page.eval("document.getElementById('time').textContent");
     let t_end = last.0;
     assert_ne!(time_before, time_after, "the slider moved");
@@ -123,8 +124,7 @@ fn the_report_renders_and_animates_in_chromium() {
 
     // Each robot's predicted trajectory is drawn: at a mid-run instant, a
     // dashed polyline of the DFHOCP's N + 1 = 21 positions per robot.
-    page.eval("(() => { const s = document.getElementById('slider'); \
-               s.value = Math.floor(s.max / 3); s.dispatchEvent(new Event('input')); return true; })()");
+    page.seek(1.0 / 3.0);
     let predicted = page.eval(PREDICTED);
     assert_eq!(
         predicted,
@@ -259,6 +259,262 @@ fn formula_verdicts_are_marked_letter_by_letter_in_chromium() {
             marks.len()
         );
         assert_eq!(marks, unrolled(word, marks.len()), "{}", row.label);
+    }
+}
+
+/// A kind that moves robots, as its shortest shipped scenario and its CSV
+/// trace give it: `{}` in a file or column name is the robot's number.
+struct Moving {
+    scenario: &'static str,
+    /// The trace holding the positions, under `--out`.
+    file: &'static str,
+    /// The position's columns.
+    position: [&'static str; 2],
+    /// The nominal position's columns (the tube's centre), for tubes.
+    nominal: Option<[&'static str; 2]>,
+    /// The scenario's key `[team] KEY` of the robots' body radius, for balls.
+    body: Option<&'static str>,
+}
+
+const MOVING: [Moving; 3] = [
+    Moving {
+        scenario: "scenarios/thesis/ch4-tube-nmpc.toml",
+        file: "traces/agent-{}.csv",
+        position: ["x1", "x2"],
+        nominal: Some(["xbar1", "xbar2"]),
+        body: Some("body_radius"),
+    },
+    Moving {
+        scenario: "scenarios/thesis/ch3-formation.toml",
+        file: "agents.csv",
+        position: ["x_{}", "y_{}"],
+        nominal: None,
+        body: Some("radius"),
+    },
+    Moving {
+        scenario: "scenarios/thesis/ch6-five-agents.toml",
+        file: "traces/closed_loop.csv",
+        position: ["x{}_1", "x{}_2"],
+        nominal: None,
+        body: None,
+    },
+];
+
+#[test]
+fn every_moving_kind_animates_its_traces_in_chromium() {
+    let Some(chromium) = chromium_or_skip() else {
+        return;
+    };
+    let dir = scratch("report-moving");
+    let browser = Browser::start(&chromium, &dir.join("profile"));
+    let mut page = browser.page();
+    for (k, kind) in MOVING.iter().enumerate() {
+        let out = dir.join(k.to_string());
+        let o = marmot(&[
+            "run",
+            kind.scenario,
+            "--quiet",
+            "--out",
+            &out.display().to_string(),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}: {}",
+            kind.scenario,
+            stderr(&o)
+        );
+        let url = format!("file://{}", out.join("index.html").display());
+        page.call("Page.navigate", json!({ "url": url }));
+        page.wait_for("Page.loadEventFired");
+        let first = shown_map(&mut page);
+        let robots = first.marks.len();
+        assert!(robots >= 3, "{}: {robots} robots", kind.scenario);
+        let traces: Vec<Trace> = (1..=robots)
+            .map(|r| Trace::read(&out.join(kind.file.replace("{}", &r.to_string()))))
+            .collect();
+        kind.check(&out, &traces, &first);
+        page.seek(0.5);
+        let middle = shown_map(&mut page);
+        assert_ne!(
+            first.time, middle.time,
+            "{}: the slider moved",
+            kind.scenario
+        );
+        assert!(
+            first.marks.iter().zip(&middle.marks).any(|(a, b)| a != b),
+            "{}: the robots moved",
+            kind.scenario
+        );
+        kind.check(&out, &traces, &middle);
+        page.press_end_on_slider();
+        let last = shown_map(&mut page);
+        let t_end = traces[0].rows.last().expect("samples")[0];
+        assert!(
+            (last.seconds() - t_end).abs() <= last.resolution(),
+            "{}: {} at the end, the trace ends at {t_end}",
+            kind.scenario,
+            last.time
+        );
+        kind.check(&out, &traces, &last);
+        page.assert_no_errors();
+    }
+}
+
+impl Moving {
+    /// The map's robots, balls and tubes at the shown time are where the
+    /// traces put them (in the trace's row at that time), of the radii the
+    /// scenario and summary.json give.
+    fn check(&self, out: &Path, traces: &[Trace], map: &ShownMap) {
+        let what = format!("{} at {}", self.scenario, map.time);
+        let robot = |name: &str, r: usize| name.replace("{}", &(r + 1).to_string());
+        let at = |r: usize, columns: [&str; 2]| {
+            let trace = &traces[r];
+            let row = trace.row_at(map.seconds(), map.resolution(), &what);
+            columns.map(|c| row[trace.column(&robot(c, r))])
+        };
+        let close = |a: [f64; 2], b: [f64; 2]| {
+            (a[0] - b[0]).abs() <= 1e-9 * a[0].abs().max(1.0)
+                && (a[1] - b[1]).abs() <= 1e-9 * a[1].abs().max(1.0)
+        };
+        for (r, mark) in map.marks.iter().enumerate() {
+            let want = at(r, self.position);
+            let seen = map.plane(*mark);
+            assert!(
+                close(seen, want),
+                "{what}: robot {} at {seen:?}, trace {want:?}",
+                r + 1
+            );
+        }
+        let toml: toml::Table = toml::from_str(
+            &std::fs::read_to_string(common::root().join(self.scenario)).expect("scenario"),
+        )
+        .expect("TOML");
+        let body = self
+            .body
+            .map(|key| toml["team"][key].as_float().expect(key));
+        let balls = body.map_or(0, |_| map.marks.len());
+        assert_eq!(map.balls.len(), balls, "{what}: a ball per robot");
+        for (r, ball) in map.balls.iter().enumerate() {
+            assert_eq!(Some(ball[2]), body, "{what}: ball {}", r + 1);
+            assert!(
+                close(map.plane(*ball), at(r, self.position)),
+                "{what}: ball {}",
+                r + 1
+            );
+        }
+        let summary: Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+        )
+        .expect("summary JSON");
+        let tubes = self.nominal.map_or(0, |_| map.marks.len());
+        assert_eq!(map.tubes.len(), tubes, "{what}: a tube per robot");
+        for (r, tube) in map.tubes.iter().enumerate() {
+            let radius = summary["agents"][r]["tube_radius"].as_f64();
+            assert_eq!(Some(tube[2]), radius, "{what}: tube {}", r + 1);
+            let nominal = at(r, self.nominal.expect("nominal columns"));
+            let seen = map.plane(*tube);
+            assert!(
+                close(seen, nominal),
+                "{what}: tube {} at {seen:?}, nominal {nominal:?}",
+                r + 1
+            );
+        }
+    }
+}
+
+/// The map as the page shows it: the time, the view box (as written, in
+/// doubles: the DOM's `viewBox.baseVal` is single precision), and the
+/// robots' marks, balls and tubes as `[cx, cy, r]` in the SVG's coordinates.
+#[derive(Debug, serde::Deserialize)]
+struct ShownMap {
+    time: String,
+    view: [f64; 4],
+    marks: Vec<[f64; 3]>,
+    balls: Vec<[f64; 3]>,
+    tubes: Vec<[f64; 3]>,
+}
+
+fn shown_map(page: &mut Page) -> ShownMap {
+    let v = page.eval(
+        "(() => { const b = document.getElementById('map'); \
+         const at = (q) => [...document.querySelectorAll(q)].map((c) => \
+           ['cx', 'cy', 'r'].map((a) => Number(c.getAttribute(a)))); \
+         return { time: document.getElementById('time').textContent, \
+           view: b.getAttribute('viewBox').split(' ').map(Number), marks: at('#map circle.robot'), \
+           balls: at('#map circle[fill-opacity=\"0.2\"]'), \
+           tubes: at('#map circle[stroke-dasharray=\"4 3\"]') }; })()",
+    );
+    serde_json::from_value(v).expect("the map's state")
+}
+
+impl ShownMap {
+    /// The shown time, read from `t = … s`.
+    fn seconds(&self) -> f64 {
+        self.shown().parse().expect("a time")
+    }
+
+    /// Half the last shown decimal: how far the true time may be.
+    fn resolution(&self) -> f64 {
+        let decimals = self.shown().split_once('.').map_or(0, |(_, d)| d.len());
+        0.5 * 10f64.powi(-(decimals as i32)) + 1e-12
+    }
+
+    fn shown(&self) -> &str {
+        self.time
+            .strip_prefix("t = ")
+            .and_then(|t| t.strip_suffix(" s"))
+            .unwrap_or_else(|| panic!("time {}", self.time))
+    }
+
+    /// An SVG point `[cx, cy, _]` in the plane: the page draws `y` flipped
+    /// in the view box `[x0, y0, w, h]`, at `y0 + (y0 + h) − y`.
+    fn plane(&self, c: [f64; 3]) -> [f64; 2] {
+        let [_, y0, _, h] = self.view;
+        [c[0], y0 + (y0 + h) - c[1]]
+    }
+}
+
+/// A CSV trace read on its own: a header and rows of numbers, `t` first.
+struct Trace {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Trace {
+    fn read(path: &Path) -> Trace {
+        let text =
+            std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .expect("header")
+            .split(',')
+            .map(String::from)
+            .collect();
+        assert_eq!(header[0], "t", "{}", path.display());
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+            .collect();
+        Trace { header, rows }
+    }
+
+    fn column(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    }
+
+    /// The one row within `resolution` of time `t`.
+    fn row_at(&self, t: f64, resolution: f64, what: &str) -> &[f64] {
+        let mut near = self.rows.iter().filter(|r| (r[0] - t).abs() <= resolution);
+        let row = near.next().unwrap_or_else(|| panic!("{what}: no sample"));
+        assert!(
+            near.next().is_none(),
+            "{what}: two samples within {resolution}"
+        );
+        row
     }
 }
 
@@ -795,6 +1051,25 @@ impl Page {
             _ => {}
         }
         v
+    }
+
+    /// Focuses the time slider and presses End, as a user would.
+    fn press_end_on_slider(&mut self) {
+        self.eval("document.getElementById('slider').focus(); true");
+        for kind in ["keyDown", "keyUp"] {
+            self.call(
+                "Input.dispatchKeyEvent",
+                json!({"type": kind, "key": "End", "code": "End", "windowsVirtualKeyCode": 35}),
+            );
+        }
+    }
+
+    /// Moves the time slider to frame `max · fraction` as a drag would.
+    fn seek(&mut self, fraction: f64) {
+        self.eval(&format!(
+            "(() => {{ const s = document.getElementById('slider'); \
+             s.value = Math.floor(s.max * {fraction}); s.dispatchEvent(new Event('input')); return true; }})()"
+        ));
     }
 
     fn assert_no_errors(&self) {
