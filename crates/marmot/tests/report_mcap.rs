@@ -2,7 +2,9 @@
 //! PyPI with `mcap-protobuf-support`, in a virtual environment this test
 //! creates ([`common::python::venv`]). Its channels, schema names, message counts and log times are
 //! checked against the CSV traces of the same run, and the decoded poses
-//! and plot messages against the CSV values.
+//! and plot messages against the CSV values; tube-nmpc's tube entities in
+//! `/scene/robots` against summary.json's tube radius and the CSV's nominal
+//! states.
 
 mod common;
 
@@ -20,7 +22,9 @@ const READ: Duration = Duration::from_secs(120);
 
 /// Summarises each MCAP file named on the command line as JSON: per topic,
 /// its schema, encodings, message count, first and last log time, and the
-/// decoded messages' numbers (poses as `[x, y]`, JSON messages as objects).
+/// decoded messages' numbers (poses as `[x, y]`, JSON messages as objects,
+/// scene updates as their log time and entities by id, each with its discs
+/// `[x, y, size x, size y]`, spheres `[x, y, size]` and outlines' points).
 const READER: &str = r#"
 import json, sys
 from mcap.reader import make_reader
@@ -53,13 +57,12 @@ for path in sys.argv[1:]:
                 t["values"].append([m.pose.position.x, m.pose.position.y])
             elif schema.name == "foxglove.FrameTransforms":
                 t["values"].append(len(m.transforms))
-            elif schema.name == "foxglove.SceneUpdate" and channel.topic == "/scene/regions":
-                t["values"].append({e.id: {
-                    "discs": [[c.pose.position.x, c.pose.position.y, c.size.x] for c in e.cylinders],
-                    "outlines": [[[p.x, p.y] for p in l.points] for l in e.lines],
-                } for e in m.entities})
             elif schema.name == "foxglove.SceneUpdate":
-                t["values"].append(sorted(e.id for e in m.entities))
+                t["values"].append({"t": message.log_time, "entities": {e.id: {
+                    "discs": [[c.pose.position.x, c.pose.position.y, c.size.x, c.size.y] for c in e.cylinders],
+                    "spheres": [[c.pose.position.x, c.pose.position.y, c.size.x] for c in e.spheres],
+                    "outlines": [[[p.x, p.y] for p in l.points] for l in e.lines],
+                } for e in m.entities}})
             elif schema.name == "foxglove.PosesInFrame":
                 first = m.poses[0].position if m.poses else None
                 t["values"].append([len(m.poses), first and first.x, first and first.y, message.log_time])
@@ -159,7 +162,7 @@ fn check_regions(scenario: &str, summary: &Value, topics: &serde_json::Map<Strin
         t["first"], topics["/tf"]["first"],
         "{scenario}: at the first sample"
     );
-    let entities = t["values"][0].as_object().expect("entities");
+    let entities = t["values"][0]["entities"].as_object().expect("entities");
     let corners = |b: &Value| {
         let (lo, hi) = (&b["lower"], &b["upper"]);
         serde_json::json!([
@@ -187,7 +190,7 @@ fn check_regions(scenario: &str, summary: &Value, topics: &serde_json::Map<Strin
                 let d = 2.0 * roi["radius"].as_f64().expect("radius");
                 assert_eq!(
                     disc,
-                    &serde_json::json!([c[0], c[1], d]),
+                    &serde_json::json!([c[0], c[1], d, d]),
                     "{scenario}: {name}"
                 );
             }
@@ -220,7 +223,8 @@ fn check_regions(scenario: &str, summary: &Value, topics: &serde_json::Map<Strin
     }
 }
 
-/// tube-nmpc: per agent, the nominal trajectory it predicted at each
+/// tube-nmpc: per agent, its tube entity in every scene update
+/// ([`check_tube_entities`]), the nominal trajectory it predicted at each
 /// period (`N + 1` positions, the first its nominal state `x̄(t_k)` as its
 /// CSV trace gives it at `t_k`), and the error columns `e = x − x̄` of its
 /// plot topic.
@@ -274,6 +278,7 @@ fn check_tube_nmpc(
                 row[xb2]
             );
         }
+        check_tube_entities(&what, agent, csv, &topics["/scene/robots"]);
         let plot = topics[&format!("/traces/agent-{label}")]["values"]
             .as_array()
             .expect("plot messages");
@@ -290,6 +295,48 @@ fn check_tube_nmpc(
                 );
             }
         }
+    }
+}
+
+/// tube-nmpc: in every `/scene/robots` message, the agent's entity holds
+/// one disc, its tube: of diameter twice the tube radius of summary.json,
+/// centred at the nominal state `x̄` the CSV trace gives at that log time (4.11).
+fn check_tube_entities(what: &str, agent: &Value, csv: &Csv, scene: &Value) {
+    let label = agent["label"].as_str().expect("label");
+    let radius = agent["tube_radius"].as_f64().expect("tube radius");
+    let column = |c: &str| csv.header.iter().position(|h| h == c).expect(c);
+    let (xb1, xb2) = (column("xbar1"), column("xbar2"));
+    let messages = scene["values"].as_array().expect("scene updates");
+    assert_eq!(
+        messages.len(),
+        csv.rows.len(),
+        "{what}: one update per sample"
+    );
+    for (m, row) in messages.iter().zip(&csv.rows) {
+        let ns = m["t"].as_f64().expect("log time");
+        assert!(
+            (ns - (row[0] * 1e9).round()).abs() <= 1.0,
+            "{what}: at {ns} ns"
+        );
+        let entity = &m["entities"][&format!("robot/agent_{label}")];
+        let discs = entity["discs"].as_array().expect("the robot's entity");
+        assert_eq!(discs.len(), 1, "{what}, t = {}: one tube", row[0]);
+        let d = &discs[0];
+        let at = |i: usize| d[i].as_f64().expect("a number");
+        assert_eq!(
+            (at(2), at(3)),
+            (2.0 * radius, 2.0 * radius),
+            "{what}: the tube's diameter"
+        );
+        assert!(
+            (at(0) - row[xb1]).abs() < 1e-9 && (at(1) - row[xb2]).abs() < 1e-9,
+            "{what}, t = {}: tube at ({}, {}), nominal state ({}, {})",
+            row[0],
+            at(0),
+            at(1),
+            row[xb1],
+            row[xb2]
+        );
     }
 }
 
@@ -320,7 +367,11 @@ fn check_frames(scenario: &str, topics: &serde_json::Map<String, Value>) {
     assert_eq!(poses[0]["schema"], "foxglove.PoseInFrame");
     let scene = &topics["/scene/robots"];
     assert_eq!(scene["schema"], "foxglove.SceneUpdate");
-    let ids = scene["values"][0].as_array().expect("entities");
+    let ids: Vec<&String> = scene["values"][0]["entities"]
+        .as_object()
+        .expect("entities")
+        .keys()
+        .collect();
     assert_eq!(
         ids.len() as u64,
         robots + 1,
