@@ -422,6 +422,211 @@ fn in_class(cases: &[(String, String, bool)], class: &str) -> (usize, usize) {
     (of.len(), of.iter().filter(|c| c.2).count())
 }
 
+/// tube-nmpc's test classes (Problem 4.1's constraint families and the
+/// tube) and their violation counts in summary.json's `agents[].violations`.
+const TUBE_FAMILIES: [(&str, &str); 6] = [
+    ("state set", "state"),
+    ("velocity set", "velocity"),
+    ("input set", "input"),
+    ("connectivity", "connectivity"),
+    ("collision", "collision"),
+    ("tube", "tube"),
+];
+
+/// A failing case as summary.json (and the scenario) predict it: its class
+/// (empty: any), a part of its name, and a part of its failure message.
+type Expected = (String, String, String);
+
+/// A shipped scenario made to fail by replacing `from` with `to`, and the
+/// failures its summary.json (and its TOML) predict.
+struct Failing {
+    scenario: &'static str,
+    from: &'static str,
+    to: &'static str,
+    expected: fn(&Value, &toml::Table) -> Vec<Expected>,
+}
+
+const FAILING: [Failing; 4] = [
+    // A disturbance ten times the bound the tube is designed for (4.2).
+    Failing {
+        scenario: "scenarios/thesis/ch4-tube-nmpc.toml",
+        from: "w = [\"0.3*cos(t)\", \"0.2*cos(2*t)\"]",
+        to: "w = [\"3*cos(t)\", \"2*cos(2*t)\"]",
+        expected: tube_failures,
+    },
+    // A bound on every state and input that the formation's positions exceed.
+    Failing {
+        scenario: "scenarios/thesis/ch3-formation.toml",
+        from: "atol = 1e-8\n",
+        to: "atol = 1e-8\nbound = 3.0\n",
+        expected: formation_failures,
+    },
+    // Agent 2's task cannot hold: no run, so no agent is simulated.
+    Failing {
+        scenario: "scenarios/thesis/ch6-five-agents.toml",
+        from: "formula = \"F[0.0012,0.0017] meet21\"",
+        to: "formula = \"meet21 && !meet21\"",
+        expected: coupled_failures,
+    },
+    // robot1 cannot reach B within a second.
+    Failing {
+        scenario: "scenarios/navigation-tube.toml",
+        from: "formula = \"F[0,40] b\"",
+        to: "formula = \"F[0,1] b\"",
+        expected: navigation_failures,
+    },
+];
+
+fn tube_failures(s: &Value, _: &toml::Table) -> Vec<Expected> {
+    let mut out = Vec::new();
+    for a in s["agents"].as_array().expect("agents") {
+        let label = a["label"].as_str().expect("label");
+        for (class, key) in TUBE_FAMILIES {
+            let n = a["violations"][key].as_u64().expect("count");
+            if n > 0 {
+                let message = format!("robot {label}: {n} violating sample(s)");
+                out.push((class.into(), format!("robot {label}"), message));
+            }
+        }
+    }
+    out
+}
+
+fn formation_failures(s: &Value, _: &toml::Table) -> Vec<Expected> {
+    let counted = [
+        ("envelopes", "distance errors (3.10)", "distance_envelope"),
+        (
+            "envelopes",
+            "orientation errors (3.11)",
+            "orientation_envelope",
+        ),
+        (
+            "constraints",
+            "collision and connectivity (3.8)",
+            "collision_connectivity",
+        ),
+        ("constraints", "bounded signals", "unbounded"),
+    ];
+    let mut out: Vec<Expected> = counted
+        .iter()
+        .filter_map(|&(class, name, key)| {
+            let n = s["violations"][key].as_u64().expect(key);
+            (n > 0).then(|| {
+                (
+                    class.into(),
+                    name.into(),
+                    format!("{n} violating sample(s)"),
+                )
+            })
+        })
+        .collect();
+    if let Some(stop) = s["stopped"].as_str() {
+        out.push(("simulation".into(), "reached the end".into(), stop.into()));
+    }
+    out
+}
+
+fn coupled_failures(s: &Value, toml: &toml::Table) -> Vec<Expected> {
+    if !s["synthesis"]["runs"].is_null() {
+        return Vec::new();
+    }
+    let agents = toml["agents"].as_array().expect("agents");
+    let tasks = agents.iter().enumerate().map(|(i, a)| {
+        let formula = a["formula"].as_str().expect("formula");
+        let name = format!("agent {}: {formula}", i + 1);
+        ("tasks".into(), name, "not simulated: no runs".into())
+    });
+    std::iter::once((
+        "synthesis".into(),
+        "a run for every agent".into(),
+        "found runs".into(),
+    ))
+    .chain(tasks)
+    .collect()
+}
+
+/// Each robot Algorithm 3 left unplanned, and each failure of the final
+/// check, in the case of any class that names it.
+fn navigation_failures(s: &Value, _: &toml::Table) -> Vec<Expected> {
+    let unplanned = s["algorithm3"]["robots"]
+        .as_array()
+        .expect("robots")
+        .iter()
+        .filter(|r| r["treatment"] == "unplanned")
+        .map(|r| {
+            let robot = r["robot"].as_str().expect("robot");
+            ("planning".into(), robot.into(), "no accepting run".into())
+        });
+    let checked = s["verification"]["failures"]
+        .as_array()
+        .expect("failures")
+        .iter()
+        .map(|f| {
+            (
+                String::new(),
+                String::new(),
+                f.as_str().expect("text").into(),
+            )
+        });
+    unplanned.chain(checked).collect()
+}
+
+#[test]
+fn junit_failures_of_every_simulating_kind_are_the_failures_of_summary_json() {
+    let dir = scratch("junit-failing");
+    for (k, f) in FAILING.iter().enumerate() {
+        let text = std::fs::read_to_string(root().join(f.scenario)).expect("scenario");
+        let edited = text.replacen(f.from, f.to, 1);
+        assert_ne!(edited, text, "{}: the edit applies", f.scenario);
+        let toml: toml::Table = toml::from_str(&edited).expect("TOML");
+        let scenario = write(&dir, &format!("failing-{k}.toml"), &edited);
+        let xml = dir.join(format!("failing-{k}.xml"));
+        let out = dir.join(format!("failing-{k}"));
+        let o = marmot(&[
+            "run",
+            &scenario,
+            "--quiet",
+            "--junit",
+            xml.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{}: {}", f.scenario, stderr(&o));
+        let summary: Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+        )
+        .expect("JSON");
+        assert_eq!(
+            (&summary["passed"], &summary["exit_code"]),
+            (&false.into(), &1.into())
+        );
+        let cases = junit_cases(&xml);
+        let mut failed: Vec<_> = cases
+            .iter()
+            .filter_map(|(c, n, m)| m.as_ref().map(|m| (c, n, m)))
+            .collect();
+        let expected = (f.expected)(&summary, &toml);
+        assert!(!expected.is_empty(), "{}: the variant fails", f.scenario);
+        assert_eq!(failed.len(), expected.len(), "{}: {failed:?}", f.scenario);
+        for (class, name, message) in &expected {
+            let at = failed
+                .iter()
+                .position(|(c, n, m)| {
+                    (class.is_empty() || *c == class)
+                        && n.contains(name.as_str())
+                        && m.contains(message.as_str())
+                })
+                .unwrap_or_else(|| {
+                    panic!(
+                        "{}: no failing case {class}/{name}: {message} in {failed:?}",
+                        f.scenario
+                    )
+                });
+            failed.remove(at);
+        }
+    }
+}
+
 #[test]
 fn junit_of_every_other_kind_has_its_families_and_the_failures_of_summary_json() {
     let dir = scratch("junit-kinds");
@@ -433,14 +638,7 @@ fn junit_of_every_other_kind_has_its_families_and_the_failures_of_summary_json()
     assert_eq!(cases.len(), 6 * agents.len());
     for a in agents {
         let label = a["label"].as_str().expect("label");
-        for (class, key) in [
-            ("state set", "state"),
-            ("velocity set", "velocity"),
-            ("input set", "input"),
-            ("connectivity", "connectivity"),
-            ("collision", "collision"),
-            ("tube", "tube"),
-        ] {
+        for (class, key) in TUBE_FAMILIES {
             let case = cases
                 .iter()
                 .find(|c| c.0 == class && c.1 == format!("robot {label}"))
