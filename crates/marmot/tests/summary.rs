@@ -221,6 +221,73 @@ fn the_tube_nmpc_schema_holds_every_key_with_its_type() {
     });
 }
 
+/// The closed objects of each kind's schema, as JSON pointers into a
+/// summary: each matches as written and is refused with one key more.
+#[test]
+fn closed_schema_objects_refuse_an_unknown_key() {
+    let runs: [(&[&str], i32, &[&str]); 4] = [
+        (
+            &["run", "scenarios/navigation-tube.toml", "--quiet"],
+            0,
+            &[
+                "/algorithm3",
+                "/algorithm3/rounds/0",
+                "/algorithm3/maneuvers/0",
+                "/algorithm3/robots/0",
+                "/solver",
+                "/solver/applied",
+                "/tube/0",
+                "/timing",
+            ],
+        ),
+        (
+            &["run", "scenarios/thesis/ex2.1-wts-runs.toml"],
+            0,
+            &["", "/checks/0", "/counts"],
+        ),
+        (
+            &["run", "scenarios/thesis/ex5.1-timed-plan.toml"],
+            0,
+            &[
+                "",
+                "/agents/0",
+                "/stats",
+                "/stats/agents/agent1",
+                "/stats/agents/agent1/automaton",
+                "/stats/agents/agent1/local_product",
+                "/stats/team_automaton",
+                "/stats/global_product",
+                "/stats/time_s",
+                "/runs/agent1",
+                "/runs/agent1/prefix/0",
+            ],
+        ),
+        (
+            &["check", "-f", "F red", "--word", "examples/w2.json"],
+            0,
+            &[""],
+        ),
+    ];
+    for (args, code, closed) in runs {
+        let mut all = args.to_vec();
+        all.extend(["--format", "json"]);
+        let s = run_json(&all, code);
+        assert_matches_schema(&s);
+        for pointer in closed {
+            let mut t = s.clone();
+            t.pointer_mut(pointer)
+                .and_then(Value::as_object_mut)
+                .unwrap_or_else(|| panic!("{args:?}: no object at {pointer:?}"))
+                .insert("no_such_key".into(), 0.into());
+            let caught = std::panic::catch_unwind(|| assert_matches_schema(&t));
+            assert!(
+                caught.is_err(),
+                "{args:?}: {pointer:?} must refuse an unknown key"
+            );
+        }
+    }
+}
+
 #[test]
 fn words_in_summaries_match_the_word_schema() {
     let s = run_json(
