@@ -176,6 +176,7 @@ fn formula_verdicts_are_marked_letter_by_letter_in_chromium() {
         page.call("Page.navigate", json!({ "url": url }));
         page.wait_for("Page.loadEventFired");
         let rows = shown_words(&mut page);
+        check_time_axis(&mut page, &rows, name);
         page.assert_no_errors();
         let summary: Value = serde_json::from_str(
             &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
@@ -574,6 +575,54 @@ fn shown_words(page: &mut Page) -> Vec<WordRow> {
             }
         })
         .collect()
+}
+
+/// The time axis under the words: tick labels that are numbers, increasing
+/// left to right, from at most a step around the first letter shown to at
+/// least a step before the last (the strip may run on to the word's end),
+/// inside the strip, each at the x its time has on the marks' scale (fitted
+/// from two marks of different times, read from their tooltips).
+fn check_time_axis(page: &mut Page, rows: &[WordRow], name: &str) {
+    let ticks: Vec<(f64, f64)> = serde_json::from_value(page.eval(
+        "[...document.querySelectorAll('#words text.tick')]\
+         .map(t => [Number(t.textContent), Number(t.getAttribute('x'))])",
+    ))
+    .expect("ticks");
+    let marks: Vec<(f64, f64)> = rows
+        .iter()
+        .flat_map(|r| r.marks().into_iter().map(|(t, _)| t).zip(r.xs.clone()))
+        .collect();
+    assert!(ticks.len() >= 2, "{name}: ticks {ticks:?}");
+    assert!(
+        ticks.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 < w[1].1),
+        "{name}: ticks increase left to right: {ticks:?}"
+    );
+    let step = ticks[1].0 - ticks[0].0;
+    let (first, last) = marks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), m| {
+            (a.min(m.0), b.max(m.0))
+        });
+    let (lo, hi) = (ticks[0].0, ticks[ticks.len() - 1].0);
+    assert!(
+        lo <= first + step && hi >= last - step && lo >= first - step,
+        "{name}: ticks {lo}..{hi} (step {step}) span the letters' {first}..{last}"
+    );
+    let (left, right) = (ticks[0].1, ticks[ticks.len() - 1].1);
+    assert!(
+        left >= 10.0 - 0.01 && right <= 990.0 + 0.01,
+        "{name}: ticks inside the strip's 10..990: {left}..{right}"
+    );
+    let a = marks[0];
+    let b = *marks.iter().find(|m| m.0 != a.0).expect("two letter times");
+    let x_of = |t: f64| a.1 + (t - a.0) * (b.1 - a.1) / (b.0 - a.0);
+    for &(t, x) in &ticks {
+        assert!(
+            (x - x_of(t)).abs() < 0.01,
+            "{name}: tick {t} at x = {x}, marks put it at {}",
+            x_of(t)
+        );
+    }
 }
 
 /// The first `n` letters of a word in the documented word format (times as

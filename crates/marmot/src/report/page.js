@@ -32,9 +32,26 @@
   const t1 = Math.max(...words.map((w) => w.end), ...(animated ? [A.frames[A.frames.length - 1].t] : []));
   const W = 1000, left = 10, right = 990, row = 46;
   const tx = (t) => left + (t1 > t0 ? (t - t0) / (t1 - t0) : 0) * (right - left);
+  // The time axis under the words: ticks at multiples of a round step
+  // (1, 2 or 5 times a power of ten) giving at most 8 intervals, each
+  // labelled with its time.
+  const ticks = () => {
+    if (!(t1 > t0)) return [t0];
+    const raw = (t1 - t0) / 8;
+    const p = 10 ** Math.floor(Math.log10(raw));
+    const step = [1, 2, 5, 10].map((m) => m * p).find((s) => s >= raw * (1 - 1e-9));
+    const digits = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+    const out = [];
+    for (let k = Math.ceil(t0 / step - 1e-9); k * step <= t1 + step * 1e-9 && out.length < 20; k++) {
+      out.push([k * step, (k * step).toFixed(digits)]);
+    }
+    return out;
+  };
+  const axis = 26;
   let cursor = null;
   if (words.length > 0) {
-    const strip = node('svg', { class: 'words', id: 'words', viewBox: `0 0 ${W} ${row * words.length + 20}` }, document.getElementById('word-strip'));
+    const height = row * words.length + 20 + axis;
+    const strip = node('svg', { class: 'words', id: 'words', viewBox: `0 0 ${W} ${height}` }, document.getElementById('word-strip'));
     words.forEach((w, i) => {
       const y = row * i + 34;
       const g = node('g', { class: 'word' }, strip);
@@ -46,7 +63,15 @@
         node('title', {}, m).textContent = `t = ${l.t}: {${l.props.join(', ')}}`;
       }
     });
-    if (animated) cursor = node('line', { y1: 0, y2: row * words.length + 20, stroke: '#d62728', 'stroke-width': 1.5 }, strip);
+    const base = row * words.length + 14;
+    const g = node('g', { class: 'axis' }, strip);
+    node('line', { x1: left, x2: right, y1: base, y2: base, stroke: '#444' }, g);
+    for (const [t, label] of ticks()) {
+      node('line', { x1: tx(t), x2: tx(t), y1: base, y2: base + 5, stroke: '#444' }, g);
+      const text = node('text', { class: 'tick', x: tx(t), y: base + 18, 'font-size': 11, 'text-anchor': 'middle', fill: '#333' }, g);
+      text.textContent = label;
+    }
+    if (animated) cursor = node('line', { y1: 0, y2: base, stroke: '#d62728', 'stroke-width': 1.5 }, strip);
   }
   if (!animated) return;
 
