@@ -259,6 +259,8 @@ fn every_template_of_marmot_new_runs_as_written() {
             "{kind}: the template opens with comments"
         );
         assert!(text.contains(&format!("kind = \"{kind}\"")), "{kind}");
+        let bare = undocumented_keys(&text);
+        assert!(bare.is_empty(), "{kind}: keys without a comment: {bare:?}");
         let path = file.to_str().expect("utf-8");
         let o = marmot(&["run", path, "--quiet", "--format", "json"]);
         assert_eq!(
@@ -283,6 +285,65 @@ fn every_template_of_marmot_new_runs_as_written() {
         err.contains("navigation"),
         "the possible kinds are named: {err}"
     );
+}
+
+/// The keys of a TOML template, as `table.key`, that no comment explains: a
+/// key is explained when a line that sets it carries a comment or follows a
+/// comment line (a key of an array of tables, such as `[[agents]]`, at one
+/// of its entries). Lines inside multi-line strings and arrays are values.
+fn undocumented_keys(text: &str) -> Vec<String> {
+    let mut explained = std::collections::BTreeMap::<String, bool>::new();
+    let (mut table, mut in_string, mut depth, mut after_comment) =
+        (String::new(), false, 0i32, false);
+    for line in text.lines() {
+        let quotes = line.matches("\"\"\"").count() % 2 == 1;
+        if in_string {
+            in_string = !quotes;
+            after_comment = false;
+            continue;
+        }
+        let (code, comment) = outside_strings(line);
+        if depth == 0 && line.starts_with('[') {
+            table = code
+                .trim()
+                .trim_matches(|c| c == '[' || c == ']')
+                .to_string();
+        } else if depth == 0 && line.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '"') {
+            let key = format!("{table}.{}", line.split('=').next().unwrap_or("").trim());
+            *explained.entry(key).or_default() |= comment || after_comment;
+        }
+        if !(depth == 0 && line.starts_with('[')) {
+            depth += code.matches('[').count() as i32 - code.matches(']').count() as i32;
+        }
+        in_string = quotes;
+        after_comment = line.trim_start().starts_with('#');
+    }
+    explained
+        .into_iter()
+        .filter(|(_, ok)| !ok)
+        .map(|(k, _)| k)
+        .collect()
+}
+
+/// A line without its quoted strings and comment, and whether it has a comment.
+fn outside_strings(line: &str) -> (String, bool) {
+    let mut code = String::new();
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            '#' if !quoted => return (code, true),
+            c if !quoted => code.push(c),
+            _ => {}
+        }
+    }
+    (code, false)
+}
+
+#[test]
+fn a_template_key_without_a_comment_is_found() {
+    let text = "# a template\nkind = \"k\"\nname = \"x\"\n\n[a] # a\nb = [\n  1,\n]  \nc = 1 # c\n\n[[d]]\ne = \"#\"\n\n[[d]]\n# e\ne = 2\nf = \"\"\"\ng = 1\n\"\"\"\n";
+    assert_eq!(undocumented_keys(text), [".name", "a.b", "d.f"]);
 }
 
 #[test]
