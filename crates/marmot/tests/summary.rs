@@ -551,7 +551,7 @@ fn tube_failures(s: &Value, _: &toml::Table) -> Vec<Expected> {
         for (class, key) in TUBE_FAMILIES {
             let n = a["violations"][key].as_u64().expect("count");
             if n > 0 {
-                let message = format!("robot {label}: {n} violating sample(s)");
+                let message = format!("robot {label}: {class}: {n} violating sample(s)");
                 out.push((class.into(), format!("robot {label}"), message));
             }
         }

@@ -158,7 +158,8 @@ impl<'a> Outcome<'a> {
                 ("tube", m.tube),
             ];
             for (family, n) in families {
-                let failure = (n > 0).then(|| format!("robot {label}: {n} violating sample(s)"));
+                let failure =
+                    (n > 0).then(|| format!("robot {label}: {family}: {n} violating sample(s)"));
                 cases.push(Case::new(family, format!("robot {label}"), failure));
             }
         }
