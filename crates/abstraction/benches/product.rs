@@ -4,7 +4,8 @@
 //!
 //! `cargo bench -p abstraction --bench product`; a bench binary (each case
 //! runs once: one case takes seconds). Results in `docs/benchmarks.md`
-//! ("Coupled synthesis: exploration of T_p").
+//! ("Coupled synthesis: exploration of T_p"). Progress lines (the case, its
+//! layers done) on standard error; `-- --quiet` for none.
 
 #![allow(missing_docs)]
 
@@ -35,6 +36,7 @@ fn run(name: &str, abs: &Abstraction<Consensus>, start: &[[f64; 2]], steps: usiz
         .map(|p| abs.cell_of(p).expect("inside"))
         .collect();
     let mut product = ProductWts::new(abs);
+    progress::stage(&format!("exploring T_p, {name}"));
     let clock = Instant::now();
     let layers = explore_layers(&mut product, &initial, steps, limit);
     let seconds = clock.elapsed().as_secs_f64();
@@ -69,6 +71,7 @@ fn run(name: &str, abs: &Abstraction<Consensus>, start: &[[f64; 2]], steps: usiz
 }
 
 fn main() {
+    let _progress = progress::BenchArgs::from_env().printer("bench product");
     // Section 6.6 as in scenarios/thesis/ch6-five-agents.toml (without the
     // regions, which only add cells near their faces).
     let thesis = path(5, 1e4, 1e-4, [-4.0, -7.0], [8.0, 7.0]);

@@ -12,7 +12,8 @@
 //!
 //! `cargo bench -p control --bench formation` (add sizes, e.g. `-- 4 100`,
 //! `--no-explicit` to skip the slow explicit runs, `--accuracy`,
-//! `--jacobian-reuse=K` for a new Jacobian every K accepted steps, default 4).
+//! `--jacobian-reuse=K` for a new Jacobian every K accepted steps, default 4;
+//! `--quiet` for no progress lines on standard error).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -25,7 +26,8 @@ use dynamics::{Dopri5, RigidBody};
 const SIMULATED: f64 = 10.0;
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let bench = progress::BenchArgs::from_env();
+    let args = &bench.rest;
     let sizes: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
     let sizes = if sizes.is_empty() {
         vec![4, 10, 30, 100, 300, 1000]
@@ -42,7 +44,7 @@ fn main() {
                 .filter(|&k| k > 0)
                 .unwrap_or_else(|| panic!("--jacobian-reuse={k}: a positive integer"))
         });
-    let _progress = progress::Printer::start("bench formation".into(), false);
+    let _progress = bench.printer("bench formation");
     println!("| N | integrator | wall s | simulated s / wall s | vs explicit | steps (rejected) | step min / max s | rhs evaluations | Jacobians | factorisations | envelope violations | min margin |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in &sizes {

@@ -14,7 +14,9 @@
 //! costs, times, statuses) as JSON for `bench/nmpc/compare.sh`, which solves
 //! the same instances with CasADi/IPOPT.
 //!
-//! `cargo bench -p control --bench nmpc -- [--out FILE]`
+//! `cargo bench -p control --bench nmpc -- [--out FILE] [--quiet]`: progress
+//! lines (inner solver, problem, sampling instants done) on standard error
+//! unless `--quiet`.
 
 #[path = "../tests/nmpc/fixtures.rs"]
 mod fixtures;
@@ -29,6 +31,12 @@ use fixtures::*;
 const REPS: usize = 3;
 const RUN_I: usize = 50;
 const RUN_II: usize = 60;
+/// The three problems, as the table names them.
+const NAMES: [&str; 3] = [
+    "(i) Section 4.4 agent, N = 25",
+    "(ii) 4 states, N = 30, 3 neighbours",
+    "(iii) 4 states, N = 30, connectivity to a leader",
+];
 
 /// One solve as recorded.
 struct Record {
@@ -85,6 +93,7 @@ fn run<M: Model>(
     let mut x = x0.to_vec();
     let mut preds = Vec::new();
     let mut out = Vec::new();
+    progress::expect(Some(instants as u64), "sampling instants");
     for s in 0..instants {
         let t0 = s as f64 * H;
         predictions(t0, &mut preds);
@@ -123,6 +132,7 @@ fn run<M: Model>(
         let u0 = warm.inputs()[..ocp.input_dim()].to_vec();
         advance(model, t0, &mut x, &u0);
         warm.shift();
+        progress::advance(1);
     }
     out
 }
@@ -297,6 +307,8 @@ fn runs(
     vehicle: &Dfhocp,
     leader: bool,
 ) -> Vec<Vec<Instance>> {
+    let stage = |k: usize| progress::stage(&format!("{:?}, {}", settings.inner_solver, NAMES[k]));
+    stage(0);
     let runs_i = run(
         settings,
         &Agent44,
@@ -309,6 +321,7 @@ fn runs(
         },
         |preds| vec![agent_neighbour(&preds[0])],
     );
+    stage(1);
     let runs_ii = run(
         settings,
         &VEHICLE,
@@ -334,6 +347,7 @@ fn runs(
     if !leader {
         return vec![runs_i, runs_ii];
     }
+    stage(2);
     let runs_iii = run(
         settings,
         &VEHICLE,
@@ -350,21 +364,18 @@ fn runs(
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
+    let args = progress::BenchArgs::from_env();
+    let _progress = args.printer("bench nmpc");
     let out = args
+        .rest
         .iter()
         .position(|a| a == "--out")
-        .and_then(|i| args.get(i + 1))
+        .and_then(|i| args.rest.get(i + 1))
         .cloned();
     let agent = agent_ocp(AGENT_STEPS);
     let vehicle = vehicle_ocp(VEHICLE_STEPS);
     println!("| problem | inner solver | start | solves | converged | median ms | p95 ms | max ms | median inner iterations | p95 inner iterations |");
     println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
-    let names = [
-        "(i) Section 4.4 agent, N = 25",
-        "(ii) 4 states, N = 30, 3 neighbours",
-        "(iii) 4 states, N = 30, connectivity to a leader",
-    ];
     let mut default_runs = None;
     for inner in [InnerSolver::ProjectedGaussNewton, InnerSolver::Panoc] {
         let settings = SolverSettings {
@@ -374,7 +385,7 @@ fn main() {
         // PANOC runs (i) and (ii), the measurement behind the default; on
         // (iii) it exhausts its budget (docs/nmpc.md).
         let all = runs(settings, &agent, &vehicle, inner != InnerSolver::Panoc);
-        for (name, runs) in names.iter().zip(&all) {
+        for (name, runs) in NAMES.iter().zip(&all) {
             summary(name, inner, runs);
         }
         if settings.inner_solver == SolverSettings::default().inner_solver {

@@ -11,6 +11,9 @@
 //! cargo bench --profile dev -p marmot --bench deploy_scale -- 20 30 # other sizes
 //! ```
 //!
+//! Progress lines (the deployment or peer run under way) on standard error;
+//! `-- --quiet` for none.
+//!
 //! The teams: single integrators `ẋ = u` with the disturbance
 //! `[0.05 cos t, 0.05 sin t]`, on a square grid of spacing 2, labelled
 //! (prioritised) row by row and, a second time, by a 4-colouring of the
@@ -181,6 +184,10 @@ struct Row {
 
 /// Deploys `n` robots in `dir` and reads the agents' stamps back.
 fn measure(n: usize, order: Order, dir: &Path) -> Row {
+    progress::stage(&format!(
+        "marmot deploy, {n} robots, {} order",
+        order.name()
+    ));
     let starts = grid(n, order);
     let file = dir.join(format!("scale-{n}-{}.toml", order.name()));
     std::fs::write(&file, scenario(&starts)).expect("scenario written");
@@ -210,6 +217,7 @@ fn measure(n: usize, order: Order, dir: &Path) -> Row {
     let parts: Vec<Value> = (1..=n)
         .map(|l| read_json(&out.join(format!("agents/robot-{l}.json"))))
         .collect();
+    progress::stage(&format!("marmot run (the peer), {n} robots"));
     let peer = in_process_ms(&file);
     figures(Team { starts, order }, &parts, wall_s, peer)
 }
@@ -370,11 +378,11 @@ fn print(rows: &[Row]) {
 /// The most robots of one deployment (one process each).
 const MAX_ROBOTS: usize = 200;
 
-/// The team sizes given (cargo's own `--bench` flag skipped); exits 2 on
-/// anything else than sizes from 2 to [`MAX_ROBOTS`].
-fn sizes() -> Vec<usize> {
+/// The team sizes among `args` (other flags skipped); exits 2 on anything
+/// else than sizes from 2 to [`MAX_ROBOTS`].
+fn sizes(args: &progress::BenchArgs) -> Vec<usize> {
     let mut sizes = Vec::new();
-    for a in std::env::args().skip(1).filter(|a| !a.starts_with("--")) {
+    for a in args.rest.iter().filter(|a| !a.starts_with("--")) {
         match a.parse::<usize>() {
             Ok(n) if (2..=MAX_ROBOTS).contains(&n) => sizes.push(n),
             _ => {
@@ -387,7 +395,9 @@ fn sizes() -> Vec<usize> {
 }
 
 fn main() {
-    let sizes = sizes();
+    let args = progress::BenchArgs::from_env();
+    let _progress = args.printer("bench deploy_scale");
+    let sizes = sizes(&args);
     let sizes = if sizes.is_empty() {
         vec![3, 10, 50]
     } else {

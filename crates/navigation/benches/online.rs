@@ -9,7 +9,8 @@
 //!
 //! `cargo bench -p navigation --bench online` (harness = false: one run,
 //! not a statistical benchmark; solve times are wall clock, so measure on
-//! a quiet machine, or count instructions with callgrind).
+//! a quiet machine, or count instructions with callgrind). Progress lines
+//! on standard error; `-- --quiet` for none.
 
 use std::time::Instant;
 
@@ -165,7 +166,7 @@ fn main() {
         max_periods: 1500,
         ..TransitionSettings::default()
     };
-    let _progress = progress::Printer::start("bench online".into(), false);
+    let _progress = progress::BenchArgs::from_env().printer("bench online");
     progress::stage("transition times (Algorithm 2)");
     let tables = transition_tables(&team, &transitions).expect("tables");
     let h = Time::from_fraction(1, 10).expect("h");

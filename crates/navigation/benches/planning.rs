@@ -25,7 +25,8 @@
 //! callgrind). `PLANNING_ROBOTS=n` plans the first `n` robots only,
 //! `PLANNING_THREADS=n` sets the worker threads (default: all cores),
 //! `PLANNING_ROUTES=1` prints every route (to compare plans between
-//! versions).
+//! versions). Progress lines (robots planned) on standard error; `--
+//! --quiet` for none.
 
 use std::collections::BTreeSet;
 use std::time::Instant;
@@ -186,6 +187,7 @@ fn table(rois: &[Roi]) -> TransitionTable {
 }
 
 fn main() {
+    let _progress = progress::BenchArgs::from_env().printer("bench planning");
     let mut rng = SplitMix64::new(SEED);
     let rois = rois(&mut rng);
     let table = table(&rois);
@@ -205,6 +207,7 @@ fn main() {
         team.robots().len(),
         settings.threads
     );
+    progress::stage("planning each robot on its WTS (Section 7.3.3)");
     let began = Instant::now();
     let plans = synthesize(&team, &[table], &settings).expect("plans");
     let total = began.elapsed();

@@ -350,6 +350,7 @@ where
                 measured: &measured[id.0],
             })
             .collect();
+        progress::stage("replanning with the measured times (Algorithm 3)");
         let new_plans = plan_robots(team, tables, &requests, synthesis)?;
         for (id, plan) in changed.iter().zip(new_plans) {
             match plan.status {

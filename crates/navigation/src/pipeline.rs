@@ -235,6 +235,7 @@ where
     E: FnMut(&[Route]) -> Result<Execution, NavError>,
 {
     let synthesis = settings.synthesis();
+    progress::stage("plans (Section 7.3.3)");
     let plans = synthesize(team, &tables, &synthesis)?;
     let report = algorithm3(
         team,

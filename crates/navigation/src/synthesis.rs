@@ -191,6 +191,7 @@ pub fn plan_robots<M: Model>(
     let results: Mutex<Vec<Option<Result<RobotPlan, NavError>>>> =
         Mutex::new(vec![None; jobs.len()]);
     let workers = settings.threads.clamp(1, jobs.len().max(1));
+    progress::expect(Some(jobs.len() as u64), "robots planned");
     std::thread::scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|| loop {
@@ -198,6 +199,7 @@ pub fn plan_robots<M: Model>(
                 let Some(job) = jobs.get(k) else { break };
                 let plan = plan_job(ws, job, settings);
                 results.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(plan);
+                progress::advance(1);
             });
         }
     });

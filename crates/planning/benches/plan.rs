@@ -9,7 +9,8 @@
 //! the sizes and per-phase times of [`planning::Stats`], the best of
 //! `PLAN_REPS` runs (default 3); `PLAN_GROUP=translate|local|global` to one
 //! table and `PLAN_CASE=<name>` to one case,
-//! for measuring its peak RSS with `/usr/bin/time -f %M`. The results are in
+//! for measuring its peak RSS with `/usr/bin/time -f %M`; `-- --quiet` for
+//! no progress lines on standard error (criterion reads it too). The results are in
 //! `docs/benchmarks.md` ("Planning (Chapter 5)").
 
 #![allow(missing_docs)]
@@ -433,7 +434,7 @@ fn tables() {
 
 fn main() {
     if std::env::var_os("PLAN_TABLE").is_some() {
-        let _progress = progress::Printer::start("bench plan".into(), false);
+        let _progress = progress::BenchArgs::from_env().printer("bench plan");
         tables();
         return;
     }

@@ -9,9 +9,13 @@
 //! a handle threaded through every signature; counting costs one relaxed
 //! atomic addition. Runs of one process at a time are what the lines
 //! describe: two runs at once in one process share the count.
+//!
+//! Bench binaries read `--quiet` through [`BenchArgs`], all alike.
 
+mod args;
 mod printer;
 mod state;
 
+pub use args::BenchArgs;
 pub use printer::Printer;
 pub use state::{advance, expect, snapshot, stage, Snapshot};
