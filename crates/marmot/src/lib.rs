@@ -39,7 +39,7 @@ pub fn execute(cli: &Cli) -> anyhow::Result<u8> {
         Command::Translate(args) => (commands::translate::run(args)?, &args.output, None),
         Command::Collective(args) => (commands::collective::run(args)?, &args.output, None),
         Command::Deploy(args) => (
-            commands::deploy::run(args)?,
+            commands::deploy::run(args, cli.quiet)?,
             &args.output,
             args.junit.junit.as_deref(),
         ),

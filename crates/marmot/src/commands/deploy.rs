@@ -7,11 +7,17 @@
 //! under `deployment`. The agents' logs and traces stay in `DIR/agents` with
 //! `--out DIR`; without it they go to a temporary directory, removed after
 //! a successful run and kept (and named in the error) after a failed one. Every process is killed if the run fails or passes
-//! its time limit.
+//! its time limit. Unless `--quiet`, progress lines on standard error give
+//! the periods the whole team has done, read from the agents' own
+//! `robot L: period k/K` lines on their way to the logs.
 
+use std::io::{BufRead, BufReader, Write};
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Child, ChildStderr, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
@@ -25,9 +31,13 @@ use crate::report::header::InputFile;
 use crate::report::Report;
 use crate::scenario::tube_nmpc::Opened;
 
-/// The agents' processes, killed when dropped.
+/// The agents' processes, killed when dropped, and the threads copying
+/// their standard error to their logs.
 struct Agents {
     children: Vec<(String, Child)>,
+    copiers: Vec<JoinHandle<()>>,
+    /// Per agent, the periods it has done, as its lines say.
+    reached: Arc<Vec<AtomicU64>>,
 }
 
 impl Drop for Agents {
@@ -36,7 +46,45 @@ impl Drop for Agents {
             let _ = child.kill();
             let _ = child.wait();
         }
+        for copier in self.copiers.drain(..) {
+            let _ = copier.join();
+        }
     }
+}
+
+/// The periods an agent's line says it has done: `k` when it starts period
+/// `k` (`robot L: period k/K`), all `periods` when it is done.
+fn periods_done(line: &str, periods: u64) -> Option<u64> {
+    let (_, rest) = line.strip_prefix("robot ")?.rsplit_once(": ")?;
+    if rest.starts_with("done") {
+        return Some(periods);
+    }
+    let (k, _) = rest.strip_prefix("period ")?.split_once('/')?;
+    k.parse().ok()
+}
+
+/// Copies the agent's standard error to its log, line by line, and counts
+/// the periods its lines report in `reached`.
+fn copy_log(
+    stderr: ChildStderr,
+    mut log: std::fs::File,
+    agent: usize,
+    reached: Arc<Vec<AtomicU64>>,
+    periods: u64,
+) -> JoinHandle<()> {
+    std::thread::spawn(move || {
+        let mut input = BufReader::new(stderr);
+        let mut line = Vec::new();
+        while input.read_until(b'\n', &mut line).is_ok_and(|n| n > 0) {
+            // A log that cannot be written must not stop the draining:
+            // the agent would block on a full pipe.
+            let _ = log.write_all(&line);
+            if let Some(k) = periods_done(&String::from_utf8_lossy(&line), periods) {
+                reached[agent].fetch_max(k, Ordering::Relaxed);
+            }
+            line.clear();
+        }
+    })
 }
 
 impl Agents {
@@ -45,7 +93,9 @@ impl Agents {
     fn wait(&mut self, limit: Duration, logs: &Path) -> anyhow::Result<()> {
         let until = Instant::now() + limit;
         let mut done: Vec<Option<ExitStatus>> = vec![None; self.children.len()];
+        let mut shown = 0;
         while done.iter().any(Option::is_none) {
+            shown = self.show_team_periods(shown);
             for ((label, child), status) in self.children.iter_mut().zip(&mut done) {
                 if status.is_some() {
                     continue;
@@ -69,7 +119,21 @@ impl Agents {
             }
             std::thread::sleep(Duration::from_millis(20));
         }
+        self.show_team_periods(shown);
         Ok(())
+    }
+
+    /// Advances the progress count from `shown` to the periods every agent
+    /// has done, and returns that.
+    fn show_team_periods(&self, shown: u64) -> u64 {
+        let team = self
+            .reached
+            .iter()
+            .map(|r| r.load(Ordering::Relaxed))
+            .min()
+            .unwrap_or(0);
+        progress::advance(team.saturating_sub(shown));
+        team.max(shown)
     }
 }
 
@@ -123,9 +187,11 @@ fn earlier_links(neighbours: &[Vec<usize>], i: usize) -> Vec<usize> {
         .collect()
 }
 
-/// Deploys, runs and reports the scenario.
-pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
+/// Deploys, runs and reports the scenario, with progress lines on standard
+/// error unless `quiet`.
+pub fn run(args: &DeployArgs, quiet: bool) -> anyhow::Result<Report> {
     let source = Source::read(&args.scenario)?;
+    let _progress = progress::Printer::start(format!("marmot deploy {}", source.name), quiet);
     let opened = Opened::open(&source)?;
     let faults = super::agent::fault_plan(&args.faults)?;
     let labels = opened.labels().to_vec();
@@ -140,9 +206,14 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         .collect();
     let exe = std::env::current_exe().context("cannot find the marmot executable")?;
     let started = Instant::now();
+    let periods = opened.periods() as u64;
     let mut agents = Agents {
         children: Vec::new(),
+        copiers: Vec::new(),
+        reached: Arc::new(labels.iter().map(|_| AtomicU64::new(0)).collect()),
     };
+    progress::stage("the agents' closed loop (Section 4.3.2)");
+    progress::expect(Some(periods), "periods");
     for (i, label) in labels.iter().enumerate() {
         let log = std::fs::File::create(log_path(&dir, label))?;
         let mut cmd = Command::new(&exe);
@@ -166,15 +237,23 @@ pub fn run(args: &DeployArgs) -> anyhow::Result<Report> {
         if let Some(r) = &args.record {
             cmd.arg("--record").arg(r.join(format!("robot-{label}")));
         }
-        let child = cmd
+        let mut child = cmd
             .stdin(Stdio::null())
             .stdout(Stdio::null())
-            .stderr(log)
+            .stderr(Stdio::piped())
             .spawn()
             .with_context(|| format!("cannot start agent {label}"))?;
+        if let Some(stderr) = child.stderr.take() {
+            let reached = Arc::clone(&agents.reached);
+            agents
+                .copiers
+                .push(copy_log(stderr, log, i, reached, periods));
+        }
         agents.children.push((label.clone(), child));
     }
     agents.wait(Duration::from_secs_f64(args.timeout_s), &dir)?;
+    drop(agents);
+    progress::stage("assembling and checking the run");
     let wall = started.elapsed().as_secs_f64();
     let parts: Vec<Part> = labels
         .iter()
@@ -265,4 +344,25 @@ fn deployment_text(parts: &[Part]) -> String {
         ));
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::periods_done;
+
+    #[test]
+    fn an_agent_s_lines_give_the_periods_it_has_done() {
+        assert_eq!(periods_done("robot 2: period 0/30\n", 30), Some(0));
+        assert_eq!(periods_done("robot a: b: period 17/30", 30), Some(17));
+        assert_eq!(periods_done("robot 2: period 17/30", 30), Some(17));
+        assert_eq!(
+            periods_done("robot 2: done, 0 late period(s)", 30),
+            Some(30)
+        );
+        assert_eq!(
+            periods_done("rejoined at period 4 (journal up to 2)", 30),
+            None
+        );
+        assert_eq!(periods_done("robot 2: period x/30", 30), None);
+    }
 }
