@@ -135,6 +135,10 @@ pub struct Report {
     /// standard error, never in the text summary, so that the summary
     /// stays the same to compare and the warnings reach a script's log.
     pub warnings: Vec<String>,
+    /// Confirmations (a number the thesis prints, reproduced): `note:`
+    /// lines on standard error after the warnings, so that a script's
+    /// `grep warning:` finds only what is wrong.
+    pub notes: Vec<String>,
 }
 
 impl Report {
@@ -150,6 +154,7 @@ impl Report {
             facts: Facts::default(),
             cases: Vec::new(),
             warnings: Vec::new(),
+            notes: Vec::new(),
         }
     }
 
@@ -169,11 +174,14 @@ impl Report {
         std::fs::write(path, xml).with_context(|| format!("cannot write {}", path.display()))
     }
 
-    /// Prints the warnings on standard error, the report on standard
-    /// output, and writes the output directory, if any.
+    /// Prints the warnings and notes on standard error, the report on
+    /// standard output, and writes the output directory, if any.
     pub fn emit(&self, format: Format, out: Option<&Path>) -> anyhow::Result<()> {
         for warning in &self.warnings {
             eprintln!("warning: {warning}");
+        }
+        for note in &self.notes {
+            eprintln!("note: {note}");
         }
         let printed = match format {
             Format::Text => with_newline(&self.text),

@@ -45,6 +45,8 @@ pub(super) struct Outcome<'a> {
     pub(super) trace: &'a Trace,
     pub(super) metrics: Vec<AgentMetrics>,
     pub(super) notes: Vec<String>,
+    /// The numbers the thesis prints that the run reproduces.
+    pub(super) confirmed: Vec<String>,
     /// Per agent, per period, the positions it predicted over the horizon
     /// ([`super::predicted::Predictions`]); empty where not recorded.
     pub(super) predicted: &'a [Vec<Vec<f64>>],
@@ -76,14 +78,16 @@ impl<'a> Outcome<'a> {
                 scenario.disturbance_bound
             ));
         }
+        let mut confirmed = Vec::new();
         if let Some(t) = thesis {
-            thesis_notes(scenario, t, &mut notes);
+            thesis_notes(scenario, t, &mut notes, &mut confirmed);
         }
         Outcome {
             scenario,
             trace,
             metrics,
             notes,
+            confirmed,
             predicted: &[],
             wall,
         }
@@ -129,7 +133,7 @@ impl<'a> Outcome<'a> {
                 "messages": self.trace.messages,
                 "wall_time_s": self.wall,
             },
-            "data_notes": self.notes,
+            "data_notes": self.notes.iter().chain(&self.confirmed).collect::<Vec<_>>(),
             "targets_outside_state_set": s.targets_outside.iter().map(|&i| &s.roster.labels[i]).collect::<Vec<_>>(),
         });
         let answer = if self.passed() {
@@ -140,6 +144,7 @@ impl<'a> Outcome<'a> {
         let mut report = Report::new(answer, summary, self.text());
         report.cases = self.cases();
         report.warnings = self.warnings();
+        report.notes.clone_from(&self.confirmed);
         report
     }
 
@@ -291,7 +296,8 @@ impl<'a> Outcome<'a> {
 
     /// The warnings on standard error (never in the text summary): the
     /// targets that cannot be reached (App. E's lies outside (E.3)), then
-    /// the data notes, which `summary.json` also keeps.
+    /// the data notes but the confirmations, which `summary.json` also
+    /// keeps.
     fn warnings(&self) -> Vec<String> {
         let mut warnings = self.unreachable_targets();
         warnings.extend(self.notes.iter().cloned());
@@ -384,30 +390,35 @@ fn measure(s: &Scenario, trace: &Trace, i: usize) -> AgentMetrics {
     m
 }
 
-/// Notes where the numbers the thesis prints differ from the computed ones.
-fn thesis_notes(s: &Scenario, t: &RawThesis, notes: &mut Vec<String>) {
+/// Notes where the numbers the thesis prints differ from the computed ones,
+/// and confirms those they equal.
+fn thesis_notes(s: &Scenario, t: &RawThesis, notes: &mut Vec<String>, confirmed: &mut Vec<String>) {
     let d = &s.designs.used;
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
     if let Some(r) = t.tube_radius {
-        let computed = s.designs.computed.as_ref().map(|c| c.radius);
-        notes.push(match (close(r, d.radius), computed) {
-            (true, _) => format!("thesis tube radius {r}: reproduced from the given constants"),
-            (false, _) => format!(
+        if close(r, d.radius) {
+            confirmed.push(format!(
+                "thesis tube radius {r}: reproduced from the given constants"
+            ));
+        } else {
+            notes.push(format!(
                 "thesis tube radius {r}, but the design gives {:.6}",
                 d.radius
-            ),
-        });
+            ));
+        }
     }
     if let (Some([lo, hi]), Region::Box(b)) = (t.tightened_input, &d.tightened_input) {
         let ok = b.lo.iter().all(|&l| close(l, lo)) && b.hi.iter().all(|&h| close(h, hi));
-        notes.push(if ok {
-            format!("thesis tightened input set [{lo}, {hi}]: reproduced")
+        if ok {
+            confirmed.push(format!(
+                "thesis tightened input set [{lo}, {hi}]: reproduced"
+            ));
         } else {
-            format!(
+            notes.push(format!(
                 "thesis tightened input set [{lo}, {hi}], but the design gives {:?} .. {:?}",
                 b.lo, b.hi
-            )
-        });
+            ));
+        }
         if let Some(Region::Box(c)) = s.designs.computed.as_ref().map(|c| &c.tightened_input) {
             notes.push(format!("with every constant computed the tightened input set is [{:.4}, {:.4}] per component", c.lo[0], c.hi[0]));
         }
