@@ -8,7 +8,7 @@ mod common;
 use std::collections::BTreeSet;
 
 use common::schema::assert_matches_schema;
-use common::{json, marmot, root, scratch, stderr, write};
+use common::{json, marmot, root, scratch, stderr, stdout, write};
 use serde_json::Value;
 
 const HEADER: [&str; 10] = [
@@ -527,62 +527,181 @@ fn junit_of_every_other_kind_has_its_families_and_the_failures_of_summary_json()
     }
 }
 
+/// A long run whose progress lines are read: the command line (from the
+/// repository's root; `--out DIR` is added), the interval asked of
+/// `MARMOT_PROGRESS_MS`, the stage whose count is followed and its unit,
+/// where `summary.json` holds that count's total (a JSON pointer) when it
+/// does, and lines standard error must hold besides progress.
+struct Long {
+    args: [&'static str; 2],
+    every_ms: u32,
+    stage: &'static str,
+    unit: &'static str,
+    total: Option<&'static str>,
+    lines: &'static [&'static str],
+}
+
+/// The long kinds, each with its cheapest shipped scenario that lasts
+/// long enough to print, and `marmot deploy`.
+const LONG: [Long; 5] = [
+    Long {
+        args: ["run", "scenarios/thesis/ch3-formation.toml"],
+        every_ms: 50,
+        stage: "simulating the closed loop (3.12)",
+        unit: "samples",
+        total: Some("/samples"),
+        lines: &["warning: the sensing radii give the edges"],
+    },
+    // Every shipped tube-NMPC run ends within 0.2 s in debug (ch4: 0.1 s,
+    // App. D: 0.15 s, App. E: 0.04 s): too few 50 ms intervals to be sure
+    // of a line, so this one asks for a line every 10 ms. The thesis's
+    // numbers it reproduces are notes, those it does not are warnings.
+    Long {
+        args: ["run", "scenarios/thesis/ch4-tube-nmpc.toml"],
+        every_ms: 10,
+        stage: "closed loop (decentralized tube NMPC)",
+        unit: "periods",
+        total: Some("/simulation/periods"),
+        lines: &[
+            "note: thesis tube radius 0.3: reproduced from the given constants",
+            "note: thesis tightened input set [-1.075, 1.075]: reproduced",
+            "warning: agent 3: the thesis prints -1.9 <= e_2 <= 1.9",
+        ],
+    },
+    // The layers of T_p: the scenario's `product_steps`, in no summary key.
+    Long {
+        args: ["run", "scenarios/thesis/ch6-five-agents.toml"],
+        every_ms: 50,
+        stage: "exploring the product T_p (Table 6.1)",
+        unit: "layers",
+        total: None,
+        lines: &[],
+    },
+    // The execution's periods, in no summary key.
+    Long {
+        args: ["run", "scenarios/navigation-tube.toml"],
+        every_ms: 50,
+        stage: "plans done; execution 1 of the team (Algorithm 3)",
+        unit: "periods",
+        total: None,
+        lines: &[],
+    },
+    // The periods the whole team has done, read from the agents' lines.
+    Long {
+        args: ["deploy", "scenarios/thesis/ch4-tube-nmpc.toml"],
+        every_ms: 50,
+        stage: "the agents' closed loop (Section 4.3.2)",
+        unit: "periods",
+        total: Some("/simulation/periods"),
+        lines: &["note: thesis tube radius 0.3: reproduced from the given constants"],
+    },
+];
+
+/// Runs `args` with a progress line every `every_ms`, expecting exit 0.
+fn run_long(args: &[&str], every_ms: u32) -> std::process::Output {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
+        .args(args)
+        .current_dir(root())
+        .env("MARMOT_PROGRESS_MS", every_ms.to_string())
+        .output()
+        .expect("marmot runs");
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    o
+}
+
+/// A warning or a note: what standard error holds besides progress.
+fn warning_or_note(line: &str) -> bool {
+    line.starts_with("warning: ") || line.starts_with("note: ")
+}
+
+/// The `(done, total)` of the progress lines `title: stage: done/total
+/// unit (T s)` of `case`'s stage; every other line must be progress of
+/// `title` too, or a warning or a note.
+fn counts(err: &str, title: &str, case: &Long) -> Vec<(u64, u64)> {
+    let mut counts = Vec::new();
+    for line in err.lines().filter(|l| !warning_or_note(l)) {
+        let body = line
+            .strip_prefix(title)
+            .and_then(|l| l.strip_prefix(": "))
+            .and_then(|l| l.strip_suffix(" s)"))
+            .and_then(|l| l.rsplit_once(" (").map(|(b, t)| (b, t.parse::<f64>())))
+            .filter(|(_, t)| t.is_ok())
+            .unwrap_or_else(|| panic!("not a progress line of {title}: {line}"));
+        let Some(count) = body
+            .0
+            .strip_prefix(case.stage)
+            .and_then(|c| c.strip_prefix(": "))
+        else {
+            continue;
+        };
+        let count = count
+            .strip_suffix(case.unit)
+            .and_then(|c| c.strip_suffix(' '))
+            .and_then(|c| c.split_once('/'))
+            .unwrap_or_else(|| panic!("no {} count: {line}", case.unit));
+        counts.push((
+            count.0.parse().expect("done"),
+            count.1.parse().expect("total"),
+        ));
+    }
+    counts
+}
+
 #[test]
 fn long_runs_report_progress_on_stderr_unless_quiet() {
-    let scenario = "scenarios/thesis/ch3-formation.toml";
-    let out = scratch("progress");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
-        .args(["run", scenario, "--out"])
-        .arg(&out)
-        .current_dir(root())
-        .env("MARMOT_PROGRESS_MS", "100")
-        .output()
-        .expect("marmot runs");
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let err = stderr(&o);
-    // The Section 3.6 data notes are `warning:` lines; the rest is progress.
-    let warning = |l: &&str| l.starts_with("warning: ");
-    let lines: Vec<&str> = err.lines().filter(|l| !warning(l)).collect();
-    assert!(!lines.is_empty(), "no progress line");
-    let prefix = format!("marmot run {scenario}: ");
-    for line in &lines {
-        assert!(line.starts_with(&prefix) && line.ends_with(" s)"), "{line}");
+    for case in &LONG {
+        let [command, scenario] = case.args;
+        let out = scratch(&format!(
+            "progress-{command}-{}",
+            scenario.replace('/', "-")
+        ));
+        let out_arg = out.display().to_string();
+        let o = run_long(&[command, scenario, "--out", &out_arg], case.every_ms);
+        let err = stderr(&o);
+        let title = format!("marmot {command} {scenario}");
+        let counts = counts(&err, &title, case);
+        assert!(!counts.is_empty(), "no {} count: {err}", case.unit);
+        // Never more than the total, the same total throughout, never back.
+        let total = counts[0].1;
+        assert!(
+            counts.iter().all(|&(d, t)| d <= t && t == total),
+            "{counts:?}"
+        );
+        assert!(counts.windows(2).all(|w| w[0].0 <= w[1].0), "{counts:?}");
+        if let Some(pointer) = case.total {
+            let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
+            let summary: Value = serde_json::from_str(&summary).expect("JSON");
+            assert_eq!(
+                summary.pointer(pointer).and_then(Value::as_u64),
+                Some(total),
+                "{pointer}"
+            );
+        }
+        for line in case.lines {
+            assert!(err.lines().any(|l| l.starts_with(line)), "{line}: {err}");
+        }
+        assert!(
+            !err.lines()
+                .any(|l| l.starts_with("warning: ") && l.contains("reproduced")),
+            "a confirmation printed as a warning: {err}"
+        );
+        assert!(
+            !stdout(&o).contains(&title),
+            "progress stays off standard output"
+        );
+        let quiet = run_long(&[command, scenario, "--quiet"], case.every_ms);
+        let quiet_err = stderr(&quiet);
+        assert!(
+            quiet_err.lines().all(warning_or_note),
+            "--quiet prints no progress, only the warnings and notes: {quiet_err}"
+        );
+        for line in case.lines {
+            assert!(
+                quiet_err.lines().any(|l| l.starts_with(line)),
+                "{line}: {quiet_err}"
+            );
+        }
     }
-    assert!(err.contains("simulating the closed loop"), "{err}");
-    // The simulation counts its output samples: never more than the trace
-    // holds, never going back.
-    let rows = std::fs::read_to_string(out.join("agents.csv")).expect("the trace");
-    let samples = rows.lines().count() - 1;
-    let stage = "simulating the closed loop (3.12): ";
-    let counts: Vec<(usize, usize)> = lines
-        .iter()
-        .filter_map(|l| l.split_once(stage))
-        .map(|(_, rest)| {
-            let (count, _) = rest.split_once(" samples (").expect("a sample count");
-            let (done, total) = count.split_once('/').expect("done/total");
-            (done.parse().expect("done"), total.parse().expect("total"))
-        })
-        .collect();
-    assert!(!counts.is_empty(), "no sample count: {err}");
-    assert!(
-        counts.iter().all(|&(d, t)| d <= t && t == samples),
-        "{counts:?} of {samples}"
-    );
-    assert!(counts.windows(2).all(|w| w[0].0 <= w[1].0), "{counts:?}");
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(!out.contains(&prefix), "progress stays off standard output");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_marmot"))
-        .args(["run", scenario, "--quiet"])
-        .current_dir(root())
-        .env("MARMOT_PROGRESS_MS", "100")
-        .output()
-        .expect("marmot runs");
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert!(
-        err.lines().all(|l| warning(&l)),
-        "--quiet prints no progress, only the warnings: {err}"
-    );
 }
 
 #[test]
