@@ -12,18 +12,15 @@ use std::process::{Child, Command, Stdio};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
+use common::csv::Table;
 use common::{marmot, root, scratch, stderr, write};
 use serde_json::Value;
 
 const THESIS: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
 
-/// A CSV trace as rows of numbers (header dropped).
+/// A CSV trace's rows of numbers.
 fn read_csv(path: &Path) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
-        .collect()
+    Table::read(path).rows
 }
 
 fn read_json(path: &Path) -> Value {

@@ -15,6 +15,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
 
+use common::csv::Table;
 use common::python::{bounded, venv};
 use common::{marmot, root, scratch, stderr};
 use serde_json::Value;
@@ -59,11 +60,7 @@ fn numbers(v: &Value) -> Vec<f64> {
 
 /// A CSV trace as rows of numbers (header dropped).
 fn read_csv(path: &Path) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
-        .collect()
+    Table::read(path).rows
 }
 
 #[test]

@@ -8,38 +8,13 @@
 mod common;
 
 use std::collections::BTreeMap;
-use std::path::Path;
 
+use common::csv::Table;
 use common::{marmot, run_into, stderr, write};
 use serde_json::{json, Value};
 
 const RADIUS: f64 = 0.4;
 const SCENARIO: &str = "scenarios/thesis/ch7-nexus.toml";
-
-/// The CSV as columns by header name.
-fn columns(path: &Path) -> BTreeMap<String, Vec<f64>> {
-    let text = std::fs::read_to_string(path).expect("trajectories.csv");
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    let mut cols: BTreeMap<String, Vec<f64>> =
-        header.iter().map(|h| (h.clone(), Vec::new())).collect();
-    for line in lines {
-        for (h, v) in header.iter().zip(line.split(',')) {
-            let value = if v == "NaN" {
-                f64::NAN
-            } else {
-                v.parse().expect("number")
-            };
-            cols.get_mut(h).expect("column").push(value);
-        }
-    }
-    cols
-}
 
 struct Disc {
     name: String,
@@ -101,7 +76,7 @@ fn section_7_4_plans_executes_and_checks() {
         let d = row["difference"].as_f64().expect("computed");
         assert!(d.abs() <= 1.0, "{row}");
     }
-    let cols = columns(&out.join("trajectories.csv"));
+    let cols = Table::read(&out.join("trajectories.csv")).columns();
     let rois = discs(&summary);
     let t = &cols["t"];
     let robots = ["robot1", "robot2", "robot3"];

@@ -38,6 +38,7 @@ use base64::Engine;
 use serde_json::{json, Value};
 use tungstenite::{Message, WebSocket};
 
+use common::csv::Table;
 use common::{marmot, scratch, stderr, write};
 
 /// Every wait on the browser ends after this.
@@ -331,9 +332,10 @@ fn every_moving_kind_animates_its_traces_in_chromium() {
         let first = shown_map(&mut page);
         let robots = first.marks.len();
         assert!(robots >= 3, "{}: {robots} robots", kind.scenario);
-        let traces: Vec<Trace> = (1..=robots)
-            .map(|r| Trace::read(&out.join(kind.file.replace("{}", &r.to_string()))))
+        let traces: Vec<Table> = (1..=robots)
+            .map(|r| Table::read(&out.join(kind.file.replace("{}", &r.to_string()))))
             .collect();
+        assert!(traces.iter().all(|t| t.header[0] == "t"), "time first");
         kind.check(&out, &traces, &first);
         page.seek(0.5);
         let middle = shown_map(&mut page);
@@ -366,7 +368,7 @@ impl Moving {
     /// The map's robots, balls and tubes at the shown time are where the
     /// traces put them (in the trace's row at that time), of the radii the
     /// scenario and summary.json give.
-    fn check(&self, out: &Path, traces: &[Trace], map: &ShownMap) {
+    fn check(&self, out: &Path, traces: &[Table], map: &ShownMap) {
         let what = format!("{} at {}", self.scenario, map.time);
         let robot = |name: &str, r: usize| name.replace("{}", &(r + 1).to_string());
         let at = |r: usize, columns: [&str; 2]| {
@@ -473,49 +475,6 @@ impl ShownMap {
     fn plane(&self, c: [f64; 3]) -> [f64; 2] {
         let [_, y0, _, h] = self.view;
         [c[0], y0 + (y0 + h) - c[1]]
-    }
-}
-
-/// A CSV trace read on its own: a header and rows of numbers, `t` first.
-struct Trace {
-    header: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Trace {
-    fn read(path: &Path) -> Trace {
-        let text =
-            std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let mut lines = text.lines();
-        let header: Vec<String> = lines
-            .next()
-            .expect("header")
-            .split(',')
-            .map(String::from)
-            .collect();
-        assert_eq!(header[0], "t", "{}", path.display());
-        let rows = lines
-            .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
-            .collect();
-        Trace { header, rows }
-    }
-
-    fn column(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name}"))
-    }
-
-    /// The one row within `resolution` of time `t`.
-    fn row_at(&self, t: f64, resolution: f64, what: &str) -> &[f64] {
-        let mut near = self.rows.iter().filter(|r| (r[0] - t).abs() <= resolution);
-        let row = near.next().unwrap_or_else(|| panic!("{what}: no sample"));
-        assert!(
-            near.next().is_none(),
-            "{what}: two samples within {resolution}"
-        );
-        row
     }
 }
 

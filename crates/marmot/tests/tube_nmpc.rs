@@ -6,6 +6,7 @@ mod common;
 
 use std::path::Path;
 
+use common::csv::Table;
 use common::{bad, json, marmot, run_into, scratch, stderr, write};
 use serde_json::Value;
 
@@ -26,18 +27,8 @@ fn variant(name: &str, from: &str, to: &str) -> (String, String) {
 
 /// A CSV trace as a header and rows of numbers.
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
-        .collect();
-    (header, rows)
+    let t = Table::read(path);
+    (t.header, t.rows)
 }
 
 fn column(header: &[String], name: &str) -> usize {

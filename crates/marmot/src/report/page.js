@@ -1,5 +1,6 @@
 // The report's script: draws the timed words embedded as JSON in
-// #words-data (report/word_timeline.rs's Word), one mark per letter, and
+// #words-data (report/word_timeline.rs's Word), one mark per letter over
+// a time axis labelled at round steps, and
 // the run embedded in #animation-data (report/animation.rs) with a time
 // slider and play/pause, its time cursor on the words too.
 (function () {

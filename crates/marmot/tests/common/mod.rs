@@ -2,6 +2,7 @@
 //! repository root, with scratch directories for files the test writes.
 #![allow(dead_code)]
 
+pub mod csv;
 pub mod navigation;
 pub mod python;
 pub mod schema;
