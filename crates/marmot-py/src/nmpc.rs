@@ -2,7 +2,7 @@
 //! (`ẋ = f(x, u)`, the syntax of a tube-nmpc scenario's `[model] f`), built
 //! by the tube-nmpc kind's own builder ([`marmot::scenario::tube_nmpc::dfhocp`]),
 //! solved by `control`'s engine ([`control::nmpc::solve`]) with the settings
-//! the kind uses ([`SolverSettings::default`]; some may be changed,
+//! the kind uses ([`control::nmpc::SolverSettings::default`]; some may be changed,
 //! [`settings`]) and a [`Cache`] kept between solves, as every agent keeps
 //! its own. A solve may be given neighbours ([`neighbour`]): the distance
 //! constraints (4.16) on the position components.

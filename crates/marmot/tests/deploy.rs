@@ -77,6 +77,16 @@ fn the_deployed_run_equals_the_in_process_run() {
     );
     assert_eq!(a["passed"], Value::Bool(true));
     assert_eq!(b["passed"], Value::Bool(true));
+    common::schema::assert_matches_schema(&b);
+    for closed in ["/deployment", "/deployment/agents/0"] {
+        let mut t = b.clone();
+        t.pointer_mut(closed)
+            .and_then(Value::as_object_mut)
+            .unwrap_or_else(|| panic!("no object at {closed}"))
+            .insert("no_such_key".into(), 0.into());
+        let caught = std::panic::catch_unwind(|| common::schema::assert_matches_schema(&t));
+        assert!(caught.is_err(), "{closed} must refuse an unknown key");
+    }
     assert_eq!(a["solver"]["fallbacks"], b["solver"]["fallbacks"]);
     assert!(dir.join("figures/fig4.8-workspace.svg").is_file());
     let agents = b["deployment"]["agents"]
@@ -633,6 +643,7 @@ fn a_lossy_deployment_keeps_the_robots_apart_and_reports_every_fault() {
         let dir = scratch(&format!("deploy-lossy-{seed}"));
         let seed_text = seed.to_string();
         let summary = deploy(&dir, &["--loss", "0.3", "--fault-seed", &seed_text]);
+        common::schema::assert_matches_schema(&summary);
         let plan = FaultPlan::new(0.3, (0.0, 0.0), seed).expect("plan");
         let traces: Vec<Vec<Vec<f64>>> = ["1", "2", "3"]
             .iter()

@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
+use common::command_into;
 use common::python::{bounded, venv};
-use common::run_into;
 use serde_json::Value;
 
 /// The longest the reader may take on the files.
@@ -76,19 +76,39 @@ fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
     let Some(python) = venv("mcap-venv", &["mcap", "mcap-protobuf-support"]) else {
         return;
     };
-    let runs = [
+    const CH4: &str = "scenarios/thesis/ch4-tube-nmpc.toml";
+    // `marmot deploy` writes the same file from its agents' parts; a
+    // deadline no fault-free period reaches, as in tests/deploy.rs.
+    let deploy: &[&str] = &[
+        "deploy",
+        CH4,
+        "--deadline-ms",
+        "20000",
+        "--timeout-s",
+        "300",
+    ];
+    let runs: [(&str, &[&str], &str); 5] = [
         (
             "mcap-ch7",
-            "scenarios/thesis/ch7-nexus.toml",
+            &["run", "scenarios/thesis/ch7-nexus.toml"],
             "trajectories.csv",
         ),
-        ("mcap-ch4", "scenarios/thesis/ch4-tube-nmpc.toml", ""),
-        ("mcap-ch3", "scenarios/thesis/ch3-formation.toml", ""),
-        ("mcap-ch6", "scenarios/thesis/ch6-five-agents.toml", ""),
+        ("mcap-ch4", &["run", CH4], ""),
+        ("mcap-ch4-deploy", deploy, ""),
+        (
+            "mcap-ch3",
+            &["run", "scenarios/thesis/ch3-formation.toml"],
+            "",
+        ),
+        (
+            "mcap-ch6",
+            &["run", "scenarios/thesis/ch6-five-agents.toml"],
+            "",
+        ),
     ];
     let dirs: Vec<PathBuf> = runs
         .iter()
-        .map(|(name, scenario, _)| run_into(name, scenario).1)
+        .map(|(name, args, _)| command_into(name, args).1)
         .collect();
     let files: Vec<String> = dirs
         .iter()
@@ -99,7 +119,8 @@ fn run_mcap_reads_back_with_the_mcap_package_as_the_csv_traces_say() {
     let o = bounded(Command::new(&python).args(&args), READ).expect("the reader starts");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let read: Value = serde_json::from_slice(&o.stdout).expect("the reader prints JSON");
-    for ((dir, file), (_, scenario, trajectories)) in dirs.iter().zip(&files).zip(&runs) {
+    for ((dir, file), (_, args, trajectories)) in dirs.iter().zip(&files).zip(&runs) {
+        let scenario = args[1];
         let summary = &read[file.as_str()];
         let topics = summary["topics"].as_object().expect("topics");
         let total: u64 = topics

@@ -225,11 +225,13 @@ fn the_tube_nmpc_schema_holds_every_key_with_its_type() {
 /// summary: each matches as written and is refused with one key more.
 #[test]
 fn closed_schema_objects_refuse_an_unknown_key() {
-    let runs: [(&[&str], i32, &[&str]); 4] = [
+    let runs: [(&[&str], i32, &[&str]); 10] = [
         (
             &["run", "scenarios/navigation-tube.toml", "--quiet"],
             0,
             &[
+                "",
+                "/plans/0",
                 "/algorithm3",
                 "/algorithm3/rounds/0",
                 "/algorithm3/maneuvers/0",
@@ -267,6 +269,28 @@ fn closed_schema_objects_refuse_an_unknown_key() {
             0,
             &[""],
         ),
+        (
+            &["run", "scenarios/thesis/ch4-tube-nmpc.toml", "--quiet"],
+            0,
+            &[""],
+        ),
+        (
+            &["run", "scenarios/thesis/ch3-formation.toml", "--quiet"],
+            0,
+            &[""],
+        ),
+        (
+            &["run", "scenarios/thesis/ch6-five-agents.toml", "--quiet"],
+            0,
+            &[""],
+        ),
+        (&["translate", "-f", "F[0,1] p"], 0, &["", "/stats"]),
+        (
+            &["collective", "--words", "examples/my-words.json"],
+            0,
+            &[""],
+        ),
+        (&["formula", "G (p -> F q)", "--nnf"], 0, &[""]),
     ];
     for (args, code, closed) in runs {
         let mut all = args.to_vec();

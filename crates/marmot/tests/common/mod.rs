@@ -86,15 +86,17 @@ pub fn bad(args: &[&str]) -> String {
 /// Runs `marmot run SCENARIO --format json --out DIR` into a fresh `DIR`,
 /// expecting exit 0; returns the summary printed and `DIR`.
 pub fn run_into(name: &str, scenario: &str) -> (serde_json::Value, PathBuf) {
+    command_into(name, &["run", scenario])
+}
+
+/// Runs `marmot ARGS --format json --out DIR` into a fresh `DIR`, expecting
+/// exit 0 and a summary its schema accepts; returns it and `DIR`.
+pub fn command_into(name: &str, args: &[&str]) -> (serde_json::Value, PathBuf) {
     let out = scratch(name).join("out");
-    let o = marmot(&[
-        "run",
-        scenario,
-        "--format",
-        "json",
-        "--out",
-        &out.display().to_string(),
-    ]);
+    let out_text = out.display().to_string();
+    let mut all = args.to_vec();
+    all.extend(["--format", "json", "--out", &out_text]);
+    let o = marmot(&all);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let summary = json(&o);
     schema::assert_matches_schema(&summary);

@@ -45,7 +45,8 @@ pub(super) struct Outcome<'a> {
     pub(super) trace: &'a Trace,
     pub(super) metrics: Vec<AgentMetrics>,
     pub(super) notes: Vec<String>,
-    /// The numbers the thesis prints that the run reproduces.
+    /// The numbers the thesis prints that the run reproduces, and what it
+    /// only informs of (`note:` lines, where `notes` are `warning:` lines).
     pub(super) confirmed: Vec<String>,
     wall: f64,
 }
@@ -417,7 +418,8 @@ fn thesis_notes(s: &Scenario, t: &RawThesis, notes: &mut Vec<String>, confirmed:
             ));
         }
         if let Some(Region::Box(c)) = s.designs.computed.as_ref().map(|c| &c.tightened_input) {
-            notes.push(format!("with every constant computed the tightened input set is [{:.4}, {:.4}] per component", c.lo[0], c.hi[0]));
+            // Information, not a discrepancy: a `note:` line.
+            confirmed.push(format!("with every constant computed the tightened input set is [{:.4}, {:.4}] per component", c.lo[0], c.hi[0]));
         }
     }
     for (i, printed) in t
