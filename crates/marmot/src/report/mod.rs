@@ -135,9 +135,9 @@ pub struct Report {
     /// standard error, never in the text summary, so that the summary
     /// stays the same to compare and the warnings reach a script's log.
     pub warnings: Vec<String>,
-    /// Confirmations (a number the thesis prints, reproduced): `note:`
-    /// lines on standard error after the warnings, so that a script's
-    /// `grep warning:` finds only what is wrong.
+    /// Confirmations (a number the thesis prints, reproduced) and what is
+    /// only information: `note:` lines on standard error after the
+    /// warnings, so that a script's `grep warning:` finds only what is wrong.
     pub notes: Vec<String>,
 }
 
