@@ -1,11 +1,15 @@
 """Overhead of the Python layer on a batch of monitor checks (docs/benchmarks.md).
 
 The same words, checked by ``marmot.check_batch`` (Python lists and dicts,
-converted to JSON for the Rust monitor) and by its peer ``marmot check
+converted to JSON for the Rust monitor) and by its peers: ``marmot check
 --batch`` (the same monitor, built once, on JSON lines; one process, its
-start included), side by side, alternating, the median of ``--repeat`` runs.
+start included), and with ``--example`` the library call itself
+(crates/marmot-py/examples/monitor_batch.rs: ``Checker::check_all`` on the
+words already in memory as JSON values, the call ``check_batch`` makes after
+converting them), side by side, the median of ``--repeat`` runs.
 
-Usage: python bench/python/batch.py --marmot target/release/marmot [--words 20000]
+Usage: python bench/python/batch.py --marmot target/release/marmot
+       [--example target/release/examples/monitor_batch] [--words 20000]
 """
 
 import argparse
@@ -48,6 +52,7 @@ def timed(f) -> tuple[float, object]:
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--marmot", required=True, help="the marmot binary (a release build)")
+    parser.add_argument("--example", help="the monitor_batch example (a release build)")
     parser.add_argument("--words", type=int, default=20_000)
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
@@ -67,11 +72,21 @@ def main() -> None:
                 cli_times.append(t)
             cli = [json.loads(line)["verdict"] for line in shown.stdout.splitlines()]
             assert cli == py, "the two disagree"
+            rust = None
+            if args.example:
+                out = subprocess.run([args.example, lines.name, "--repeat", str(args.repeat)],
+                                     capture_output=True, text=True, check=True)
+                rust = json.loads(out.stdout)
+                assert rust["verdicts"] == py, "the library call disagrees"
         py_t, cli_t = statistics.median(py_times), statistics.median(cli_times)
         print(f"{formula}: {args.words} words, python {py_t * 1e3:.1f} ms "
               f"({args.words / py_t:,.0f} words/s), marmot check --batch {cli_t * 1e3:.1f} ms "
               f"({args.words / cli_t:,.0f} words/s), ratio python/cli {py_t / cli_t:.2f}; "
               f"verdicts {statistics.mode(py)} x{py.count(statistics.mode(py))}")
+        if rust:
+            r_t = rust["median_s"]
+            print(f"  library call (Checker::check_all) {r_t * 1e3:.1f} ms "
+                  f"({args.words / r_t:,.0f} words/s), ratio python/library {py_t / r_t:.2f}")
 
 
 if __name__ == "__main__":
